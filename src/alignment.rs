@@ -1,0 +1,177 @@
+//! Checking the accelerometer and magnetometer axis maps against the
+//! gyroscope (METHOD.md §3.6).
+//!
+//! On a capture that turns the board, TRIAD (from the mapped accelerometer and
+//! magnetometer) and the integrated gyroscope must describe the same motion.
+//! Wrong maps make them disagree by tens of degrees. The check scores the
+//! configured maps and searches every signed permutation for the best pair.
+
+use std::ops::Range;
+
+use nalgebra::{UnitQuaternion, Vector3};
+
+use crate::attitude::triad;
+use crate::calibration::mean_over;
+use crate::capture::Capture;
+use crate::sensor::{AxisMap, AxisMaps, SensorModel};
+use crate::stats;
+
+/// How well one pair of maps agrees with the gyroscope.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AlignmentScore {
+    /// The accelerometer map scored.
+    pub accelerometer: AxisMap,
+    /// The magnetometer map scored.
+    pub magnetometer: AxisMap,
+    /// Median angle between TRIAD and the gyroscope-integrated attitude, in °.
+    pub median_deg: f64,
+    /// 95th percentile of that angle, in °.
+    pub p95_deg: f64,
+}
+
+/// The result of the alignment check.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AlignmentCheck {
+    /// The configured maps' score, over every sample.
+    pub configured: AlignmentScore,
+    /// The best-scoring pairs, best first (each map up to flipping all its
+    /// signs, which does not change TRIAD with measured references).
+    pub best: Vec<AlignmentScore>,
+    /// Largest angular rate in the capture, in °/s.
+    pub peak_rate_deg_s: f64,
+    /// Whether the capture turns enough for the check to mean anything.
+    pub moving: bool,
+    /// Whether the configured maps are as good as the best found.
+    pub configured_is_best: bool,
+}
+
+impl AlignmentCheck {
+    /// A one-line verdict for the user.
+    pub fn verdict(&self) -> String {
+        if !self.moving {
+            return format!(
+                "Not checked: the capture barely turns (peak rate {:.1} °/s); check the maps on a capture that rotates the board.",
+                self.peak_rate_deg_s
+            );
+        }
+        let configured = &self.configured;
+        if self.configured_is_best {
+            format!(
+                "The axis maps agree with the gyroscope: TRIAD and the integrated gyroscope differ by a median {:.1}° (95th percentile {:.1}°).",
+                configured.median_deg, configured.p95_deg
+            )
+        } else {
+            let best = &self.best[0];
+            format!(
+                "The axis maps disagree with the gyroscope (median {:.1}°, 95th percentile {:.1}°); accelerometer {} with magnetometer {} agree best (median {:.1}°).",
+                configured.median_deg, configured.p95_deg, best.accelerometer, best.magnetometer, best.median_deg
+            )
+        }
+    }
+}
+
+/// A peak rate below this (°/s) means the capture does not turn enough to
+/// tell maps apart: the lab's motions reach 50–100 °/s, rest stays under 1 °/s.
+pub const MIN_PEAK_RATE_DEG_S: f64 = 20.0;
+
+/// At most this many evenly spaced samples are used per candidate in the search.
+const SEARCH_SAMPLES: usize = 1500;
+
+/// A capture's accelerometer (g) and magnetometer (gauss, hard iron removed)
+/// in the sensors' own axes, with their means over the reference window.
+struct SensorVectors {
+    accelerometer: Vec<Vector3<f64>>,
+    magnetometer: Vec<Vector3<f64>>,
+    reference_accelerometer: Vector3<f64>,
+    reference_magnetometer: Vector3<f64>,
+}
+
+/// Scores the configured maps and searches all pairs of signed permutations.
+///
+/// `gyroscope_attitude` is the strapdown attitude (one per sample, starting
+/// at the identity over `reference_window`), `hard_iron_body` the
+/// magnetometer offset in gauss in the body frame of the configured map.
+pub fn check_alignment(
+    capture: &Capture,
+    sensor: &SensorModel,
+    maps: &AxisMaps,
+    hard_iron_body: Option<Vector3<f64>>,
+    gyroscope_attitude: &[UnitQuaternion<f64>],
+    gyroscope_rates: &[Vector3<f64>],
+    reference_window: Range<usize>,
+) -> AlignmentCheck {
+    let hard_iron_sensor = hard_iron_body.map(|c| maps.magnetometer.inverse().apply(&c)).unwrap_or_else(Vector3::zeros);
+    let accelerometer: Vec<Vector3<f64>> =
+        capture.samples.iter().map(|s| s.accelerometer / sensor.accelerometer_lsb_per_g).collect();
+    let magnetometer: Vec<Vector3<f64>> =
+        capture.samples.iter().map(|s| s.magnetometer / sensor.magnetometer_lsb_per_gauss - hard_iron_sensor).collect();
+    let vectors = SensorVectors {
+        reference_accelerometer: mean_over(&accelerometer, reference_window.clone()),
+        reference_magnetometer: mean_over(&magnetometer, reference_window),
+        accelerometer,
+        magnetometer,
+    };
+    let all: Vec<usize> = (0..capture.len()).collect();
+    let step = capture.len().div_ceil(SEARCH_SAMPLES).max(1);
+    let subset: Vec<usize> = (0..capture.len()).step_by(step).collect();
+
+    let score = |accelerometer: AxisMap, magnetometer: AxisMap, indices: &[usize]| -> AlignmentScore {
+        let (median_deg, p95_deg) = disagreement(&vectors, accelerometer, magnetometer, gyroscope_attitude, indices);
+        AlignmentScore { accelerometer, magnetometer, median_deg, p95_deg }
+    };
+
+    let configured = score(maps.accelerometer, maps.magnetometer, &all);
+    let mut candidates = Vec::with_capacity(24 * 24);
+    for accelerometer in AxisMap::rotations() {
+        for magnetometer in AxisMap::rotations() {
+            candidates.push(score(accelerometer, magnetometer, &subset));
+        }
+    }
+    candidates.sort_by(|a, b| a.median_deg.total_cmp(&b.median_deg));
+    candidates.truncate(3);
+    // Rescore the winners on every sample, so they compare fairly with the configured maps.
+    let mut best: Vec<AlignmentScore> =
+        candidates.iter().map(|c| score(c.accelerometer, c.magnetometer, &all)).collect();
+    best.sort_by(|a, b| a.median_deg.total_cmp(&b.median_deg));
+
+    let same_class = |a: AxisMap, b: AxisMap| a == b || a == b.negated();
+    let configured_is_best = best.first().is_some_and(|top| {
+        (same_class(top.accelerometer, configured.accelerometer) && same_class(top.magnetometer, configured.magnetometer))
+            || configured.median_deg <= top.median_deg + 0.5
+    });
+    let peak_rate_deg_s = gyroscope_rates.iter().map(|w| w.norm().to_degrees()).fold(0.0, f64::max);
+    AlignmentCheck {
+        configured,
+        best,
+        peak_rate_deg_s,
+        moving: peak_rate_deg_s >= MIN_PEAK_RATE_DEG_S,
+        configured_is_best,
+    }
+}
+
+/// Median and 95th percentile (°) of the angle between TRIAD with these maps
+/// and the gyroscope attitude, over `indices`. The maps are linear, so the
+/// reference means are mapped once rather than every sample.
+fn disagreement(
+    vectors: &SensorVectors,
+    accelerometer_map: AxisMap,
+    magnetometer_map: AxisMap,
+    gyroscope_attitude: &[UnitQuaternion<f64>],
+    indices: &[usize],
+) -> (f64, f64) {
+    let reference_accelerometer = accelerometer_map.apply(&vectors.reference_accelerometer);
+    let reference_magnetometer = magnetometer_map.apply(&vectors.reference_magnetometer);
+    let mut angles: Vec<f64> = indices
+        .iter()
+        .map(|&i| {
+            let accelerometer = accelerometer_map.apply(&vectors.accelerometer[i]);
+            let magnetometer = magnetometer_map.apply(&vectors.magnetometer[i]);
+            match triad(&accelerometer, &magnetometer, &reference_accelerometer, &reference_magnetometer) {
+                Some(rotation) => UnitQuaternion::from_rotation_matrix(&rotation).angle_to(&gyroscope_attitude[i]).to_degrees(),
+                None => 180.0,
+            }
+        })
+        .collect();
+    angles.sort_by(f64::total_cmp);
+    (stats::median_of_sorted(&angles), stats::percentile_of_sorted(&angles, 95.0))
+}

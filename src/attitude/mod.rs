@@ -1,0 +1,14 @@
+//! Attitude methods over body-frame vectors and rates.
+//!
+//! Convention: an attitude is the rotation **body → reference**, so that a
+//! vector measured in the body frame maps into the reference frame as
+//! `v_reference = q * v_body`. Quaternions are nalgebra's `UnitQuaternion`
+//! (scalar part `w`), matrices `Rotation3`.
+
+mod euler;
+mod integrate;
+mod triad;
+
+pub use euler::{EulerAngles, EulerSequence};
+pub use integrate::{strapdown, trapezoid_per_axis};
+pub use triad::triad;

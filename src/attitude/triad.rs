@@ -1,0 +1,38 @@
+//! TRIAD: attitude from two vector observations.
+
+use nalgebra::{Matrix3, Rotation3, Vector3};
+
+/// The rotation body → reference that maps the body triad onto the
+/// reference triad (standard TRIAD, METHOD.md §3.1).
+///
+/// The primary pair (usually gravity) is matched exactly; the secondary pair
+/// (usually the magnetic field) fixes the rotation about it. Vectors need not
+/// be unit length. Returns `None` when a pair is parallel or a vector is zero.
+///
+/// ```
+/// use approx::assert_relative_eq;
+/// use attitude_lab::attitude::triad;
+/// use nalgebra::{Rotation3, Vector3};
+/// let truth = Rotation3::from_euler_angles(0.1, -0.4, 2.0);
+/// let (gravity, field) = (Vector3::new(0.0, 0.0, -1.0), Vector3::new(0.0, 0.8, -0.5));
+/// let estimate = triad(&(truth.inverse() * gravity), &(truth.inverse() * field), &gravity, &field).unwrap();
+/// assert_relative_eq!(estimate, truth, epsilon = 1e-12);
+/// ```
+pub fn triad(
+    body_primary: &Vector3<f64>,
+    body_secondary: &Vector3<f64>,
+    reference_primary: &Vector3<f64>,
+    reference_secondary: &Vector3<f64>,
+) -> Option<Rotation3<f64>> {
+    let body = triad_frame(body_primary, body_secondary)?;
+    let reference = triad_frame(reference_primary, reference_secondary)?;
+    Some(Rotation3::from_matrix_unchecked(reference * body.transpose()))
+}
+
+/// The orthonormal triad `[t1 t2 t3]` as columns.
+fn triad_frame(primary: &Vector3<f64>, secondary: &Vector3<f64>) -> Option<Matrix3<f64>> {
+    let t1 = primary.try_normalize(f64::EPSILON)?;
+    let t2 = primary.cross(secondary).try_normalize(1e-12 * primary.norm() * secondary.norm())?;
+    let t3 = t1.cross(&t2);
+    Some(Matrix3::from_columns(&[t1, t2, t3]))
+}

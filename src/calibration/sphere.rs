@@ -1,0 +1,68 @@
+//! Hard-iron magnetometer calibration: a least-squares sphere fit.
+
+use nalgebra::{Matrix3, Matrix4, Vector3, Vector4};
+
+use crate::error::{Error, Result};
+
+/// A sphere fitted to magnetometer samples.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SphereFit {
+    /// The hard-iron offset: the sphere's centre, in the samples' unit.
+    pub center: Vector3<f64>,
+    /// The field magnitude: the sphere's radius, in the samples' unit.
+    pub radius: f64,
+    /// Root-mean-square distance of the samples from the sphere, in the samples' unit.
+    pub residual_rms: f64,
+    /// Spread of the samples along their thinnest direction (standard
+    /// deviation), as a fraction of the radius: how well the rotation covered
+    /// the sphere.
+    pub spread: f64,
+}
+
+/// Fits `|p − c|² = r²` by linear least squares (`|p|² = 2 p·c + (r² − |c|²)`).
+///
+/// Needs samples from many directions: `min_spread` is the smallest
+/// accepted spread (see [`SphereFit::spread`]); a capture at rest is refused.
+pub fn fit_sphere(points: &[Vector3<f64>], min_spread: f64) -> Result<SphereFit> {
+    if points.len() < 10 {
+        return Err(Error::Analysis(format!(
+            "a hard-iron sphere fit needs at least 10 magnetometer samples, found {}",
+            points.len()
+        )));
+    }
+    let n = points.len() as f64;
+    let mean = points.iter().sum::<Vector3<f64>>() / n;
+
+    // Centre the points first: it keeps the normal equations well conditioned.
+    let mut normal = Matrix4::zeros();
+    let mut rhs = Vector4::zeros();
+    let mut scatter = Matrix3::zeros();
+    for p in points {
+        let d = p - mean;
+        let row = Vector4::new(2.0 * d.x, 2.0 * d.y, 2.0 * d.z, 1.0);
+        normal += row * row.transpose();
+        rhs += row * d.norm_squared();
+        scatter += d * d.transpose();
+    }
+    let solution = normal
+        .lu()
+        .solve(&rhs)
+        .ok_or_else(|| Error::Analysis("the magnetometer samples do not determine a sphere".to_string()))?;
+    let center_offset = Vector3::new(solution[0], solution[1], solution[2]);
+    let radius_squared = solution[3] + center_offset.norm_squared();
+    if !(radius_squared.is_finite() && radius_squared > 0.0) {
+        return Err(Error::Analysis("the magnetometer samples do not determine a sphere".to_string()));
+    }
+    let radius = radius_squared.sqrt();
+    let center = mean + center_offset;
+    let thinnest = (scatter / n).symmetric_eigenvalues().min().max(0.0).sqrt();
+    let spread = thinnest / radius;
+    if spread < min_spread {
+        return Err(Error::Analysis(format!(
+            "the magnetometer samples cover too few directions for a hard-iron fit \
+             (spread {spread:.3} of the radius, at least {min_spread:.3} needed): use a capture that turns the board about every axis"
+        )));
+    }
+    let residual_rms = (points.iter().map(|p| ((p - center).norm() - radius).powi(2)).sum::<f64>() / n).sqrt();
+    Ok(SphereFit { center, radius, residual_rms, spread })
+}

@@ -1,0 +1,180 @@
+//! The time column: intervals or timestamps, and sampling diagnostics.
+
+use std::fmt;
+use std::str::FromStr;
+
+use crate::error::{Error, Result};
+
+/// How the last column of a capture is read.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum TimeColumn {
+    /// Milliseconds since the previous sample (the lab's files); time is the running sum.
+    Interval,
+    /// Milliseconds since some fixed start; time is the value itself.
+    Timestamp,
+}
+
+impl TimeColumn {
+    /// Guesses the kind from the values: a column that never decreases and
+    /// grows at (nearly) every step is a timestamp; anything else is intervals.
+    ///
+    /// Intervals jitter (32, 33, 32, …) or repeat (33, 33, …), so they fail one
+    /// of the two tests; a timestamp column passes both.
+    pub fn detect(values: &[f64]) -> TimeColumn {
+        if values.len() < 3 {
+            return TimeColumn::Interval;
+        }
+        let steps = values.windows(2).map(|w| w[1] - w[0]);
+        let mut increasing = 0usize;
+        for step in steps {
+            if step < 0.0 {
+                return TimeColumn::Interval;
+            }
+            if step > 0.0 {
+                increasing += 1;
+            }
+        }
+        // Allow a few equal timestamps (a millisecond clock seen twice).
+        if increasing as f64 >= 0.9 * (values.len() - 1) as f64 {
+            TimeColumn::Timestamp
+        } else {
+            TimeColumn::Interval
+        }
+    }
+
+    /// A short lower-case name: `interval` or `timestamp`.
+    pub fn name(self) -> &'static str {
+        match self {
+            TimeColumn::Interval => "interval",
+            TimeColumn::Timestamp => "timestamp",
+        }
+    }
+}
+
+impl fmt::Display for TimeColumn {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            TimeColumn::Interval => "interval (ms since the previous sample)",
+            TimeColumn::Timestamp => "timestamp (ms)",
+        })
+    }
+}
+
+impl FromStr for TimeColumn {
+    type Err = Error;
+    fn from_str(text: &str) -> Result<Self> {
+        match text.trim().to_ascii_lowercase().as_str() {
+            "interval" | "dt" => Ok(TimeColumn::Interval),
+            "timestamp" | "time" => Ok(TimeColumn::Timestamp),
+            other => Err(Error::setting(
+                "time column",
+                format!("expected `interval` or `timestamp`, found `{other}`"),
+            )),
+        }
+    }
+}
+
+/// An interval longer than three median intervals.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Gap {
+    /// Index of the sample that ends the gap.
+    pub index: usize,
+    /// The file line of that sample.
+    pub line: u64,
+    /// The interval in ms.
+    pub interval_ms: f64,
+}
+
+/// Sampling statistics of a capture.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TimingDiagnostics {
+    /// Number of samples.
+    pub samples: usize,
+    /// Duration from the first to the last sample, in s.
+    pub duration_s: f64,
+    /// Mean sample rate in Hz: intervals per second of duration (0 when undefined).
+    pub mean_rate_hz: f64,
+    /// Shortest interval between consecutive samples, in ms.
+    pub interval_min_ms: f64,
+    /// Median interval, in ms.
+    pub interval_median_ms: f64,
+    /// Longest interval, in ms.
+    pub interval_max_ms: f64,
+    /// Intervals longer than three median intervals.
+    pub gaps: Vec<Gap>,
+}
+
+impl TimingDiagnostics {
+    /// Computes the statistics from sample times in s and their file lines.
+    pub fn from_times(time_s: &[f64], lines: &[u64]) -> TimingDiagnostics {
+        let intervals: Vec<f64> = time_s.windows(2).map(|w| (w[1] - w[0]) * 1000.0).collect();
+        let duration_s = match (time_s.first(), time_s.last()) {
+            (Some(first), Some(last)) => last - first,
+            _ => 0.0,
+        };
+        if intervals.is_empty() {
+            return TimingDiagnostics {
+                samples: time_s.len(),
+                duration_s,
+                mean_rate_hz: 0.0,
+                interval_min_ms: 0.0,
+                interval_median_ms: 0.0,
+                interval_max_ms: 0.0,
+                gaps: Vec::new(),
+            };
+        }
+        let mut sorted = intervals.clone();
+        sorted.sort_by(f64::total_cmp);
+        let median = crate::stats::median_of_sorted(&sorted);
+        let gaps = intervals
+            .iter()
+            .enumerate()
+            .filter(|(_, &interval)| interval > 3.0 * median)
+            .map(|(i, &interval_ms)| Gap {
+                index: i + 1,
+                line: lines.get(i + 1).copied().unwrap_or(0),
+                interval_ms,
+            })
+            .collect();
+        TimingDiagnostics {
+            samples: time_s.len(),
+            duration_s,
+            mean_rate_hz: if duration_s > 0.0 { intervals.len() as f64 / duration_s } else { 0.0 },
+            interval_min_ms: sorted[0],
+            interval_median_ms: median,
+            interval_max_ms: sorted[sorted.len() - 1],
+            gaps,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn jittery_intervals_are_intervals() {
+        assert_eq!(TimeColumn::detect(&[5.0, 33.0, 32.0, 34.0, 33.0]), TimeColumn::Interval);
+    }
+
+    #[test]
+    fn constant_intervals_are_intervals() {
+        assert_eq!(TimeColumn::detect(&[33.0; 10]), TimeColumn::Interval);
+    }
+
+    #[test]
+    fn increasing_values_are_timestamps() {
+        assert_eq!(TimeColumn::detect(&[1000.0, 1033.0, 1066.0, 1099.0]), TimeColumn::Timestamp);
+    }
+
+    #[test]
+    fn gaps_are_intervals_over_three_medians() {
+        let times = [0.0, 0.033, 0.066, 0.300, 0.333];
+        let diagnostics = TimingDiagnostics::from_times(&times, &[1, 2, 3, 4, 5]);
+        assert_eq!(diagnostics.gaps.len(), 1);
+        assert_eq!(diagnostics.gaps[0].line, 4);
+        approx::assert_relative_eq!(diagnostics.gaps[0].interval_ms, 234.0, epsilon = 1e-9);
+        approx::assert_relative_eq!(diagnostics.mean_rate_hz, 4.0 / 0.333, epsilon = 1e-9);
+        approx::assert_relative_eq!(diagnostics.interval_median_ms, 33.0, epsilon = 1e-9);
+    }
+}

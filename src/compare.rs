@@ -1,0 +1,198 @@
+//! Comparing attitude series: the report's relative-error study, and
+//! attitude errors in degrees.
+
+use nalgebra::{Unit, UnitQuaternion, Vector3};
+
+use crate::attitude::{EulerAngles, EulerSequence};
+use crate::stats;
+
+/// The report's error statistic for one angle: `e_i = |x_i − b_i| / |b_i|`
+/// (0 where `b_i = 0`), its mean and its MATLAB mode. Ratios, not percent.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RelativeError {
+    /// Mean of `e` (a ratio; the report prints it with a "%").
+    pub mean: f64,
+    /// MATLAB `mode(e)`: the most frequent value, ties to the smallest.
+    pub mode: f64,
+}
+
+/// The report's relative-error study of `estimate` against `reference`.
+pub fn relative_error(estimate: &[f64], reference: &[f64]) -> RelativeError {
+    let errors: Vec<f64> = estimate
+        .iter()
+        .zip(reference)
+        .map(|(x, b)| if *b == 0.0 { 0.0 } else { (x - b).abs() / b.abs() })
+        .collect();
+    RelativeError { mean: stats::mean(&errors), mode: stats::matlab_mode(&errors).unwrap_or(0.0) }
+}
+
+/// An angle in degrees wrapped to (−180, 180].
+pub fn wrap_degrees(angle: f64) -> f64 {
+    let wrapped = (angle + 180.0).rem_euclid(360.0) - 180.0;
+    if wrapped == -180.0 {
+        180.0
+    } else {
+        wrapped
+    }
+}
+
+/// Error statistics of one Euler angle, in degrees, after wrapping.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct AxisError {
+    /// Mean absolute error, in °.
+    pub mean_absolute_deg: f64,
+    /// Root-mean-square error, in °.
+    pub rmse_deg: f64,
+    /// Largest absolute error, in °.
+    pub max_deg: f64,
+}
+
+impl AxisError {
+    fn from_errors(errors_deg: &[f64]) -> AxisError {
+        let n = errors_deg.len().max(1) as f64;
+        AxisError {
+            mean_absolute_deg: errors_deg.iter().map(|e| e.abs()).sum::<f64>() / n,
+            rmse_deg: (errors_deg.iter().map(|e| e * e).sum::<f64>() / n).sqrt(),
+            max_deg: errors_deg.iter().fold(0.0, |max: f64, e| max.max(e.abs())),
+        }
+    }
+}
+
+/// Statistics of a non-negative angle series, in degrees.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct AngleStats {
+    /// Mean, in °.
+    pub mean_deg: f64,
+    /// Root mean square, in °.
+    pub rms_deg: f64,
+    /// Median, in °.
+    pub median_deg: f64,
+    /// 95th percentile, in °.
+    pub p95_deg: f64,
+    /// Maximum, in °.
+    pub max_deg: f64,
+}
+
+impl AngleStats {
+    /// Statistics of angles given in rad.
+    pub fn from_radians(angles: &[f64]) -> AngleStats {
+        let degrees: Vec<f64> = angles.iter().map(|a| a.to_degrees()).collect();
+        let sorted = stats::sorted(&degrees);
+        let n = degrees.len().max(1) as f64;
+        AngleStats {
+            mean_deg: stats::mean(&degrees),
+            rms_deg: (degrees.iter().map(|d| d * d).sum::<f64>() / n).sqrt(),
+            median_deg: stats::median_of_sorted(&sorted),
+            p95_deg: stats::percentile_of_sorted(&sorted, 95.0),
+            max_deg: sorted.last().copied().unwrap_or(0.0),
+        }
+    }
+}
+
+/// How far one attitude series is from another.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AttitudeComparison {
+    /// Per Euler angle (roll, pitch, yaw) in the chosen sequence, wrapped.
+    pub axes: [AxisError; 3],
+    /// The total rotation angle between the two attitudes.
+    pub total: AngleStats,
+    /// The part of the error about the vertical (heading).
+    pub heading: AngleStats,
+    /// The rest of the error (inclination: tilt of the vertical).
+    pub inclination: AngleStats,
+}
+
+/// The angle of the rotation between two attitudes, in rad, in [0, π].
+pub fn total_angle(estimate: &UnitQuaternion<f64>, reference: &UnitQuaternion<f64>) -> f64 {
+    estimate.angle_to(reference)
+}
+
+/// Splits the error between two body → reference attitudes into heading
+/// (about `vertical`, a reference-frame direction) and inclination, as the
+/// BROAD benchmark does: with the error rotation `q_e = estimate ⊗ reference⁻¹`
+/// written in the reference frame, heading = `2·atan2(|q_e·v|, |w|)` and
+/// inclination = `2·acos(√(w² + (q_e·v)²))`. Both in rad.
+pub fn heading_inclination(
+    estimate: &UnitQuaternion<f64>,
+    reference: &UnitQuaternion<f64>,
+    vertical: &Unit<Vector3<f64>>,
+) -> (f64, f64) {
+    let error = estimate * reference.inverse();
+    let w = error.scalar();
+    let along = error.vector().dot(vertical);
+    let heading = 2.0 * along.abs().atan2(w.abs());
+    let inclination = 2.0 * (w * w + along * along).sqrt().min(1.0).acos();
+    (heading, inclination)
+}
+
+/// Compares two attitude series sample by sample. Both must have the same length.
+pub fn compare_attitudes(
+    estimate: &[UnitQuaternion<f64>],
+    reference: &[UnitQuaternion<f64>],
+    sequence: EulerSequence,
+    vertical: &Unit<Vector3<f64>>,
+) -> AttitudeComparison {
+    let n = estimate.len().min(reference.len());
+    let mut axis_errors: [Vec<f64>; 3] = [Vec::with_capacity(n), Vec::with_capacity(n), Vec::with_capacity(n)];
+    let mut totals = Vec::with_capacity(n);
+    let mut headings = Vec::with_capacity(n);
+    let mut inclinations = Vec::with_capacity(n);
+    for (a, b) in estimate.iter().zip(reference) {
+        let ea = EulerAngles::from_quaternion(a, sequence).degrees();
+        let eb = EulerAngles::from_quaternion(b, sequence).degrees();
+        for axis in 0..3 {
+            axis_errors[axis].push(wrap_degrees(ea[axis] - eb[axis]));
+        }
+        totals.push(total_angle(a, b));
+        let (heading, inclination) = heading_inclination(a, b, vertical);
+        headings.push(heading);
+        inclinations.push(inclination);
+    }
+    AttitudeComparison {
+        axes: [
+            AxisError::from_errors(&axis_errors[0]),
+            AxisError::from_errors(&axis_errors[1]),
+            AxisError::from_errors(&axis_errors[2]),
+        ],
+        total: AngleStats::from_radians(&totals),
+        heading: AngleStats::from_radians(&headings),
+        inclination: AngleStats::from_radians(&inclinations),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    #[test]
+    fn wrapping_keeps_the_short_way_round() {
+        assert_eq!(wrap_degrees(190.0), -170.0);
+        assert_eq!(wrap_degrees(-190.0), 170.0);
+        assert_eq!(wrap_degrees(180.0), 180.0);
+        assert_eq!(wrap_degrees(-180.0), 180.0);
+        assert_eq!(wrap_degrees(720.5), 0.5);
+    }
+
+    #[test]
+    fn relative_error_skips_zero_references() {
+        let error = relative_error(&[1.0, 3.0, 5.0], &[0.0, 2.0, 4.0]);
+        assert_relative_eq!(error.mean, (0.0 + 0.5 + 0.25) / 3.0);
+        assert_eq!(error.mode, 0.0);
+    }
+
+    #[test]
+    fn heading_and_inclination_split_a_pure_yaw_and_a_pure_tilt() {
+        let up = Vector3::z_axis();
+        let reference = UnitQuaternion::from_euler_angles(0.3, -0.2, 1.0);
+        let yawed = UnitQuaternion::from_axis_angle(&up, 0.4) * reference;
+        let (heading, inclination) = heading_inclination(&yawed, &reference, &up);
+        assert_relative_eq!(heading, 0.4, epsilon = 1e-12);
+        assert_relative_eq!(inclination, 0.0, epsilon = 1e-7);
+        let tilted = UnitQuaternion::from_axis_angle(&Vector3::x_axis(), 0.25) * reference;
+        let (heading, inclination) = heading_inclination(&tilted, &reference, &up);
+        assert_relative_eq!(heading, 0.0, epsilon = 1e-12);
+        assert_relative_eq!(inclination, 0.25, epsilon = 1e-12);
+        assert_relative_eq!(total_angle(&tilted, &reference), 0.25, epsilon = 1e-12);
+    }
+}

@@ -1,0 +1,362 @@
+//! The corrected pipeline (METHOD.md §3), the default: gyroscope bias from a
+//! rest capture or window, hard-iron magnetometer fit, measured reference
+//! vectors, standard TRIAD, Shepperd quaternions, strapdown integration, and
+//! attitude errors in degrees.
+
+use std::fmt;
+use std::ops::Range;
+use std::str::FromStr;
+
+use nalgebra::{Unit, UnitQuaternion, Vector3};
+
+use crate::alignment::{check_alignment, AlignmentCheck};
+use crate::attitude::{strapdown, trapezoid_per_axis, triad, EulerAngles, EulerSequence};
+use crate::calibration::{fit_sphere, mean_over, rest_windows, RestDetection, SphereFit};
+use crate::capture::Capture;
+use crate::compare::{compare_attitudes, AttitudeComparison};
+use crate::error::{Error, Result};
+use crate::sensor::{AxisMaps, BodySeries, SensorModel};
+
+/// Settings of the corrected preset.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CorrectedSettings {
+    /// Scale factors. Default [`SensorModel::default`].
+    pub sensor: SensorModel,
+    /// Axis maps to the body frame. Default: accelerometer `(x, -y, -z)`, magnetometer `(-y, x, z)`.
+    pub maps: AxisMaps,
+    /// Sequence the Euler angles are read in. Default 3-2-1.
+    pub euler_sequence: EulerSequence,
+    /// Rest-window detection. Default [`RestDetection::default`].
+    pub rest: RestDetection,
+    /// Length of the reference window, in s, when the capture does not start
+    /// at rest. Default 0.5.
+    pub reference_window_s: f64,
+    /// Whether to fit and remove the magnetometer's hard-iron offset. Default true.
+    pub hard_iron: bool,
+    /// Smallest spread of the magnetometer samples (fraction of the radius)
+    /// accepted for the hard-iron fit. Default 0.15: a capture turned ±90°
+    /// about each axis reaches about 0.3, one at rest about 0.01.
+    pub hard_iron_min_spread: f64,
+    /// Margin from ±90° pitch inside which the Euler angles are flagged as
+    /// near gimbal lock, in °. Default 10.
+    pub gimbal_lock_margin_deg: f64,
+    /// Whether to run the alignment check (it searches 576 map pairs). Default true.
+    pub check_alignment: bool,
+}
+
+impl Default for CorrectedSettings {
+    fn default() -> Self {
+        CorrectedSettings {
+            sensor: SensorModel::default(),
+            maps: AxisMaps::default(),
+            euler_sequence: EulerSequence::default(),
+            rest: RestDetection::default(),
+            reference_window_s: 0.5,
+            hard_iron: true,
+            hard_iron_min_spread: 0.15,
+            gimbal_lock_margin_deg: 10.0,
+            check_alignment: true,
+        }
+    }
+}
+
+/// The attitude methods of the corrected preset.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Method {
+    /// TRIAD from accelerometer and magnetometer, per sample.
+    Triad,
+    /// Per-axis trapezoid integration of the gyroscope: the report's method, a
+    /// small-angle approximation (angles read as 3-2-1 for comparisons).
+    Trapezoid,
+    /// The TRIAD matrix as a unit quaternion (Shepperd's method, by nalgebra).
+    Quaternion,
+    /// Strapdown quaternion integration with the trapezoid-average rate.
+    Strapdown,
+}
+
+impl Method {
+    /// Every method, in the order results list them.
+    pub const ALL: [Method; 4] = [Method::Triad, Method::Trapezoid, Method::Quaternion, Method::Strapdown];
+
+    /// The column prefix in result files: `triad`, `trapz`, `quat`, `strapdown`.
+    pub fn key(self) -> &'static str {
+        match self {
+            Method::Triad => "triad",
+            Method::Trapezoid => "trapz",
+            Method::Quaternion => "quat",
+            Method::Strapdown => "strapdown",
+        }
+    }
+
+    /// A short name for tables and legends.
+    pub fn label(self) -> &'static str {
+        match self {
+            Method::Triad => "TRIAD",
+            Method::Trapezoid => "Trapezoid (per axis)",
+            Method::Quaternion => "Quaternion (from TRIAD)",
+            Method::Strapdown => "Strapdown",
+        }
+    }
+}
+
+impl fmt::Display for Method {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.label())
+    }
+}
+
+impl FromStr for Method {
+    type Err = Error;
+    fn from_str(text: &str) -> Result<Self> {
+        Method::ALL
+            .into_iter()
+            .find(|m| m.key().eq_ignore_ascii_case(text.trim()))
+            .ok_or_else(|| Error::setting("method", format!("expected one of triad, trapz, quat, strapdown; found `{text}`")))
+    }
+}
+
+/// Where the gyroscope bias came from.
+#[derive(Debug, Clone, PartialEq)]
+pub enum BiasSource {
+    /// A rest window of the calibration capture.
+    Calibration {
+        /// The calibration capture's name.
+        capture: String,
+        /// The samples averaged.
+        window: Range<usize>,
+    },
+    /// A rest window of the analysed capture itself.
+    RestWindow(Range<usize>),
+    /// No rest data: the bias was not removed.
+    None,
+}
+
+/// The reference frame: the mean directions over a window at the start.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ReferenceVectors {
+    /// Direction of the specific force ("up") in the reference frame, unit.
+    pub accelerometer: Unit<Vector3<f64>>,
+    /// Direction of the magnetic field in the reference frame, unit.
+    pub magnetometer: Unit<Vector3<f64>>,
+    /// The samples averaged.
+    pub window: Range<usize>,
+    /// Whether that window is a detected rest window (else the first samples).
+    pub at_rest: bool,
+}
+
+/// One method's attitude series.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MethodResult {
+    /// Which method.
+    pub method: Method,
+    /// Attitude body → reference at every sample.
+    pub attitudes: Vec<UnitQuaternion<f64>>,
+    /// Euler angles in the settings' sequence (for the trapezoid: its per-axis angles).
+    pub euler: Vec<EulerAngles>,
+    /// Whether each sample is near gimbal lock.
+    pub gimbal_lock: Vec<bool>,
+}
+
+/// The corrected preset's analysis of one capture.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CorrectedAnalysis {
+    /// The analysed capture's name.
+    pub capture_name: String,
+    /// The settings used.
+    pub settings: CorrectedSettings,
+    /// The calibrated body-frame data: bias and hard iron removed.
+    pub body: BodySeries,
+    /// The gyroscope bias removed, in rad/s, body frame.
+    pub gyroscope_bias: Vector3<f64>,
+    /// Where the bias came from.
+    pub bias_source: BiasSource,
+    /// The hard-iron fit (gauss, body frame), or why there is none.
+    pub hard_iron: std::result::Result<SphereFit, String>,
+    /// The reference vectors.
+    pub reference: ReferenceVectors,
+    /// Per-axis trapezoid angles (x, y, z), in rad.
+    pub trapezoid_angles: Vec<Vector3<f64>>,
+    /// Every method's attitudes, in [`Method::ALL`] order.
+    pub methods: Vec<MethodResult>,
+    /// Each other method against strapdown.
+    pub comparisons: Vec<(Method, AttitudeComparison)>,
+    /// The alignment check, when enabled.
+    pub alignment: Option<AlignmentCheck>,
+    /// Things the user should know (fallbacks taken).
+    pub notes: Vec<String>,
+}
+
+impl CorrectedAnalysis {
+    /// The result of one method.
+    pub fn method(&self, method: Method) -> &MethodResult {
+        // `methods` always holds every method in `Method::ALL` order.
+        &self.methods[Method::ALL.iter().position(|m| *m == method).unwrap_or(0)]
+    }
+}
+
+/// Runs the corrected pipeline on `capture`, taking the gyroscope bias from
+/// `calibration` (a rest capture) when given, else from a rest window of the
+/// capture itself.
+pub fn analyze(capture: &Capture, calibration: Option<&Capture>, settings: &CorrectedSettings) -> Result<CorrectedAnalysis> {
+    let mut notes = Vec::new();
+    let mut body = BodySeries::from_capture(capture, &settings.sensor, &settings.maps)?;
+    let windows = rest_windows(&body, &settings.rest);
+
+    let (gyroscope_bias, bias_source) = gyroscope_bias(&body, &windows, calibration, settings, &mut notes)?;
+    body.gyroscope.iter_mut().for_each(|w| *w -= gyroscope_bias);
+
+    let hard_iron = if settings.hard_iron {
+        fit_sphere(&body.magnetometer, settings.hard_iron_min_spread).map_err(|error| error.to_string())
+    } else {
+        Err("hard-iron calibration is switched off".to_string())
+    };
+    if let Ok(fit) = &hard_iron {
+        body.magnetometer.iter_mut().for_each(|m| *m -= fit.center);
+    }
+
+    let reference = reference_vectors(capture, &body, &windows, settings, &mut notes)?;
+
+    let mut triad_attitudes = Vec::with_capacity(body.len());
+    for i in 0..body.len() {
+        let rotation = triad(&body.accelerometer[i], &body.magnetometer[i], &reference.accelerometer, &reference.magnetometer)
+            .ok_or_else(|| {
+                Error::Analysis(format!(
+                    "{}: line {}: the accelerometer and magnetometer are parallel or zero, so TRIAD is undefined",
+                    capture.name, capture.lines[i]
+                ))
+            })?;
+        triad_attitudes.push(rotation);
+    }
+    let triad_quaternions: Vec<UnitQuaternion<f64>> =
+        triad_attitudes.iter().map(UnitQuaternion::from_rotation_matrix).collect();
+    let strapdown_attitudes = strapdown(UnitQuaternion::identity(), &body.time_s, &body.gyroscope);
+    let trapezoid_angles = trapezoid_per_axis(&body.time_s, &body.gyroscope);
+    let trapezoid_attitudes: Vec<UnitQuaternion<f64>> = trapezoid_angles
+        .iter()
+        .map(|a| UnitQuaternion::from_euler_angles(a.x, a.y, a.z))
+        .collect();
+
+    let margin = settings.gimbal_lock_margin_deg.to_radians();
+    let result = |method: Method, attitudes: Vec<UnitQuaternion<f64>>| {
+        let euler: Vec<EulerAngles> = match method {
+            Method::Trapezoid => trapezoid_angles.iter().map(|a| EulerAngles { roll: a.x, pitch: a.y, yaw: a.z }).collect(),
+            _ => attitudes.iter().map(|q| EulerAngles::from_quaternion(q, settings.euler_sequence)).collect(),
+        };
+        let gimbal_lock = attitudes
+            .iter()
+            .map(|q| EulerAngles::from_quaternion(q, settings.euler_sequence).near_gimbal_lock(margin))
+            .collect();
+        MethodResult { method, attitudes, euler, gimbal_lock }
+    };
+    let methods = vec![
+        result(Method::Triad, triad_quaternions.clone()),
+        result(Method::Trapezoid, trapezoid_attitudes),
+        result(Method::Quaternion, triad_quaternions),
+        result(Method::Strapdown, strapdown_attitudes),
+    ];
+
+    let strapdown_result = &methods[3];
+    let comparisons = methods[..3]
+        .iter()
+        .map(|m| {
+            (
+                m.method,
+                compare_attitudes(&m.attitudes, &strapdown_result.attitudes, settings.euler_sequence, &reference.accelerometer),
+            )
+        })
+        .collect();
+
+    let alignment = settings.check_alignment.then(|| {
+        check_alignment(
+            capture,
+            &settings.sensor,
+            &settings.maps,
+            hard_iron.as_ref().ok().map(|fit| fit.center),
+            &strapdown_result.attitudes,
+            &body.gyroscope,
+            reference.window.clone(),
+        )
+    });
+
+    Ok(CorrectedAnalysis {
+        capture_name: capture.name.clone(),
+        settings: *settings,
+        body,
+        gyroscope_bias,
+        bias_source,
+        hard_iron,
+        reference,
+        trapezoid_angles,
+        methods,
+        comparisons,
+        alignment,
+        notes,
+    })
+}
+
+fn longest(windows: &[Range<usize>]) -> Option<Range<usize>> {
+    windows.iter().max_by_key(|w| w.len()).cloned()
+}
+
+fn gyroscope_bias(
+    body: &BodySeries,
+    windows: &[Range<usize>],
+    calibration: Option<&Capture>,
+    settings: &CorrectedSettings,
+    notes: &mut Vec<String>,
+) -> Result<(Vector3<f64>, BiasSource)> {
+    if let Some(calibration) = calibration {
+        let rest = BodySeries::from_capture(calibration, &settings.sensor, &settings.maps)?;
+        let window = longest(&rest_windows(&rest, &settings.rest)).unwrap_or_else(|| {
+            notes.push(format!(
+                "{} has no stretch at rest by the rest-detection thresholds; its whole mean was taken as the gyroscope bias.",
+                calibration.name
+            ));
+            0..rest.len()
+        });
+        let bias = mean_over(&rest.gyroscope, window.clone());
+        return Ok((bias, BiasSource::Calibration { capture: calibration.name.clone(), window }));
+    }
+    match longest(windows) {
+        Some(window) => Ok((mean_over(&body.gyroscope, window.clone()), BiasSource::RestWindow(window))),
+        None => {
+            notes.push(
+                "No rest window found and no calibration capture given: the gyroscope bias was not removed. Give a rest capture as calibration."
+                    .to_string(),
+            );
+            Ok((Vector3::zeros(), BiasSource::None))
+        }
+    }
+}
+
+fn reference_vectors(
+    capture: &Capture,
+    body: &BodySeries,
+    windows: &[Range<usize>],
+    settings: &CorrectedSettings,
+    notes: &mut Vec<String>,
+) -> Result<ReferenceVectors> {
+    let (window, at_rest) = match windows.first() {
+        Some(first) if first.start == 0 => (first.clone(), true),
+        _ => {
+            let rate = capture.timing().mean_rate_hz;
+            let count = ((settings.reference_window_s * rate).round() as usize).clamp(1, body.len());
+            notes.push(format!(
+                "The capture does not start at rest: the reference vectors are the means of its first {count} samples ({:.2} s).",
+                settings.reference_window_s
+            ));
+            (0..count, false)
+        }
+    };
+    let degenerate = |sensor: &str| {
+        Error::Analysis(format!(
+            "{}: the mean {sensor} over samples {}–{} is zero, so it cannot define a reference direction",
+            capture.name,
+            window.start + 1,
+            window.end
+        ))
+    };
+    let accelerometer = Unit::try_new(mean_over(&body.accelerometer, window.clone()), 1e-12).ok_or_else(|| degenerate("accelerometer"))?;
+    let magnetometer = Unit::try_new(mean_over(&body.magnetometer, window.clone()), 1e-12).ok_or_else(|| degenerate("magnetometer"))?;
+    Ok(ReferenceVectors { accelerometer, magnetometer, window, at_rest })
+}

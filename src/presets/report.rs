@@ -1,0 +1,273 @@
+//! The lab report's pipeline, reproduced exactly (METHOD.md §2), mistakes
+//! included. Use it to check the report's numbers; use the corrected preset
+//! for attitudes.
+
+use nalgebra::{Matrix3, Vector3};
+
+use crate::capture::Capture;
+use crate::compare::{relative_error, RelativeError};
+use crate::error::{Error, Location, Result};
+use crate::sensor::{AxisMaps, SensorModel};
+
+/// Settings of the report preset.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ReportSettings {
+    /// Scale factors. Default: the report's (256 LSB/g, 14.375 LSB per °/s; the magnetometer is normalised per sample).
+    pub sensor: SensorModel,
+    /// Axis maps applied after calibration. Default: the report's, [`AxisMaps::report`].
+    pub maps: AxisMaps,
+}
+
+impl Default for ReportSettings {
+    fn default() -> Self {
+        ReportSettings { sensor: SensorModel::default(), maps: AxisMaps::report() }
+    }
+}
+
+/// One capture's samples scaled as the report does, in the sensors' own axes.
+struct Scaled {
+    accelerometer: Vec<Vector3<f64>>,
+    magnetometer: Vec<Vector3<f64>>,
+    gyroscope: Vec<Vector3<f64>>,
+}
+
+impl Scaled {
+    fn from_capture(capture: &Capture, sensor: &SensorModel) -> Result<Scaled> {
+        sensor.validate()?;
+        let mut scaled = Scaled {
+            accelerometer: Vec::with_capacity(capture.len()),
+            magnetometer: Vec::with_capacity(capture.len()),
+            gyroscope: Vec::with_capacity(capture.len()),
+        };
+        for (sample, &line) in capture.samples.iter().zip(&capture.lines) {
+            let magnitude = sample.magnetometer.norm();
+            if magnitude == 0.0 {
+                return Err(Error::Parse {
+                    location: Location { file: capture.name.clone(), line, column: Some(4), field: Some("mx") },
+                    message: "the magnetometer reads (0, 0, 0), which cannot be normalised".to_string(),
+                });
+            }
+            scaled.accelerometer.push(sample.accelerometer / sensor.accelerometer_lsb_per_g);
+            scaled.magnetometer.push(sample.magnetometer / magnitude);
+            scaled.gyroscope.push(sample.gyroscope / sensor.gyroscope_lsb_per_deg_s);
+        }
+        Ok(scaled)
+    }
+}
+
+fn mean(values: &[Vector3<f64>]) -> Vector3<f64> {
+    values.iter().sum::<Vector3<f64>>() / values.len() as f64
+}
+
+/// The report's results for one sample.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ReportSample {
+    /// Time in s: the running sum of `dt` / 1000.
+    pub time_s: f64,
+    /// TRIAD angles by the report's `triad_angle` (asin), in °: theta, phi, psi.
+    pub triad_deg: [f64; 3],
+    /// Per-axis trapezoid angles, in °: theta (∫gy), phi (∫gx), psi (∫gz).
+    pub trapezoid_deg: [f64; 3],
+    /// The report's "quaternion" `[q1, q2, q3, q4]` (real parts; not unit length).
+    pub quaternion: [f64; 4],
+}
+
+/// The report's error tables: TRIAD and `rad2deg(q1..q3)` against the
+/// trapezoid angles, per angle theta, phi, psi.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ReportErrors {
+    /// Table 4.1: TRIAD theta/phi/psi against trapezoid theta/phi/psi.
+    pub triad: [RelativeError; 3],
+    /// Table 4.2: `rad2deg(q1, q2, q3)` against trapezoid theta/phi/psi.
+    pub quaternion: [RelativeError; 3],
+}
+
+/// The report preset's analysis of one capture.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ReportAnalysis {
+    /// The analysed capture's name.
+    pub capture_name: String,
+    /// The capture whose means gave the offsets.
+    pub calibration_name: String,
+    /// The offsets applied, `ideal − mean` over the calibration capture.
+    pub offsets: ReportOffsets,
+    /// Per-sample results.
+    pub samples: Vec<ReportSample>,
+    /// The error tables.
+    pub errors: ReportErrors,
+}
+
+/// The report's "desvio" offsets, `ideal − mean`, in the sensors' own axes.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ReportOffsets {
+    /// Accelerometer offset in g (ideal (0, 0, 1)).
+    pub accelerometer: Vector3<f64>,
+    /// Offset of the normalised magnetometer, unitless (ideal (1, 0, 0)).
+    pub magnetometer: Vector3<f64>,
+    /// Gyroscope offset in °/s (ideal (0, 0, 0)).
+    pub gyroscope: Vector3<f64>,
+}
+
+/// The report's column names of the per-sample results.
+pub const REPORT_COLUMNS: [&str; 11] = [
+    "t_s",
+    "triad_theta_deg",
+    "triad_phi_deg",
+    "triad_psi_deg",
+    "trapz_theta_deg",
+    "trapz_phi_deg",
+    "trapz_psi_deg",
+    "quat_q1",
+    "quat_q2",
+    "quat_q3",
+    "quat_q4",
+];
+
+/// Runs the report's steps 1–8 on `capture`, with the offsets taken from
+/// `calibration` (or from `capture` itself when `None`, as the report does).
+pub fn analyze(capture: &Capture, calibration: Option<&Capture>, settings: &ReportSettings) -> Result<ReportAnalysis> {
+    let scaled = Scaled::from_capture(capture, &settings.sensor)?;
+    let calibration = calibration.unwrap_or(capture);
+    let offsets = {
+        let reference = if std::ptr::eq(calibration, capture) {
+            None
+        } else {
+            Some(Scaled::from_capture(calibration, &settings.sensor)?)
+        };
+        let reference = reference.as_ref().unwrap_or(&scaled);
+        ReportOffsets {
+            accelerometer: Vector3::new(0.0, 0.0, 1.0) - mean(&reference.accelerometer),
+            magnetometer: Vector3::new(1.0, 0.0, 0.0) - mean(&reference.magnetometer),
+            gyroscope: -mean(&reference.gyroscope),
+        }
+    };
+
+    let maps = &settings.maps;
+    let mut samples = Vec::with_capacity(capture.len());
+    let mut trapezoid = [0.0f64; 3];
+    for i in 0..capture.len() {
+        let accelerometer = maps.accelerometer.apply(&(scaled.accelerometer[i] + offsets.accelerometer));
+        let magnetometer = maps.magnetometer.apply(&(scaled.magnetometer[i] + offsets.magnetometer));
+        let gyroscope = maps.gyroscope.apply(&(scaled.gyroscope[i] + offsets.gyroscope));
+
+        let rotation = report_triad(&accelerometer, &magnetometer).ok_or_else(|| Error::Analysis(format!(
+            "{}: line {}: the accelerometer and magnetometer are parallel, so TRIAD is undefined",
+            capture.name, capture.lines[i]
+        )))?;
+
+        if i > 0 {
+            let previous = maps.gyroscope.apply(&(scaled.gyroscope[i - 1] + offsets.gyroscope));
+            let interval = capture.time_s[i] - capture.time_s[i - 1];
+            // theta from y, phi from x, psi from z, as the report names them.
+            for (slot, axis) in [(0, 1), (1, 0), (2, 2)] {
+                trapezoid[slot] += 0.5 * (gyroscope[axis] + previous[axis]) * interval;
+            }
+        }
+
+        samples.push(ReportSample {
+            time_s: capture.time_s[i],
+            triad_deg: report_triad_angles(&rotation),
+            trapezoid_deg: trapezoid,
+            quaternion: report_quaternion(&rotation),
+        });
+    }
+
+    let column = |f: &dyn Fn(&ReportSample) -> f64| samples.iter().map(f).collect::<Vec<f64>>();
+    let trapezoid_columns = [column(&|s| s.trapezoid_deg[0]), column(&|s| s.trapezoid_deg[1]), column(&|s| s.trapezoid_deg[2])];
+    let errors = ReportErrors {
+        triad: [0, 1, 2].map(|k| relative_error(&column(&|s| s.triad_deg[k]), &trapezoid_columns[k])),
+        quaternion: [0, 1, 2].map(|k| relative_error(&column(&|s| s.quaternion[k].to_degrees()), &trapezoid_columns[k])),
+    };
+
+    Ok(ReportAnalysis {
+        capture_name: capture.name.clone(),
+        calibration_name: calibration.name.clone(),
+        offsets,
+        samples,
+        errors,
+    })
+}
+
+/// The report's TRIAD: `t1 = a` (not normalised), reference vectors
+/// `An = (0, 0, 1)`, `Mn = (0, 1, 0)`, and `R = BT · NTᵀ` with the triads as rows.
+pub fn report_triad(accelerometer: &Vector3<f64>, magnetometer: &Vector3<f64>) -> Option<Matrix3<f64>> {
+    let body = report_triad_rows(accelerometer, magnetometer)?;
+    let reference = report_triad_rows(&Vector3::new(0.0, 0.0, 1.0), &Vector3::new(0.0, 1.0, 0.0))?;
+    Some(body * reference.transpose())
+}
+
+fn report_triad_rows(primary: &Vector3<f64>, secondary: &Vector3<f64>) -> Option<Matrix3<f64>> {
+    let t1 = *primary;
+    let t2 = primary.cross(secondary).try_normalize(0.0)?;
+    let t3 = t1.cross(&t2).try_normalize(0.0)?;
+    Some(Matrix3::from_rows(&[t1.transpose(), t2.transpose(), t3.transpose()]))
+}
+
+/// MATLAB's `asin` for a real argument, real part only: ±π/2 beyond ±1.
+fn real_asin(x: f64) -> f64 {
+    x.clamp(-1.0, 1.0).asin()
+}
+
+/// The report's `triad_angle` ("Matriz 123"), in °: `[theta, phi, psi]` with
+/// `phi = asin(R31)`, `psi = −asin(R32 / cos phi)`, `theta = −asin(R21 / cos phi)`.
+pub fn report_triad_angles(r: &Matrix3<f64>) -> [f64; 3] {
+    let phi = real_asin(r[(2, 0)]);
+    let psi = -real_asin(r[(2, 1)] / phi.cos());
+    let theta = -real_asin(r[(1, 0)] / phi.cos());
+    [theta.to_degrees(), phi.to_degrees(), psi.to_degrees()]
+}
+
+/// The report's quaternion `[q1, q2, q3, q4]` from its TRIAD matrix:
+/// `alpha = acos((tr R − 1)/2)`, `v = (R23 − R32, R31 − R13, R12 − R21)·sin(alpha/2)`,
+/// `q4 = cos(alpha/2)`, keeping MATLAB's real parts where the acos argument
+/// leaves [−1, 1] (METHOD.md §2.7).
+pub fn report_quaternion(r: &Matrix3<f64>) -> [f64; 4] {
+    let c = (r.trace() - 1.0) / 2.0;
+    let v = Vector3::new(r[(1, 2)] - r[(2, 1)], r[(2, 0)] - r[(0, 2)], r[(0, 1)] - r[(1, 0)]);
+    let (vector_factor, q4) = if c > 1.0 {
+        // acos(c) = i·acosh(c): sin(alpha/2) is imaginary, cos(alpha/2) = cosh(acosh(c)/2).
+        (0.0, (c.acosh() / 2.0).cosh())
+    } else if c < -1.0 {
+        // acos(c) = π − i·acosh(−c): sin(alpha/2) = cosh(acosh(−c)/2), cos(alpha/2) is imaginary.
+        (((-c).acosh() / 2.0).cosh(), 0.0)
+    } else {
+        let alpha = c.acos();
+        ((alpha / 2.0).sin(), (alpha / 2.0).cos())
+    };
+    [v.x * vector_factor, v.y * vector_factor, v.z * vector_factor, q4]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    #[test]
+    fn quaternion_keeps_matlab_real_parts_outside_the_acos_domain() {
+        // trace 4.2 → c = 1.6 > 1: vector part 0, q4 = cosh(acosh(1.6)/2).
+        let above = Matrix3::from_diagonal(&Vector3::new(1.4, 1.4, 1.4));
+        let q = report_quaternion(&above);
+        assert_eq!(&q[..3], &[0.0, 0.0, 0.0]);
+        assert_relative_eq!(q[3], ((1.6f64 + (1.6f64 * 1.6 - 1.0).sqrt()).ln() / 2.0).cosh(), epsilon = 1e-12);
+        // trace −1.6 → c = −1.3 < −1: q4 = 0, v scaled by cosh(acosh(1.3)/2).
+        let mut below = Matrix3::from_diagonal(&Vector3::new(1.0, -1.3, -1.3));
+        below[(1, 2)] = 0.1;
+        let q = report_quaternion(&below);
+        assert_eq!(q[3], 0.0);
+        assert_relative_eq!(q[0], 0.1 * (1.3f64.acosh() / 2.0).cosh(), epsilon = 1e-12);
+    }
+
+    #[test]
+    fn quaternion_of_identity_has_no_vector_part() {
+        assert_eq!(report_quaternion(&Matrix3::identity()), [0.0, 0.0, 0.0, 1.0]);
+    }
+
+    #[test]
+    fn angles_of_a_level_board_are_zero() {
+        // A level board reads a = (0, 0, 1) and m = (0, 1, 0) after the report's
+        // alignment: its TRIAD matrix is the identity.
+        let r = report_triad(&Vector3::new(0.0, 0.0, 1.0), &Vector3::new(0.0, 1.0, 0.0)).unwrap();
+        assert_relative_eq!(r, Matrix3::identity(), epsilon = 1e-15);
+        assert_eq!(report_triad_angles(&r), [0.0, 0.0, 0.0]);
+    }
+}
