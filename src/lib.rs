@@ -25,13 +25,17 @@
 //! The lab report's own pipeline, mistakes included, is [`presets::report`].
 
 pub mod alignment;
+pub mod analysis;
 pub mod attitude;
 pub mod calibration;
 pub mod capture;
 pub mod compare;
 pub mod error;
 pub mod presets;
+pub mod results;
 pub mod sensor;
+pub mod simulate;
 pub mod stats;
+pub mod summary;
 
 pub use error::{Error, Result};

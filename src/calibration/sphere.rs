@@ -14,8 +14,9 @@ pub struct SphereFit {
     /// Root-mean-square distance of the samples from the sphere, in the samples' unit.
     pub residual_rms: f64,
     /// Spread of the samples along their thinnest direction (standard
-    /// deviation), as a fraction of the radius: how well the rotation covered
-    /// the sphere.
+    /// deviation), as a fraction of their mean magnitude: how well the
+    /// rotation covered the sphere. (Not of the fitted radius: a blob of
+    /// noise at rest fits a tiny sphere and would look well covered.)
     pub spread: f64,
 }
 
@@ -56,11 +57,12 @@ pub fn fit_sphere(points: &[Vector3<f64>], min_spread: f64) -> Result<SphereFit>
     let radius = radius_squared.sqrt();
     let center = mean + center_offset;
     let thinnest = (scatter / n).symmetric_eigenvalues().min().max(0.0).sqrt();
-    let spread = thinnest / radius;
+    let mean_magnitude = points.iter().map(|p| p.norm()).sum::<f64>() / n;
+    let spread = if mean_magnitude > 0.0 { thinnest / mean_magnitude } else { 0.0 };
     if spread < min_spread {
         return Err(Error::Analysis(format!(
             "the magnetometer samples cover too few directions for a hard-iron fit \
-             (spread {spread:.3} of the radius, at least {min_spread:.3} needed): use a capture that turns the board about every axis"
+             (spread {spread:.3} of the field magnitude, at least {min_spread:.3} needed): use a capture that turns the board about every axis"
         )));
     }
     let residual_rms = (points.iter().map(|p| ((p - center).norm() - radius).powi(2)).sum::<f64>() / n).sqrt();

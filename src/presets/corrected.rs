@@ -33,9 +33,10 @@ pub struct CorrectedSettings {
     pub reference_window_s: f64,
     /// Whether to fit and remove the magnetometer's hard-iron offset. Default true.
     pub hard_iron: bool,
-    /// Smallest spread of the magnetometer samples (fraction of the radius)
-    /// accepted for the hard-iron fit. Default 0.15: a capture turned ±90°
-    /// about each axis reaches about 0.3, one at rest about 0.01.
+    /// Smallest spread of the magnetometer samples (fraction of the field
+    /// magnitude, see [`SphereFit::spread`]) accepted for the hard-iron fit.
+    /// Default 0.1: the lab's capture turned ±90° about each axis reaches
+    /// about 0.2, one at rest about 0.01.
     pub hard_iron_min_spread: f64,
     /// Margin from ±90° pitch inside which the Euler angles are flagged as
     /// near gimbal lock, in °. Default 10.
@@ -53,7 +54,7 @@ impl Default for CorrectedSettings {
             rest: RestDetection::default(),
             reference_window_s: 0.5,
             hard_iron: true,
-            hard_iron_min_spread: 0.15,
+            hard_iron_min_spread: 0.1,
             gimbal_lock_margin_deg: 10.0,
             check_alignment: true,
         }
