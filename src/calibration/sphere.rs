@@ -68,3 +68,35 @@ pub fn fit_sphere(points: &[Vector3<f64>], min_spread: f64) -> Result<SphereFit>
     let residual_rms = (points.iter().map(|p| ((p - center).norm() - radius).powi(2)).sum::<f64>() / n).sqrt();
     Ok(SphereFit { center, radius, residual_rms, spread })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    #[test]
+    fn recovers_centre_and_radius_of_points_on_a_sphere() {
+        let center = Vector3::new(0.02, -0.07, 0.013);
+        let points: Vec<Vector3<f64>> = (0..400)
+            .map(|k| {
+                // A spiral over the whole sphere.
+                let z = -1.0 + 2.0 * (k as f64 + 0.5) / 400.0;
+                let angle = k as f64 * 2.399_963;
+                let r = (1.0 - z * z).sqrt();
+                center + 0.3 * Vector3::new(r * angle.cos(), r * angle.sin(), z)
+            })
+            .collect();
+        let fit = fit_sphere(&points, 0.1).unwrap();
+        assert_relative_eq!(fit.center, center, epsilon = 1e-12);
+        assert_relative_eq!(fit.radius, 0.3, epsilon = 1e-12);
+        assert!(fit.residual_rms < 1e-12);
+    }
+
+    #[test]
+    fn refuses_a_blob_of_points_at_rest() {
+        let points: Vec<Vector3<f64>> =
+            (0..100).map(|k| Vector3::new(0.3 + 1e-3 * (k as f64).sin(), 1e-3 * (k as f64 * 1.7).cos(), 0.1)).collect();
+        assert!(fit_sphere(&points, 0.1).is_err());
+        assert!(fit_sphere(&points[..5], 0.1).is_err());
+    }
+}

@@ -42,9 +42,23 @@ pub fn parse(name: &str, bytes: &[u8], options: ParseOptions) -> Result<Capture>
         .delimiter(delimiter)
         .has_headers(false)
         .flexible(true)
-        .comment(Some(b'#'))
+        // The lab format has no quoting; a stray quote must not join lines.
+        .quoting(false)
         .trim(csv::Trim::All)
         .from_reader(bytes);
+
+    // csv's own line counter skips blank lines, and a record's position is
+    // where the previous one ended, before its line end: skip line ends from
+    // there and count lines up to the record's first byte.
+    let line_starts: Vec<usize> =
+        std::iter::once(0).chain(bytes.iter().enumerate().filter(|(_, &b)| b == b'\n').map(|(i, _)| i + 1)).collect();
+    let line_at = |offset: u64| {
+        let mut start = offset as usize;
+        while start < bytes.len() && matches!(bytes[start], b'\r' | b'\n') {
+            start += 1;
+        }
+        line_starts.partition_point(|&line_start| line_start <= start) as u64
+    };
 
     let mut samples = Vec::new();
     let mut lines = Vec::new();
@@ -55,8 +69,10 @@ pub fn parse(name: &str, bytes: &[u8], options: ParseOptions) -> Result<Capture>
         if !more {
             break;
         }
-        let line = record.position().map_or(0, |position| position.line());
-        if record.iter().all(|field| field.is_empty()) {
+        let line = record.position().map_or(0, |position| line_at(position.byte()));
+        // Comments are skipped here rather than by csv's own option, which
+        // would stop counting them in line numbers.
+        if record.iter().all(|field| field.is_empty()) || record.get(0).is_some_and(|f| f.starts_with(b"#")) {
             continue;
         }
         if samples.is_empty() && header.is_none() && is_header(&record, decimal_comma) {
@@ -154,7 +170,7 @@ fn sample_times(name: &str, values: &[f64], lines: &[u64], kind: TimeColumn) -> 
 fn comment_lines(bytes: &[u8]) -> Vec<String> {
     bytes
         .split(|&b| b == b'\n')
-        .filter_map(|line| line.strip_prefix(b"#"))
+        .filter_map(|line| line.trim_ascii_start().strip_prefix(b"#"))
         .map(|comment| String::from_utf8_lossy(comment).trim_end_matches('\r').to_string())
         .collect()
 }

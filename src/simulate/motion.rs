@@ -82,9 +82,15 @@ const LEG_S: f64 = 2.0;
 /// Rest between two axes' cycles, in s.
 const PAUSE_S: f64 = 1.0;
 /// Peak acceleration of a clap's vibration, in g.
-const CLAP_G: f64 = 0.25;
-/// Peak magnetic disturbance of the phone, in gauss (about 13 % of the Earth's field).
-const PHONE_GAUSS: f64 = 0.04;
+const CLAP_G: f64 = 0.5;
+/// How long the bench rings after a clap, in s, and its decay time and frequency.
+/// Slow enough (6 Hz, 0.1 s) to show in several samples at 30 Hz.
+const CLAP_RING_S: f64 = 0.4;
+const CLAP_DECAY_S: f64 = 0.1;
+const CLAP_HZ: f64 = 6.0;
+/// Peak magnetic disturbance of the phone, in gauss (about a quarter of the
+/// Earth's field: a phone's speaker magnet a few cm away).
+const PHONE_GAUSS: f64 = 0.08;
 
 impl Events {
     pub(super) fn draw(scenario: Scenario, duration_s: f64, rng: &mut impl Rng) -> Events {
@@ -155,8 +161,8 @@ pub(super) fn state(scenario: Scenario, events: &Events, field: &MagneticField, 
     let mut specific_force = to_body * Vector3::new(0.0, 0.0, -1.0);
     for (clap_time, direction) in &events.claps {
         let tau = t - clap_time;
-        if (0.0..0.15).contains(&tau) {
-            specific_force += direction.into_inner() * CLAP_G * (-tau / 0.02).exp() * (2.0 * PI * 35.0 * tau).sin();
+        if (0.0..CLAP_RING_S).contains(&tau) {
+            specific_force += direction.into_inner() * CLAP_G * (-tau / CLAP_DECAY_S).exp() * (2.0 * PI * CLAP_HZ * tau).cos();
         }
     }
 

@@ -1,0 +1,151 @@
+//! The `attitude-lab` binary as a user runs it.
+#![cfg(not(target_arch = "wasm32"))]
+
+mod common;
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+fn run(arguments: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_attitude-lab")).args(arguments).output().expect("the binary runs")
+}
+
+fn text(bytes: &[u8]) -> String {
+    String::from_utf8_lossy(bytes).into_owned()
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("attitude-lab-cli-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+#[test]
+fn simulate_writes_the_four_captures_and_their_truth() {
+    let dir = scratch("simulate");
+    let output = run(&["simulate", "--out", dir.to_str().unwrap(), "--seed", "3"]);
+    assert!(output.status.success(), "{}", text(&output.stderr));
+    for key in ["rest", "phone", "clap", "motion"] {
+        let capture = std::fs::read_to_string(dir.join(format!("sim_{key}.csv"))).unwrap();
+        assert_eq!(capture.lines().count(), 1000);
+        let truth = std::fs::read_to_string(dir.join(format!("sim_{key}_truth.csv"))).unwrap();
+        assert!(truth.starts_with("t_s,qw,qx,qy,qz,roll_deg,pitch_deg,yaw_deg\n"));
+    }
+    // The same seed writes the same bytes.
+    let again = scratch("simulate-again");
+    assert!(run(&["simulate", "--out", again.to_str().unwrap(), "--seed", "3"]).status.success());
+    assert_eq!(std::fs::read(dir.join("sim_motion.csv")).unwrap(), std::fs::read(again.join("sim_motion.csv")).unwrap());
+}
+
+#[test]
+fn analyze_prints_both_presets_and_writes_the_chosen_results() {
+    let dir = scratch("analyze");
+    assert!(run(&["simulate", "--out", dir.to_str().unwrap()]).status.success());
+    let motion = dir.join("sim_motion.csv");
+    let rest = dir.join("sim_rest.csv");
+    let report_out = dir.join("report.csv");
+    let output = run(&[
+        "analyze",
+        motion.to_str().unwrap(),
+        "--calibration",
+        rest.to_str().unwrap(),
+        "--preset",
+        "report",
+        "--out",
+        report_out.to_str().unwrap(),
+    ]);
+    let stdout = text(&output.stdout);
+    assert!(output.status.success(), "{}", text(&output.stderr));
+    for expected in ["sim_motion.csv: 1000 samples", "Table 4.1", "Table 4.2", "alignment check: The axis maps agree", "gyroscope bias"] {
+        assert!(stdout.contains(expected), "missing `{expected}` in\n{stdout}");
+    }
+    let results = std::fs::read_to_string(&report_out).unwrap();
+    let mut lines = results.lines();
+    assert_eq!(
+        lines.next().unwrap(),
+        "t_s,triad_theta_deg,triad_phi_deg,triad_psi_deg,trapz_theta_deg,trapz_phi_deg,trapz_psi_deg,quat_q1,quat_q2,quat_q3,quat_q4"
+    );
+    assert_eq!(lines.count(), 1000);
+
+    let corrected_out = dir.join("corrected.csv");
+    let output = run(&["analyze", motion.to_str().unwrap(), "--out", corrected_out.to_str().unwrap()]);
+    assert!(output.status.success(), "{}", text(&output.stderr));
+    let results = std::fs::read_to_string(&corrected_out).unwrap();
+    let header: Vec<&str> = results.lines().next().unwrap().split(',').collect();
+    assert_eq!(header.len(), 1 + 4 * 7);
+    assert_eq!(header[0], "t_s");
+    for method in ["triad", "trapz", "quat", "strapdown"] {
+        for suffix in ["qw", "qx", "qy", "qz", "roll_deg", "pitch_deg", "yaw_deg"] {
+            assert!(header.contains(&format!("{method}_{suffix}").as_str()), "{method}_{suffix}");
+        }
+    }
+    // Each row's quaternions are unit length.
+    for line in results.lines().skip(1).take(50) {
+        let values: Vec<f64> = line.split(',').map(|v| v.parse().unwrap()).collect();
+        for m in 0..4 {
+            let q = &values[1 + 7 * m..5 + 7 * m];
+            let norm = q.iter().map(|v| v * v).sum::<f64>().sqrt();
+            assert!((norm - 1.0).abs() < 1e-9, "{line}");
+        }
+    }
+}
+
+#[test]
+fn analyze_prints_the_report_tables_on_the_real_captures() {
+    let dir = common::real_data_dir();
+    if !dir.exists() {
+        eprintln!("SKIPPED: {} is absent", dir.display());
+        return;
+    }
+    let output = run(&[
+        "analyze",
+        dir.join("data_mov.txt").to_str().unwrap(),
+        "--calibration",
+        dir.join("data_parada.txt").to_str().unwrap(),
+    ]);
+    let stdout = text(&output.stdout);
+    assert!(output.status.success(), "{}", text(&output.stderr));
+    // METHOD.md: calibrated on data_parada.txt, 2.38202 / 5.06805 / 3.49655 and 7.31751 / 2.39856 / 1.53.
+    for value in ["2.382019", "5.068051", "3.496546", "7.317512", "2.398556", "1.530001"] {
+        assert!(stdout.contains(value), "missing {value} in\n{stdout}");
+    }
+    assert!(stdout.contains("The axis maps agree with the gyroscope"), "{stdout}");
+    assert!(stdout.contains("errors against strapdown"), "{stdout}");
+}
+
+#[test]
+fn bad_input_names_file_line_and_field_without_panicking() {
+    let dir = scratch("bad");
+    let bad = dir.join("broken.csv");
+    std::fs::write(&bad, "1,2,3,4,5,6,7,8,9,33\n1,2,3,4,five,6,7,8,9,33\n").unwrap();
+    let output = run(&["analyze", bad.to_str().unwrap()]);
+    assert_eq!(output.status.code(), Some(1));
+    let stderr = text(&output.stderr);
+    assert!(stderr.contains("broken.csv: line 2, column 5 (my): expected a number, found `five`"), "{stderr}");
+    assert!(!stderr.contains("panicked"), "{stderr}");
+
+    let missing = run(&["analyze", dir.join("nope.csv").to_str().unwrap()]);
+    assert_eq!(missing.status.code(), Some(1));
+    assert!(text(&missing.stderr).contains("nope.csv"), "{}", text(&missing.stderr));
+}
+
+#[test]
+fn bad_usage_exits_2_with_the_usage() {
+    for arguments in [
+        vec!["frobnicate"],
+        vec!["analyze"],
+        vec!["analyze", "a.csv", "--preset", "best"],
+        vec!["analyze", "a.csv", "--accelerometer-map", "x,x,z"],
+        vec!["analyze", "a.csv", "--bogus", "1"],
+        vec!["simulate"],
+        vec!["simulate", "--out", "d", "--seed", "-1"],
+    ] {
+        let output = run(&arguments);
+        assert_eq!(output.status.code(), Some(2), "{arguments:?}");
+        let stderr = text(&output.stderr);
+        assert!(stderr.contains("Usage:") && !stderr.contains("panicked"), "{arguments:?}: {stderr}");
+    }
+    let help = run(&["--help"]);
+    assert!(help.status.success() && text(&help.stdout).contains("attitude-lab analyze CAPTURE"));
+}

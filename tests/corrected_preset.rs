@@ -1,0 +1,160 @@
+//! The corrected preset: against the simulator's truth, with bounds derived
+//! from its sensor model, and on the real captures.
+#![cfg(not(target_arch = "wasm32"))]
+
+mod common;
+
+use approx::assert_relative_eq;
+use attitude_lab::compare::compare_attitudes;
+use attitude_lab::presets::corrected::{analyze, BiasSource, CorrectedSettings, Method};
+use attitude_lab::sensor::AxisMaps;
+use attitude_lab::simulate::{simulate, simulate_lab, BoardErrors, Scenario, SimulatorSettings};
+use nalgebra::Vector3;
+
+const SEEDS: [u64; 4] = [1, 2, 3, 4];
+
+/// Each method against the truth (relative to the start, the frame the preset
+/// measures), on the simulated motion capture calibrated by the rest capture.
+///
+/// Bounds, from the default board (`BoardErrors::default`):
+/// - TRIAD / quaternion: the accelerometer offset (−8, −5, 10) counts = 0.054 g
+///   does not turn with the board, so a 90° turn can tilt TRIAD by up to
+///   atan(2·0.054) ≈ 6.2°; noise of 3–4.5 counts adds about 1° rms. So RMS ≤ 4°,
+///   95th percentile ≤ 6.5°, maximum ≤ 10°.
+/// - strapdown / trapezoid (single-axis turns, where both are exact): scale
+///   errors of up to 2 % on a 90° swing give 1.8°; the trapezoid rule at 30 Hz
+///   on these swings adds about 0.3°; the residual bias is under 0.01 °/s.
+///   So maximum ≤ 2.5°, RMS ≤ 1.2°.
+#[test]
+fn every_method_stays_within_its_error_bound_against_truth() {
+    for seed in SEEDS {
+        let lab = simulate_lab(seed, &SimulatorSettings::default());
+        let (rest, motion) = (&lab[0], &lab[3]);
+        let analysis = analyze(&motion.capture, Some(&rest.capture), &CorrectedSettings::default()).unwrap();
+        let truth = motion.truth_from_start();
+        let vertical = analysis.reference.accelerometer;
+        for method in Method::ALL {
+            let error = compare_attitudes(&analysis.method(method).attitudes, &truth, Default::default(), &vertical).total;
+            let (rms, p95, max) = match method {
+                Method::Triad | Method::Quaternion => (4.0, 6.5, 10.0),
+                Method::Strapdown | Method::Trapezoid => (1.2, 2.5, 2.5),
+            };
+            assert!(
+                error.rms_deg <= rms && error.p95_deg <= p95 && error.max_deg <= max,
+                "seed {seed}, {method}: rms {:.2}°, p95 {:.2}°, max {:.2}°",
+                error.rms_deg,
+                error.p95_deg,
+                error.max_deg
+            );
+        }
+    }
+}
+
+#[test]
+fn a_perfect_board_gives_triad_and_strapdown_within_integration_error() {
+    let simulated = simulate(Scenario::Motion, 5, &SimulatorSettings::ideal());
+    let analysis = analyze(&simulated.capture, None, &CorrectedSettings::default()).unwrap();
+    let truth = simulated.truth_from_start();
+    let vertical = analysis.reference.accelerometer;
+    let triad = compare_attitudes(&analysis.method(Method::Triad).attitudes, &truth, Default::default(), &vertical);
+    let strapdown = compare_attitudes(&analysis.method(Method::Strapdown).attitudes, &truth, Default::default(), &vertical);
+    // TRIAD only errs by the reference window catching the first instant of motion.
+    assert!(triad.total.max_deg < 0.01, "{:?}", triad.total);
+    // The trapezoid-average rate at 30 Hz on 70 °/s half-cosine swings.
+    assert!(strapdown.total.max_deg < 0.4, "{:?}", strapdown.total);
+    assert!(analysis.hard_iron.unwrap().center.norm() < 1e-9);
+}
+
+#[test]
+fn gyroscope_bias_comes_from_the_rest_capture() {
+    let lab = simulate_lab(9, &SimulatorSettings::default());
+    let analysis = analyze(&lab[3].capture, Some(&lab[0].capture), &CorrectedSettings::default()).unwrap();
+    assert!(matches!(&analysis.bias_source, BiasSource::Calibration { capture, window } if capture == "sim_rest.csv" && window.len() == 1000));
+    let expected = BoardErrors::default().gyroscope_bias / 14.375;
+    assert_relative_eq!(analysis.gyroscope_bias.map(f64::to_degrees), expected, epsilon = 0.02);
+}
+
+#[test]
+fn without_calibration_the_bias_comes_from_a_rest_window_of_the_capture() {
+    let motion = simulate(Scenario::Motion, 9, &SimulatorSettings::default());
+    let analysis = analyze(&motion.capture, None, &CorrectedSettings::default()).unwrap();
+    let BiasSource::RestWindow(window) = &analysis.bias_source else { panic!("{:?}", analysis.bias_source) };
+    // The longest still stretch is the one after the last swing (about 5 s).
+    assert!(window.len() > 100, "{window:?}");
+    let expected = BoardErrors::default().gyroscope_bias / 14.375;
+    assert_relative_eq!(analysis.gyroscope_bias.map(f64::to_degrees), expected, epsilon = 0.05);
+    assert!(analysis.reference.at_rest);
+}
+
+#[test]
+fn the_hard_iron_fit_finds_the_offset_on_motion_and_refuses_rest() {
+    let lab = simulate_lab(11, &SimulatorSettings::default());
+    let motion = analyze(&lab[3].capture, Some(&lab[0].capture), &CorrectedSettings::default()).unwrap();
+    let fit = motion.hard_iron.unwrap();
+    // The simulated offset, in the magnetometer's axes, mapped to the body frame.
+    let expected = AxisMaps::default().magnetometer.apply(&BoardErrors::default().magnetometer_offset);
+    assert!((fit.center - expected).norm() < 0.004, "{:?} vs {expected:?}", fit.center);
+    assert_relative_eq!(fit.radius, 0.30, epsilon = 0.01);
+    let rest = analyze(&lab[0].capture, None, &CorrectedSettings::default()).unwrap();
+    assert!(rest.hard_iron.unwrap_err().contains("too few directions"));
+}
+
+#[test]
+fn gimbal_lock_is_flagged_only_around_the_90_degree_pitch_swings() {
+    let motion = simulate(Scenario::Motion, 2, &SimulatorSettings::default());
+    let analysis = analyze(&motion.capture, None, &CorrectedSettings::default()).unwrap();
+    let strapdown = analysis.method(Method::Strapdown);
+    let flagged: Vec<f64> =
+        strapdown.gimbal_lock.iter().zip(&analysis.body.time_s).filter(|(&f, _)| f).map(|(_, &t)| t).collect();
+    assert!(!flagged.is_empty());
+    // The y swing peaks at ±90° at 4 s and 8 s (2 s lead-in, 2 s legs).
+    assert!(flagged.iter().all(|t| (3.0..5.0).contains(t) || (7.0..9.0).contains(t)), "{flagged:?}");
+}
+
+#[test]
+fn the_alignment_check_prefers_the_corrected_maps_on_the_simulator() {
+    let lab = simulate_lab(4, &SimulatorSettings::default());
+    for (maps, agree) in [(AxisMaps::default(), true), (AxisMaps::report(), false)] {
+        let settings = CorrectedSettings { maps, ..Default::default() };
+        let analysis = analyze(&lab[3].capture, Some(&lab[0].capture), &settings).unwrap();
+        let check = analysis.alignment.unwrap();
+        assert!(check.moving);
+        assert_eq!(check.configured_is_best, agree, "{}", check.verdict());
+        assert_eq!(check.best[0].accelerometer.to_string(), "(x, -y, -z)");
+        assert_eq!(check.best[0].magnetometer.to_string(), "(-y, x, z)");
+    }
+}
+
+#[test]
+fn the_alignment_check_on_the_real_motion_capture() {
+    let (Some(motion), Some(rest)) = (common::real_capture("data_mov.txt"), common::real_capture("data_parada.txt")) else {
+        return;
+    };
+    // METHOD.md §3.6: about 5° median with the corrected maps; the report's
+    // maps disagree by a median 15–36° with a 95th percentile near 150°.
+    let corrected = analyze(&motion, Some(&rest), &CorrectedSettings::default()).unwrap().alignment.unwrap();
+    assert!(corrected.configured.median_deg < 7.0, "{:?}", corrected.configured);
+    assert!(corrected.configured_is_best);
+    assert!(corrected.verdict().starts_with("The axis maps agree"));
+    let settings = CorrectedSettings { maps: AxisMaps::report(), ..Default::default() };
+    let report = analyze(&motion, Some(&rest), &settings).unwrap().alignment.unwrap();
+    assert!((15.0..36.0).contains(&report.configured.median_deg), "{:?}", report.configured);
+    assert!(report.configured.p95_deg > 120.0, "{:?}", report.configured);
+    assert!(!report.configured_is_best);
+    assert!(report.verdict().contains("accelerometer (x, -y, -z) with magnetometer (-y, x, z) agree best"), "{}", report.verdict());
+}
+
+#[test]
+fn real_rest_captures_are_not_alignment_checked_and_keep_a_rest_bias() {
+    for file in ["data_parada.txt", "data_cel.txt", "data_palmas.txt"] {
+        let Some(capture) = common::real_capture(file) else { return };
+        let analysis = analyze(&capture, None, &CorrectedSettings::default()).unwrap();
+        assert!(!analysis.alignment.unwrap().moving, "{file}");
+        // METHOD.md: gyro bias about (−2.9, 2.7, 0.5) °/s.
+        let bias = analysis.gyroscope_bias.map(f64::to_degrees);
+        assert!((bias - Vector3::new(-2.9, 2.7, 0.5)).norm() < 0.15, "{file}: {bias:?}");
+        // At rest every method stays near the identity.
+        let triad = &analysis.comparisons[0].1;
+        assert!(triad.total.p95_deg < 3.0, "{file}: {:?}", triad.total);
+    }
+}

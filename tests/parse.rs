@@ -1,0 +1,221 @@
+//! Capture parsing: every accepted variant and every error case.
+#![cfg(not(target_arch = "wasm32"))]
+
+use approx::assert_relative_eq;
+use attitude_lab::capture::{parse, to_lab_format, ParseOptions, TimeColumn};
+use attitude_lab::error::{Error, Location};
+
+const LAB: &str = "-26,-18,278,308,-8,-139,-42,39,6,5\n-25,-9,281,308,-8,-139,-41,39,7,5\n-19,-6,275,308,-8,-139,-41,41,8,32\n";
+
+fn detect(text: &[u8]) -> attitude_lab::Result<attitude_lab::capture::Capture> {
+    parse("test.csv", text, ParseOptions::default())
+}
+
+fn location_of(error: Error) -> (Location, String) {
+    match error {
+        Error::Parse { location, message } => (location, message),
+        other => panic!("expected a parse error, got {other:?}"),
+    }
+}
+
+#[test]
+fn lab_format_reads_counts_and_running_time() {
+    let capture = detect(LAB.as_bytes()).unwrap();
+    assert_eq!(capture.len(), 3);
+    assert_eq!(capture.samples[0].accelerometer.as_slice(), &[-26.0, -18.0, 278.0]);
+    assert_eq!(capture.samples[2].magnetometer.as_slice(), &[308.0, -8.0, -139.0]);
+    assert_eq!(capture.samples[1].gyroscope.as_slice(), &[-41.0, 39.0, 7.0]);
+    assert_eq!(capture.time_column, TimeColumn::Interval);
+    assert_eq!(capture.time_s, vec![0.005, 0.010, 0.042]);
+    assert_eq!(capture.lines, vec![1, 2, 3]);
+    assert!(capture.header.is_none());
+}
+
+#[test]
+fn spreadsheet_variants_read_the_same_values() {
+    let variants: Vec<Vec<u8>> = vec![
+        // CRLF line ends
+        LAB.replace('\n', "\r\n").into_bytes(),
+        // UTF-8 byte order mark
+        [b"\xEF\xBB\xBF".as_slice(), LAB.as_bytes()].concat(),
+        // header row
+        format!("ax,ay,az,mx,my,mz,gx,gy,gz,dt\n{LAB}").into_bytes(),
+        // semicolons
+        LAB.replace(',', ";").into_bytes(),
+        // comments and blank lines anywhere
+        format!("# attitude-lab stream v1 rate=30Hz\n\n{}\n# note\n{}", &LAB[..35], &LAB[35..]).into_bytes(),
+        // spaces around fields
+        LAB.replace(',', " , ").into_bytes(),
+    ];
+    let expected = detect(LAB.as_bytes()).unwrap();
+    for (i, bytes) in variants.iter().enumerate() {
+        let capture = detect(bytes).unwrap_or_else(|e| panic!("variant {i}: {e}"));
+        assert_eq!(capture.samples, expected.samples, "variant {i}");
+        assert_eq!(capture.time_s, expected.time_s, "variant {i}");
+    }
+}
+
+#[test]
+fn header_and_comments_are_kept() {
+    let text = "# attitude-lab stream v1 rate=30Hz\nax;ay;az;mx;my;mz;gx;gy;gz;dt\r\n1;2;3;4;5;6;7;8;9;33\r\n";
+    let capture = detect(text.as_bytes()).unwrap();
+    assert_eq!(capture.comments, vec![" attitude-lab stream v1 rate=30Hz".to_string()]);
+    assert_eq!(capture.header.as_ref().unwrap()[9], "dt");
+    assert_eq!(capture.lines, vec![3]);
+}
+
+#[test]
+fn decimal_commas_with_semicolons() {
+    let capture = detect(b"0,5;-1,25;1;300;0;-100;-41,5;39;7;33,5\n").unwrap();
+    assert_eq!(capture.samples[0].accelerometer.as_slice(), &[0.5, -1.25, 1.0]);
+    assert_eq!(capture.samples[0].gyroscope.x, -41.5);
+    assert_relative_eq!(capture.time_s[0], 0.0335);
+}
+
+#[test]
+fn timestamps_are_detected_and_can_be_forced() {
+    let text = "0,0,256,300,0,-100,0,0,0,1000\n0,0,256,300,0,-100,0,0,0,1033\n0,0,256,300,0,-100,0,0,0,1066\n0,0,256,300,0,-100,0,0,0,1100\n";
+    let capture = detect(text.as_bytes()).unwrap();
+    assert_eq!(capture.time_column, TimeColumn::Timestamp);
+    assert_eq!(capture.time_s, vec![1.0, 1.033, 1.066, 1.1]);
+    assert_relative_eq!(capture.duration_s(), 0.1, epsilon = 1e-12);
+
+    let forced = parse("test.csv", text.as_bytes(), ParseOptions { time_column: Some(TimeColumn::Interval) }).unwrap();
+    assert_eq!(forced.time_column, TimeColumn::Interval);
+    assert_relative_eq!(forced.time_s[3], 4.199, epsilon = 1e-12);
+
+    let lab_forced = parse("test.csv", LAB.as_bytes(), ParseOptions { time_column: Some(TimeColumn::Timestamp) }).unwrap();
+    assert_eq!(lab_forced.time_s, vec![0.005, 0.005, 0.032]);
+}
+
+#[test]
+fn timing_diagnostics_find_gaps() {
+    let mut text = String::new();
+    for dt in [5, 33, 33, 34, 32, 200, 33] {
+        text.push_str(&format!("0,0,256,300,0,-100,0,0,0,{dt}\n"));
+    }
+    let timing = detect(text.as_bytes()).unwrap().timing();
+    assert_eq!(timing.samples, 7);
+    assert_eq!(timing.interval_min_ms, 32.0);
+    assert_eq!(timing.interval_median_ms, 33.0);
+    assert_eq!(timing.interval_max_ms, 200.0);
+    assert_eq!(timing.gaps.len(), 1);
+    assert_eq!(timing.gaps[0].line, 6);
+    assert_relative_eq!(timing.mean_rate_hz, 6.0 / 0.365, epsilon = 1e-9);
+}
+
+#[test]
+fn writing_the_lab_format_reads_back_the_same() {
+    let capture = detect(LAB.as_bytes()).unwrap();
+    assert_eq!(to_lab_format(&capture), LAB);
+}
+
+#[test]
+fn a_non_number_names_line_column_and_field() {
+    let text = format!("{LAB}-20,-5,27x,308,-8,-139,-41,41,8,32\n");
+    let (location, message) = location_of(detect(text.as_bytes()).unwrap_err());
+    assert_eq!(location, Location { file: "test.csv".into(), line: 4, column: Some(3), field: Some("az") });
+    assert!(message.contains("expected a number") && message.contains("27x"), "{message}");
+    let shown = detect(text.as_bytes()).unwrap_err().to_string();
+    assert!(shown.starts_with("test.csv: line 4, column 3 (az): expected a number"), "{shown}");
+}
+
+#[test]
+fn an_empty_field_is_an_error() {
+    let (location, message) = location_of(detect(b"1,2,3,4,5,6,7,8,,33\n").unwrap_err());
+    assert_eq!((location.line, location.column, location.field), (1, Some(9), Some("gz")));
+    assert!(message.contains("empty"), "{message}");
+}
+
+#[test]
+fn a_wrong_field_count_names_the_line() {
+    let text = format!("{LAB}1,2,3,4,5,6,7,8,9\n");
+    let (location, message) = location_of(detect(text.as_bytes()).unwrap_err());
+    assert_eq!((location.line, location.column), (4, None));
+    assert!(message.contains("expected 10 fields") && message.contains("found 9"), "{message}");
+    let (location, _) = location_of(detect(b"1,2,3,4,5,6,7,8,9,10,11\n").unwrap_err());
+    assert_eq!(location.line, 1);
+}
+
+#[test]
+fn non_finite_values_are_refused() {
+    for bad in ["inf", "NaN", "-inf"] {
+        let text = format!("1,2,3,4,5,6,7,8,9,{bad}\n");
+        let (location, _) = location_of(detect(text.as_bytes()).unwrap_err());
+        assert_eq!(location.field, Some("dt"), "{bad}");
+    }
+}
+
+#[test]
+fn negative_intervals_are_refused() {
+    let text = "1,2,3,4,5,6,7,8,9,33\n1,2,3,4,5,6,7,8,9,-3\n";
+    let (location, message) = location_of(detect(text.as_bytes()).unwrap_err());
+    assert_eq!((location.line, location.field), (2, Some("dt")));
+    assert!(message.contains("-3"), "{message}");
+}
+
+#[test]
+fn timestamps_running_back_are_refused() {
+    let text = "0,0,0,1,0,0,0,0,0,100\n0,0,0,1,0,0,0,0,0,133\n0,0,0,1,0,0,0,0,0,120\n";
+    let error = parse("t.csv", text.as_bytes(), ParseOptions { time_column: Some(TimeColumn::Timestamp) }).unwrap_err();
+    let (location, message) = location_of(error);
+    assert_eq!((location.line, location.field), (3, Some("dt")));
+    assert!(message.contains("not before the previous"), "{message}");
+}
+
+#[test]
+fn a_header_only_or_empty_file_has_no_samples() {
+    for text in ["", "\n\n", "# only a comment\n", "ax,ay,az,mx,my,mz,gx,gy,gz,dt\n"] {
+        match detect(text.as_bytes()) {
+            Err(Error::Capture { file, message }) => {
+                assert_eq!(file, "test.csv");
+                assert!(message.contains("no samples"), "{message}");
+            }
+            other => panic!("{text:?}: {other:?}"),
+        }
+    }
+}
+
+#[test]
+fn a_second_header_is_an_error_not_skipped() {
+    let text = format!("{LAB}ax,ay,az,mx,my,mz,gx,gy,gz,dt\n");
+    let (location, _) = location_of(detect(text.as_bytes()).unwrap_err());
+    assert_eq!((location.line, location.column), (4, Some(1)));
+}
+
+#[test]
+fn bytes_that_are_not_text_are_an_error() {
+    let (location, message) = location_of(detect(b"1,2,3,4,5,6,7,8,9,\xff\xfe\n").unwrap_err());
+    assert_eq!(location.field, Some("dt"));
+    assert!(message.contains("UTF-8"), "{message}");
+}
+
+#[test]
+fn real_captures_parse_as_intervals() {
+    for file in ["data_parada.txt", "data_cel.txt", "data_palmas.txt", "data_mov.txt"] {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/data/ufabc-lab4").join(file);
+        let Ok(bytes) = std::fs::read(&path) else {
+            eprintln!("SKIPPED: {} is absent", path.display());
+            return;
+        };
+        let capture = parse(file, &bytes, ParseOptions::default()).unwrap();
+        assert_eq!(capture.len(), 1000, "{file}");
+        assert_eq!(capture.time_column, TimeColumn::Interval, "{file}");
+        let timing = capture.timing();
+        assert!((28.0..31.0).contains(&timing.mean_rate_hz), "{file}: {}", timing.mean_rate_hz);
+    }
+}
+
+#[test]
+fn line_numbers_count_comments_blank_lines_and_crlf() {
+    let text = "# stream v1\r\n\r\n1,2,3,4,5,6,7,8,9,33\r\n# again\r\n\r\n1,2,3,4,5,6,7,oops,9,33\r\n";
+    let (location, _) = location_of(detect(text.as_bytes()).unwrap_err());
+    assert_eq!((location.line, location.field), (6, Some("gy")));
+}
+
+#[test]
+fn a_stray_quote_does_not_join_lines() {
+    let text = "1,2,3,4,5,6,7,8,9,33\n1,\"2,3,4,5,6,7,8,9,33\n1,2,3,4,5,6,7,8,9,33\n";
+    let (location, message) = location_of(detect(text.as_bytes()).unwrap_err());
+    assert_eq!((location.line, location.field), (2, Some("ay")), "{message}");
+}
