@@ -39,3 +39,6 @@ pub mod stats;
 pub mod summary;
 
 pub use error::{Error, Result};
+
+#[cfg(target_arch = "wasm32")]
+pub mod web;

@@ -59,11 +59,11 @@ fn rest_statistics_match_the_sensor_model() {
     let errors = BoardErrors::default();
     let channel = |f: &dyn Fn(&attitude_lab::capture::RawSample) -> f64| capture.samples.iter().map(f).collect::<Vec<f64>>();
     let gyroscope = [channel(&|s| s.gyroscope.x), channel(&|s| s.gyroscope.y), channel(&|s| s.gyroscope.z)];
-    for axis in 0..3 {
-        assert_relative_eq!(stats::mean(&gyroscope[axis]), errors.gyroscope_bias[axis], epsilon = 0.15);
+    for (channel, bias) in gyroscope.iter().zip(errors.gyroscope_bias.iter()) {
+        assert_relative_eq!(stats::mean(channel), *bias, epsilon = 0.15);
         // Rounding adds 1/12 LSB² to the 0.8² noise variance.
         let expected = (0.8f64.powi(2) + 1.0 / 12.0).sqrt();
-        assert_relative_eq!(stats::standard_deviation(&gyroscope[axis]), expected, epsilon = 0.1);
+        assert_relative_eq!(stats::standard_deviation(channel), expected, epsilon = 0.1);
     }
     // Level board, z down: the accelerometer's own z reads +1 g plus its offset.
     let accelerometer_z = channel(&|s| s.accelerometer.z);
