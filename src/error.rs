@@ -60,6 +60,8 @@ pub enum Error {
     },
     /// The data does not allow a computation (degenerate vectors, too few samples, …).
     Analysis(String),
+    /// A chart could not be drawn on its backend.
+    Chart(String),
 }
 
 impl fmt::Display for Error {
@@ -70,6 +72,7 @@ impl fmt::Display for Error {
             Error::Io { path, message } => write!(f, "{path}: {message}"),
             Error::Setting { name, message } => write!(f, "setting `{name}`: {message}"),
             Error::Analysis(message) => f.write_str(message),
+            Error::Chart(message) => write!(f, "chart: {message}"),
         }
     }
 }

@@ -1,0 +1,101 @@
+//! One chart per attitude method.
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+use super::{draw_stacked, spans, ChartStyle, Line, Panel, AXIS_COLORS};
+use crate::error::Result;
+use crate::presets::corrected::{CorrectedAnalysis, Method};
+use crate::presets::report::ReportAnalysis;
+
+/// Draws one corrected-preset method: roll, pitch and yaw (°) over time,
+/// with the spans near gimbal lock shaded.
+pub fn draw_method<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    analysis: &CorrectedAnalysis,
+    method: Method,
+    style: &ChartStyle,
+) -> Result<()> {
+    let result = analysis.method(method);
+    let t = &analysis.body.time_s;
+    let names = match method {
+        Method::Trapezoid => ["∫ωx (roll)", "∫ωy (pitch)", "∫ωz (yaw)"],
+        _ => ["roll", "pitch", "yaw"],
+    };
+    let title = match method {
+        Method::Trapezoid => format!("{} — trapezoid per axis (the report's small-angle approximation)", analysis.capture_name),
+        _ => format!("{} — {} ({} Euler angles)", analysis.capture_name, method.label(), analysis.settings.euler_sequence),
+    };
+    let panel = Panel {
+        title,
+        y_label: "angle (°)".to_string(),
+        lines: (0..3)
+            .map(|k| Line::new(names[k], AXIS_COLORS[k], t, result.euler.iter().map(|e| e.degrees()[k])))
+            .collect(),
+        gimbal_lock: spans(t, &result.gimbal_lock),
+        y_range: None,
+    };
+    draw_stacked(area, &[panel], style)
+}
+
+/// The report preset's three methods.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ReportMethod {
+    /// TRIAD with the report's asin angles.
+    Triad,
+    /// Per-axis trapezoid.
+    Trapezoid,
+    /// The report's quaternion components.
+    Quaternion,
+}
+
+/// Where the report's middle angle (phi = asin R31) is within `margin_deg` of ±90°.
+pub(super) fn report_gimbal_spans(analysis: &ReportAnalysis, margin_deg: f64) -> Vec<(f64, f64)> {
+    let t: Vec<f64> = analysis.samples.iter().map(|s| s.time_s).collect();
+    let flags: Vec<bool> = analysis.samples.iter().map(|s| s.triad_deg[1].abs() >= 90.0 - margin_deg).collect();
+    spans(&t, &flags)
+}
+
+/// Draws one of the report's methods as the report plotted it: theta, phi and
+/// psi in °, or the quaternion's four components.
+pub fn draw_report_method<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    analysis: &ReportAnalysis,
+    method: ReportMethod,
+    style: &ChartStyle,
+) -> Result<()> {
+    let t: Vec<f64> = analysis.samples.iter().map(|s| s.time_s).collect();
+    let angle_names = ["theta", "phi", "psi"];
+    let panel = match method {
+        ReportMethod::Triad | ReportMethod::Trapezoid => {
+            let (label, pick): (&str, fn(&crate::presets::report::ReportSample) -> [f64; 3]) = match method {
+                ReportMethod::Triad => ("TRIAD (report: BT·NTᵀ, asin angles)", |s| s.triad_deg),
+                _ => ("trapezoid (report)", |s| s.trapezoid_deg),
+            };
+            Panel {
+                title: format!("{} — {label}", analysis.capture_name),
+                y_label: "angle (°)".to_string(),
+                lines: (0..3)
+                    .map(|k| Line::new(angle_names[k], AXIS_COLORS[k], &t, analysis.samples.iter().map(|s| pick(s)[k])))
+                    .collect(),
+                gimbal_lock: if method == ReportMethod::Triad { report_gimbal_spans(analysis, 10.0) } else { Vec::new() },
+                y_range: None,
+            }
+        }
+        ReportMethod::Quaternion => Panel {
+            title: format!("{} — quaternion (report's formula; not unit length)", analysis.capture_name),
+            y_label: "component".to_string(),
+            lines: ["q1", "q2", "q3", "q4"]
+                .iter()
+                .enumerate()
+                .map(|(k, name)| {
+                    let color = if k < 3 { AXIS_COLORS[k] } else { RGBColor(90, 90, 90) };
+                    Line::new(*name, color, &t, analysis.samples.iter().map(|s| s.quaternion[k]))
+                })
+                .collect(),
+            gimbal_lock: Vec::new(),
+            y_range: None,
+        },
+    };
+    draw_stacked(area, &[panel], style)
+}

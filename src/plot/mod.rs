@@ -1,0 +1,277 @@
+//! Charts over any plotters backend.
+//!
+//! Every chart function takes a `&DrawingArea<DB, Shift>` and never builds a
+//! backend itself: the page hands it a canvas, the tests an SVG string. Long
+//! captures are decimated (each bucket keeps its minimum and maximum, so
+//! spikes survive) before drawing.
+
+mod comparison;
+mod interference;
+mod methods;
+mod sensors;
+
+pub use comparison::{draw_comparison, draw_report_comparison};
+pub use interference::draw_interference;
+pub use methods::{draw_method, draw_report_method, ReportMethod};
+pub use sensors::draw_sensors;
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+use crate::error::{Error, Result};
+
+/// Sizes for one drawing surface.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ChartStyle {
+    /// Device pixels per CSS pixel (the page's `devicePixelRatio`). Default 1.
+    pub scale: f64,
+    /// At most this many points per line after decimation. Default 2000.
+    pub max_points: usize,
+}
+
+impl Default for ChartStyle {
+    fn default() -> Self {
+        ChartStyle { scale: 1.0, max_points: 2000 }
+    }
+}
+
+impl ChartStyle {
+    fn px(&self, css_pixels: f64) -> u32 {
+        (css_pixels * self.scale).round().max(1.0) as u32
+    }
+
+    fn font(&self, css_pixels: f64) -> (&'static str, f64) {
+        ("sans-serif", css_pixels * self.scale)
+    }
+}
+
+/// Colours of the x, y and z axes (roll, pitch, yaw).
+pub const AXIS_COLORS: [RGBColor; 3] = [RGBColor(214, 39, 40), RGBColor(44, 160, 44), RGBColor(31, 119, 180)];
+
+/// One line of a chart.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Line {
+    /// Legend text.
+    pub label: String,
+    /// Colour.
+    pub color: RGBColor,
+    /// Drawn dashed (for a line that may lie on top of another).
+    pub dashed: bool,
+    /// Points (time in s, value).
+    pub points: Vec<(f64, f64)>,
+}
+
+impl Line {
+    /// A solid line from times and values.
+    pub fn new(label: impl Into<String>, color: RGBColor, time_s: &[f64], values: impl IntoIterator<Item = f64>) -> Line {
+        Line { label: label.into(), color, dashed: false, points: time_s.iter().copied().zip(values).collect() }
+    }
+
+    /// The same line, dashed.
+    pub fn dashed(mut self) -> Line {
+        self.dashed = true;
+        self
+    }
+}
+
+/// One panel: a titled time chart.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Panel {
+    /// Title above the chart.
+    pub title: String,
+    /// The y axis' description, with its unit.
+    pub y_label: String,
+    /// The lines.
+    pub lines: Vec<Line>,
+    /// Time spans (s) shaded as near gimbal lock.
+    pub gimbal_lock: Vec<(f64, f64)>,
+    /// A fixed y range, to share scales between panels; `None` fits the data.
+    pub y_range: Option<(f64, f64)>,
+}
+
+impl Panel {
+    /// The smallest and largest finite value of the panel's lines.
+    pub fn value_bounds(&self) -> Option<(f64, f64)> {
+        let values = self.lines.iter().flat_map(|l| l.points.iter().map(|p| p.1)).filter(|v| v.is_finite());
+        values.fold(None, |bounds, v| match bounds {
+            None => Some((v, v)),
+            Some((low, high)) => Some((low.min(v), high.max(v))),
+        })
+    }
+}
+
+/// Keeps at most about `max_points` points: the minimum and maximum of each
+/// bucket, in time order, so the envelope and every spike survive.
+pub fn decimate(points: &[(f64, f64)], max_points: usize) -> Vec<(f64, f64)> {
+    let buckets = (max_points / 2).max(1);
+    if points.len() <= max_points.max(2) {
+        return points.to_vec();
+    }
+    let size = points.len().div_ceil(buckets);
+    let mut kept = Vec::with_capacity(2 * buckets);
+    for bucket in points.chunks(size) {
+        let (mut low, mut high) = (0, 0);
+        for (i, p) in bucket.iter().enumerate() {
+            if p.1 < bucket[low].1 {
+                low = i;
+            }
+            if p.1 > bucket[high].1 {
+                high = i;
+            }
+        }
+        let (first, second) = if low <= high { (low, high) } else { (high, low) };
+        kept.push(bucket[first]);
+        if second != first {
+            kept.push(bucket[second]);
+        }
+    }
+    kept
+}
+
+/// Contiguous runs of `true` as time spans `(start, end)` in s.
+pub fn spans(time_s: &[f64], flags: &[bool]) -> Vec<(f64, f64)> {
+    let mut result = Vec::new();
+    let mut start: Option<usize> = None;
+    for (i, &flag) in flags.iter().enumerate() {
+        match (flag, start) {
+            (true, None) => start = Some(i),
+            (false, Some(s)) => {
+                result.push((time_s[s], time_s[i - 1]));
+                start = None;
+            }
+            _ => {}
+        }
+    }
+    if let Some(s) = start {
+        result.push((time_s[s], time_s[flags.len() - 1]));
+    }
+    result
+}
+
+pub(crate) fn chart_error(error: impl std::fmt::Display) -> Error {
+    Error::Chart(error.to_string())
+}
+
+fn padded_range(low: f64, high: f64) -> std::ops::Range<f64> {
+    if !(low.is_finite() && high.is_finite()) {
+        return -1.0..1.0;
+    }
+    if high - low < 1e-9 {
+        return (low - 1.0)..(high + 1.0);
+    }
+    let pad = 0.05 * (high - low);
+    (low - pad)..(high + pad)
+}
+
+/// Draws one panel on `area`: title, axes with units, legend, lines, and
+/// shaded gimbal-lock spans.
+pub fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panel: &Panel, style: &ChartStyle) -> Result<()> {
+    let lines: Vec<(&Line, Vec<(f64, f64)>)> =
+        panel.lines.iter().map(|line| (line, decimate(&line.points, style.max_points))).collect();
+    let (mut t0, mut t1, mut y0, mut y1) = (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY);
+    for (_, points) in &lines {
+        for &(t, y) in points {
+            if t.is_finite() && y.is_finite() {
+                t0 = t0.min(t);
+                t1 = t1.max(t);
+                y0 = y0.min(y);
+                y1 = y1.max(y);
+            }
+        }
+    }
+    let x_range = if t0.is_finite() && t1 > t0 { t0..t1 } else { 0.0..1.0 };
+    let (y0, y1) = panel.y_range.unwrap_or((y0, y1));
+    let y_range = padded_range(y0, y1);
+
+    let mut chart = ChartBuilder::on(area)
+        .caption(&panel.title, style.font(15.0))
+        .margin(style.px(6.0))
+        .x_label_area_size(style.px(34.0))
+        .y_label_area_size(style.px(58.0))
+        .build_cartesian_2d(x_range, y_range.clone())
+        .map_err(chart_error)?;
+    chart
+        .configure_mesh()
+        .x_desc("time (s)")
+        .y_desc(panel.y_label.as_str())
+        .label_style(style.font(11.0))
+        .axis_desc_style(style.font(12.0))
+        .light_line_style(RGBColor(235, 235, 235))
+        .x_labels(8)
+        .y_labels(6)
+        .draw()
+        .map_err(chart_error)?;
+
+    let shade = RGBColor(255, 170, 0).mix(0.22);
+    for (i, &(start, end)) in panel.gimbal_lock.iter().enumerate() {
+        let series = chart
+            .draw_series(std::iter::once(Rectangle::new([(start, y_range.start), (end, y_range.end)], shade.filled())))
+            .map_err(chart_error)?;
+        if i == 0 {
+            let legend_size = style.px(10.0) as i32;
+            series.label("near gimbal lock").legend(move |(x, y)| {
+                Rectangle::new([(x, y - legend_size / 2), (x + 2 * legend_size, y + legend_size / 2)], shade.filled())
+            });
+        }
+    }
+
+    let width = style.px(1.5);
+    let legend_length = style.px(18.0) as i32;
+    for (line, points) in lines {
+        let color = line.color;
+        let stroke = color.stroke_width(width);
+        let series = if line.dashed {
+            chart
+                .draw_series(DashedLineSeries::new(points, style.px(6.0), style.px(4.0), stroke))
+                .map_err(chart_error)?
+        } else {
+            chart.draw_series(LineSeries::new(points, stroke)).map_err(chart_error)?
+        };
+        series
+            .label(line.label.as_str())
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + legend_length, y)], color.stroke_width(width)));
+    }
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperRight)
+        .background_style(WHITE.mix(0.85))
+        .border_style(RGBColor(180, 180, 180))
+        .label_font(style.font(11.0))
+        .draw()
+        .map_err(chart_error)?;
+    Ok(())
+}
+
+/// Draws panels stacked top to bottom, after clearing the area to white.
+pub fn draw_stacked<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panels: &[Panel], style: &ChartStyle) -> Result<()> {
+    area.fill(&WHITE).map_err(chart_error)?;
+    if panels.is_empty() {
+        return Ok(());
+    }
+    for (part, panel) in area.split_evenly((panels.len(), 1)).iter().zip(panels) {
+        draw_panel(part, panel, style)?;
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn decimation_keeps_extremes_in_order() {
+        let points: Vec<(f64, f64)> = (0..10_000).map(|i| (i as f64, if i == 4321 { 99.0 } else { (i % 7) as f64 })).collect();
+        let kept = decimate(&points, 200);
+        assert!(kept.len() <= 200);
+        assert!(kept.contains(&(4321.0, 99.0)));
+        assert!(kept.windows(2).all(|w| w[0].0 < w[1].0));
+        assert_eq!(decimate(&points[..100], 200).len(), 100);
+    }
+
+    #[test]
+    fn spans_cover_runs_of_flags() {
+        let time = [0.0, 1.0, 2.0, 3.0, 4.0, 5.0];
+        assert_eq!(spans(&time, &[false, true, true, false, true, true]), vec![(1.0, 2.0), (4.0, 5.0)]);
+        assert!(spans(&time, &[false; 6]).is_empty());
+    }
+}
