@@ -42,11 +42,9 @@ pub fn analyze(capture: &Capture, calibration: Option<&Capture>, settings: &Sett
 impl Analysis {
     /// The text summary: both captures' timing, then both presets.
     pub fn summary(&self, capture: &Capture, calibration: Option<&Capture>) -> String {
-        let mut text = summary::capture_summary(capture);
-        if let Some(calibration) = calibration {
-            text.push_str("calibration ");
-            text.push_str(&summary::capture_summary(calibration));
-        }
+        let mut captures = vec![capture];
+        captures.extend(calibration);
+        let mut text = summary::capture_summary(&captures);
         text.push('\n');
         text.push_str(&summary::report_summary(&self.report));
         text.push('\n');

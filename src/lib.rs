@@ -38,6 +38,7 @@ pub mod sensor;
 pub mod simulate;
 pub mod stats;
 pub mod summary;
+pub mod tables;
 
 pub use error::{Error, Result};
 

@@ -57,7 +57,7 @@ fn analyze_prints_both_presets_and_writes_the_chosen_results() {
     ]);
     let stdout = text(&output.stdout);
     assert!(output.status.success(), "{}", text(&output.stderr));
-    for expected in ["sim_motion.csv: 1000 samples", "Table 4.1", "Table 4.2", "alignment check: The axis maps agree", "gyroscope bias"] {
+    for expected in ["Timing diagnostics", "sim_motion.csv", "Table 4.1", "Table 4.2", "The axis maps agree", "gyroscope bias (°/s)"] {
         assert!(stdout.contains(expected), "missing `{expected}` in\n{stdout}");
     }
     let results = std::fs::read_to_string(&report_out).unwrap();
@@ -111,7 +111,7 @@ fn analyze_prints_the_report_tables_on_the_real_captures() {
         assert!(stdout.contains(value), "missing {value} in\n{stdout}");
     }
     assert!(stdout.contains("The axis maps agree with the gyroscope"), "{stdout}");
-    assert!(stdout.contains("errors against strapdown"), "{stdout}");
+    assert!(stdout.contains("Errors against strapdown"), "{stdout}");
 }
 
 #[test]

@@ -17,7 +17,7 @@ fn the_sample_loads_four_captures_and_analyses_the_motion() {
     let names: Vec<String> = (0..4).map(|i| session.capture_name(i).unwrap()).collect();
     assert_eq!(names, ["sim_rest.csv", "sim_phone.csv", "sim_clap.csv", "sim_motion.csv"]);
     let summary = session.summary(3, Some(0)).unwrap();
-    assert!(summary.contains("sim_motion.csv: 1000 samples"), "{summary}");
+    assert!(summary.contains("Timing diagnostics") && summary.contains("sim_motion.csv"), "{summary}");
     assert!(summary.contains("Table 4.1"), "{summary}");
     assert!(summary.contains("The axis maps agree with the gyroscope"), "{summary}");
 }

@@ -1,0 +1,306 @@
+//! The results as tables of formatted cells: the page renders them as HTML,
+//! the CLI as text, so every number is formatted in one place.
+
+use std::fmt::Write;
+
+use nalgebra::{UnitQuaternion, Vector3};
+
+use crate::alignment::AlignmentCheck;
+use crate::capture::Capture;
+use crate::compare::heading_inclination;
+use crate::error::Result;
+use crate::presets::corrected::{self, BiasSource, CorrectedAnalysis, CorrectedSettings, Method};
+use crate::presets::report::ReportAnalysis;
+use crate::sensor::SensorModel;
+use crate::stats;
+
+/// A titled table of text cells.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Table {
+    /// A stable identifier (`report-triad`, `metrics`, …) for pages and tests.
+    pub id: &'static str,
+    /// The caption.
+    pub title: String,
+    /// Column headings.
+    pub columns: Vec<String>,
+    /// Rows of cells, as many as there are columns.
+    pub rows: Vec<Vec<String>>,
+    /// A sentence under the table, when it needs one.
+    pub note: Option<String>,
+}
+
+impl Table {
+    fn new(id: &'static str, title: impl Into<String>, columns: &[&str]) -> Table {
+        Table { id, title: title.into(), columns: columns.iter().map(|c| c.to_string()).collect(), rows: Vec::new(), note: None }
+    }
+
+    /// The table as aligned plain text, indented by `indent` spaces.
+    pub fn to_text(&self, indent: usize) -> String {
+        let mut widths: Vec<usize> = self.columns.iter().map(|c| c.chars().count()).collect();
+        for row in &self.rows {
+            for (width, cell) in widths.iter_mut().zip(row) {
+                *width = (*width).max(cell.chars().count());
+            }
+        }
+        let pad = " ".repeat(indent);
+        let mut text = format!("{pad}{}\n", self.title);
+        let line = |cells: &[String]| {
+            let mut out = format!("{pad}  ");
+            for (i, (cell, width)) in cells.iter().zip(&widths).enumerate() {
+                let fill = width - cell.chars().count();
+                if i == 0 {
+                    out.push_str(cell);
+                    out.push_str(&" ".repeat(fill));
+                } else {
+                    out.push_str("  ");
+                    out.push_str(&" ".repeat(fill));
+                    out.push_str(cell);
+                }
+            }
+            out.trim_end().to_string() + "\n"
+        };
+        text.push_str(&line(&self.columns));
+        for row in &self.rows {
+            text.push_str(&line(row));
+        }
+        if let Some(note) = &self.note {
+            let _ = writeln!(text, "{pad}  {note}");
+        }
+        text
+    }
+}
+
+fn vector(v: &Vector3<f64>, decimals: usize) -> String {
+    format!("({:.d$}, {:.d$}, {:.d$})", v.x, v.y, v.z, d = decimals)
+}
+
+/// Timing of each capture: samples, duration, rate, time column, intervals, gaps.
+pub fn timing_table(captures: &[&Capture]) -> Table {
+    let mut table = Table::new(
+        "timing",
+        "Timing diagnostics",
+        &["capture", "samples", "duration (s)", "mean rate (Hz)", "time column", "dt min (ms)", "dt median (ms)", "dt max (ms)", "gaps > 3 median dt"],
+    );
+    for capture in captures {
+        let timing = capture.timing();
+        let gaps = if timing.gaps.is_empty() {
+            "none".to_string()
+        } else {
+            let lines: Vec<String> = timing.gaps.iter().take(3).map(|g| format!("line {} ({:.0} ms)", g.line, g.interval_ms)).collect();
+            let more = if timing.gaps.len() > 3 { format!(" +{}", timing.gaps.len() - 3) } else { String::new() };
+            format!("{}{more}", lines.join(", "))
+        };
+        table.rows.push(vec![
+            capture.name.clone(),
+            timing.samples.to_string(),
+            format!("{:.2}", timing.duration_s),
+            format!("{:.1}", timing.mean_rate_hz),
+            capture.time_column.name().to_string(),
+            format!("{:.0}", timing.interval_min_ms),
+            format!("{:.0}", timing.interval_median_ms),
+            format!("{:.0}", timing.interval_max_ms),
+            gaps,
+        ]);
+    }
+    table
+}
+
+/// The report's Tables 4.1 (TRIAD vs trapezoid) and 4.2 (quaternion vs trapezoid).
+pub fn report_error_tables(report: &ReportAnalysis) -> [Table; 2] {
+    let columns = ["angle", "absolute error (mean)", "absolute error (mode)"];
+    let build = |id, title: &str, rows: &[crate::compare::RelativeError; 3]| {
+        let mut table = Table::new(id, title, &columns);
+        for (name, error) in ["θ (theta)", "φ (phi)", "ψ (psi)"].iter().zip(rows) {
+            table.rows.push(vec![name.to_string(), format!("{:.6}", error.mean), format!("{}", error.mode)]);
+        }
+        table.note = Some(format!(
+            "e = |x − b| / |b| against the trapezoid angles b, mean and MATLAB mode over {} samples; a ratio, which the report prints with \"%\". Offsets from {}.",
+            report.samples.len(),
+            report.calibration_name
+        ));
+        table
+    };
+    [
+        build("report-triad", "Table 4.1  TRIAD vs trapezoid (report preset)", &report.errors.triad),
+        build("report-quaternion", "Table 4.2  rad2deg(quaternion) vs trapezoid (report preset)", &report.errors.quaternion),
+    ]
+}
+
+/// The report preset's offsets, `ideal − mean`.
+pub fn report_offsets_table(report: &ReportAnalysis) -> Table {
+    let mut table = Table::new("report-offsets", format!("Report offsets (ideal − mean over {})", report.calibration_name), &["sensor", "x", "y", "z", "unit"]);
+    let offsets = &report.offsets;
+    for (name, v, unit) in [
+        ("accelerometer", offsets.accelerometer, "g"),
+        ("magnetometer", offsets.magnetometer, "normalised"),
+        ("gyroscope", offsets.gyroscope, "°/s"),
+    ] {
+        table.rows.push(vec![name.to_string(), format!("{:.4}", v.x), format!("{:.4}", v.y), format!("{:.4}", v.z), unit.to_string()]);
+    }
+    table
+}
+
+/// The corrected preset's calibration: maps, gyroscope bias, hard iron, reference.
+pub fn calibration_table(analysis: &CorrectedAnalysis) -> Table {
+    let mut table = Table::new("calibration", "Calibration (corrected preset)", &["quantity", "value", "source"]);
+    let maps = &analysis.settings.maps;
+    table.rows.push(vec![
+        "axis maps".to_string(),
+        format!("accelerometer {}, magnetometer {}, gyroscope {}", maps.accelerometer, maps.magnetometer, maps.gyroscope),
+        "settings".to_string(),
+    ]);
+    let source = match &analysis.bias_source {
+        BiasSource::Calibration { capture, window } => format!("rest samples {}–{} of {capture}", window.start + 1, window.end),
+        BiasSource::RestWindow(window) => format!("rest samples {}–{} of this capture", window.start + 1, window.end),
+        BiasSource::None => "nothing: not removed".to_string(),
+    };
+    table.rows.push(vec!["gyroscope bias (°/s)".to_string(), vector(&analysis.gyroscope_bias.map(f64::to_degrees), 3), source]);
+    match &analysis.hard_iron {
+        Ok(fit) => table.rows.push(vec![
+            "magnetometer hard iron (mG, body frame)".to_string(),
+            vector(&(fit.center * 1000.0), 1),
+            format!("sphere fit: field {:.0} mG, residual {:.1} mG rms", fit.radius * 1000.0, fit.residual_rms * 1000.0),
+        ]),
+        Err(reason) => table.rows.push(vec!["magnetometer hard iron".to_string(), "not removed".to_string(), reason.clone()]),
+    }
+    let reference = &analysis.reference;
+    table.rows.push(vec![
+        "reference up / field (unit)".to_string(),
+        format!("{} / {}", vector(&reference.accelerometer, 3), vector(&reference.magnetometer, 3)),
+        format!(
+            "mean of samples {}–{} ({})",
+            reference.window.start + 1,
+            reference.window.end,
+            if reference.at_rest { "at rest" } else { "not at rest" }
+        ),
+    ]);
+    if !analysis.notes.is_empty() {
+        table.note = Some(analysis.notes.join(" "));
+    }
+    table
+}
+
+/// Errors of each method against strapdown, in degrees.
+pub fn metrics_table(analysis: &CorrectedAnalysis) -> Table {
+    let sequence = analysis.settings.euler_sequence;
+    let mut table = Table::new(
+        "metrics",
+        format!("Errors against strapdown, in ° (corrected preset, {sequence} Euler angles)"),
+        &[
+            "method", "roll MAE", "roll RMSE", "roll max", "pitch MAE", "pitch RMSE", "pitch max", "yaw MAE", "yaw RMSE", "yaw max",
+            "total mean", "total RMSE", "total p95", "total max", "heading RMSE", "inclination RMSE",
+        ],
+    );
+    for (method, comparison) in &analysis.comparisons {
+        let mut row = vec![method.label().to_string()];
+        for axis in &comparison.axes {
+            row.extend([format!("{:.2}", axis.mean_absolute_deg), format!("{:.2}", axis.rmse_deg), format!("{:.1}", axis.max_deg)]);
+        }
+        let total = &comparison.total;
+        row.extend([
+            format!("{:.2}", total.mean_deg),
+            format!("{:.2}", total.rms_deg),
+            format!("{:.2}", total.p95_deg),
+            format!("{:.1}", total.max_deg),
+            format!("{:.2}", comparison.heading.rms_deg),
+            format!("{:.2}", comparison.inclination.rms_deg),
+        ]);
+        table.rows.push(row);
+    }
+    let locked = analysis.method(Method::Strapdown).gimbal_lock.iter().filter(|&&f| f).count();
+    let mut note = "Euler errors wrapped to ±180°; total = rotation angle between the attitudes, split into heading (about the measured vertical) and inclination as in the BROAD benchmark.".to_string();
+    if locked > 0 {
+        let _ = write!(
+            note,
+            " {locked} samples are within {}° of ±90° pitch (gimbal lock): roll and yaw are undefined there, so trust the total angle.",
+            analysis.settings.gimbal_lock_margin_deg
+        );
+    }
+    table.note = Some(note);
+    table
+}
+
+/// The alignment check: configured maps and the best found, with the verdict as note.
+pub fn alignment_table(check: &AlignmentCheck) -> Table {
+    let mut table = Table::new(
+        "alignment",
+        "Alignment check: TRIAD against the integrated gyroscope",
+        &["maps", "accelerometer", "magnetometer", "median (°)", "p95 (°)"],
+    );
+    let row = |label: &str, score: &crate::alignment::AlignmentScore| {
+        vec![
+            label.to_string(),
+            score.accelerometer.to_string(),
+            score.magnetometer.to_string(),
+            format!("{:.1}", score.median_deg),
+            format!("{:.1}", score.p95_deg),
+        ]
+    };
+    if check.moving {
+        table.rows.push(row("configured", &check.configured));
+        for (i, score) in check.best.iter().enumerate() {
+            table.rows.push(row(&format!("best #{}", i + 1), score));
+        }
+    }
+    table.note = Some(check.verdict());
+    table
+}
+
+/// Per-channel statistics of the rest and interference captures, and per
+/// capture the |a| and |m| deviations and the heading change.
+pub fn interference_tables(captures: &[&Capture], model: &SensorModel, settings: &CorrectedSettings) -> Result<[Table; 2]> {
+    let mut channels = Table::new(
+        "interference-channels",
+        "Interference study: each channel (scaled, in the chip's own axes)",
+        &["capture", "channel", "unit", "mean", "std", "min", "max"],
+    );
+    let mut summary = Table::new(
+        "interference-summary",
+        "Interference study: magnitudes and heading",
+        &["capture", "|a| − 1 g, mean (g)", "|a| std (g)", "|m| mean (mG)", "|m| std (mG)", "heading change, max (°)", "heading std (°)"],
+    );
+    for capture in captures {
+        let scaled = |sample: &crate::capture::RawSample, sensor: usize| match sensor {
+            0 => sample.accelerometer / model.accelerometer_lsb_per_g,
+            1 => sample.magnetometer * 1000.0 / model.magnetometer_lsb_per_gauss,
+            _ => sample.gyroscope / model.gyroscope_lsb_per_deg_s,
+        };
+        for (k, name) in crate::capture::FIELD_NAMES[..9].iter().enumerate() {
+            let (sensor, axis) = (k / 3, k % 3);
+            let values: Vec<f64> = capture.samples.iter().map(|sample| scaled(sample, sensor)[axis]).collect();
+            let sorted = stats::sorted(&values);
+            channels.rows.push(vec![
+                capture.name.clone(),
+                name.to_string(),
+                ["g", "mG", "°/s"][sensor].to_string(),
+                format!("{:.4}", stats::mean(&values)),
+                format!("{:.4}", stats::standard_deviation(&values)),
+                format!("{:.4}", sorted.first().copied().unwrap_or(0.0)),
+                format!("{:.4}", sorted.last().copied().unwrap_or(0.0)),
+            ]);
+        }
+        let force: Vec<f64> = capture.samples.iter().map(|s| s.accelerometer.norm() / model.accelerometer_lsb_per_g).collect();
+        let field: Vec<f64> = capture.samples.iter().map(|s| 1000.0 * s.magnetometer.norm() / model.magnetometer_lsb_per_gauss).collect();
+        let analysis = corrected::analyze(capture, None, &CorrectedSettings { check_alignment: false, sensor: *model, ..*settings })?;
+        let headings: Vec<f64> = analysis
+            .method(Method::Triad)
+            .attitudes
+            .iter()
+            .map(|q| heading_inclination(q, &UnitQuaternion::identity(), &analysis.reference.accelerometer).0.to_degrees())
+            .collect();
+        summary.rows.push(vec![
+            capture.name.clone(),
+            format!("{:.4}", stats::mean(&force) - 1.0),
+            format!("{:.4}", stats::standard_deviation(&force)),
+            format!("{:.1}", stats::mean(&field)),
+            format!("{:.2}", stats::standard_deviation(&field)),
+            format!("{:.2}", headings.iter().copied().fold(0.0, f64::max)),
+            format!("{:.2}", stats::standard_deviation(&headings)),
+        ]);
+    }
+    summary.note = Some(
+        "Heading: TRIAD's rotation about the vertical from the capture's own start, so a steady magnetic disturbance shows as a heading change."
+            .to_string(),
+    );
+    Ok([channels, summary])
+}
