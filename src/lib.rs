@@ -39,6 +39,7 @@ pub mod simulate;
 pub mod stats;
 pub mod summary;
 pub mod tables;
+pub mod workspace;
 
 pub use error::{Error, Result};
 

@@ -1,0 +1,435 @@
+//! The state of an interactive session: loaded captures with their roles,
+//! the settings, which capture is analysed against which calibration, and
+//! the cached analysis. The page's `Session` is a thin wrapper around it.
+
+use std::fmt;
+use std::str::FromStr;
+
+use plotters::coord::Shift;
+use plotters::prelude::{DrawingArea, DrawingBackend};
+
+use crate::alignment::MIN_PEAK_RATE_DEG_S;
+use crate::analysis::{self, Analysis, Settings};
+use crate::attitude::EulerSequence;
+use crate::capture::Capture;
+use crate::error::{Error, Result};
+use crate::plot::{self, ChartStyle, ReportMethod};
+use crate::presets::corrected::Method;
+use crate::presets::Preset;
+use crate::sensor::{AxisMap, SensorModel};
+use crate::tables::{self, Table};
+
+/// What a capture is for in the lab.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Role {
+    /// At rest: calibrates the others.
+    Rest,
+    /// At rest with a disturbance (phone, clapping).
+    Interference,
+    /// The board turned: attitude is analysed on it.
+    Motion,
+}
+
+impl Role {
+    /// Every role.
+    pub const ALL: [Role; 3] = [Role::Rest, Role::Interference, Role::Motion];
+
+    /// `rest`, `interference` or `motion`.
+    pub fn key(self) -> &'static str {
+        match self {
+            Role::Rest => "rest",
+            Role::Interference => "interference",
+            Role::Motion => "motion",
+        }
+    }
+}
+
+impl fmt::Display for Role {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.key())
+    }
+}
+
+impl FromStr for Role {
+    type Err = Error;
+    fn from_str(text: &str) -> Result<Self> {
+        Role::ALL
+            .into_iter()
+            .find(|r| r.key().eq_ignore_ascii_case(text.trim()))
+            .ok_or_else(|| Error::setting("role", format!("expected rest, interference or motion; found `{text}`")))
+    }
+}
+
+/// Guesses a capture's role: motion when the gyroscope turns faster than
+/// [`MIN_PEAK_RATE_DEG_S`] about its median; else interference when its name
+/// says phone or clapping (`cel`, `phone`, `palm`, `clap`); else rest.
+pub fn guess_role(capture: &Capture, model: &SensorModel) -> Role {
+    let mut medians = [0.0; 3];
+    for (axis, median) in medians.iter_mut().enumerate() {
+        let values: Vec<f64> = capture.samples.iter().map(|s| s.gyroscope[axis]).collect();
+        *median = crate::stats::median_of_sorted(&crate::stats::sorted(&values));
+    }
+    let peak = capture
+        .samples
+        .iter()
+        .map(|s| {
+            let d = s.gyroscope - nalgebra::Vector3::from(medians);
+            d.norm() / model.gyroscope_lsb_per_deg_s
+        })
+        .fold(0.0, f64::max);
+    if peak >= MIN_PEAK_RATE_DEG_S {
+        return Role::Motion;
+    }
+    let name = capture.name.to_ascii_lowercase();
+    if ["cel", "phone", "palm", "clap"].iter().any(|word| name.contains(word)) {
+        Role::Interference
+    } else {
+        Role::Rest
+    }
+}
+
+/// Which capture calibrates the analysed one.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum CalibrationChoice {
+    /// The first rest capture other than the analysed one (the default).
+    #[default]
+    Auto,
+    /// None: the analysed capture itself (the report's own practice).
+    Itself,
+    /// This capture.
+    Capture(usize),
+}
+
+/// A capture with its role.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LoadedCapture {
+    /// The capture.
+    pub capture: Capture,
+    /// Its role, guessed on load and changeable.
+    pub role: Role,
+}
+
+/// The charts a workspace can draw.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Chart {
+    /// The analysed capture's raw sensors.
+    Sensors,
+    /// One method of the corrected preset.
+    Method(Method),
+    /// One method of the report preset.
+    ReportMethod(ReportMethod),
+    /// Every method overlaid, per axis.
+    Comparison,
+    /// Rest and interference captures side by side.
+    Interference,
+}
+
+impl Chart {
+    /// A stable key: `sensors`, `method-triad`, `report-quaternion`, `comparison`, `interference`, …
+    pub fn key(self) -> String {
+        match self {
+            Chart::Sensors => "sensors".to_string(),
+            Chart::Method(method) => format!("method-{}", method.key()),
+            Chart::ReportMethod(ReportMethod::Triad) => "report-triad".to_string(),
+            Chart::ReportMethod(ReportMethod::Trapezoid) => "report-trapz".to_string(),
+            Chart::ReportMethod(ReportMethod::Quaternion) => "report-quat".to_string(),
+            Chart::Comparison => "comparison".to_string(),
+            Chart::Interference => "interference".to_string(),
+        }
+    }
+
+    /// A heading for the page.
+    pub fn title(self) -> String {
+        match self {
+            Chart::Sensors => "Raw sensors".to_string(),
+            Chart::Method(method) => method.label().to_string(),
+            Chart::ReportMethod(ReportMethod::Triad) => "TRIAD (report)".to_string(),
+            Chart::ReportMethod(ReportMethod::Trapezoid) => "Trapezoid (report)".to_string(),
+            Chart::ReportMethod(ReportMethod::Quaternion) => "Quaternion (report)".to_string(),
+            Chart::Comparison => "Comparison".to_string(),
+            Chart::Interference => "Interference study".to_string(),
+        }
+    }
+}
+
+impl FromStr for Chart {
+    type Err = Error;
+    fn from_str(text: &str) -> Result<Self> {
+        let all = [
+            Chart::Sensors,
+            Chart::Comparison,
+            Chart::Interference,
+            Chart::ReportMethod(ReportMethod::Triad),
+            Chart::ReportMethod(ReportMethod::Trapezoid),
+            Chart::ReportMethod(ReportMethod::Quaternion),
+        ]
+        .into_iter()
+        .chain(Method::ALL.map(Chart::Method));
+        all.into_iter().find(|c| c.key() == text).ok_or_else(|| Error::setting("chart", format!("no chart `{text}`")))
+    }
+}
+
+/// The axis maps of the settings' current preset.
+fn preset_maps(settings: &mut Settings) -> &mut crate::sensor::AxisMaps {
+    match settings.preset {
+        Preset::Corrected => &mut settings.corrected.maps,
+        Preset::Report => &mut settings.report.maps,
+    }
+}
+
+/// Captures, roles, settings and the cached analysis.
+#[derive(Debug, Clone, Default)]
+pub struct Workspace {
+    captures: Vec<LoadedCapture>,
+    settings: Settings,
+    calibration: CalibrationChoice,
+    selected: Option<usize>,
+    hidden_methods: Vec<Method>,
+    cached: Option<Analysis>,
+}
+
+impl Workspace {
+    /// An empty workspace with default settings.
+    pub fn new() -> Self {
+        Workspace::default()
+    }
+
+    /// Adds a capture with a guessed role; returns its index. A motion
+    /// capture, or the first capture, becomes the analysed one.
+    pub fn add(&mut self, capture: Capture) -> usize {
+        let role = guess_role(&capture, &self.settings.corrected.sensor);
+        self.captures.push(LoadedCapture { capture, role });
+        let index = self.captures.len() - 1;
+        if self.selected.is_none() || role == Role::Motion {
+            self.selected = Some(index);
+        }
+        self.cached = None;
+        index
+    }
+
+    /// The loaded captures.
+    pub fn captures(&self) -> &[LoadedCapture] {
+        &self.captures
+    }
+
+    fn check(&self, index: usize) -> Result<()> {
+        if index < self.captures.len() {
+            Ok(())
+        } else {
+            Err(Error::setting("capture", format!("no capture {index}: {} are loaded", self.captures.len())))
+        }
+    }
+
+    /// Removes a capture; the analysed and calibration choices follow.
+    pub fn remove(&mut self, index: usize) -> Result<()> {
+        self.check(index)?;
+        self.captures.remove(index);
+        let shift = |i: usize| if i > index { i - 1 } else { i };
+        self.selected = match self.selected {
+            Some(s) if s == index => self
+                .captures
+                .iter()
+                .position(|c| c.role == Role::Motion)
+                .or(if self.captures.is_empty() { None } else { Some(0) }),
+            other => other.map(shift),
+        };
+        self.calibration = match self.calibration {
+            CalibrationChoice::Capture(c) if c == index => CalibrationChoice::Auto,
+            CalibrationChoice::Capture(c) => CalibrationChoice::Capture(shift(c)),
+            other => other,
+        };
+        self.cached = None;
+        Ok(())
+    }
+
+    /// Changes a capture's role.
+    pub fn set_role(&mut self, index: usize, role: Role) -> Result<()> {
+        self.check(index)?;
+        self.captures[index].role = role;
+        self.cached = None;
+        Ok(())
+    }
+
+    /// Chooses the analysed capture.
+    pub fn select(&mut self, index: usize) -> Result<()> {
+        self.check(index)?;
+        self.selected = Some(index);
+        self.cached = None;
+        Ok(())
+    }
+
+    /// The analysed capture's index.
+    pub fn selected(&self) -> Option<usize> {
+        self.selected
+    }
+
+    /// Chooses the calibration capture.
+    pub fn set_calibration(&mut self, choice: CalibrationChoice) -> Result<()> {
+        if let CalibrationChoice::Capture(index) = choice {
+            self.check(index)?;
+        }
+        self.calibration = choice;
+        self.cached = None;
+        Ok(())
+    }
+
+    /// The calibration choice as set.
+    pub fn calibration_choice(&self) -> CalibrationChoice {
+        self.calibration
+    }
+
+    /// The calibration capture in effect, if any.
+    pub fn calibration(&self) -> Option<usize> {
+        match self.calibration {
+            CalibrationChoice::Itself => None,
+            CalibrationChoice::Capture(index) => Some(index),
+            CalibrationChoice::Auto => {
+                self.captures.iter().enumerate().position(|(i, c)| c.role == Role::Rest && Some(i) != self.selected)
+            }
+        }
+    }
+
+    /// The settings.
+    pub fn settings(&self) -> &Settings {
+        &self.settings
+    }
+
+    /// Sets one setting from text, as the page's controls give it:
+    /// `preset` (corrected | report), `accelerometer-map`, `magnetometer-map`,
+    /// `gyroscope-map` (e.g. `x,-y,-z`; for the current preset),
+    /// `accelerometer-scale` (LSB/g), `magnetometer-scale` (LSB/gauss),
+    /// `gyroscope-scale` (LSB per °/s), `euler` (3-2-1 | 1-2-3),
+    /// `show-<method>` (true | false). Nothing changes when the value is refused.
+    pub fn set_setting(&mut self, name: &str, value: &str) -> Result<()> {
+        let mut settings = self.settings;
+        let number = || -> Result<f64> {
+            let parsed: f64 = value.trim().replace(',', ".").parse().map_err(|_| Error::setting(name, format!("expected a number, found `{value}`")))?;
+            Ok(parsed)
+        };
+        match name {
+            "preset" => settings.preset = value.parse()?,
+            "accelerometer-map" => preset_maps(&mut settings).accelerometer = value.parse::<AxisMap>()?,
+            "magnetometer-map" => preset_maps(&mut settings).magnetometer = value.parse::<AxisMap>()?,
+            "gyroscope-map" => preset_maps(&mut settings).gyroscope = value.parse::<AxisMap>()?,
+            "accelerometer-scale" => settings.corrected.sensor.accelerometer_lsb_per_g = number()?,
+            "magnetometer-scale" => settings.corrected.sensor.magnetometer_lsb_per_gauss = number()?,
+            "gyroscope-scale" => settings.corrected.sensor.gyroscope_lsb_per_deg_s = number()?,
+            "euler" => settings.corrected.euler_sequence = value.parse::<EulerSequence>()?,
+            _ => {
+                if let Some(method) = name.strip_prefix("show-") {
+                    let method: Method = method.parse()?;
+                    let shown: bool = value.trim().parse().map_err(|_| Error::setting(name, format!("expected true or false, found `{value}`")))?;
+                    self.hidden_methods.retain(|m| *m != method);
+                    if !shown {
+                        self.hidden_methods.push(method);
+                    }
+                    return Ok(());
+                }
+                return Err(Error::setting(name, "no such setting"));
+            }
+        }
+        settings.corrected.sensor.validate()?;
+        // One sensor model for both presets.
+        settings.report.sensor = settings.corrected.sensor;
+        self.settings = settings;
+        self.cached = None;
+        Ok(())
+    }
+
+    /// The methods shown in the comparison chart.
+    pub fn shown_methods(&self) -> Vec<Method> {
+        Method::ALL.into_iter().filter(|m| !self.hidden_methods.contains(m)).collect()
+    }
+
+    fn selected_capture(&self) -> Result<&Capture> {
+        self.selected
+            .and_then(|i| self.captures.get(i))
+            .map(|c| &c.capture)
+            .ok_or_else(|| Error::Analysis("no capture loaded: drop a capture file or load the sample".to_string()))
+    }
+
+    /// The analysis of the selected capture, computed once per change.
+    pub fn analysis(&mut self) -> Result<&Analysis> {
+        if self.cached.is_none() {
+            let capture = self.selected_capture()?;
+            let calibration = self.calibration().and_then(|i| self.captures.get(i)).map(|c| &c.capture);
+            self.cached = Some(analysis::analyze(capture, calibration, &self.settings)?);
+        }
+        self.cached.as_ref().ok_or_else(|| Error::Analysis("the analysis is unavailable".to_string()))
+    }
+
+    /// The rest capture in effect and the interference captures, for the
+    /// interference study (at most four columns).
+    pub fn interference_captures(&self) -> Vec<&Capture> {
+        let rest = self.calibration().or_else(|| self.captures.iter().position(|c| c.role == Role::Rest));
+        let mut captures: Vec<&Capture> = rest.and_then(|i| self.captures.get(i)).map(|c| &c.capture).into_iter().collect();
+        captures.extend(self.captures.iter().filter(|c| c.role == Role::Interference).map(|c| &c.capture));
+        captures.truncate(4);
+        captures
+    }
+
+    /// The charts of the current preset, in page order.
+    pub fn charts(&self) -> Vec<Chart> {
+        let mut charts = vec![Chart::Sensors];
+        match self.settings.preset {
+            Preset::Corrected => charts.extend(Method::ALL.map(Chart::Method)),
+            Preset::Report => {
+                charts.extend([ReportMethod::Triad, ReportMethod::Trapezoid, ReportMethod::Quaternion].map(Chart::ReportMethod))
+            }
+        }
+        charts.push(Chart::Comparison);
+        if !self.interference_captures().is_empty() {
+            charts.push(Chart::Interference);
+        }
+        charts
+    }
+
+    /// Draws a chart of the selected capture on any plotters area.
+    pub fn draw<DB: DrawingBackend>(&mut self, chart: Chart, area: &DrawingArea<DB, Shift>, style: &ChartStyle) -> Result<()> {
+        let model = self.settings.corrected.sensor;
+        match chart {
+            Chart::Sensors => plot::draw_sensors(area, self.selected_capture()?, &model, style),
+            Chart::Interference => plot::draw_interference(area, &self.interference_captures(), &model, style),
+            Chart::Method(method) => plot::draw_method(area, &self.analysis()?.corrected, method, style),
+            Chart::ReportMethod(method) => plot::draw_report_method(area, &self.analysis()?.report, method, style),
+            Chart::Comparison => {
+                let shown = self.shown_methods();
+                let preset = self.settings.preset;
+                let analysis = self.analysis()?;
+                match preset {
+                    Preset::Corrected => plot::draw_comparison(area, &analysis.corrected, &shown, style),
+                    Preset::Report => plot::draw_report_comparison(area, &analysis.report, style),
+                }
+            }
+        }
+    }
+
+    /// Every table: timing of all captures, the report's tables, the
+    /// corrected calibration, alignment check and metrics, the interference study.
+    pub fn tables(&mut self) -> Result<Vec<Table>> {
+        let model = self.settings.corrected.sensor;
+        let corrected_settings = self.settings.corrected;
+        let all: Vec<&Capture> = self.captures.iter().map(|c| &c.capture).collect();
+        let mut result = vec![tables::timing_table(&all)];
+        let interference = tables::interference_tables(&self.interference_captures(), &model, &corrected_settings)?;
+        let analysis = self.analysis()?;
+        result.extend(tables::report_error_tables(&analysis.report));
+        result.push(tables::report_offsets_table(&analysis.report));
+        result.push(tables::calibration_table(&analysis.corrected));
+        if let Some(check) = &analysis.corrected.alignment {
+            result.push(tables::alignment_table(check));
+        }
+        result.push(tables::metrics_table(&analysis.corrected));
+        result.extend(interference);
+        Ok(result)
+    }
+
+    /// The selected capture's per-sample results of the current preset, as
+    /// CSV, and a file name for them.
+    pub fn results_csv(&mut self) -> Result<(String, String)> {
+        let name = self.selected_capture()?.name.clone();
+        let stem = name.rsplit_once('.').map_or(name.as_str(), |(stem, _)| stem).to_string();
+        let preset = self.settings.preset;
+        Ok((format!("{stem}_{preset}_results.csv"), self.analysis()?.results_csv()))
+    }
+}

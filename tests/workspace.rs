@@ -1,0 +1,148 @@
+//! The session state behind the page, natively.
+#![cfg(not(target_arch = "wasm32"))]
+
+mod common;
+
+use attitude_lab::plot::ChartStyle;
+use attitude_lab::presets::Preset;
+use attitude_lab::simulate::{simulate_lab, SimulatorSettings};
+use attitude_lab::workspace::{CalibrationChoice, Chart, Role, Workspace};
+use plotters::prelude::*;
+
+fn sample() -> Workspace {
+    let mut workspace = Workspace::new();
+    for simulated in simulate_lab(1, &SimulatorSettings::default()) {
+        workspace.add(simulated.capture);
+    }
+    workspace
+}
+
+#[test]
+fn roles_are_guessed_and_the_motion_capture_is_analysed_on_the_rest_one() {
+    let workspace = sample();
+    let roles: Vec<Role> = workspace.captures().iter().map(|c| c.role).collect();
+    assert_eq!(roles, [Role::Rest, Role::Interference, Role::Interference, Role::Motion]);
+    assert_eq!(workspace.selected(), Some(3));
+    assert_eq!(workspace.calibration(), Some(0));
+    assert_eq!(workspace.interference_captures().iter().map(|c| c.name.as_str()).collect::<Vec<_>>(), ["sim_rest.csv", "sim_phone.csv", "sim_clap.csv"]);
+}
+
+#[test]
+fn real_captures_get_their_roles_from_motion_and_names() {
+    let mut workspace = Workspace::new();
+    for file in ["data_parada.txt", "data_cel.txt", "data_palmas.txt", "data_mov.txt"] {
+        let Some(capture) = common::real_capture(file) else { return };
+        workspace.add(capture);
+    }
+    let roles: Vec<Role> = workspace.captures().iter().map(|c| c.role).collect();
+    assert_eq!(roles, [Role::Rest, Role::Interference, Role::Interference, Role::Motion]);
+}
+
+#[test]
+fn removing_captures_keeps_the_choices_pointing_at_the_same_captures() {
+    let mut workspace = sample();
+    workspace.set_calibration(CalibrationChoice::Capture(0)).unwrap();
+    workspace.remove(1).unwrap();
+    assert_eq!(workspace.selected(), Some(2));
+    assert_eq!(workspace.calibration(), Some(0));
+    workspace.remove(0).unwrap();
+    assert_eq!(workspace.calibration_choice(), CalibrationChoice::Auto);
+    assert_eq!(workspace.calibration(), None, "no rest capture left");
+    workspace.remove(1).unwrap();
+    assert_eq!(workspace.selected(), Some(0));
+    assert!(workspace.remove(5).is_err());
+}
+
+#[test]
+fn refused_settings_change_nothing() {
+    let mut workspace = sample();
+    let before = *workspace.settings();
+    for (name, value) in [
+        ("accelerometer-map", "x,x,z"),
+        ("gyroscope-scale", "0"),
+        ("gyroscope-scale", "fast"),
+        ("euler", "2-1-3"),
+        ("preset", "best"),
+        ("warp", "9"),
+        ("show-kalman", "true"),
+    ] {
+        let error = workspace.set_setting(name, value).unwrap_err().to_string();
+        assert!(!error.is_empty(), "{name}={value}");
+        assert_eq!(*workspace.settings(), before, "{name}={value}");
+    }
+    workspace.set_setting("gyroscope-scale", "14,375").unwrap();
+    workspace.set_setting("preset", "report").unwrap();
+    assert_eq!(workspace.settings().preset, Preset::Report);
+    // Maps apply to the current preset.
+    workspace.set_setting("accelerometer-map", "x,-y,-z").unwrap();
+    assert_eq!(workspace.settings().report.maps.accelerometer.to_string(), "(x, -y, -z)");
+    workspace.set_setting("show-trapz", "false").unwrap();
+    assert!(!workspace.shown_methods().iter().any(|m| m.key() == "trapz"));
+}
+
+#[test]
+fn a_setting_change_reruns_the_analysis() {
+    let mut workspace = sample();
+    let before = workspace.analysis().unwrap().corrected.alignment.clone().unwrap();
+    workspace.set_setting("accelerometer-map", "x,-y,z").unwrap();
+    let after = workspace.analysis().unwrap().corrected.alignment.clone().unwrap();
+    assert!(before.configured_is_best && !after.configured_is_best);
+}
+
+#[test]
+fn every_chart_of_both_presets_draws() {
+    let mut workspace = sample();
+    // Sensors, each method (no strapdown in the report), comparison, interference.
+    for (preset, count) in [("corrected", 7), ("report", 6)] {
+        workspace.set_setting("preset", preset).unwrap();
+        let charts = workspace.charts();
+        assert_eq!(charts.len(), count, "{preset}: {charts:?}");
+        for chart in charts {
+            let mut svg = String::new();
+            {
+                let area = SVGBackend::with_string(&mut svg, (900, 600)).into_drawing_area();
+                workspace.draw(chart, &area, &ChartStyle::default()).unwrap();
+            }
+            assert!(svg.contains("<polyline"), "{preset} {}", chart.key());
+            assert_eq!(chart.key().parse::<Chart>().unwrap(), chart);
+        }
+    }
+}
+
+#[test]
+fn tables_cover_timing_report_metrics_alignment_and_interference() {
+    let mut workspace = sample();
+    let tables = workspace.tables().unwrap();
+    let ids: Vec<&str> = tables.iter().map(|t| t.id).collect();
+    assert_eq!(
+        ids,
+        [
+            "timing", "report-triad", "report-quaternion", "report-offsets", "calibration", "alignment", "metrics",
+            "interference-channels", "interference-summary"
+        ]
+    );
+    for table in &tables {
+        assert!(table.rows.iter().all(|row| row.len() == table.columns.len()), "{}", table.id);
+    }
+    let timing = &tables[0];
+    assert_eq!(timing.rows.len(), 4);
+    assert_eq!(timing.rows[3][0], "sim_motion.csv");
+    // Three captures × nine channels.
+    assert_eq!(tables[7].rows.len(), 27);
+    // The simulated phone turns TRIAD's heading; at rest only noise moves it.
+    let heading_spread = |row: usize| tables[8].rows[row][6].parse::<f64>().unwrap();
+    assert!(heading_spread(1) > 2.0 * heading_spread(0), "{} vs {}", heading_spread(1), heading_spread(0));
+}
+
+#[test]
+fn results_are_named_after_the_capture_and_preset() {
+    let mut workspace = sample();
+    let (name, csv) = workspace.results_csv().unwrap();
+    assert_eq!(name, "sim_motion_corrected_results.csv");
+    assert!(csv.starts_with("t_s,triad_qw"));
+    workspace.set_setting("preset", "report").unwrap();
+    let (name, csv) = workspace.results_csv().unwrap();
+    assert_eq!(name, "sim_motion_report_results.csv");
+    assert!(csv.starts_with("t_s,triad_theta_deg"));
+    assert!(Workspace::new().results_csv().is_err());
+}
