@@ -1,25 +1,73 @@
-//! The wasm build of the core, called through `src/web` in headless Chromium.
+//! Every export of `src/web`, from the wasm build, in headless Chromium.
 #![cfg(target_arch = "wasm32")]
 
 use attitude_lab::web::Session;
-use wasm_bindgen::JsCast;
+use wasm_bindgen::{JsCast, JsValue};
 use wasm_bindgen_test::*;
+use web_sys::{CanvasRenderingContext2d, HtmlCanvasElement};
 
 wasm_bindgen_test_configure!(run_in_browser);
 
 const LAB_LINES: &str = "-26,-18,278,308,-8,-139,-42,39,6,5\n-25,-9,281,308,-8,-139,-41,39,7,32\n-19,-6,275,308,-8,-139,-41,41,8,32\n";
 
-#[wasm_bindgen_test]
-fn the_sample_loads_four_captures_and_analyses_the_motion() {
+fn get(value: &JsValue, key: &str) -> JsValue {
+    js_sys::Reflect::get(value, &JsValue::from_str(key)).unwrap()
+}
+
+fn text(value: &JsValue, key: &str) -> String {
+    get(value, key).as_string().unwrap_or_default()
+}
+
+fn message(error: wasm_bindgen::JsError) -> String {
+    JsValue::from(error).dyn_into::<js_sys::Error>().unwrap().message().into()
+}
+
+fn sample() -> Session {
     let mut session = Session::new();
     assert_eq!(session.load_sample(1), 0);
+    session
+}
+
+fn canvas(width: u32, height: u32) -> HtmlCanvasElement {
+    let document = web_sys::window().unwrap().document().unwrap();
+    let canvas: HtmlCanvasElement = document.create_element("canvas").unwrap().dyn_into().unwrap();
+    canvas.set_width(width);
+    canvas.set_height(height);
+    canvas
+}
+
+/// RGBA pixels of the canvas.
+fn pixels(canvas: &HtmlCanvasElement) -> Vec<u8> {
+    let context: CanvasRenderingContext2d = canvas.get_context("2d").unwrap().unwrap().dyn_into().unwrap();
+    context.get_image_data(0.0, 0.0, canvas.width() as f64, canvas.height() as f64).unwrap().data().0
+}
+
+/// Pixels within `tolerance` of a colour (anti-aliasing blends line edges).
+fn count_near(pixels: &[u8], color: (u8, u8, u8), tolerance: i32) -> usize {
+    pixels
+        .chunks(4)
+        .filter(|p| {
+            (p[0] as i32 - color.0 as i32).abs() <= tolerance
+                && (p[1] as i32 - color.1 as i32).abs() <= tolerance
+                && (p[2] as i32 - color.2 as i32).abs() <= tolerance
+        })
+        .count()
+}
+
+#[wasm_bindgen_test]
+fn the_sample_loads_four_captures_with_roles() {
+    let session = sample();
     assert_eq!(session.capture_count(), 4);
-    let names: Vec<String> = (0..4).map(|i| session.capture_name(i).unwrap()).collect();
+    let captures = session.captures();
+    let names: Vec<String> = captures.iter().map(|c| text(&c, "name")).collect();
     assert_eq!(names, ["sim_rest.csv", "sim_phone.csv", "sim_clap.csv", "sim_motion.csv"]);
-    let summary = session.summary(3, Some(0)).unwrap();
-    assert!(summary.contains("Timing diagnostics") && summary.contains("sim_motion.csv"), "{summary}");
-    assert!(summary.contains("Table 4.1"), "{summary}");
-    assert!(summary.contains("The axis maps agree with the gyroscope"), "{summary}");
+    let roles: Vec<String> = captures.iter().map(|c| text(&c, "role")).collect();
+    assert_eq!(roles, ["rest", "interference", "interference", "motion"]);
+    assert_eq!(get(&captures.get(3), "analysed"), JsValue::TRUE);
+    assert_eq!(get(&captures.get(0), "calibration"), JsValue::TRUE);
+    assert_eq!(get(&captures.get(3), "rows").as_f64(), Some(1000.0));
+    assert_eq!(text(&captures.get(3), "timeColumn"), "interval");
+    assert_eq!(session.capture_name(0).unwrap(), "sim_rest.csv");
 }
 
 #[wasm_bindgen_test]
@@ -28,7 +76,7 @@ fn the_wasm_build_gives_the_same_summary_as_the_native_core() {
     session.load_sample(7);
     let lab = attitude_lab::simulate::simulate_lab(7, &Default::default());
     let native = attitude_lab::analysis::analyze(&lab[3].capture, Some(&lab[0].capture), &Default::default()).unwrap();
-    assert_eq!(session.summary(3, Some(0)).unwrap(), native.summary(&lab[3].capture, Some(&lab[0].capture)));
+    assert_eq!(session.summary().unwrap(), native.summary(&lab[3].capture, Some(&lab[0].capture)));
 }
 
 #[wasm_bindgen_test]
@@ -37,8 +85,105 @@ fn a_bad_file_is_refused_and_the_others_stay() {
     assert_eq!(session.add_capture("bench.csv", LAB_LINES.as_bytes()).ok(), Some(0));
     let bad = format!("{LAB_LINES}1,2,3,4,5,6,7,8,nine,33\n");
     let error = session.add_capture("broken.csv", bad.as_bytes()).err().expect("refused");
-    let message: String = wasm_bindgen::JsValue::from(error).dyn_into::<js_sys::Error>().unwrap().message().into();
-    assert_eq!(message, "broken.csv: line 4, column 9 (gz): expected a number, found `nine`");
+    assert_eq!(message(error), "broken.csv: line 4, column 9 (gz): expected a number, found `nine`");
     assert_eq!(session.capture_count(), 1);
-    assert!(session.summary(5, None).is_err());
+    assert!(session.select(5).is_err());
+    assert!(session.remove_capture(5).is_err());
+}
+
+#[wasm_bindgen_test]
+fn roles_selection_calibration_and_removal() {
+    let mut session = sample();
+    session.set_role(1, "rest").unwrap();
+    assert!(session.set_role(1, "sleeping").is_err());
+    session.set_calibration("1").unwrap();
+    assert_eq!(session.calibration_choice(), "1");
+    assert_eq!(get(&session.captures().get(1), "calibration"), JsValue::TRUE);
+    assert!(session.set_calibration("nine").is_err());
+    session.set_calibration("itself").unwrap();
+    assert!(session.summary().unwrap().contains("Offsets from sim_motion.csv"));
+    session.remove_capture(0).unwrap();
+    assert_eq!(session.capture_count(), 3);
+    assert_eq!(get(&session.captures().get(2), "analysed"), JsValue::TRUE);
+    session.select(0).unwrap();
+    assert_eq!(get(&session.captures().get(0), "analysed"), JsValue::TRUE);
+}
+
+#[wasm_bindgen_test]
+fn settings_are_read_and_refused_values_keep_the_old_ones() {
+    let mut session = sample();
+    let settings = session.settings();
+    assert_eq!(text(&settings, "preset"), "corrected");
+    assert_eq!(text(&settings, "accelerometerMap"), "(x, -y, -z)");
+    assert_eq!(get(&settings, "gyroscopeScale").as_f64(), Some(14.375));
+    assert_eq!(text(&settings, "euler"), "3-2-1");
+    let error = session.set_setting("magnetometer-map", "y,y,z").err().unwrap();
+    assert!(message(error).contains("axis map"));
+    assert_eq!(text(&session.settings(), "magnetometerMap"), "(-y, x, z)");
+    session.set_setting("preset", "report").unwrap();
+    assert_eq!(text(&session.settings(), "accelerometerMap"), "(x, -y, z)");
+    session.set_setting("show-quat", "false").unwrap();
+    assert_eq!(js_sys::Array::from(&get(&session.settings(), "shown")).length(), 3);
+}
+
+#[wasm_bindgen_test]
+fn tables_and_exports() {
+    let mut session = sample();
+    let tables = session.tables().unwrap();
+    let ids: Vec<String> = tables.iter().map(|t| text(&t, "id")).collect();
+    assert!(ids.contains(&"report-triad".to_string()) && ids.contains(&"metrics".to_string()), "{ids:?}");
+    let triad = tables.iter().find(|t| text(t, "id") == "report-triad").unwrap();
+    let rows = js_sys::Array::from(&get(&triad, "rows"));
+    assert_eq!(rows.length(), 3);
+    let first = js_sys::Array::from(&rows.get(0));
+    assert_eq!(first.get(0).as_string().unwrap(), "θ (theta)");
+    assert!(first.get(1).as_string().unwrap().parse::<f64>().is_ok());
+
+    let results = session.results_csv().unwrap();
+    assert_eq!(text(&results, "name"), "sim_motion_corrected_results.csv");
+    assert!(text(&results, "text").starts_with("t_s,triad_qw,"));
+    assert_eq!(text(&results, "text").lines().count(), 1001);
+    let capture = session.capture_csv(0).unwrap();
+    assert_eq!(capture.lines().count(), 1000);
+    assert!(capture.lines().next().unwrap().ends_with(",5"));
+    assert!(session.capture_csv(9).is_err());
+}
+
+#[wasm_bindgen_test]
+fn every_chart_draws_axes_and_data_on_a_canvas() {
+    let mut session = sample();
+    for preset in ["corrected", "report"] {
+        session.set_setting("preset", preset).unwrap();
+        let charts = session.charts();
+        assert!(charts.length() >= 6);
+        for chart in charts.iter() {
+            let key = text(&chart, "key");
+            let canvas = canvas(900, 540);
+            session.draw_chart(&key, canvas.clone(), 1.0).unwrap();
+            let pixels = pixels(&canvas);
+            let total = pixels.len() / 4;
+            let white = count_near(&pixels, (255, 255, 255), 0);
+            // Axes, tick labels and captions are black.
+            let black = count_near(&pixels, (0, 0, 0), 40);
+            assert!(black > 500, "{preset} {key}: {black} dark pixels");
+            // Data lines: each chart uses at least one of the axis or method colours.
+            let data: usize = [(214, 39, 40), (44, 160, 44), (31, 119, 180), (255, 127, 14), (40, 40, 40)]
+                .iter()
+                .map(|&c| count_near(&pixels, c, 30))
+                .sum();
+            assert!(data > 300, "{preset} {key}: {data} data pixels");
+            assert!(white < total, "{preset} {key}: blank");
+        }
+    }
+    let canvas = canvas(100, 100);
+    assert!(session.draw_chart("pie", canvas.clone(), 1.0).is_err());
+    assert!(session.draw_chart("sensors", canvas, 0.0).is_err());
+}
+
+#[wasm_bindgen_test]
+fn charts_without_captures_say_what_is_missing() {
+    let mut session = Session::new();
+    let error = session.draw_chart("method-triad", canvas(200, 100), 1.0).err().unwrap();
+    assert!(message(error).contains("no capture loaded"));
+    assert!(session.tables().is_err());
 }

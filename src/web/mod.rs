@@ -2,23 +2,30 @@
 //! check the arguments, call the core, turn errors into `JsError`.
 //!
 //! The page holds no analysis state: it hands bytes and settings to one
-//! [`Session`] and asks it for summaries, tables and charts.
+//! [`Session`] and asks it to draw chart N onto canvas M or for tables as
+//! plain data.
 
+mod convert;
+
+use plotters::prelude::IntoDrawingArea;
+use plotters_canvas::CanvasBackend;
 use wasm_bindgen::prelude::*;
+use web_sys::HtmlCanvasElement;
 
-use crate::analysis::{self, Settings};
-use crate::capture::{parse, Capture, ParseOptions};
+use crate::capture::{parse, to_lab_format, ParseOptions};
+use crate::plot::ChartStyle;
 use crate::simulate::{simulate_lab, SimulatorSettings};
+use crate::workspace::{CalibrationChoice, Chart, Role, Workspace};
+use convert::{array, object};
 
 fn js_error(error: crate::Error) -> JsError {
     JsError::new(&error.to_string())
 }
 
-/// The captures loaded in the page and the settings to analyse them with.
+/// The captures loaded in the page, their roles, the settings and the analysis.
 #[wasm_bindgen]
 pub struct Session {
-    captures: Vec<Capture>,
-    settings: Settings,
+    workspace: Workspace,
 }
 
 impl Default for Session {
@@ -36,7 +43,7 @@ impl Session {
     /// ```
     #[wasm_bindgen(constructor)]
     pub fn new() -> Session {
-        Session { captures: Vec::new(), settings: Settings::default() }
+        Session { workspace: Workspace::new() }
     }
 
     /// Adds the simulator's four lab captures (rest, phone, clap, motion) for
@@ -47,8 +54,10 @@ impl Session {
     /// ```
     #[wasm_bindgen(js_name = loadSample)]
     pub fn load_sample(&mut self, seed: u32) -> usize {
-        let first = self.captures.len();
-        self.captures.extend(simulate_lab(u64::from(seed), &SimulatorSettings::default()).into_iter().map(|s| s.capture));
+        let first = self.workspace.captures().len();
+        for simulated in simulate_lab(u64::from(seed), &SimulatorSettings::default()) {
+            self.workspace.add(simulated.capture);
+        }
         first
     }
 
@@ -62,8 +71,17 @@ impl Session {
     #[wasm_bindgen(js_name = addCapture)]
     pub fn add_capture(&mut self, name: &str, bytes: &[u8]) -> Result<usize, JsError> {
         let capture = parse(name, bytes, ParseOptions::default()).map_err(js_error)?;
-        self.captures.push(capture);
-        Ok(self.captures.len() - 1)
+        Ok(self.workspace.add(capture))
+    }
+
+    /// Removes capture `index`.
+    ///
+    /// ```js
+    /// session.removeCapture(2);
+    /// ```
+    #[wasm_bindgen(js_name = removeCapture)]
+    pub fn remove_capture(&mut self, index: usize) -> Result<(), JsError> {
+        self.workspace.remove(index).map_err(js_error)
     }
 
     /// Number of captures loaded.
@@ -73,7 +91,7 @@ impl Session {
     /// ```
     #[wasm_bindgen(getter, js_name = captureCount)]
     pub fn capture_count(&self) -> usize {
-        self.captures.len()
+        self.workspace.captures().len()
     }
 
     /// The name of capture `index`.
@@ -83,27 +101,200 @@ impl Session {
     /// ```
     #[wasm_bindgen(js_name = captureName)]
     pub fn capture_name(&self, index: usize) -> Result<String, JsError> {
-        Ok(self.capture(index)?.name.clone())
+        self.workspace.captures().get(index).map(|c| c.capture.name.clone()).ok_or_else(|| JsError::new(&format!("no capture {index}")))
     }
 
-    /// The text summary of capture `index` analysed by both presets, with
-    /// capture `calibration` as the rest capture when given.
+    /// Every capture as `{index, name, rows, durationS, rateHz, timeColumn,
+    /// role, analysed, calibration, gaps}`.
     ///
     /// ```js
-    /// pre.textContent = session.summary(3, 0);
+    /// for (const c of session.captures()) console.log(c.name, c.role);
     /// ```
-    pub fn summary(&self, index: usize, calibration: Option<usize>) -> Result<String, JsError> {
-        let capture = self.capture(index)?;
-        let calibration = calibration.map(|i| self.capture(i)).transpose()?;
-        let analysis = analysis::analyze(capture, calibration, &self.settings).map_err(js_error)?;
-        Ok(analysis.summary(capture, calibration))
+    pub fn captures(&self) -> js_sys::Array {
+        let calibration = self.workspace.calibration();
+        array(self.workspace.captures().iter().enumerate().map(|(index, loaded)| {
+            let capture = &loaded.capture;
+            let timing = capture.timing();
+            object(&[
+                ("index", index.into()),
+                ("name", capture.name.as_str().into()),
+                ("rows", capture.len().into()),
+                ("durationS", timing.duration_s.into()),
+                ("rateHz", timing.mean_rate_hz.into()),
+                ("timeColumn", capture.time_column.name().into()),
+                ("gaps", timing.gaps.len().into()),
+                ("role", loaded.role.key().into()),
+                ("analysed", (self.workspace.selected() == Some(index)).into()),
+                ("calibration", (calibration == Some(index)).into()),
+            ])
+        }))
     }
-}
 
-impl Session {
-    fn capture(&self, index: usize) -> Result<&Capture, JsError> {
-        self.captures
+    /// Sets the role of capture `index`: `rest`, `interference` or `motion`.
+    ///
+    /// ```js
+    /// session.setRole(1, 'interference');
+    /// ```
+    #[wasm_bindgen(js_name = setRole)]
+    pub fn set_role(&mut self, index: usize, role: &str) -> Result<(), JsError> {
+        let role: Role = role.parse().map_err(js_error)?;
+        self.workspace.set_role(index, role).map_err(js_error)
+    }
+
+    /// Chooses the analysed capture.
+    ///
+    /// ```js
+    /// session.select(3);
+    /// ```
+    pub fn select(&mut self, index: usize) -> Result<(), JsError> {
+        self.workspace.select(index).map_err(js_error)
+    }
+
+    /// Chooses the calibration capture: `auto` (the first rest capture),
+    /// `itself` (the analysed capture, as the report does) or an index.
+    ///
+    /// ```js
+    /// session.setCalibration('0');
+    /// ```
+    #[wasm_bindgen(js_name = setCalibration)]
+    pub fn set_calibration(&mut self, choice: &str) -> Result<(), JsError> {
+        let choice = match choice {
+            "auto" => CalibrationChoice::Auto,
+            "itself" => CalibrationChoice::Itself,
+            index => CalibrationChoice::Capture(
+                index.parse().map_err(|_| JsError::new(&format!("calibration: expected auto, itself or an index, found `{index}`")))?,
+            ),
+        };
+        self.workspace.set_calibration(choice).map_err(js_error)
+    }
+
+    /// The calibration choice: `auto`, `itself` or an index as text.
+    ///
+    /// ```js
+    /// select.value = session.calibrationChoice;
+    /// ```
+    #[wasm_bindgen(getter, js_name = calibrationChoice)]
+    pub fn calibration_choice(&self) -> String {
+        match self.workspace.calibration_choice() {
+            CalibrationChoice::Auto => "auto".to_string(),
+            CalibrationChoice::Itself => "itself".to_string(),
+            CalibrationChoice::Capture(index) => index.to_string(),
+        }
+    }
+
+    /// The settings as `{preset, accelerometerMap, magnetometerMap,
+    /// gyroscopeMap, accelerometerScale, magnetometerScale, gyroscopeScale,
+    /// euler, shown}` (maps of the current preset).
+    ///
+    /// ```js
+    /// const { preset, euler } = session.settings();
+    /// ```
+    pub fn settings(&self) -> JsValue {
+        let settings = self.workspace.settings();
+        let maps = match settings.preset {
+            crate::presets::Preset::Corrected => settings.corrected.maps,
+            crate::presets::Preset::Report => settings.report.maps,
+        };
+        let sensor = settings.corrected.sensor;
+        object(&[
+            ("preset", settings.preset.name().into()),
+            ("accelerometerMap", maps.accelerometer.to_string().into()),
+            ("magnetometerMap", maps.magnetometer.to_string().into()),
+            ("gyroscopeMap", maps.gyroscope.to_string().into()),
+            ("accelerometerScale", sensor.accelerometer_lsb_per_g.into()),
+            ("magnetometerScale", sensor.magnetometer_lsb_per_gauss.into()),
+            ("gyroscopeScale", sensor.gyroscope_lsb_per_deg_s.into()),
+            ("euler", settings.corrected.euler_sequence.name().into()),
+            ("shown", array(self.workspace.shown_methods().iter().map(|m| m.key().into())).into()),
+        ])
+    }
+
+    /// Sets one setting from a control's text (see the core's
+    /// `Workspace::set_setting` for the names); a refused value changes nothing.
+    ///
+    /// ```js
+    /// session.setSetting('euler', '1-2-3');
+    /// ```
+    #[wasm_bindgen(js_name = setSetting)]
+    pub fn set_setting(&mut self, name: &str, value: &str) -> Result<(), JsError> {
+        self.workspace.set_setting(name, value).map_err(js_error)
+    }
+
+    /// The charts of the current preset as `[{key, title}]`.
+    ///
+    /// ```js
+    /// for (const { key, title } of session.charts()) addCanvas(key, title);
+    /// ```
+    pub fn charts(&self) -> js_sys::Array {
+        array(self.workspace.charts().into_iter().map(|chart| object(&[("key", chart.key().into()), ("title", chart.title().into())])))
+    }
+
+    /// Draws chart `key` on `canvas`, at its pixel size; `scale` is the
+    /// page's `devicePixelRatio`, so text and lines keep their CSS size.
+    ///
+    /// ```js
+    /// session.drawChart('comparison', canvas, devicePixelRatio);
+    /// ```
+    #[wasm_bindgen(js_name = drawChart)]
+    pub fn draw_chart(&mut self, key: &str, canvas: HtmlCanvasElement, scale: f64) -> Result<(), JsError> {
+        let chart: Chart = key.parse().map_err(js_error)?;
+        if !(scale.is_finite() && scale > 0.0) {
+            return Err(JsError::new(&format!("drawChart: scale must be a positive number, found {scale}")));
+        }
+        let backend = CanvasBackend::with_canvas_object(canvas).ok_or_else(|| JsError::new("drawChart: the canvas has no 2D context"))?;
+        let area = backend.into_drawing_area();
+        self.workspace.draw(chart, &area, &ChartStyle { scale, ..ChartStyle::default() }).map_err(js_error)?;
+        area.present().map_err(|e| JsError::new(&e.to_string()))
+    }
+
+    /// Every table as `[{id, title, columns, rows, note}]`, cells as text.
+    ///
+    /// ```js
+    /// for (const table of session.tables()) render(table);
+    /// ```
+    pub fn tables(&mut self) -> Result<js_sys::Array, JsError> {
+        let tables = self.workspace.tables().map_err(js_error)?;
+        Ok(array(tables.iter().map(convert::table)))
+    }
+
+    /// The analysed capture's per-sample results for the current preset as
+    /// `{name, text}` (CSV, units in the header).
+    ///
+    /// ```js
+    /// const { name, text } = session.resultsCsv();
+    /// ```
+    #[wasm_bindgen(js_name = resultsCsv)]
+    pub fn results_csv(&mut self) -> Result<JsValue, JsError> {
+        let (name, text) = self.workspace.results_csv().map_err(js_error)?;
+        Ok(object(&[("name", name.into()), ("text", text.into())]))
+    }
+
+    /// Capture `index` in the lab's file format.
+    ///
+    /// ```js
+    /// const csv = session.captureCsv(0);
+    /// ```
+    #[wasm_bindgen(js_name = captureCsv)]
+    pub fn capture_csv(&self, index: usize) -> Result<String, JsError> {
+        self.workspace
+            .captures()
             .get(index)
-            .ok_or_else(|| JsError::new(&format!("no capture {index}: {} are loaded", self.captures.len())))
+            .map(|c| to_lab_format(&c.capture))
+            .ok_or_else(|| JsError::new(&format!("no capture {index}")))
+    }
+
+    /// The analysed capture's text summary (both presets), as the CLI prints it.
+    ///
+    /// ```js
+    /// pre.textContent = session.summary();
+    /// ```
+    pub fn summary(&mut self) -> Result<String, JsError> {
+        let selected = self.workspace.selected();
+        let calibration = self.workspace.calibration();
+        let captures = self.workspace.captures().to_vec();
+        let analysis = self.workspace.analysis().map_err(js_error)?;
+        let capture = selected.and_then(|i| captures.get(i)).map(|c| &c.capture).ok_or_else(|| JsError::new("no capture"))?;
+        let calibration = calibration.and_then(|i| captures.get(i)).map(|c| &c.capture);
+        Ok(analysis.summary(capture, calibration))
     }
 }
