@@ -1,0 +1,84 @@
+// The list of loaded captures: analyse, role, download, remove; and the
+// errors of files that did not load.
+
+const ROLES = ['rest', 'interference', 'motion'];
+
+function cell(row, ...children) {
+  const td = document.createElement('td');
+  td.append(...children);
+  row.append(td);
+  return td;
+}
+
+/**
+ * Renders `captures` (from `session.captures()`) into `tbody`. `actions`
+ * has `select(index)`, `setRole(index, role)`, `download(index)`, `remove(index)`.
+ * `analysisError`, when set, is shown under the analysed capture.
+ */
+export function renderCaptures(tbody, captures, actions, analysisError) {
+  tbody.replaceChildren();
+  for (const capture of captures) {
+    const row = document.createElement('tr');
+    row.dataset.index = capture.index;
+    if (capture.analysed) row.classList.add('analysed');
+
+    const radio = document.createElement('input');
+    radio.type = 'radio';
+    radio.name = 'analysed';
+    radio.checked = capture.analysed;
+    radio.setAttribute('aria-label', `analyse ${capture.name}`);
+    radio.addEventListener('change', () => actions.select(capture.index));
+    cell(row, radio);
+
+    const name = document.createElement('div');
+    name.className = 'name';
+    name.textContent = capture.name + (capture.calibration ? ' (calibration)' : '');
+    const meta = document.createElement('div');
+    meta.className = 'meta';
+    const gaps = capture.gaps > 0 ? `, ${capture.gaps} gaps` : '';
+    meta.textContent = `${capture.rows} rows · ${capture.rateHz.toFixed(1)} Hz · ${capture.durationS.toFixed(1)} s · ${capture.timeColumn}${gaps}`;
+    const info = cell(row, name, meta);
+    if (capture.analysed && analysisError) {
+      const error = document.createElement('div');
+      error.className = 'error';
+      error.textContent = analysisError;
+      info.append(error);
+    }
+
+    const role = document.createElement('select');
+    role.setAttribute('aria-label', `role of ${capture.name}`);
+    for (const value of ROLES) role.add(new Option(value, value, false, value === capture.role));
+    role.addEventListener('change', () => actions.setRole(capture.index, role.value));
+    cell(row, role);
+
+    const download = document.createElement('button');
+    download.type = 'button';
+    download.textContent = 'CSV';
+    download.title = `download ${capture.name} in the lab's format`;
+    download.setAttribute('aria-label', `download ${capture.name}`);
+    download.addEventListener('click', () => actions.download(capture.index));
+    const remove = document.createElement('button');
+    remove.type = 'button';
+    remove.textContent = '✕';
+    remove.title = `remove ${capture.name}`;
+    remove.setAttribute('aria-label', `remove ${capture.name}`);
+    remove.addEventListener('click', () => actions.remove(capture.index));
+    cell(row, download, remove).className = 'actions';
+
+    tbody.append(row);
+  }
+}
+
+/** Adds an error for a file that did not load, with a button to dismiss it. */
+export function showFileError(list, message) {
+  const item = document.createElement('li');
+  const text = document.createElement('span');
+  text.textContent = message;
+  const dismiss = document.createElement('button');
+  dismiss.type = 'button';
+  dismiss.textContent = '✕';
+  dismiss.setAttribute('aria-label', 'dismiss this error');
+  dismiss.addEventListener('click', () => item.remove());
+  item.append(text, dismiss);
+  list.append(item);
+}

@@ -1,0 +1,49 @@
+// Chart figures: one canvas per chart, sized for devicePixelRatio, drawn by
+// Rust, with a PNG button each.
+
+import { saveCanvas } from './download.js';
+
+const TALL = new Set(['sensors', 'comparison', 'interference']);
+
+/**
+ * Makes sure `container` holds one figure per chart in `charts`
+ * (`[{key, title}]`), in order; returns the canvases by key.
+ */
+export function layoutCharts(container, charts, fileStem) {
+  const wanted = charts.map((c) => c.key).join(',');
+  if (container.dataset.keys !== wanted) {
+    container.replaceChildren();
+    for (const { key, title } of charts) {
+      const figure = document.createElement('figure');
+      const caption = document.createElement('figcaption');
+      const heading = document.createElement('span');
+      heading.textContent = title;
+      const png = document.createElement('button');
+      png.type = 'button';
+      png.textContent = 'PNG';
+      png.setAttribute('aria-label', `download the ${title} chart as PNG`);
+      const canvas = document.createElement('canvas');
+      canvas.dataset.chart = key;
+      canvas.setAttribute('role', 'img');
+      canvas.setAttribute('aria-label', `${title} chart`);
+      if (TALL.has(key)) canvas.classList.add('tall');
+      png.addEventListener('click', () => saveCanvas(`${container.dataset.stem}_${key}.png`, canvas));
+      caption.append(heading, png);
+      figure.append(caption, canvas);
+      container.append(figure);
+    }
+    container.dataset.keys = wanted;
+  }
+  container.dataset.stem = fileStem;
+  return new Map([...container.querySelectorAll('canvas')].map((canvas) => [canvas.dataset.chart, canvas]));
+}
+
+/** Sizes `canvas` to its CSS box in device pixels and asks `draw` to fill it. */
+export function drawOnCanvas(canvas, draw) {
+  const ratio = window.devicePixelRatio || 1;
+  const width = Math.max(1, Math.round(canvas.clientWidth * ratio));
+  const height = Math.max(1, Math.round(canvas.clientHeight * ratio));
+  if (canvas.width !== width) canvas.width = width;
+  if (canvas.height !== height) canvas.height = height;
+  draw(canvas, ratio);
+}
