@@ -1,0 +1,273 @@
+// The page itself in Debian's Chromium, driven by playwright-core, served
+// over http on 127.0.0.1. Needs www/pkg (bash .ci/build-web) and the CLI
+// binary (cargo build); .ci/test runs both first.
+
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import { createServer } from 'node:http';
+import { execFileSync } from 'node:child_process';
+import { existsSync, mkdirSync, readFileSync, writeFileSync } from 'node:fs';
+import { extname, join, normalize, resolve } from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { chromium } from 'playwright-core';
+
+const root = resolve(fileURLToPath(new URL('../..', import.meta.url)));
+const www = join(root, 'www');
+const realData = resolve(root, '../shared/data/ufabc-lab4');
+const output = join(root, 'test-output');
+const cli = join(root, 'target/debug/attitude-lab');
+const TYPES = { '.html': 'text/html', '.js': 'text/javascript', '.css': 'text/css', '.wasm': 'application/wasm' };
+
+let server;
+let browser;
+let base;
+const requested = [];
+
+before(async () => {
+  assert.ok(existsSync(join(www, 'pkg/attitude_lab_bg.wasm')), 'www/pkg is missing: run bash .ci/build-web');
+  server = createServer((request, response) => {
+    const path = decodeURIComponent(new URL(request.url, 'http://x').pathname);
+    requested.push(path);
+    const file = normalize(join(www, path === '/' ? 'index.html' : path));
+    if (!file.startsWith(www) || !existsSync(file)) {
+      response.writeHead(404).end();
+      return;
+    }
+    response.writeHead(200, { 'content-type': TYPES[extname(file)] ?? 'application/octet-stream' });
+    response.end(readFileSync(file));
+  });
+  await new Promise((done) => server.listen(0, '127.0.0.1', done));
+  base = `http://127.0.0.1:${server.address().port}/`;
+  browser = await chromium.launch({
+    executablePath: '/usr/bin/chromium',
+    args: ['--no-sandbox', '--disable-gpu', '--disable-background-networking', '--disable-component-update', '--disable-sync', '--no-first-run'],
+  });
+  mkdirSync(output, { recursive: true });
+});
+
+after(async () => {
+  await browser?.close();
+  server?.close();
+});
+
+/** A page at 1280×800 with the sample analysed. */
+async function openPage() {
+  const page = await browser.newPage({ viewport: { width: 1280, height: 800 }, acceptDownloads: true });
+  const errors = [];
+  page.on('pageerror', (error) => errors.push(error.message));
+  page.on('console', (message) => { if (message.type() === 'error') errors.push(message.text()); });
+  await page.goto(base);
+  await page.waitForSelector('body[data-ready]');
+  return { page, errors };
+}
+
+/** Waits until a refresh after `previous` has finished. */
+async function waitForRefresh(page, previous) {
+  await page.waitForFunction((before) => Number(document.body.dataset.ready) > before, previous, { timeout: 120000 });
+}
+
+const readyCount = (page) => page.evaluate(() => Number(document.body.dataset.ready ?? 0));
+
+/** Non-white pixels of every chart canvas, by chart key. */
+function canvasInk(page) {
+  return page.evaluate(() => Object.fromEntries([...document.querySelectorAll('canvas[data-chart]')].map((canvas) => {
+    const { data } = canvas.getContext('2d').getImageData(0, 0, canvas.width, canvas.height);
+    let ink = 0;
+    for (let i = 0; i < data.length; i += 4) if (data[i] < 250 || data[i + 1] < 250 || data[i + 2] < 250) ink += 1;
+    return [canvas.dataset.chart, { ink, width: canvas.width, cssWidth: canvas.clientWidth }];
+  })));
+}
+
+/** A table's body cells by its id, as text. */
+function tableRows(page, id) {
+  return page.evaluate((tableId) => [...document.querySelectorAll(`table[data-table="${tableId}"] tbody tr`)]
+    .map((row) => [...row.cells].map((cell) => cell.textContent)), id);
+}
+
+/** Drops files (`[{name, text}]`) on the drop zone as a user's drag would. */
+async function dropFiles(page, files) {
+  const previous = await readyCount(page);
+  await page.evaluate((list) => {
+    const transfer = new DataTransfer();
+    for (const { name, text } of list) transfer.items.add(new File([text], name, { type: 'text/csv' }));
+    const zone = document.getElementById('drop-zone');
+    zone.dispatchEvent(new DragEvent('dragover', { dataTransfer: transfer, bubbles: true, cancelable: true }));
+    zone.dispatchEvent(new DragEvent('drop', { dataTransfer: transfer, bubbles: true, cancelable: true }));
+  }, files);
+  await waitForRefresh(page, previous);
+}
+
+async function assertEveryCanvasDrawn(page, label) {
+  const ink = await canvasInk(page);
+  assert.ok(Object.keys(ink).length >= 6, `${label}: ${Object.keys(ink)}`);
+  for (const [key, { ink: count, width, cssWidth }] of Object.entries(ink)) {
+    assert.ok(count > 2000, `${label}: chart ${key} is blank (${count} inked pixels)`);
+    assert.equal(width, Math.round(cssWidth * 1), `${label}: chart ${key} not sized to its box`);
+  }
+}
+
+test('the sample is analysed on first open, with every plot drawn and nothing fetched from elsewhere', async () => {
+  const { page, errors } = await openPage();
+  assert.match(await page.textContent('#status'), /Analysed sim_motion\.csv \(corrected preset\); 4 captures loaded/);
+  const names = await page.$$eval('#capture-list tbody .name', (cells) => cells.map((c) => c.textContent));
+  assert.deepEqual(names, ['sim_rest.csv (calibration)', 'sim_phone.csv', 'sim_clap.csv', 'sim_motion.csv']);
+  const roles = await page.$$eval('#capture-list tbody select', (selects) => selects.map((s) => s.value));
+  assert.deepEqual(roles, ['rest', 'interference', 'interference', 'motion']);
+  await assertEveryCanvasDrawn(page, 'sample');
+  const alignment = await page.textContent('table[data-table="alignment"] + .note');
+  assert.match(alignment, /The axis maps agree with the gyroscope/);
+  assert.equal((await tableRows(page, 'interference-summary')).length, 3);
+  assert.deepEqual(errors, []);
+  assert.ok(requested.every((path) => !path.startsWith('http')), 'only the page\'s own files are requested');
+  await page.close();
+});
+
+test('every control is reachable by keyboard', async () => {
+  const { page } = await openPage();
+  const reached = new Set();
+  for (let i = 0; i < 80; i += 1) {
+    await page.keyboard.press('Tab');
+    reached.add(await page.evaluate(() => document.activeElement?.id || document.activeElement?.name || document.activeElement?.getAttribute('aria-label')));
+  }
+  for (const control of ['choose-files', 'load-sample', 'preset', 'calibration', 'accelerometer-map', 'gyroscope-scale', 'euler', 'show-strapdown', 'export-results', 'export-summary']) {
+    assert.ok(reached.has(control), `${control} not reached; reached ${[...reached].join(', ')}`);
+  }
+  await page.close();
+});
+
+test('the real captures in both presets match the CLI, export their results, and the screenshot is saved', async (t) => {
+  if (!existsSync(realData)) {
+    t.skip(`${realData} is absent`);
+    return;
+  }
+  const { page, errors } = await openPage();
+  const files = ['data_parada.txt', 'data_cel.txt', 'data_palmas.txt', 'data_mov.txt']
+    .map((name) => ({ name, text: readFileSync(join(realData, name), 'utf8') }));
+  await dropFiles(page, files);
+
+  const roles = await page.$$eval('#capture-list tbody tr', (rows) => rows.map((r) => [r.querySelector('.name').textContent, r.querySelector('select').value]));
+  assert.deepEqual(roles.slice(4), [['data_parada.txt', 'rest'], ['data_cel.txt', 'interference'], ['data_palmas.txt', 'interference'], ['data_mov.txt', 'motion']]);
+  assert.match(await page.textContent('#status'), /Analysed data_mov\.txt/);
+
+  // data_parada.txt as calibration, by the settings control.
+  let previous = await readyCount(page);
+  await page.selectOption('select[name="calibration"]', { label: 'data_parada.txt' });
+  await waitForRefresh(page, previous);
+
+  const cliText = execFileSync(cli, ['analyze', join(realData, 'data_mov.txt'), '--calibration', join(realData, 'data_parada.txt')], { encoding: 'utf8' });
+  const cliRow = (label) => cliText.split('\n').find((line) => line.trim().startsWith(label))?.trim().split(/\s{2,}/);
+  for (const [id, label] of [['report-triad', 'θ (theta)'], ['report-quaternion', 'ψ (psi)']]) {
+    const rows = await tableRows(page, id);
+    const pageRow = rows.find((row) => row[0] === label);
+    // The CLI's Table 4.1 comes first in its output; 4.2 is its second such row.
+    const cliRows = cliText.split('\n').filter((line) => line.trim().startsWith(label)).map((line) => line.trim().split(/\s{2,}/));
+    const cliMatch = id === 'report-triad' ? cliRows[0] : cliRows[1];
+    assert.deepEqual(pageRow, cliMatch, `${id} ${label}`);
+  }
+  // METHOD.md's reference value, calibrated on data_parada.txt.
+  const triadTheta = (await tableRows(page, 'report-triad'))[0][1];
+  assert.ok(Math.abs(Number(triadTheta) - 2.38202) < 1e-4, triadTheta);
+  const configured = (await tableRows(page, 'alignment')).find((row) => row[0] === 'configured');
+  assert.deepEqual(configured, cliRow('configured'));
+  const metricsTriad = (await tableRows(page, 'metrics')).find((row) => row[0] === 'TRIAD');
+  assert.deepEqual(metricsTriad, cliRow('TRIAD'));
+  await assertEveryCanvasDrawn(page, 'real, corrected');
+
+  // The corrected results CSV.
+  let download = page.waitForEvent('download');
+  await page.click('#export-results');
+  let file = await download;
+  assert.equal(file.suggestedFilename(), 'data_mov_corrected_results.csv');
+  let csv = readFileSync(await file.path(), 'utf8').trim().split('\n');
+  assert.equal(csv.length, 1001);
+  assert.match(csv[0], /^t_s,triad_qw,triad_qx,triad_qy,triad_qz,triad_roll_deg,/);
+  writeFileSync(join(output, 'data_mov_corrected_results.csv'), csv.join('\n'));
+
+  await page.screenshot({ path: join(output, 'page-corrected.png'), fullPage: true });
+
+  // The report preset: its own charts, and its results as the CLI writes them.
+  previous = await readyCount(page);
+  await page.selectOption('select[name="preset"]', 'report');
+  await waitForRefresh(page, previous);
+  const keys = await page.$$eval('canvas[data-chart]', (canvases) => canvases.map((c) => c.dataset.chart));
+  assert.deepEqual(keys, ['sensors', 'report-triad', 'report-trapz', 'report-quat', 'comparison', 'interference']);
+  await assertEveryCanvasDrawn(page, 'real, report');
+  download = page.waitForEvent('download');
+  await page.click('#export-results');
+  file = await download;
+  csv = readFileSync(await file.path(), 'utf8');
+  const cliCsv = join(output, 'cli_report.csv');
+  execFileSync(cli, ['analyze', join(realData, 'data_mov.txt'), '--calibration', join(realData, 'data_parada.txt'), '--preset', 'report', '--out', cliCsv]);
+  // Same columns and rows; values equal to 1e-9 (wasm's libm and the
+  // system's may differ in the last bit of acos and cos).
+  const pageRows = csv.trim().split('\n');
+  const cliRows = readFileSync(cliCsv, 'utf8').trim().split('\n');
+  assert.equal(pageRows[0], cliRows[0]);
+  assert.equal(pageRows.length, cliRows.length);
+  for (let i = 1; i < pageRows.length; i += 1) {
+    const a = pageRows[i].split(',').map(Number);
+    const b = cliRows[i].split(',').map(Number);
+    a.forEach((value, k) => assert.ok(Math.abs(value - b[k]) <= 1e-9 * Math.max(1, Math.abs(b[k])), `row ${i}, column ${k}: ${value} vs ${b[k]}`));
+  }
+  await page.screenshot({ path: join(output, 'page-report.png'), fullPage: true });
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
+test('a bad file shows its error beside the captures, and the others stay loaded', async () => {
+  const { page, errors } = await openPage();
+  await dropFiles(page, [
+    { name: 'broken.csv', text: '1,2,3,4,5,6,7,8,9,33\n1,2,3,4,5,6,7,x8,9,33\n' },
+    { name: 'good.csv', text: '-26,-18,278,308,-8,-139,-42,39,6,5\n-25,-9,281,308,-8,-139,-41,39,7,32\n-19,-6,275,308,-8,-139,-41,41,8,32\n' },
+  ]);
+  const messages = await page.$$eval('#file-errors li span', (items) => items.map((i) => i.textContent));
+  assert.deepEqual(messages, ['broken.csv: line 2, column 8 (gy): expected a number, found `x8`']);
+  const names = await page.$$eval('#capture-list tbody .name', (cells) => cells.map((c) => c.textContent));
+  assert.equal(names.length, 5);
+  assert.ok(names.includes('good.csv'));
+  // A bad setting is refused with a message and the analysis stays.
+  await page.fill('input[name="accelerometer-map"]', 'x,x,z');
+  await page.press('input[name="accelerometer-map"]', 'Enter');
+  await page.locator('input[name="gyroscope-scale"]').focus();
+  await page.waitForFunction(() => document.getElementById('settings-error').textContent.includes('axis map'));
+  assert.match(await page.textContent('#status'), /Analysed/);
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
+test('a 100,000-row capture is analysed and drawn, and the page keeps answering', async () => {
+  const { page, errors } = await openPage();
+  // The simulated motion capture, downloaded from its row in the lab's format…
+  const download = page.waitForEvent('download');
+  await page.click('button[aria-label="download sim_motion.csv"]');
+  const file = await download;
+  assert.equal(file.suggestedFilename(), 'sim_motion.csv');
+  const lines = readFileSync(await file.path(), 'utf8').trim().split('\n');
+  assert.equal(lines.length, 1000);
+  assert.ok(lines.every((line) => /^(-?\d+,){9}\d+$/.test(line)), 'integer counts, ten columns');
+  // …repeated to 100 000 rows (the intervals keep time running on).
+  const big = Array.from({ length: 100000 }, (_, i) => lines[i % lines.length]).join('\n');
+  await page.evaluate(() => {
+    window.__longest = 0;
+    new PerformanceObserver((list) => {
+      for (const entry of list.getEntries()) window.__longest = Math.max(window.__longest, entry.duration);
+    }).observe({ type: 'longtask', buffered: false });
+  });
+  await dropFiles(page, [{ name: 'long_motion.csv', text: big }]);
+  assert.match(await page.textContent('#status'), /Analysed long_motion\.csv/);
+  const row = await page.$$eval('#capture-list tbody tr', (rows) => rows.map((r) => r.querySelector('.meta').textContent).at(-1));
+  assert.match(row, /^100000 rows/);
+  await assertEveryCanvasDrawn(page, '100k rows');
+  const longest = await page.evaluate(() => window.__longest);
+  console.log(`# longest main-thread task while analysing 100 000 rows: ${Math.round(longest)} ms`);
+  // Work is split into steps with the browser in between; none may freeze the page.
+  assert.ok(longest < 5000, `a single step blocked the page for ${longest} ms`);
+  const clicked = await page.evaluate(() => new Promise((done) => {
+    const box = document.querySelector('input[name="show-trapz"]');
+    box.addEventListener('click', () => done(true), { once: true });
+    box.click();
+  }));
+  assert.ok(clicked);
+  assert.deepEqual(errors, []);
+  await page.close();
+});
