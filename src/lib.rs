@@ -31,6 +31,7 @@ pub mod calibration;
 pub mod capture;
 pub mod compare;
 pub mod error;
+pub mod keyed;
 pub mod plot;
 pub mod presets;
 pub mod results;

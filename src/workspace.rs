@@ -13,6 +13,7 @@ use crate::analysis::{self, Analysis, Settings};
 use crate::attitude::EulerSequence;
 use crate::capture::Capture;
 use crate::error::{Error, Result};
+use crate::keyed::{parse_key, Keyed};
 use crate::plot::{self, ChartStyle, ReportMethod};
 use crate::presets::corrected::Method;
 use crate::presets::Preset;
@@ -30,17 +31,24 @@ pub enum Role {
     Motion,
 }
 
-impl Role {
-    /// Every role.
-    pub const ALL: [Role; 3] = [Role::Rest, Role::Interference, Role::Motion];
+impl Keyed for Role {
+    const ALL: &'static [Role] = &[Role::Rest, Role::Interference, Role::Motion];
+    const SETTING: &'static str = "role";
 
     /// `rest`, `interference` or `motion`.
-    pub fn key(self) -> &'static str {
+    fn key(self) -> &'static str {
         match self {
             Role::Rest => "rest",
             Role::Interference => "interference",
             Role::Motion => "motion",
         }
+    }
+}
+
+impl Role {
+    /// `rest`, `interference` or `motion` (see [`Keyed::key`]).
+    pub fn key(self) -> &'static str {
+        Keyed::key(self)
     }
 }
 
@@ -53,10 +61,7 @@ impl fmt::Display for Role {
 impl FromStr for Role {
     type Err = Error;
     fn from_str(text: &str) -> Result<Self> {
-        Role::ALL
-            .into_iter()
-            .find(|r| r.key().eq_ignore_ascii_case(text.trim()))
-            .ok_or_else(|| Error::setting("role", format!("expected rest, interference or motion; found `{text}`")))
+        parse_key(text)
     }
 }
 

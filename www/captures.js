@@ -1,6 +1,8 @@
 // The list of loaded captures: analyse, role, download, remove; and the
 // errors of files that did not load.
 
+import { button } from './dom.js';
+
 const ROLES = ['rest', 'interference', 'motion'];
 
 function cell(row, ...children) {
@@ -51,18 +53,8 @@ export function renderCaptures(tbody, captures, actions, analysisError) {
     role.addEventListener('change', () => actions.setRole(capture.index, role.value));
     cell(row, role);
 
-    const download = document.createElement('button');
-    download.type = 'button';
-    download.textContent = 'CSV';
-    download.title = `download ${capture.name} in the lab's format`;
-    download.setAttribute('aria-label', `download ${capture.name}`);
-    download.addEventListener('click', () => actions.download(capture.index));
-    const remove = document.createElement('button');
-    remove.type = 'button';
-    remove.textContent = '✕';
-    remove.title = `remove ${capture.name}`;
-    remove.setAttribute('aria-label', `remove ${capture.name}`);
-    remove.addEventListener('click', () => actions.remove(capture.index));
+    const download = button('CSV', `download ${capture.name}`, () => actions.download(capture.index));
+    const remove = button('✕', `remove ${capture.name}`, () => actions.remove(capture.index));
     cell(row, download, remove).className = 'actions';
 
     tbody.append(row);
@@ -74,11 +66,6 @@ export function showFileError(list, message) {
   const item = document.createElement('li');
   const text = document.createElement('span');
   text.textContent = message;
-  const dismiss = document.createElement('button');
-  dismiss.type = 'button';
-  dismiss.textContent = '✕';
-  dismiss.setAttribute('aria-label', 'dismiss this error');
-  dismiss.addEventListener('click', () => item.remove());
-  item.append(text, dismiss);
+  item.append(text, button('✕', 'dismiss this error', () => item.remove()));
   list.append(item);
 }

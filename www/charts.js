@@ -1,6 +1,7 @@
 // Chart figures: one canvas per chart, sized for devicePixelRatio, drawn by
 // Rust, with a PNG button each.
 
+import { button } from './dom.js';
 import { saveCanvas } from './download.js';
 
 const TALL = new Set(['sensors', 'comparison', 'interference']);
@@ -18,16 +19,12 @@ export function layoutCharts(container, charts, fileStem) {
       const caption = document.createElement('figcaption');
       const heading = document.createElement('span');
       heading.textContent = title;
-      const png = document.createElement('button');
-      png.type = 'button';
-      png.textContent = 'PNG';
-      png.setAttribute('aria-label', `download the ${title} chart as PNG`);
       const canvas = document.createElement('canvas');
       canvas.dataset.chart = key;
       canvas.setAttribute('role', 'img');
       canvas.setAttribute('aria-label', `${title} chart`);
       if (TALL.has(key)) canvas.classList.add('tall');
-      png.addEventListener('click', () => saveCanvas(`${container.dataset.stem}_${key}.png`, canvas));
+      const png = button('PNG', `download the ${title} chart as PNG`, () => saveCanvas(`${container.dataset.stem}_${key}.png`, canvas));
       caption.append(heading, png);
       figure.append(caption, canvas);
       container.append(figure);

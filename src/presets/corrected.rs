@@ -15,6 +15,7 @@ use crate::calibration::{fit_sphere, mean_over, rest_windows, RestDetection, Sph
 use crate::capture::Capture;
 use crate::compare::{compare_attitudes, AttitudeComparison};
 use crate::error::{Error, Result};
+use crate::keyed::{parse_key, Keyed};
 use crate::sensor::{AxisMaps, BodySeries, SensorModel};
 
 /// Settings of the corrected preset.
@@ -75,18 +76,28 @@ pub enum Method {
     Strapdown,
 }
 
-impl Method {
-    /// Every method, in the order results list them.
-    pub const ALL: [Method; 4] = [Method::Triad, Method::Trapezoid, Method::Quaternion, Method::Strapdown];
+impl Keyed for Method {
+    const ALL: &'static [Method] = &Method::ALL;
+    const SETTING: &'static str = "method";
 
     /// The column prefix in result files: `triad`, `trapz`, `quat`, `strapdown`.
-    pub fn key(self) -> &'static str {
+    fn key(self) -> &'static str {
         match self {
             Method::Triad => "triad",
             Method::Trapezoid => "trapz",
             Method::Quaternion => "quat",
             Method::Strapdown => "strapdown",
         }
+    }
+}
+
+impl Method {
+    /// Every method, in the order results list them.
+    pub const ALL: [Method; 4] = [Method::Triad, Method::Trapezoid, Method::Quaternion, Method::Strapdown];
+
+    /// The column prefix in result files (see [`Keyed::key`]).
+    pub fn key(self) -> &'static str {
+        Keyed::key(self)
     }
 
     /// A short name for tables and legends.
@@ -109,10 +120,7 @@ impl fmt::Display for Method {
 impl FromStr for Method {
     type Err = Error;
     fn from_str(text: &str) -> Result<Self> {
-        Method::ALL
-            .into_iter()
-            .find(|m| m.key().eq_ignore_ascii_case(text.trim()))
-            .ok_or_else(|| Error::setting("method", format!("expected one of triad, trapz, quat, strapdown; found `{text}`")))
+        parse_key(text)
     }
 }
 

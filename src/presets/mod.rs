@@ -7,6 +7,7 @@ use std::fmt;
 use std::str::FromStr;
 
 use crate::error::{Error, Result};
+use crate::keyed::{parse_key, Keyed};
 
 /// Which pipeline to run.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -18,13 +19,23 @@ pub enum Preset {
     Report,
 }
 
-impl Preset {
+impl Keyed for Preset {
+    const ALL: &'static [Preset] = &[Preset::Corrected, Preset::Report];
+    const SETTING: &'static str = "preset";
+
     /// `corrected` or `report`.
-    pub fn name(self) -> &'static str {
+    fn key(self) -> &'static str {
         match self {
             Preset::Corrected => "corrected",
             Preset::Report => "report",
         }
+    }
+}
+
+impl Preset {
+    /// `corrected` or `report` (see [`Keyed::key`]).
+    pub fn name(self) -> &'static str {
+        self.key()
     }
 }
 
@@ -37,10 +48,6 @@ impl fmt::Display for Preset {
 impl FromStr for Preset {
     type Err = Error;
     fn from_str(text: &str) -> Result<Self> {
-        match text.trim().to_ascii_lowercase().as_str() {
-            "corrected" => Ok(Preset::Corrected),
-            "report" => Ok(Preset::Report),
-            other => Err(Error::setting("preset", format!("expected `corrected` or `report`, found `{other}`"))),
-        }
+        parse_key(text)
     }
 }

@@ -10,6 +10,7 @@ use rand::Rng;
 
 use super::MagneticField;
 use crate::error::{Error, Result};
+use crate::keyed::{parse_key, Keyed};
 
 /// The lab's four captures.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -24,18 +25,28 @@ pub enum Scenario {
     Motion,
 }
 
-impl Scenario {
-    /// All four, in the lab's order.
-    pub const ALL: [Scenario; 4] = [Scenario::Rest, Scenario::Phone, Scenario::Clap, Scenario::Motion];
+impl Keyed for Scenario {
+    const ALL: &'static [Scenario] = &Scenario::ALL;
+    const SETTING: &'static str = "scenario";
 
     /// `rest`, `phone`, `clap` or `motion`.
-    pub fn key(self) -> &'static str {
+    fn key(self) -> &'static str {
         match self {
             Scenario::Rest => "rest",
             Scenario::Phone => "phone",
             Scenario::Clap => "clap",
             Scenario::Motion => "motion",
         }
+    }
+}
+
+impl Scenario {
+    /// All four, in the lab's order.
+    pub const ALL: [Scenario; 4] = [Scenario::Rest, Scenario::Phone, Scenario::Clap, Scenario::Motion];
+
+    /// `rest`, `phone`, `clap` or `motion` (see [`Keyed::key`]).
+    pub fn key(self) -> &'static str {
+        Keyed::key(self)
     }
 
     /// The capture's file name, `sim_<key>.csv`.
@@ -58,10 +69,7 @@ impl fmt::Display for Scenario {
 impl FromStr for Scenario {
     type Err = Error;
     fn from_str(text: &str) -> Result<Self> {
-        Scenario::ALL
-            .into_iter()
-            .find(|s| s.key().eq_ignore_ascii_case(text.trim()))
-            .ok_or_else(|| Error::setting("scenario", format!("expected rest, phone, clap or motion; found `{text}`")))
+        parse_key(text)
     }
 }
 

@@ -117,6 +117,20 @@ test('the sample is analysed on first open, with every plot drawn and nothing fe
   const alignment = await page.textContent('table[data-table="alignment"] + .note');
   assert.match(alignment, /The axis maps agree with the gyroscope/);
   assert.equal((await tableRows(page, 'interference-summary')).length, 3);
+
+  // Each chart exports as a PNG; the summary as text.
+  let download = page.waitForEvent('download');
+  await page.click('button[aria-label="download the Comparison chart as PNG"]');
+  let file = await download;
+  assert.equal(file.suggestedFilename(), 'sim_motion_comparison.png');
+  const png = readFileSync(await file.path());
+  assert.deepEqual([...png.subarray(1, 4)], [0x50, 0x4e, 0x47], 'a PNG file');
+  assert.ok(png.length > 10000, `${png.length} bytes`);
+  download = page.waitForEvent('download');
+  await page.click('#export-summary');
+  file = await download;
+  assert.equal(file.suggestedFilename(), 'sim_motion_summary.txt');
+  assert.match(readFileSync(await file.path(), 'utf8'), /Table 4\.1 {2}TRIAD vs trapezoid/);
   assert.deepEqual(errors, []);
   assert.ok(requested.every((path) => !path.startsWith('http')), 'only the page\'s own files are requested');
   await page.close();
