@@ -36,6 +36,7 @@ pub mod plot;
 pub mod presets;
 pub mod results;
 pub mod sensor;
+pub mod serial;
 pub mod simulate;
 pub mod stats;
 pub mod summary;

@@ -4,7 +4,7 @@
 //! them, the time of each sample in seconds, and where each sample came from
 //! in the file, so that later errors can still name a line.
 
-mod parse;
+pub(crate) mod parse;
 mod time;
 mod write;
 

@@ -195,7 +195,7 @@ fn is_header(record: &csv::ByteRecord, decimal_comma: bool) -> bool {
     record.iter().all(|field| parse_number(field, decimal_comma).is_err())
 }
 
-fn parse_number(field: &[u8], decimal_comma: bool) -> std::result::Result<f64, String> {
+pub(crate) fn parse_number(field: &[u8], decimal_comma: bool) -> std::result::Result<f64, String> {
     let text = std::str::from_utf8(field).map_err(|_| "expected a number, found bytes that are not UTF-8 text".to_string())?;
     if text.is_empty() {
         return Err("expected a number, found an empty field".to_string());
