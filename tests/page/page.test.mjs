@@ -239,11 +239,13 @@ test('a bad file shows its error beside the captures, and the others stay loaded
   const names = await page.$$eval('#capture-list tbody .name', (cells) => cells.map((c) => c.textContent));
   assert.equal(names.length, 5);
   assert.ok(names.includes('good.csv'));
-  // A bad setting is refused with a message and the analysis stays.
+  // A bad setting is refused with a message; the old value and the analysis stay.
+  const previous = await readyCount(page);
   await page.fill('input[name="accelerometer-map"]', 'x,x,z');
-  await page.press('input[name="accelerometer-map"]', 'Enter');
   await page.locator('input[name="gyroscope-scale"]').focus();
-  await page.waitForFunction(() => document.getElementById('settings-error').textContent.includes('axis map'));
+  await waitForRefresh(page, previous);
+  assert.match(await page.textContent('#settings-error'), /axis map/);
+  assert.equal(await page.inputValue('input[name="accelerometer-map"]'), '(x, -y, -z)');
   assert.match(await page.textContent('#status'), /Analysed/);
   assert.deepEqual(errors, []);
   await page.close();
