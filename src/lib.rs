@@ -32,6 +32,7 @@ pub mod capture;
 pub mod compare;
 pub mod error;
 pub mod keyed;
+pub mod live;
 pub mod plot;
 pub mod presets;
 pub mod results;

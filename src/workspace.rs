@@ -9,6 +9,7 @@ use plotters::coord::Shift;
 use plotters::prelude::{DrawingArea, DrawingBackend};
 
 use crate::alignment::MIN_PEAK_RATE_DEG_S;
+use crate::live::{LiveSettings, LiveStream};
 use crate::analysis::{self, Analysis, Settings};
 use crate::attitude::EulerSequence;
 use crate::capture::Capture;
@@ -191,6 +192,9 @@ pub struct Workspace {
     selected: Option<usize>,
     hidden_methods: Vec<Method>,
     cached: Option<Analysis>,
+    live: Option<LiveStream>,
+    live_role: Option<Role>,
+    recordings: usize,
 }
 
 impl Workspace {
@@ -436,5 +440,64 @@ impl Workspace {
         let stem = name.rsplit_once('.').map_or(name.as_str(), |(stem, _)| stem).to_string();
         let preset = self.settings.preset;
         Ok((format!("{stem}_{preset}_results.csv"), self.analysis()?.results_csv()))
+    }
+
+    /// Starts a new live stream (after connecting), with the current sensor
+    /// model and corrected axis maps.
+    pub fn live_start(&mut self) {
+        let settings = LiveSettings { sensor: self.settings.corrected.sensor, maps: self.settings.corrected.maps, ..LiveSettings::default() };
+        self.live = Some(LiveStream::new(settings));
+        self.live_role = None;
+    }
+
+    /// The live stream, if one was started.
+    pub fn live(&self) -> Option<&LiveStream> {
+        self.live.as_ref()
+    }
+
+    fn live_mut(&mut self) -> Result<&mut LiveStream> {
+        self.live.as_mut().ok_or_else(|| Error::Analysis("no board connected".to_string()))
+    }
+
+    /// Feeds bytes from the board received at `now_ms`; returns the index of
+    /// a recording that reached its target and was added to the captures.
+    pub fn live_feed(&mut self, chunk: &[u8], now_ms: f64) -> Result<Option<usize>> {
+        match self.live_mut()?.feed(chunk, now_ms) {
+            Some(lines) => self.add_recording(&lines).map(Some),
+            None => Ok(None),
+        }
+    }
+
+    /// Starts recording `target` samples (`None`: until stopped) as a capture of `role`.
+    pub fn live_record(&mut self, target: Option<usize>, role: Role) -> Result<()> {
+        self.live_mut()?.start_recording(target);
+        self.live_role = Some(role);
+        Ok(())
+    }
+
+    /// Stops recording; adds what was recorded (if anything) and returns its index.
+    pub fn live_stop_recording(&mut self) -> Result<Option<usize>> {
+        match self.live_mut()?.stop_recording() {
+            Some(lines) if !lines.is_empty() => self.add_recording(&lines).map(Some),
+            _ => Ok(None),
+        }
+    }
+
+    /// The board went away or was disconnected: keeps what was recorded.
+    pub fn live_disconnect(&mut self) -> Result<Option<usize>> {
+        if self.live.is_none() {
+            return Ok(None);
+        }
+        self.live_stop_recording()
+    }
+
+    fn add_recording(&mut self, lines: &[String]) -> Result<usize> {
+        let role = self.live_role.unwrap_or(Role::Motion);
+        self.recordings += 1;
+        let name = format!("live_{}_{}.csv", role.key(), self.recordings);
+        let capture = self.live_mut()?.to_capture(&name, lines)?;
+        let index = self.add(capture);
+        self.set_role(index, role)?;
+        Ok(index)
     }
 }

@@ -5,6 +5,7 @@ import { renderCaptures, showFileError } from './captures.js';
 import { drawOnCanvas, layoutCharts } from './charts.js';
 import { saveText } from './download.js';
 import { setupFileDrop } from './files.js';
+import { setupLive } from './live.js';
 import { renderSettings, watchSettings } from './settings.js';
 import { renderTables } from './tables.js';
 
@@ -130,6 +131,25 @@ function wire() {
     } catch (error) {
       setStatus(errorText(error), 'error');
     }
+  });
+  setupLive({
+    session,
+    elements: {
+      connect: $('connect'),
+      disconnect: $('disconnect'),
+      baud: $('baud'),
+      support: $('serial-support'),
+      message: $('live-message'),
+      counters: $('live-counters'),
+      recordCount: $('record-count'),
+      recordRole: $('record-role'),
+      recordStart: $('record-start'),
+      recordStop: $('record-stop'),
+      section: $('live-section'),
+      sensorsCanvas: $('live-sensors'),
+      attitudeCanvas: $('live-attitude'),
+    },
+    onCapture: () => refresh(),
   });
   let resizeTimer;
   window.addEventListener('resize', () => {

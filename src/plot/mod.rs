@@ -7,11 +7,13 @@
 
 mod comparison;
 mod interference;
+mod live;
 mod methods;
 mod sensors;
 
 pub use comparison::{draw_comparison, draw_report_comparison};
 pub use interference::draw_interference;
+pub use live::{draw_live_attitude, draw_live_sensors};
 pub use methods::{draw_method, draw_report_method, ReportMethod};
 pub use sensors::draw_sensors;
 

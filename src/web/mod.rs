@@ -22,6 +22,19 @@ fn js_error(error: crate::Error) -> JsError {
     JsError::new(&error.to_string())
 }
 
+type Area = plotters::prelude::DrawingArea<CanvasBackend, plotters::coord::Shift>;
+
+/// Draws on `canvas` at `scale` device pixels per CSS pixel.
+fn draw_on(canvas: HtmlCanvasElement, scale: f64, draw: impl FnOnce(&Area, &ChartStyle) -> crate::Result<()>) -> Result<(), JsError> {
+    if !(scale.is_finite() && scale > 0.0) {
+        return Err(JsError::new(&format!("scale must be a positive number, found {scale}")));
+    }
+    let backend = CanvasBackend::with_canvas_object(canvas).ok_or_else(|| JsError::new("the canvas has no 2D context"))?;
+    let area = backend.into_drawing_area();
+    draw(&area, &ChartStyle { scale, ..ChartStyle::default() }).map_err(js_error)?;
+    area.present().map_err(|e| JsError::new(&e.to_string()))
+}
+
 /// The captures loaded in the page, their roles, the settings and the analysis.
 #[wasm_bindgen]
 pub struct Session {
@@ -238,13 +251,8 @@ impl Session {
     #[wasm_bindgen(js_name = drawChart)]
     pub fn draw_chart(&mut self, key: &str, canvas: HtmlCanvasElement, scale: f64) -> Result<(), JsError> {
         let chart: Chart = key.parse().map_err(js_error)?;
-        if !(scale.is_finite() && scale > 0.0) {
-            return Err(JsError::new(&format!("drawChart: scale must be a positive number, found {scale}")));
-        }
-        let backend = CanvasBackend::with_canvas_object(canvas).ok_or_else(|| JsError::new("drawChart: the canvas has no 2D context"))?;
-        let area = backend.into_drawing_area();
-        self.workspace.draw(chart, &area, &ChartStyle { scale, ..ChartStyle::default() }).map_err(js_error)?;
-        area.present().map_err(|e| JsError::new(&e.to_string()))
+        let workspace = &mut self.workspace;
+        draw_on(canvas, scale, |area, style| workspace.draw(chart, area, style))
     }
 
     /// Every table as `[{id, title, columns, rows, note}]`, cells as text.
@@ -281,6 +289,105 @@ impl Session {
             .get(index)
             .map(|c| to_lab_format(&c.capture))
             .ok_or_else(|| JsError::new(&format!("no capture {index}")))
+    }
+
+    /// Starts a live stream (call after the port opened); resets counters and plots.
+    ///
+    /// ```js
+    /// session.liveStart();
+    /// ```
+    #[wasm_bindgen(js_name = liveStart)]
+    pub fn live_start(&mut self) {
+        self.workspace.live_start();
+    }
+
+    /// Feeds bytes read from the port at `nowMs` (`performance.now()`);
+    /// returns the index of a recording that finished and was added, or
+    /// `undefined`. Bad lines are counted, never thrown.
+    ///
+    /// ```js
+    /// const added = session.liveFeed(value, performance.now());
+    /// ```
+    #[wasm_bindgen(js_name = liveFeed)]
+    pub fn live_feed(&mut self, bytes: &[u8], now_ms: f64) -> Result<Option<usize>, JsError> {
+        self.workspace.live_feed(bytes, now_ms).map_err(js_error)
+    }
+
+    /// The live counters: `{bytes, lines, samples, comments, invalid,
+    /// overlong, linesPerSecond, sampleRateHz, header, recorded,
+    /// recordTarget, settled, lastInvalid}`, or `null` before a stream.
+    ///
+    /// ```js
+    /// const { linesPerSecond, invalid } = session.liveStatus();
+    /// ```
+    #[wasm_bindgen(js_name = liveStatus)]
+    pub fn live_status(&self) -> JsValue {
+        let Some(live) = self.workspace.live() else { return JsValue::NULL };
+        let status = live.status();
+        let optional = |value: Option<usize>| value.map_or(JsValue::NULL, |v| JsValue::from(v as f64));
+        object(&[
+            ("bytes", (status.counts.bytes as f64).into()),
+            ("lines", (status.counts.lines as f64).into()),
+            ("samples", (status.counts.samples as f64).into()),
+            ("comments", (status.counts.comments as f64).into()),
+            ("invalid", (status.counts.invalid as f64).into()),
+            ("overlong", (status.counts.overlong as f64).into()),
+            ("linesPerSecond", status.lines_per_second.into()),
+            ("sampleRateHz", status.sample_rate_hz.into()),
+            ("header", status.header.map_or(JsValue::NULL, |h| JsValue::from_str(&h))),
+            ("recorded", optional(status.recorded)),
+            ("recordTarget", optional(status.record_target)),
+            ("settled", status.settled.into()),
+            ("lastInvalid", status.last_invalid.map_or(JsValue::NULL, |h| JsValue::from_str(&h))),
+        ])
+    }
+
+    /// Starts recording `count` samples (0: until `liveStopRecording`) as a
+    /// capture of `role`.
+    ///
+    /// ```js
+    /// session.liveRecord(1000, 'motion');
+    /// ```
+    #[wasm_bindgen(js_name = liveRecord)]
+    pub fn live_record(&mut self, count: usize, role: &str) -> Result<(), JsError> {
+        let role: Role = role.parse().map_err(js_error)?;
+        self.workspace.live_record(Some(count).filter(|&c| c > 0), role).map_err(js_error)
+    }
+
+    /// Stops recording; returns the index of the capture added, if any samples came.
+    ///
+    /// ```js
+    /// const index = session.liveStopRecording();
+    /// ```
+    #[wasm_bindgen(js_name = liveStopRecording)]
+    pub fn live_stop_recording(&mut self) -> Result<Option<usize>, JsError> {
+        self.workspace.live_stop_recording().map_err(js_error)
+    }
+
+    /// The board went away: keeps what was recorded; returns its index.
+    ///
+    /// ```js
+    /// const kept = session.liveDisconnect();
+    /// ```
+    #[wasm_bindgen(js_name = liveDisconnect)]
+    pub fn live_disconnect(&mut self) -> Result<Option<usize>, JsError> {
+        self.workspace.live_disconnect().map_err(js_error)
+    }
+
+    /// Draws a live chart, `live-sensors` or `live-attitude`, on `canvas`.
+    ///
+    /// ```js
+    /// session.liveDraw('live-attitude', canvas, devicePixelRatio);
+    /// ```
+    #[wasm_bindgen(js_name = liveDraw)]
+    pub fn live_draw(&self, key: &str, canvas: HtmlCanvasElement, scale: f64) -> Result<(), JsError> {
+        let live = self.workspace.live().ok_or_else(|| JsError::new("no board connected"))?;
+        let draw: fn(&Area, &crate::live::LiveStream, &ChartStyle) -> crate::Result<()> = match key {
+            "live-sensors" => crate::plot::draw_live_sensors,
+            "live-attitude" => crate::plot::draw_live_attitude,
+            other => return Err(JsError::new(&format!("no live chart `{other}`"))),
+        };
+        draw_on(canvas, scale, |area, style| draw(area, live, style))
     }
 
     /// The analysed capture's text summary (both presets), as the CLI prints it.

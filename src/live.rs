@@ -1,0 +1,312 @@
+//! A live stream from the board: framing, a rolling window for the live
+//! plots, the live attitude (corrected preset: TRIAD and strapdown), and
+//! recording captures. Pure: the page feeds it bytes and the time.
+
+use std::collections::VecDeque;
+
+use nalgebra::{Unit, UnitQuaternion, Vector3};
+
+use crate::attitude::triad;
+use crate::capture::{parse, Capture, ParseOptions, RawSample};
+use crate::error::Result;
+use crate::sensor::{AxisMaps, SensorModel};
+use crate::serial::{Frame, FrameCounts, FramerSettings, LineFramer};
+
+/// Settings of a live stream.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LiveSettings {
+    /// Length of the rolling window the live plots show, in s. Default 10.
+    pub window_s: f64,
+    /// Samples after connecting (the board held still) averaged for the
+    /// reference vectors and the gyroscope bias. Default 30 (1 s at 30 Hz).
+    pub settle_samples: usize,
+    /// Scale factors. Default [`SensorModel::default`].
+    pub sensor: SensorModel,
+    /// Axis maps. Default [`AxisMaps::default`] (the corrected ones).
+    pub maps: AxisMaps,
+    /// Line framing limits. Default [`FramerSettings::default`].
+    pub framer: FramerSettings,
+}
+
+impl Default for LiveSettings {
+    fn default() -> Self {
+        LiveSettings {
+            window_s: 10.0,
+            settle_samples: 30,
+            sensor: SensorModel::default(),
+            maps: AxisMaps::default(),
+            framer: FramerSettings::default(),
+        }
+    }
+}
+
+/// One sample in the rolling window.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LivePoint {
+    /// Time since the stream started, in s (running sum of `dt`).
+    pub time_s: f64,
+    /// The raw counts.
+    pub raw: RawSample,
+    /// TRIAD attitude, once settled (and when the vectors are not parallel).
+    pub triad: Option<UnitQuaternion<f64>>,
+    /// Strapdown attitude, once settled.
+    pub strapdown: Option<UnitQuaternion<f64>>,
+}
+
+/// The reference frame and bias measured while settling.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Reference {
+    up: Unit<Vector3<f64>>,
+    field: Unit<Vector3<f64>>,
+    gyroscope_bias: Vector3<f64>,
+}
+
+/// A recording in progress: the sample lines as received.
+#[derive(Debug, Clone, PartialEq)]
+struct Recording {
+    target: Option<usize>,
+    lines: Vec<String>,
+}
+
+/// What the page shows about the stream.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LiveStatus {
+    /// Framing counts.
+    pub counts: FrameCounts,
+    /// Lines received per second over the last second of arrival time.
+    pub lines_per_second: f64,
+    /// Sample rate from the last samples' `dt`, in Hz.
+    pub sample_rate_hz: f64,
+    /// The stream's `# attitude-lab stream …` header, when one came.
+    pub header: Option<String>,
+    /// Samples recorded so far, when recording.
+    pub recorded: Option<usize>,
+    /// The recording's target (`None`: until stopped).
+    pub record_target: Option<usize>,
+    /// Whether the live attitude has its reference yet.
+    pub settled: bool,
+    /// Why the last invalid line was skipped.
+    pub last_invalid: Option<String>,
+}
+
+/// A live stream.
+#[derive(Debug, Clone)]
+pub struct LiveStream {
+    settings: LiveSettings,
+    framer: LineFramer,
+    frames: Vec<Frame>,
+    window: VecDeque<LivePoint>,
+    time_s: f64,
+    header: Option<String>,
+    settling: Vec<(Vector3<f64>, Vector3<f64>, Vector3<f64>)>,
+    reference: Option<Reference>,
+    strapdown: UnitQuaternion<f64>,
+    previous_rate: Option<Vector3<f64>>,
+    recording: Option<Recording>,
+    arrivals: VecDeque<(f64, u64)>,
+    last_invalid: Option<String>,
+}
+
+impl LiveStream {
+    /// A stream that has received nothing yet.
+    pub fn new(settings: LiveSettings) -> Self {
+        LiveStream {
+            settings,
+            framer: LineFramer::new(settings.framer),
+            frames: Vec::new(),
+            window: VecDeque::new(),
+            time_s: 0.0,
+            header: None,
+            settling: Vec::new(),
+            reference: None,
+            strapdown: UnitQuaternion::identity(),
+            previous_rate: None,
+            recording: None,
+            arrivals: VecDeque::new(),
+            last_invalid: None,
+        }
+    }
+
+    /// Feeds one chunk of bytes received at `now_ms` (any monotonic clock,
+    /// in ms). Returns the sample lines of a recording that reached its target.
+    pub fn feed(&mut self, chunk: &[u8], now_ms: f64) -> Option<Vec<String>> {
+        let mut frames = std::mem::take(&mut self.frames);
+        self.framer.push(chunk, &mut frames);
+        let mut finished = None;
+        for frame in frames.drain(..) {
+            match frame {
+                Frame::Sample { sample, text } => {
+                    if let Some(lines) = self.accept(sample, text) {
+                        finished = Some(lines);
+                    }
+                }
+                Frame::Comment(comment) => {
+                    if self.header.is_none() && comment.trim_start().starts_with("attitude-lab stream") {
+                        self.header = Some(comment.trim().to_string());
+                    }
+                }
+                Frame::Invalid(reason) => self.last_invalid = Some(reason),
+            }
+        }
+        self.frames = frames;
+        self.arrivals.push_back((now_ms, self.framer.counts().lines));
+        while self.arrivals.len() > 2 && self.arrivals.front().is_some_and(|(t, _)| now_ms - t > 1000.0) {
+            self.arrivals.pop_front();
+        }
+        finished
+    }
+
+    fn accept(&mut self, raw: RawSample, text: String) -> Option<Vec<String>> {
+        let model = &self.settings.sensor;
+        let maps = &self.settings.maps;
+        let accelerometer = maps.accelerometer.apply(&(raw.accelerometer / model.accelerometer_lsb_per_g));
+        let magnetometer = maps.magnetometer.apply(&(raw.magnetometer / model.magnetometer_lsb_per_gauss));
+        let rate = maps.gyroscope.apply(&(raw.gyroscope * 1f64.to_radians() / model.gyroscope_lsb_per_deg_s));
+        let interval_s = raw.time_value / 1000.0;
+        self.time_s += interval_s;
+
+        let (mut triad_attitude, mut strapdown_attitude) = (None, None);
+        match self.reference {
+            None => {
+                self.settling.push((accelerometer, magnetometer, rate));
+                if self.settling.len() >= self.settings.settle_samples.max(1) {
+                    self.reference = self.settle();
+                }
+            }
+            Some(reference) => {
+                let rate = rate - reference.gyroscope_bias;
+                if let Some(previous) = self.previous_rate {
+                    self.strapdown *= UnitQuaternion::from_scaled_axis(0.5 * (previous + rate) * interval_s);
+                }
+                self.previous_rate = Some(rate);
+                strapdown_attitude = Some(self.strapdown);
+                triad_attitude = triad(&accelerometer, &magnetometer, &reference.up, &reference.field)
+                    .map(|r| UnitQuaternion::from_rotation_matrix(&r));
+            }
+        }
+        self.window.push_back(LivePoint { time_s: self.time_s, raw, triad: triad_attitude, strapdown: strapdown_attitude });
+        while self.window.front().is_some_and(|p| self.time_s - p.time_s > self.settings.window_s) {
+            self.window.pop_front();
+        }
+
+        let recording = self.recording.as_mut()?;
+        recording.lines.push(text);
+        if recording.target.is_some_and(|target| recording.lines.len() >= target) {
+            return self.recording.take().map(|r| r.lines);
+        }
+        None
+    }
+
+    /// The reference from the settling samples; `None` (settle again) when
+    /// their mean accelerometer or magnetometer is zero.
+    fn settle(&mut self) -> Option<Reference> {
+        let n = self.settling.len() as f64;
+        let sum = self.settling.iter().fold((Vector3::zeros(), Vector3::zeros(), Vector3::zeros()), |s, v| (s.0 + v.0, s.1 + v.1, s.2 + v.2));
+        self.settling.clear();
+        self.strapdown = UnitQuaternion::identity();
+        self.previous_rate = None;
+        Some(Reference {
+            up: Unit::try_new(sum.0 / n, 1e-9)?,
+            field: Unit::try_new(sum.1 / n, 1e-9)?,
+            gyroscope_bias: sum.2 / n,
+        })
+    }
+
+    /// Measures the reference and bias again from the next samples (hold the board still).
+    pub fn rezero(&mut self) {
+        self.reference = None;
+        self.settling.clear();
+    }
+
+    /// Starts recording at the next sample, until `target` samples (or until stopped).
+    pub fn start_recording(&mut self, target: Option<usize>) {
+        self.recording = Some(Recording { target: target.filter(|&t| t > 0), lines: Vec::new() });
+    }
+
+    /// Stops recording; returns the lines recorded so far (none when not recording).
+    pub fn stop_recording(&mut self) -> Option<Vec<String>> {
+        self.recording.take().map(|r| r.lines)
+    }
+
+    /// The samples in the rolling window, oldest first.
+    pub fn points(&self) -> impl Iterator<Item = &LivePoint> {
+        self.window.iter()
+    }
+
+    /// The settings.
+    pub fn settings(&self) -> &LiveSettings {
+        &self.settings
+    }
+
+    /// Counters and rates for the page.
+    pub fn status(&self) -> LiveStatus {
+        let lines_per_second = match (self.arrivals.front(), self.arrivals.back()) {
+            (Some(&(t0, n0)), Some(&(t1, n1))) if t1 > t0 => (n1 - n0) as f64 * 1000.0 / (t1 - t0),
+            _ => 0.0,
+        };
+        let recent: Vec<f64> = self.window.iter().rev().take(30).map(|p| p.raw.time_value).collect();
+        let total_ms: f64 = recent.iter().sum();
+        LiveStatus {
+            counts: self.framer.counts(),
+            lines_per_second,
+            sample_rate_hz: if total_ms > 0.0 { recent.len() as f64 * 1000.0 / total_ms } else { 0.0 },
+            header: self.header.clone(),
+            recorded: self.recording.as_ref().map(|r| r.lines.len()),
+            record_target: self.recording.as_ref().and_then(|r| r.target),
+            settled: self.reference.is_some(),
+            last_invalid: self.last_invalid.clone(),
+        }
+    }
+
+    /// A recording's lines as a capture in the lab's format, with the
+    /// stream's header as its comment.
+    pub fn to_capture(&self, name: &str, lines: &[String]) -> Result<Capture> {
+        let mut text = String::new();
+        if let Some(header) = &self.header {
+            text.push_str("# ");
+            text.push_str(header);
+            text.push('\n');
+        }
+        for line in lines {
+            text.push_str(line);
+            text.push('\n');
+        }
+        parse(name, text.as_bytes(), ParseOptions::default())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::simulate::{simulate, Scenario, SimulatorSettings};
+
+    #[test]
+    fn a_streamed_simulation_records_line_for_line_and_tracks_the_motion() {
+        let simulated = simulate(Scenario::Motion, 3, &SimulatorSettings::default());
+        let text = format!("# attitude-lab stream v1 rate_hz=30\n{}", simulated.lab_format());
+        let mut live = LiveStream::new(LiveSettings::default());
+        live.start_recording(Some(600));
+        let mut finished = None;
+        for (i, chunk) in text.as_bytes().chunks(37).enumerate() {
+            if let Some(lines) = live.feed(chunk, i as f64) {
+                finished = Some(lines);
+            }
+        }
+        let lines = finished.expect("the recording reached its target");
+        let source_text = simulated.lab_format();
+        let source: Vec<&str> = source_text.lines().take(600).collect();
+        assert_eq!(lines, source);
+        let capture = live.to_capture("live.csv", &lines).unwrap();
+        assert_eq!(capture.len(), 600);
+        assert_eq!(capture.comments, vec![" attitude-lab stream v1 rate_hz=30".to_string()]);
+        let status = live.status();
+        assert_eq!(status.header.as_deref(), Some("attitude-lab stream v1 rate_hz=30"));
+        assert!(status.settled);
+        assert!((status.sample_rate_hz - 30.3).abs() < 1.5, "{}", status.sample_rate_hz);
+        assert_eq!(status.counts.samples, 1000);
+        // At the end the board is back at rest: strapdown near the start attitude.
+        let last = live.points().last().unwrap();
+        assert!(last.strapdown.unwrap().angle().to_degrees() < 3.0);
+        assert!(live.points().count() < 400, "the window holds the last 10 s");
+    }
+}

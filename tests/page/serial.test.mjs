@@ -1,0 +1,276 @@
+// Live capture in Chromium with a stub navigator.serial whose port streams
+// a simulated capture in random chunk sizes at 2000 lines per second or
+// more. Needs www/pkg and the CLI (for the simulated source); .ci/test
+// builds both first.
+
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import { createServer } from 'node:http';
+import { execFileSync } from 'node:child_process';
+import { existsSync, mkdirSync, readFileSync } from 'node:fs';
+import { extname, join, normalize, resolve } from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { chromium } from 'playwright-core';
+
+const root = resolve(fileURLToPath(new URL('../..', import.meta.url)));
+const www = join(root, 'www');
+const output = join(root, 'test-output');
+const TYPES = { '.html': 'text/html', '.js': 'text/javascript', '.css': 'text/css', '.wasm': 'application/wasm' };
+
+let server;
+let browser;
+let base;
+let sourceLines;
+let streamText;
+let invalidLines = 0;
+let overlongLines = 0;
+
+/** The simulated lab captures, one after another, as the board would send them, with bad lines mixed in. */
+function buildStream() {
+  const dir = join(output, 'serial-source');
+  mkdirSync(dir, { recursive: true });
+  execFileSync(join(root, 'target/debug/attitude-lab'), ['simulate', '--out', dir, '--seed', '11']);
+  sourceLines = ['sim_rest.csv', 'sim_motion.csv', 'sim_clap.csv']
+    .flatMap((name) => readFileSync(join(dir, name), 'utf8').trim().split('\n'));
+  const junk = ['\u0000\u00ff\u00fe garbage at power-up', '-26,-18,278,308', '1,2,3,4,5,6,7,8,nine,33', '5'.repeat(900)];
+  const parts = ['# attitude-lab stream v1 rate_hz=30 baud=115200'];
+  sourceLines.forEach((line, i) => {
+    if (i % 250 === 7) {
+      const bad = junk[((i / 250) | 0) % junk.length];
+      parts.push(bad);
+      invalidLines += 1;
+      if (bad.length > 160) overlongLines += 1;
+    }
+    parts.push(line);
+  });
+  streamText = `${parts.join('\r\n')}\r\n`;
+}
+
+before(async () => {
+  assert.ok(existsSync(join(www, 'pkg/attitude_lab_bg.wasm')), 'www/pkg is missing: run bash .ci/build-web');
+  buildStream();
+  server = createServer((request, response) => {
+    const path = decodeURIComponent(new URL(request.url, 'http://x').pathname);
+    const file = normalize(join(www, path === '/' ? 'index.html' : path));
+    if (!file.startsWith(www) || !existsSync(file)) {
+      response.writeHead(404).end();
+      return;
+    }
+    response.writeHead(200, { 'content-type': TYPES[extname(file)] ?? 'application/octet-stream' });
+    response.end(readFileSync(file));
+  });
+  await new Promise((done) => server.listen(0, '127.0.0.1', done));
+  base = `http://127.0.0.1:${server.address().port}/`;
+  browser = await chromium.launch({
+    executablePath: '/usr/bin/chromium',
+    args: ['--no-sandbox', '--disable-gpu', '--disable-background-networking', '--disable-component-update', '--disable-sync', '--no-first-run'],
+  });
+});
+
+after(async () => {
+  await browser?.close();
+  server?.close();
+});
+
+/**
+ * Installed before the page's scripts: navigator.serial whose ports stream
+ * `window.__stub.text` in random chunks (1 to 700 bytes) at
+ * `linesPerSecond`, optionally failing like a pulled cable after
+ * `disconnectAtLine` lines, then idling like a quiet board.
+ */
+function installStubSerial() {
+  const stub = { text: '', linesPerSecond: 3000, disconnectAtLine: null, opened: [], sentLines: 0, startedAt: 0, finishedAt: 0 };
+  window.__stub = stub;
+  class StubPort {
+    readable = null;
+    async open({ baudRate }) {
+      stub.opened.push(baudRate);
+      const bytes = new TextEncoder().encode(stub.text);
+      const lineEnds = [];
+      bytes.forEach((b, i) => { if (b === 10) lineEnds.push(i + 1); });
+      const cutAt = stub.disconnectAtLine === null ? null : lineEnds[stub.disconnectAtLine - 1] + 17;
+      const bytesPerMs = (stub.linesPerSecond * (bytes.length / lineEnds.length)) / 1000;
+      let sent = 0;
+      stub.sentLines = 0;
+      stub.startedAt = performance.now();
+      const port = this;
+      this.readable = new ReadableStream({
+        async pull(controller) {
+          // A pull that enqueues nothing is not called again while the
+          // page's read waits: wait until bytes are due, then always send.
+          const limit = Math.min(bytes.length, cutAt ?? Infinity);
+          do {
+            await new Promise((done) => setTimeout(done, 2));
+          } while (sent < limit && (performance.now() - stub.startedAt) * bytesPerMs <= sent);
+          // Pull runs once the reader has taken every queued chunk, so failing
+          // here loses nothing that was sent (error() discards queued chunks).
+          if (cutAt !== null && sent >= cutAt) {
+            port.readable = null;
+            controller.error(new DOMException('The device has been lost.', 'NetworkError'));
+            return;
+          }
+          const due = Math.min(bytes.length, (performance.now() - stub.startedAt) * bytesPerMs, cutAt ?? Infinity);
+          while (sent < due) {
+            const size = Math.min(1 + Math.floor(Math.random() * 700), bytes.length - sent, cutAt === null ? Infinity : cutAt - sent);
+            controller.enqueue(bytes.slice(sent, sent + size));
+            sent += size;
+            stub.sentLines = lineEnds.filter((end) => end <= sent).length;
+          }
+          if (sent >= bytes.length) {
+            stub.finishedAt ||= performance.now();
+            // A board that stops talking: the read stays pending until cancelled.
+            await new Promise(() => {});
+          }
+        },
+      });
+    }
+    async close() { this.readable = null; }
+    getInfo() { return { usbVendorId: 0x2341, usbProductId: 0x0043 }; }
+  }
+  const serial = { requestPort: async () => new StubPort(), getPorts: async () => [], addEventListener() {}, removeEventListener() {} };
+  Object.defineProperty(Navigator.prototype, 'serial', { configurable: true, get: () => serial });
+}
+
+async function openPage({ stub = true } = {}) {
+  const page = await browser.newPage({ viewport: { width: 1280, height: 900 }, acceptDownloads: true });
+  const errors = [];
+  page.on('pageerror', (error) => errors.push(error.message));
+  if (stub) {
+    await page.addInitScript(installStubSerial);
+  } else {
+    await page.addInitScript(() => { delete Navigator.prototype.serial; });
+  }
+  await page.goto(base);
+  await page.waitForSelector('body[data-ready]');
+  return { page, errors };
+}
+
+const counter = (page, key) => page.textContent(`[data-counter="${key}"]`);
+
+/** Waits for `condition` in the page; on a timeout, says what the page showed. */
+async function waitFor(page, condition, argument) {
+  try {
+    await page.waitForFunction(condition, argument, { timeout: 30000 });
+  } catch (error) {
+    const state = await page.evaluate(() => ({
+      message: document.getElementById('live-message').textContent,
+      status: document.getElementById('status').textContent,
+      counters: [...document.querySelectorAll('[data-counter]')].map((d) => `${d.dataset.counter}=${d.textContent}`).join(' '),
+      stubSent: window.__stub?.sentLines,
+    }));
+    throw new Error(`${error.message}\npage state: ${JSON.stringify(state)}`);
+  }
+}
+
+async function connect(page, { disconnectAtLine = null } = {}) {
+  await page.evaluate(({ text, disconnectAtLine }) => Object.assign(window.__stub, { text, disconnectAtLine }), { text: streamText, disconnectAtLine });
+  await page.click('#connect');
+  await page.waitForFunction(() => document.getElementById('live-message').textContent.startsWith('Connected at 115200 baud'));
+}
+
+/** The recorded capture's rows, downloaded from its row in the list. */
+async function downloadCapture(page, name) {
+  const download = page.waitForEvent('download');
+  await page.click(`button[aria-label="download ${name}"]`);
+  const file = await download;
+  return readFileSync(await file.path(), 'utf8').trim().split('\n');
+}
+
+/** Asserts `recorded` is a run of consecutive source lines; returns where it starts. */
+function assertContiguousRun(recorded) {
+  const starts = sourceLines.flatMap((line, i) => (line === recorded[0] ? [i] : []));
+  const start = starts.find((i) => recorded.every((line, k) => sourceLines[i + k] === line));
+  assert.notEqual(start, undefined, 'the recorded lines are not a run of the source lines');
+  return start;
+}
+
+async function inkHash(page, id) {
+  return page.evaluate((canvasId) => {
+    const canvas = document.getElementById(canvasId);
+    const { data } = canvas.getContext('2d').getImageData(0, 0, canvas.width, canvas.height);
+    let hash = 0;
+    for (let i = 0; i < data.length; i += 97) hash = (hash * 31 + data[i]) | 0;
+    return hash;
+  }, id);
+}
+
+test('every line arrives, the recording equals the source line for line, and the live plots move', async () => {
+  const { page, errors } = await openPage();
+  await page.fill('#record-count', '2000');
+  await page.selectOption('#record-role', 'motion');
+  await connect(page);
+  await page.click('#record-start');
+
+  await page.waitForFunction(() => document.getElementById('live-section').hidden === false);
+  await page.waitForFunction(() => Number(document.querySelector('[data-counter="samples"]').textContent) > 300);
+  const first = await inkHash(page, 'live-attitude');
+  await page.waitForTimeout(250);
+  const second = await inkHash(page, 'live-attitude');
+  assert.notEqual(first, second, 'the live attitude plot did not change while data arrived');
+
+  // The 2000-sample recording is added to the captures by itself.
+  await waitFor(page, () => [...document.querySelectorAll('#capture-list .name')].some((n) => n.textContent === 'live_motion_1.csv'));
+  const role = await page.$eval('button[aria-label="download live_motion_1.csv"]', (b) => b.closest('tr').querySelector('select').value);
+  assert.equal(role, 'motion');
+
+  // Everything the stub sent arrives: every valid line, every bad one counted.
+  await waitFor(page, (total) => Number(document.querySelector('[data-counter="samples"]').textContent) === total, sourceLines.length);
+  assert.equal(await counter(page, 'invalid'), `${invalidLines} (${overlongLines} overlong)`);
+  assert.match(await counter(page, 'stream'), /^attitude-lab stream v1 rate_hz=30/);
+  const stub = await page.evaluate(() => ({ ...window.__stub, text: undefined }));
+  const rate = (stub.sentLines / (stub.finishedAt - stub.startedAt)) * 1000;
+  console.log(`# the stub port sent ${stub.sentLines} lines at ${Math.round(rate)} lines/s; the page drew ${await counter(page, 'frames-per-second')} live frames/s`);
+  assert.ok(rate >= 2000, `the stub streamed only ${rate} lines/s`);
+  assert.deepEqual(stub.opened, [115200]);
+
+  const recorded = await downloadCapture(page, 'live_motion_1.csv');
+  assert.match(recorded[0], /^# attitude-lab stream v1/);
+  const rows = recorded.slice(1);
+  assert.equal(rows.length, 2000);
+  assertContiguousRun(rows);
+
+  // The recording analyses like any capture.
+  await page.waitForFunction(() => /Analysed live_motion_1\.csv/.test(document.getElementById('status').textContent));
+  await page.click('#disconnect');
+  await page.waitForFunction(() => document.getElementById('live-message').textContent === 'Disconnected.');
+  assert.equal(await page.isEnabled('#connect'), true);
+  await page.screenshot({ path: join(output, 'page-live.png') });
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
+test('a disconnect in the middle keeps the part already recorded, and connecting again works', async () => {
+  const { page, errors } = await openPage();
+  await page.fill('#record-count', '0');
+  await page.selectOption('#record-role', 'rest');
+  await connect(page, { disconnectAtLine: 1500 });
+  await page.click('#record-start');
+  await waitFor(page, () => /board was disconnected/.test(document.getElementById('live-message').textContent));
+  const message = await page.textContent('#live-message');
+  assert.match(message, /The board was disconnected \(The device has been lost\.\): recorded live_rest_1\.csv \((\d+) samples\)/);
+  const rows = (await downloadCapture(page, 'live_rest_1.csv')).slice(1);
+  const start = assertContiguousRun(rows);
+  // Every sample line before the cut arrived, and the recording ends with the last of them.
+  const beforeCut = streamText.split('\r\n').slice(0, 1500).filter((line) => /^(-?\d+,){9}\d+$/.test(line)).length;
+  assert.equal(Number(await counter(page, 'samples')), beforeCut);
+  assert.equal(start + rows.length, beforeCut);
+  assert.equal(await page.isEnabled('#connect'), true);
+
+  // Connect again: a fresh stream, counters from zero.
+  await connect(page);
+  await page.waitForFunction(() => Number(document.querySelector('[data-counter="samples"]').textContent) > 100);
+  assert.equal(await page.evaluate(() => window.__stub.opened.length), 2);
+  await page.click('#disconnect');
+  await page.waitForFunction(() => document.getElementById('live-message').textContent === 'Disconnected.');
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
+test('without Web Serial the page says why and keeps working', async () => {
+  const { page, errors } = await openPage({ stub: false });
+  assert.equal(await page.isDisabled('#connect'), true);
+  assert.match(await page.textContent('#serial-support'), /no Web Serial.*Chrome and Edge/);
+  assert.match(await page.textContent('#status'), /Analysed sim_motion\.csv/);
+  assert.deepEqual(errors, []);
+  await page.close();
+});
