@@ -1,0 +1,69 @@
+//! `cargo bench`: how long the core takes on the sizes the app promises
+//! (a 100 000-row capture; a stream at thousands of lines per second).
+//! Prints the median of a few runs; not part of the tests.
+
+use std::time::Instant;
+
+use attitude_lab::analysis::{analyze, Settings};
+use attitude_lab::capture::{parse, ParseOptions};
+use attitude_lab::live::{LiveSettings, LiveStream};
+use attitude_lab::plot::{draw_sensors, ChartStyle};
+use attitude_lab::sensor::SensorModel;
+use attitude_lab::serial::{FramerSettings, LineFramer};
+use attitude_lab::simulate::{simulate, Scenario, SimulatorSettings};
+use plotters::prelude::*;
+
+fn median_ms(runs: usize, mut work: impl FnMut()) -> f64 {
+    let mut times: Vec<f64> = (0..runs)
+        .map(|_| {
+            let start = Instant::now();
+            work();
+            start.elapsed().as_secs_f64() * 1000.0
+        })
+        .collect();
+    times.sort_by(f64::total_cmp);
+    times[runs / 2]
+}
+
+fn main() {
+    let rows = 100_000;
+    let motion = simulate(Scenario::Motion, 1, &SimulatorSettings { samples: rows, ..Default::default() });
+    let rest = simulate(Scenario::Rest, 1, &SimulatorSettings::default());
+    let text = motion.lab_format();
+    println!("capture: {rows} rows, {} bytes", text.len());
+
+    let parse_ms = median_ms(5, || {
+        parse("bench.csv", text.as_bytes(), ParseOptions::default()).unwrap();
+    });
+    println!("parse                          {parse_ms:8.1} ms  ({:.0} rows/ms)", rows as f64 / parse_ms);
+
+    let analysis_ms = median_ms(3, || {
+        analyze(&motion.capture, Some(&rest.capture), &Settings::default()).unwrap();
+    });
+    println!("both presets + alignment check {analysis_ms:8.1} ms");
+
+    let chart_ms = median_ms(5, || {
+        let mut svg = String::new();
+        let area = SVGBackend::with_string(&mut svg, (1200, 700)).into_drawing_area();
+        draw_sensors(&area, &motion.capture, &SensorModel::default(), &ChartStyle::default()).unwrap();
+    });
+    println!("sensors chart (SVG, decimated) {chart_ms:8.1} ms");
+
+    let framing_ms = median_ms(5, || {
+        let mut framer = LineFramer::new(FramerSettings::default());
+        let mut frames = Vec::new();
+        for chunk in text.as_bytes().chunks(64) {
+            framer.push(chunk, &mut frames);
+            frames.clear();
+        }
+    });
+    println!("framing in 64-byte chunks      {framing_ms:8.1} ms  ({:.0} lines/s)", rows as f64 / framing_ms * 1000.0);
+
+    let live_ms = median_ms(5, || {
+        let mut live = LiveStream::new(LiveSettings::default());
+        for (i, chunk) in text.as_bytes().chunks(64).enumerate() {
+            live.feed(chunk, i as f64);
+        }
+    });
+    println!("live feed (TRIAD + strapdown)  {live_ms:8.1} ms  ({:.0} lines/s)", rows as f64 / live_ms * 1000.0);
+}
