@@ -97,7 +97,8 @@ pub fn guess_role(capture: &Capture, model: &SensorModel) -> Role {
 /// Which capture calibrates the analysed one.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum CalibrationChoice {
-    /// The first rest capture other than the analysed one (the default).
+    /// The most recently added rest capture other than the analysed one
+    /// (the default): captures dropped after the sample calibrate each other.
     #[default]
     Auto,
     /// None: the analysed capture itself (the report's own practice).
@@ -293,7 +294,7 @@ impl Workspace {
             CalibrationChoice::Itself => None,
             CalibrationChoice::Capture(index) => Some(index),
             CalibrationChoice::Auto => {
-                self.captures.iter().enumerate().position(|(i, c)| c.role == Role::Rest && Some(i) != self.selected)
+                self.captures.iter().enumerate().rposition(|(i, c)| c.role == Role::Rest && Some(i) != self.selected)
             }
         }
     }
@@ -367,13 +368,15 @@ impl Workspace {
         self.cached.as_ref().ok_or_else(|| Error::Analysis("the analysis is unavailable".to_string()))
     }
 
-    /// The rest capture in effect and the interference captures, for the
-    /// interference study (at most four columns).
+    /// The rest capture in effect and the two most recent interference
+    /// captures (the lab's phone and clapping), in load order, for the
+    /// interference study.
     pub fn interference_captures(&self) -> Vec<&Capture> {
-        let rest = self.calibration().or_else(|| self.captures.iter().position(|c| c.role == Role::Rest));
+        let rest = self.calibration().or_else(|| self.captures.iter().rposition(|c| c.role == Role::Rest));
         let mut captures: Vec<&Capture> = rest.and_then(|i| self.captures.get(i)).map(|c| &c.capture).into_iter().collect();
-        captures.extend(self.captures.iter().filter(|c| c.role == Role::Interference).map(|c| &c.capture));
-        captures.truncate(4);
+        let interference: Vec<&Capture> =
+            self.captures.iter().filter(|c| c.role == Role::Interference).map(|c| &c.capture).collect();
+        captures.extend(&interference[interference.len().saturating_sub(2)..]);
         captures
     }
 

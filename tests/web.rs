@@ -187,3 +187,56 @@ fn charts_without_captures_say_what_is_missing() {
     assert!(message(error).contains("no capture loaded"));
     assert!(session.tables().is_err());
 }
+
+#[wasm_bindgen_test]
+fn live_streaming_recording_and_drawing() {
+    let mut session = sample();
+    assert!(session.live_status().is_null());
+    assert!(session.live_feed(b"1,2\n", 0.0).is_err(), "no stream started");
+    session.live_start();
+    let source = session.capture_csv(3).unwrap();
+    let stream = format!("# attitude-lab stream v1 rate_hz=30\r\n\u{0}\u{7f}noise\r\n{}", source.replace('\n', "\r\n"));
+    session.live_record(500, "rest").unwrap();
+    assert!(session.live_record(500, "asleep").is_err());
+    let mut added = None;
+    for (i, chunk) in stream.as_bytes().chunks(53).enumerate() {
+        if let Some(index) = session.live_feed(chunk, i as f64 * 2.0).unwrap() {
+            added = Some(index);
+        }
+    }
+    let index = added.expect("the 500-sample recording finished");
+    assert_eq!(session.capture_name(index).unwrap(), "live_rest_1.csv");
+    assert_eq!(text(&session.captures().get(index as u32), "role"), "rest");
+    let recorded = session.capture_csv(index).unwrap();
+    let rows: Vec<&str> = recorded.lines().filter(|l| !l.starts_with('#')).collect();
+    assert_eq!(rows, source.lines().take(500).collect::<Vec<_>>());
+
+    let status = session.live_status();
+    assert_eq!(get(&status, "samples").as_f64(), Some(1000.0));
+    assert_eq!(get(&status, "invalid").as_f64(), Some(1.0));
+    assert_eq!(get(&status, "comments").as_f64(), Some(1.0));
+    assert_eq!(text(&status, "header"), "attitude-lab stream v1 rate_hz=30");
+    assert_eq!(get(&status, "settled"), JsValue::TRUE);
+    assert!(get(&status, "recorded").is_null());
+    assert!((get(&status, "sampleRateHz").as_f64().unwrap() - 30.0).abs() < 2.0);
+
+    for key in ["live-sensors", "live-attitude"] {
+        let canvas = canvas(800, 600);
+        session.live_draw(key, canvas.clone(), 1.0).unwrap();
+        let pixels = pixels(&canvas);
+        assert!(count_near(&pixels, (0, 0, 0), 40) > 500, "{key}: no axes");
+        let data: usize = [(214, 39, 40), (44, 160, 44), (31, 119, 180), (40, 40, 40)].iter().map(|&c| count_near(&pixels, c, 30)).sum();
+        assert!(data > 300, "{key}: {data} data pixels");
+    }
+    assert!(session.live_draw("live-pie", canvas(10, 10), 1.0).is_err());
+
+    // Stop with nothing recorded adds nothing; a disconnect keeps a partial recording.
+    session.live_record(0, "motion").unwrap();
+    assert_eq!(session.live_stop_recording().unwrap(), None);
+    session.live_record(0, "motion").unwrap();
+    session.live_feed(source.lines().take(40).collect::<Vec<_>>().join("\n").as_bytes(), 5000.0).unwrap();
+    session.live_feed(b"\n", 5001.0).unwrap();
+    let kept = session.live_disconnect().unwrap().expect("kept");
+    assert_eq!(session.capture_name(kept).unwrap(), "live_motion_2.csv");
+    assert_eq!(session.capture_csv(kept).unwrap().lines().filter(|l| !l.starts_with('#')).count(), 40);
+}

@@ -28,6 +28,20 @@ fn roles_are_guessed_and_the_motion_capture_is_analysed_on_the_rest_one() {
 }
 
 #[test]
+fn captures_dropped_after_the_sample_calibrate_each_other() {
+    let mut workspace = sample();
+    for file in ["data_parada.txt", "data_cel.txt", "data_palmas.txt", "data_mov.txt"] {
+        let Some(capture) = common::real_capture(file) else { return };
+        workspace.add(capture);
+    }
+    let name = |i: Option<usize>| i.map(|i| workspace.captures()[i].capture.name.clone());
+    assert_eq!(name(workspace.selected()).as_deref(), Some("data_mov.txt"));
+    assert_eq!(name(workspace.calibration()).as_deref(), Some("data_parada.txt"));
+    let study: Vec<&str> = workspace.interference_captures().iter().map(|c| c.name.as_str()).collect();
+    assert_eq!(study, ["data_parada.txt", "data_cel.txt", "data_palmas.txt"]);
+}
+
+#[test]
 fn real_captures_get_their_roles_from_motion_and_names() {
     let mut workspace = Workspace::new();
     for file in ["data_parada.txt", "data_cel.txt", "data_palmas.txt", "data_mov.txt"] {

@@ -26,7 +26,7 @@ export function renderSettings(form, settings, captures, calibrationChoice) {
 
   const calibration = form.elements.calibration;
   calibration.replaceChildren(
-    new Option('auto: the first rest capture', 'auto'),
+    new Option('auto: the latest rest capture', 'auto'),
     new Option('none: the analysed capture itself', 'itself'),
     ...captures.map((c) => new Option(c.name, String(c.index))),
   );
