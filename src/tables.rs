@@ -248,7 +248,7 @@ pub fn alignment_table(check: &AlignmentCheck) -> Table {
 
 /// Per-channel statistics of the rest and interference captures, and per
 /// capture the |a| and |m| deviations and the heading change.
-pub fn interference_tables(captures: &[&Capture], model: &SensorModel, settings: &CorrectedSettings) -> Result<[Table; 2]> {
+pub fn interference_tables(captures: &[&Capture], model: &SensorModel, settings: &CorrectedSettings) -> [Table; 2] {
     let mut channels = Table::new(
         "interference-channels",
         "Interference study: each channel (scaled, in the chip's own axes)",
@@ -259,6 +259,7 @@ pub fn interference_tables(captures: &[&Capture], model: &SensorModel, settings:
         "Interference study: magnitudes and heading",
         &["capture", "|a| − 1 g, mean (g)", "|a| std (g)", "|m| mean (mG)", "|m| std (mG)", "heading change, max (°)", "heading std (°)"],
     );
+    let mut failures = Vec::new();
     for capture in captures {
         let scaled = |sample: &crate::capture::RawSample, sensor: usize| match sensor {
             0 => sample.accelerometer / model.accelerometer_lsb_per_g,
@@ -281,26 +282,45 @@ pub fn interference_tables(captures: &[&Capture], model: &SensorModel, settings:
         }
         let force: Vec<f64> = capture.samples.iter().map(|s| s.accelerometer.norm() / model.accelerometer_lsb_per_g).collect();
         let field: Vec<f64> = capture.samples.iter().map(|s| 1000.0 * s.magnetometer.norm() / model.magnetometer_lsb_per_gauss).collect();
-        let analysis = corrected::analyze(capture, None, &CorrectedSettings { check_alignment: false, sensor: *model, ..*settings })?;
-        let headings: Vec<f64> = analysis
-            .method(Method::Triad)
-            .attitudes
-            .iter()
-            .map(|q| heading_inclination(q, &UnitQuaternion::identity(), &analysis.reference.accelerometer).0.to_degrees())
-            .collect();
+        // One capture without a heading must not hide the others' statistics.
+        let (heading_max, heading_std) = match heading_change(capture, model, settings) {
+            Ok(headings) => (
+                format!("{:.2}", headings.iter().copied().fold(0.0, f64::max)),
+                format!("{:.2}", stats::standard_deviation(&headings)),
+            ),
+            Err(error) => {
+                failures.push(error.to_string());
+                ("n/a".to_string(), "n/a".to_string())
+            }
+        };
         summary.rows.push(vec![
             capture.name.clone(),
             format!("{:.4}", stats::mean(&force) - 1.0),
             format!("{:.4}", stats::standard_deviation(&force)),
             format!("{:.1}", stats::mean(&field)),
             format!("{:.2}", stats::standard_deviation(&field)),
-            format!("{:.2}", headings.iter().copied().fold(0.0, f64::max)),
-            format!("{:.2}", stats::standard_deviation(&headings)),
+            heading_max,
+            heading_std,
         ]);
     }
-    summary.note = Some(
+    let mut note =
         "Heading: TRIAD's rotation about the vertical from the capture's own start, so a steady magnetic disturbance shows as a heading change."
-            .to_string(),
-    );
-    Ok([channels, summary])
+            .to_string();
+    for failure in failures {
+        let _ = write!(note, " No heading for {failure}.");
+    }
+    summary.note = Some(note);
+    [channels, summary]
+}
+
+/// TRIAD's heading change (°) at each sample from the capture's own start.
+fn heading_change(capture: &Capture, model: &SensorModel, settings: &CorrectedSettings) -> Result<Vec<f64>> {
+    let analysis = corrected::analyze(capture, None, &CorrectedSettings { check_alignment: false, sensor: *model, ..*settings })?;
+    let vertical = analysis.reference.accelerometer;
+    Ok(analysis
+        .method(Method::Triad)
+        .attitudes
+        .iter()
+        .map(|q| heading_inclination(q, &UnitQuaternion::identity(), &vertical).0.to_degrees())
+        .collect())
 }

@@ -423,7 +423,7 @@ impl Workspace {
         let corrected_settings = self.settings.corrected;
         let all: Vec<&Capture> = self.captures.iter().map(|c| &c.capture).collect();
         let mut result = vec![tables::timing_table(&all)];
-        let interference = tables::interference_tables(&self.interference_captures(), &model, &corrected_settings)?;
+        let interference = tables::interference_tables(&self.interference_captures(), &model, &corrected_settings);
         let analysis = self.analysis()?;
         result.extend(tables::report_error_tables(&analysis.report));
         result.push(tables::report_offsets_table(&analysis.report));

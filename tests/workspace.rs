@@ -149,6 +149,20 @@ fn tables_cover_timing_report_metrics_alignment_and_interference() {
 }
 
 #[test]
+fn a_broken_interference_capture_keeps_the_other_tables() {
+    let mut workspace = sample();
+    let dead = "0,0,0,308,-8,-139,-42,39,6,5\n0,0,0,308,-8,-139,-41,39,7,32\n0,0,0,308,-8,-139,-41,39,7,32\n";
+    let index = workspace.add(attitude_lab::capture::parse("dead_accelerometer.csv", dead.as_bytes(), Default::default()).unwrap());
+    workspace.set_role(index, Role::Interference).unwrap();
+    let tables = workspace.tables().unwrap();
+    let summary = tables.iter().find(|t| t.id == "interference-summary").unwrap();
+    let row = summary.rows.iter().find(|r| r[0] == "dead_accelerometer.csv").unwrap();
+    assert_eq!(row[5], "n/a");
+    assert!(summary.note.as_ref().unwrap().contains("No heading for dead_accelerometer.csv"), "{:?}", summary.note);
+    assert!(summary.rows.iter().any(|r| r[0] == "sim_clap.csv" && r[5] != "n/a"));
+}
+
+#[test]
 fn results_are_named_after_the_capture_and_preset() {
     let mut workspace = sample();
     let (name, csv) = workspace.results_csv().unwrap();
