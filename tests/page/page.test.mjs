@@ -4,50 +4,26 @@
 
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
-import { createServer } from 'node:http';
 import { execFileSync } from 'node:child_process';
 import { existsSync, mkdirSync, readFileSync, writeFileSync } from 'node:fs';
-import { extname, join, normalize, resolve } from 'node:path';
-import { fileURLToPath } from 'node:url';
-import { chromium } from 'playwright-core';
+import { join, resolve } from 'node:path';
+import { cli, output, root, startHarness } from './harness.mjs';
 
-const root = resolve(fileURLToPath(new URL('../..', import.meta.url)));
-const www = join(root, 'www');
 const realData = resolve(root, '../shared/data/ufabc-lab4');
-const output = join(root, 'test-output');
-const cli = join(root, 'target/debug/attitude-lab');
-const TYPES = { '.html': 'text/html', '.js': 'text/javascript', '.css': 'text/css', '.wasm': 'application/wasm' };
 
-let server;
+let harness;
 let browser;
 let base;
-const requested = [];
+let requested;
 
 before(async () => {
-  assert.ok(existsSync(join(www, 'pkg/attitude_lab_bg.wasm')), 'www/pkg is missing: run bash .ci/build-web');
-  server = createServer((request, response) => {
-    const path = decodeURIComponent(new URL(request.url, 'http://x').pathname);
-    requested.push(path);
-    const file = normalize(join(www, path === '/' ? 'index.html' : path));
-    if (!file.startsWith(www) || !existsSync(file)) {
-      response.writeHead(404).end();
-      return;
-    }
-    response.writeHead(200, { 'content-type': TYPES[extname(file)] ?? 'application/octet-stream' });
-    response.end(readFileSync(file));
-  });
-  await new Promise((done) => server.listen(0, '127.0.0.1', done));
-  base = `http://127.0.0.1:${server.address().port}/`;
-  browser = await chromium.launch({
-    executablePath: '/usr/bin/chromium',
-    args: ['--no-sandbox', '--disable-gpu', '--disable-background-networking', '--disable-component-update', '--disable-sync', '--no-first-run'],
-  });
+  harness = await startHarness();
+  ({ browser, base, requested } = harness);
   mkdirSync(output, { recursive: true });
 });
 
 after(async () => {
-  await browser?.close();
-  server?.close();
+  await harness?.close();
 });
 
 /** A page at 1280×800 with the sample analysed. */

@@ -5,19 +5,12 @@
 
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
-import { createServer } from 'node:http';
 import { execFileSync } from 'node:child_process';
-import { existsSync, mkdirSync, readFileSync } from 'node:fs';
-import { extname, join, normalize, resolve } from 'node:path';
-import { fileURLToPath } from 'node:url';
-import { chromium } from 'playwright-core';
+import { mkdirSync, readFileSync } from 'node:fs';
+import { join } from 'node:path';
+import { cli, output, startHarness } from './harness.mjs';
 
-const root = resolve(fileURLToPath(new URL('../..', import.meta.url)));
-const www = join(root, 'www');
-const output = join(root, 'test-output');
-const TYPES = { '.html': 'text/html', '.js': 'text/javascript', '.css': 'text/css', '.wasm': 'application/wasm' };
-
-let server;
+let harness;
 let browser;
 let base;
 let sourceLines;
@@ -29,7 +22,7 @@ let overlongLines = 0;
 function buildStream() {
   const dir = join(output, 'serial-source');
   mkdirSync(dir, { recursive: true });
-  execFileSync(join(root, 'target/debug/attitude-lab'), ['simulate', '--out', dir, '--seed', '11']);
+  execFileSync(cli, ['simulate', '--out', dir, '--seed', '11']);
   sourceLines = ['sim_rest.csv', 'sim_motion.csv', 'sim_clap.csv']
     .flatMap((name) => readFileSync(join(dir, name), 'utf8').trim().split('\n'));
   const junk = ['\u0000\u00ff\u00fe garbage at power-up', '-26,-18,278,308', '1,2,3,4,5,6,7,8,nine,33', '5'.repeat(900)];
@@ -47,29 +40,13 @@ function buildStream() {
 }
 
 before(async () => {
-  assert.ok(existsSync(join(www, 'pkg/attitude_lab_bg.wasm')), 'www/pkg is missing: run bash .ci/build-web');
   buildStream();
-  server = createServer((request, response) => {
-    const path = decodeURIComponent(new URL(request.url, 'http://x').pathname);
-    const file = normalize(join(www, path === '/' ? 'index.html' : path));
-    if (!file.startsWith(www) || !existsSync(file)) {
-      response.writeHead(404).end();
-      return;
-    }
-    response.writeHead(200, { 'content-type': TYPES[extname(file)] ?? 'application/octet-stream' });
-    response.end(readFileSync(file));
-  });
-  await new Promise((done) => server.listen(0, '127.0.0.1', done));
-  base = `http://127.0.0.1:${server.address().port}/`;
-  browser = await chromium.launch({
-    executablePath: '/usr/bin/chromium',
-    args: ['--no-sandbox', '--disable-gpu', '--disable-background-networking', '--disable-component-update', '--disable-sync', '--no-first-run'],
-  });
+  harness = await startHarness();
+  ({ browser, base } = harness);
 });
 
 after(async () => {
-  await browser?.close();
-  server?.close();
+  await harness?.close();
 });
 
 /**
