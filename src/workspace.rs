@@ -436,6 +436,15 @@ impl Workspace {
         Ok(result)
     }
 
+    /// The text summary of the selected capture, as the CLI prints it.
+    pub fn summary(&mut self) -> Result<String> {
+        self.analysis()?;
+        let capture = self.selected_capture()?;
+        let calibration = self.calibration().and_then(|i| self.captures.get(i)).map(|c| &c.capture);
+        let analysis = self.cached.as_ref().ok_or_else(|| Error::Analysis("the analysis is unavailable".to_string()))?;
+        Ok(analysis.summary(capture, calibration))
+    }
+
     /// The selected capture's per-sample results of the current preset, as
     /// CSV, and a file name for them.
     pub fn results_csv(&mut self) -> Result<(String, String)> {

@@ -396,12 +396,6 @@ impl Session {
     /// pre.textContent = session.summary();
     /// ```
     pub fn summary(&mut self) -> Result<String, JsError> {
-        let selected = self.workspace.selected();
-        let calibration = self.workspace.calibration();
-        let captures = self.workspace.captures().to_vec();
-        let analysis = self.workspace.analysis().map_err(js_error)?;
-        let capture = selected.and_then(|i| captures.get(i)).map(|c| &c.capture).ok_or_else(|| JsError::new("no capture"))?;
-        let calibration = calibration.and_then(|i| captures.get(i)).map(|c| &c.capture);
-        Ok(analysis.summary(capture, calibration))
+        self.workspace.summary().map_err(js_error)
     }
 }
