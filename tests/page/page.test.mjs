@@ -136,7 +136,8 @@ test('the real captures in both presets match the CLI, export their results, and
   await dropFiles(page, files);
 
   const roles = await page.$$eval('#capture-list tbody tr', (rows) => rows.map((r) => [r.querySelector('.name').textContent, r.querySelector('select').value]));
-  assert.deepEqual(roles.slice(4), [['data_parada.txt', 'rest'], ['data_cel.txt', 'interference'], ['data_palmas.txt', 'interference'], ['data_mov.txt', 'motion']]);
+  // The dropped rest capture, being the latest, calibrates the dropped motion.
+  assert.deepEqual(roles.slice(4), [['data_parada.txt (calibration)', 'rest'], ['data_cel.txt', 'interference'], ['data_palmas.txt', 'interference'], ['data_mov.txt', 'motion']]);
   assert.match(await page.textContent('#status'), /Analysed data_mov\.txt/);
 
   // data_parada.txt as calibration, by the settings control.
@@ -214,7 +215,7 @@ test('a bad file shows its error beside the captures, and the others stay loaded
   assert.deepEqual(messages, ['broken.csv: line 2, column 8 (gy): expected a number, found `x8`']);
   const names = await page.$$eval('#capture-list tbody .name', (cells) => cells.map((c) => c.textContent));
   assert.equal(names.length, 5);
-  assert.ok(names.includes('good.csv'));
+  assert.ok(names.includes('good.csv (calibration)'), names.join(', '));
   // A bad setting is refused with a message; the old value and the analysis stay.
   const previous = await readyCount(page);
   await page.fill('input[name="accelerometer-map"]', 'x,x,z');
