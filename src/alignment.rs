@@ -101,8 +101,7 @@ pub fn check_alignment(
     reference_window: Range<usize>,
 ) -> AlignmentCheck {
     let hard_iron_sensor = hard_iron_body.map(|c| maps.magnetometer.inverse().apply(&c)).unwrap_or_else(Vector3::zeros);
-    let accelerometer: Vec<Vector3<f64>> =
-        capture.samples.iter().map(|s| s.accelerometer / sensor.accelerometer_lsb_per_g).collect();
+    let accelerometer: Vec<Vector3<f64>> = capture.samples.iter().map(|s| s.accelerometer / sensor.accelerometer_lsb_per_g).collect();
     let magnetometer: Vec<Vector3<f64>> =
         capture.samples.iter().map(|s| s.magnetometer / sensor.magnetometer_lsb_per_gauss - hard_iron_sensor).collect();
     let vectors = SensorVectors {
@@ -130,8 +129,7 @@ pub fn check_alignment(
     candidates.sort_by(|a, b| a.median_deg.total_cmp(&b.median_deg));
     candidates.truncate(3);
     // Rescore the winners on every sample, so they compare fairly with the configured maps.
-    let mut best: Vec<AlignmentScore> =
-        candidates.iter().map(|c| score(c.accelerometer, c.magnetometer, &all)).collect();
+    let mut best: Vec<AlignmentScore> = candidates.iter().map(|c| score(c.accelerometer, c.magnetometer, &all)).collect();
     best.sort_by(|a, b| a.median_deg.total_cmp(&b.median_deg));
 
     let same_class = |a: AxisMap, b: AxisMap| a == b || a == b.negated();
@@ -140,13 +138,7 @@ pub fn check_alignment(
             || configured.median_deg <= top.median_deg + 0.5
     });
     let peak_rate_deg_s = gyroscope_rates.iter().map(|w| w.norm().to_degrees()).fold(0.0, f64::max);
-    AlignmentCheck {
-        configured,
-        best,
-        peak_rate_deg_s,
-        moving: peak_rate_deg_s >= MIN_PEAK_RATE_DEG_S,
-        configured_is_best,
-    }
+    AlignmentCheck { configured, best, peak_rate_deg_s, moving: peak_rate_deg_s >= MIN_PEAK_RATE_DEG_S, configured_is_best }
 }
 
 /// Median and 95th percentile (°) of the angle between TRIAD with these maps

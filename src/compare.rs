@@ -18,11 +18,7 @@ pub struct RelativeError {
 
 /// The report's relative-error study of `estimate` against `reference`.
 pub fn relative_error(estimate: &[f64], reference: &[f64]) -> RelativeError {
-    let errors: Vec<f64> = estimate
-        .iter()
-        .zip(reference)
-        .map(|(x, b)| if *b == 0.0 { 0.0 } else { (x - b).abs() / b.abs() })
-        .collect();
+    let errors: Vec<f64> = estimate.iter().zip(reference).map(|(x, b)| if *b == 0.0 { 0.0 } else { (x - b).abs() / b.abs() }).collect();
     RelativeError { mean: stats::mean(&errors), mode: stats::matlab_mode(&errors).unwrap_or(0.0) }
 }
 
@@ -112,11 +108,7 @@ pub fn total_angle(estimate: &UnitQuaternion<f64>, reference: &UnitQuaternion<f6
 /// BROAD benchmark does: with the error rotation `q_e = estimate ⊗ reference⁻¹`
 /// written in the reference frame, heading = `2·atan2(|q_e·v|, |w|)` and
 /// inclination = `2·acos(√(w² + (q_e·v)²))`. Both in rad.
-pub fn heading_inclination(
-    estimate: &UnitQuaternion<f64>,
-    reference: &UnitQuaternion<f64>,
-    vertical: &Unit<Vector3<f64>>,
-) -> (f64, f64) {
+pub fn heading_inclination(estimate: &UnitQuaternion<f64>, reference: &UnitQuaternion<f64>, vertical: &Unit<Vector3<f64>>) -> (f64, f64) {
     let error = estimate * reference.inverse();
     let w = error.scalar();
     let along = error.vector().dot(vertical);
@@ -149,11 +141,7 @@ pub fn compare_attitudes(
         inclinations.push(inclination);
     }
     AttitudeComparison {
-        axes: [
-            AxisError::from_errors(&axis_errors[0]),
-            AxisError::from_errors(&axis_errors[1]),
-            AxisError::from_errors(&axis_errors[2]),
-        ],
+        axes: [AxisError::from_errors(&axis_errors[0]), AxisError::from_errors(&axis_errors[1]), AxisError::from_errors(&axis_errors[2])],
         total: AngleStats::from_radians(&totals),
         heading: AngleStats::from_radians(&headings),
         inclination: AngleStats::from_radians(&inclinations),

@@ -180,8 +180,8 @@ impl LiveStream {
                 }
                 self.previous_rate = Some(rate);
                 strapdown_attitude = Some(self.strapdown);
-                triad_attitude = triad(&accelerometer, &magnetometer, &reference.up, &reference.field)
-                    .map(|r| UnitQuaternion::from_rotation_matrix(&r));
+                triad_attitude =
+                    triad(&accelerometer, &magnetometer, &reference.up, &reference.field).map(|r| UnitQuaternion::from_rotation_matrix(&r));
             }
         }
         self.window.push_back(LivePoint { time_s: self.time_s, raw, triad: triad_attitude, strapdown: strapdown_attitude });
@@ -201,15 +201,12 @@ impl LiveStream {
     /// their mean accelerometer or magnetometer is zero.
     fn settle(&mut self) -> Option<Reference> {
         let n = self.settling.len() as f64;
-        let sum = self.settling.iter().fold((Vector3::zeros(), Vector3::zeros(), Vector3::zeros()), |s, v| (s.0 + v.0, s.1 + v.1, s.2 + v.2));
+        let sum =
+            self.settling.iter().fold((Vector3::zeros(), Vector3::zeros(), Vector3::zeros()), |s, v| (s.0 + v.0, s.1 + v.1, s.2 + v.2));
         self.settling.clear();
         self.strapdown = UnitQuaternion::identity();
         self.previous_rate = None;
-        Some(Reference {
-            up: Unit::try_new(sum.0 / n, 1e-9)?,
-            field: Unit::try_new(sum.1 / n, 1e-9)?,
-            gyroscope_bias: sum.2 / n,
-        })
+        Some(Reference { up: Unit::try_new(sum.0 / n, 1e-9)?, field: Unit::try_new(sum.1 / n, 1e-9)?, gyroscope_bias: sum.2 / n })
     }
 
     /// Measures the reference and bias again from the next samples (hold the board still).

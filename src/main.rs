@@ -130,10 +130,8 @@ fn write_file(path: &Path, text: &str) -> Result<()> {
 }
 
 fn run_analyze(arguments: &[String]) -> std::result::Result<(), Failure> {
-    let options = Options::parse(
-        arguments,
-        &["calibration", "preset", "out", "time-column", "accelerometer-map", "magnetometer-map", "euler"],
-    )?;
+    let options =
+        Options::parse(arguments, &["calibration", "preset", "out", "time-column", "accelerometer-map", "magnetometer-map", "euler"])?;
     let [capture_path] = options.positional.as_slice() else {
         return Err(Failure::Usage("analyze takes exactly one CAPTURE file".to_string()));
     };

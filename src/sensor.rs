@@ -140,12 +140,7 @@ impl FromStr for AxisMap {
 
     /// Reads `x,-y,-z`, `(x, -y, -z)` or `x -y -z`.
     fn from_str(text: &str) -> Result<AxisMap> {
-        let invalid = || {
-            Error::setting(
-                "axis map",
-                format!("expected three signed axes such as `x,-y,-z`, found `{text}`"),
-            )
-        };
+        let invalid = || Error::setting("axis map", format!("expected three signed axes such as `x,-y,-z`, found `{text}`"));
         let cleaned: String = text.chars().map(|c| if c == '−' { '-' } else { c }).collect();
         let parts: Vec<&str> = cleaned
             .trim()

@@ -200,11 +200,8 @@ mod tests {
     #[test]
     fn comments_garbage_and_overlong_lines_are_counted_not_fatal() {
         let long = vec![b'7'; 400];
-        let (frames, counts) = frame_all(&[
-            b"# attitude-lab stream v1 rate_hz=30\n\xff\xfe\x00garbage\n",
-            &long,
-            b"\n1,2,3\n\n1,2,3,4,5,6,7,8,9,10\n",
-        ]);
+        let (frames, counts) =
+            frame_all(&[b"# attitude-lab stream v1 rate_hz=30\n\xff\xfe\x00garbage\n", &long, b"\n1,2,3\n\n1,2,3,4,5,6,7,8,9,10\n"]);
         assert_eq!(counts, FrameCounts { bytes: counts.bytes, lines: 5, samples: 1, comments: 1, invalid: 3, overlong: 1 });
         assert_eq!(frames[0], Frame::Comment(" attitude-lab stream v1 rate_hz=30".to_string()));
         assert!(matches!(frames.last(), Some(Frame::Sample { .. })));

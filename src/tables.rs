@@ -79,7 +79,17 @@ pub fn timing_table(captures: &[&Capture]) -> Table {
     let mut table = Table::new(
         "timing",
         "Timing diagnostics",
-        &["capture", "samples", "duration (s)", "mean rate (Hz)", "time column", "dt min (ms)", "dt median (ms)", "dt max (ms)", "gaps > 3 median dt"],
+        &[
+            "capture",
+            "samples",
+            "duration (s)",
+            "mean rate (Hz)",
+            "time column",
+            "dt min (ms)",
+            "dt median (ms)",
+            "dt max (ms)",
+            "gaps > 3 median dt",
+        ],
     );
     for capture in captures {
         let timing = capture.timing();
@@ -128,7 +138,11 @@ pub fn report_error_tables(report: &ReportAnalysis) -> [Table; 2] {
 
 /// The report preset's offsets, `ideal − mean`.
 pub fn report_offsets_table(report: &ReportAnalysis) -> Table {
-    let mut table = Table::new("report-offsets", format!("Report offsets (ideal − mean over {})", report.calibration_name), &["sensor", "x", "y", "z", "unit"]);
+    let mut table = Table::new(
+        "report-offsets",
+        format!("Report offsets (ideal − mean over {})", report.calibration_name),
+        &["sensor", "x", "y", "z", "unit"],
+    );
     let offsets = &report.offsets;
     for (name, v, unit) in [
         ("accelerometer", offsets.accelerometer, "g"),
@@ -187,8 +201,22 @@ pub fn metrics_table(analysis: &CorrectedAnalysis) -> Table {
         "metrics",
         format!("Errors against strapdown, in ° (corrected preset, {sequence} Euler angles)"),
         &[
-            "method", "roll MAE", "roll RMSE", "roll max", "pitch MAE", "pitch RMSE", "pitch max", "yaw MAE", "yaw RMSE", "yaw max",
-            "total mean", "total RMSE", "total p95", "total max", "heading RMSE", "inclination RMSE",
+            "method",
+            "roll MAE",
+            "roll RMSE",
+            "roll max",
+            "pitch MAE",
+            "pitch RMSE",
+            "pitch max",
+            "yaw MAE",
+            "yaw RMSE",
+            "yaw max",
+            "total mean",
+            "total RMSE",
+            "total p95",
+            "total max",
+            "heading RMSE",
+            "inclination RMSE",
         ],
     );
     for (method, comparison) in &analysis.comparisons {
@@ -284,10 +312,9 @@ pub fn interference_tables(captures: &[&Capture], model: &SensorModel, settings:
         let field: Vec<f64> = capture.samples.iter().map(|s| 1000.0 * s.magnetometer.norm() / model.magnetometer_lsb_per_gauss).collect();
         // One capture without a heading must not hide the others' statistics.
         let (heading_max, heading_std) = match heading_change(capture, model, settings) {
-            Ok(headings) => (
-                format!("{:.2}", headings.iter().copied().fold(0.0, f64::max)),
-                format!("{:.2}", stats::standard_deviation(&headings)),
-            ),
+            Ok(headings) => {
+                (format!("{:.2}", headings.iter().copied().fold(0.0, f64::max)), format!("{:.2}", stats::standard_deviation(&headings)))
+            }
             Err(error) => {
                 failures.push(error.to_string());
                 ("n/a".to_string(), "n/a".to_string())

@@ -2,19 +2,18 @@
 //! the settings, which capture is analysed against which calibration, and
 //! the cached analysis. The page's `Session` is a thin wrapper around it.
 
-use std::fmt;
 use std::str::FromStr;
 
 use plotters::coord::Shift;
 use plotters::prelude::{DrawingArea, DrawingBackend};
 
 use crate::alignment::MIN_PEAK_RATE_DEG_S;
-use crate::live::{LiveSettings, LiveStream};
 use crate::analysis::{self, Analysis, Settings};
 use crate::attitude::EulerSequence;
 use crate::capture::Capture;
 use crate::error::{Error, Result};
-use crate::keyed::{parse_key, Keyed};
+use crate::keyed::Keyed;
+use crate::live::{LiveSettings, LiveStream};
 use crate::plot::{self, ChartStyle, ReportMethod};
 use crate::presets::corrected::Method;
 use crate::presets::Preset;
@@ -53,18 +52,7 @@ impl Role {
     }
 }
 
-impl fmt::Display for Role {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.key())
-    }
-}
-
-impl FromStr for Role {
-    type Err = Error;
-    fn from_str(text: &str) -> Result<Self> {
-        parse_key(text)
-    }
-}
+crate::keyed_text!(Role, display);
 
 /// Guesses a capture's role: motion when the gyroscope turns faster than
 /// [`MIN_PEAK_RATE_DEG_S`] about its median; else interference when its name
@@ -236,11 +224,9 @@ impl Workspace {
         self.captures.remove(index);
         let shift = |i: usize| if i > index { i - 1 } else { i };
         self.selected = match self.selected {
-            Some(s) if s == index => self
-                .captures
-                .iter()
-                .position(|c| c.role == Role::Motion)
-                .or(if self.captures.is_empty() { None } else { Some(0) }),
+            Some(s) if s == index => {
+                self.captures.iter().position(|c| c.role == Role::Motion).or(if self.captures.is_empty() { None } else { Some(0) })
+            }
             other => other.map(shift),
         };
         self.calibration = match self.calibration {
@@ -313,7 +299,8 @@ impl Workspace {
     pub fn set_setting(&mut self, name: &str, value: &str) -> Result<()> {
         let mut settings = self.settings;
         let number = || -> Result<f64> {
-            let parsed: f64 = value.trim().replace(',', ".").parse().map_err(|_| Error::setting(name, format!("expected a number, found `{value}`")))?;
+            let parsed: f64 =
+                value.trim().replace(',', ".").parse().map_err(|_| Error::setting(name, format!("expected a number, found `{value}`")))?;
             Ok(parsed)
         };
         match name {
@@ -328,7 +315,8 @@ impl Workspace {
             _ => {
                 if let Some(method) = name.strip_prefix("show-") {
                     let method: Method = method.parse()?;
-                    let shown: bool = value.trim().parse().map_err(|_| Error::setting(name, format!("expected true or false, found `{value}`")))?;
+                    let shown: bool =
+                        value.trim().parse().map_err(|_| Error::setting(name, format!("expected true or false, found `{value}`")))?;
                     self.hidden_methods.retain(|m| *m != method);
                     if !shown {
                         self.hidden_methods.push(method);
@@ -374,8 +362,7 @@ impl Workspace {
     pub fn interference_captures(&self) -> Vec<&Capture> {
         let rest = self.calibration().or_else(|| self.captures.iter().rposition(|c| c.role == Role::Rest));
         let mut captures: Vec<&Capture> = rest.and_then(|i| self.captures.get(i)).map(|c| &c.capture).into_iter().collect();
-        let interference: Vec<&Capture> =
-            self.captures.iter().filter(|c| c.role == Role::Interference).map(|c| &c.capture).collect();
+        let interference: Vec<&Capture> = self.captures.iter().filter(|c| c.role == Role::Interference).map(|c| &c.capture).collect();
         captures.extend(&interference[interference.len().saturating_sub(2)..]);
         captures
     }
@@ -457,7 +444,8 @@ impl Workspace {
     /// Starts a new live stream (after connecting), with the current sensor
     /// model and corrected axis maps.
     pub fn live_start(&mut self) {
-        let settings = LiveSettings { sensor: self.settings.corrected.sensor, maps: self.settings.corrected.maps, ..LiveSettings::default() };
+        let settings =
+            LiveSettings { sensor: self.settings.corrected.sensor, maps: self.settings.corrected.maps, ..LiveSettings::default() };
         self.live = Some(LiveStream::new(settings));
         self.live_role = None;
     }

@@ -146,8 +146,8 @@ fn per_axis_trapezoid_is_wrong_for_rotations_about_two_axes_where_strapdown_is_r
         time.push(k as f64 * dt);
         rates.push(if k < 1000 { Vector3::new(FRAC_PI_2, 0.0, 0.0) } else { Vector3::new(0.0, FRAC_PI_2, 0.0) });
     }
-    let truth = UnitQuaternion::from_axis_angle(&Vector3::x_axis(), FRAC_PI_2)
-        * UnitQuaternion::from_axis_angle(&Vector3::y_axis(), FRAC_PI_2);
+    let truth =
+        UnitQuaternion::from_axis_angle(&Vector3::x_axis(), FRAC_PI_2) * UnitQuaternion::from_axis_angle(&Vector3::y_axis(), FRAC_PI_2);
     let strapdown_end = *strapdown(UnitQuaternion::identity(), &time, &rates).last().unwrap();
     // The one sample straddling the switch averages the two rates.
     assert!(strapdown_end.angle_to(&truth).to_degrees() < 0.2);

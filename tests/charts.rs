@@ -3,8 +3,7 @@
 #![cfg(not(target_arch = "wasm32"))]
 
 use attitude_lab::plot::{
-    draw_comparison, draw_interference, draw_method, draw_report_comparison, draw_report_method, draw_sensors, ChartStyle,
-    ReportMethod,
+    draw_comparison, draw_interference, draw_method, draw_report_comparison, draw_report_method, draw_sensors, ChartStyle, ReportMethod,
 };
 use attitude_lab::presets::corrected::{self, CorrectedSettings, Method};
 use attitude_lab::presets::report::{self, ReportSettings};
@@ -47,7 +46,14 @@ fn sensors_chart_has_three_panels_with_units_and_xyz_lines() {
     let lab = lab();
     let svg = svg(|area| draw_sensors(area, &lab[3].capture, &SensorModel::default(), &ChartStyle::default()).unwrap());
     assert_axes(&svg);
-    for text in ["sim_motion.csv — accelerometer", "sim_motion.csv — magnetometer", "sim_motion.csv — gyroscope", "specific force (g)", "field (gauss)", "rate (°/s)"] {
+    for text in [
+        "sim_motion.csv — accelerometer",
+        "sim_motion.csv — magnetometer",
+        "sim_motion.csv — gyroscope",
+        "specific force (g)",
+        "field (gauss)",
+        "rate (°/s)",
+    ] {
         assert!(svg.contains(text), "missing {text}");
     }
     // x, y and z in each of the three panels (plus the legend samples).

@@ -98,12 +98,8 @@ fn analyze_prints_the_report_tables_on_the_real_captures() {
         eprintln!("SKIPPED: {} is absent", dir.display());
         return;
     }
-    let output = run(&[
-        "analyze",
-        dir.join("data_mov.txt").to_str().unwrap(),
-        "--calibration",
-        dir.join("data_parada.txt").to_str().unwrap(),
-    ]);
+    let output =
+        run(&["analyze", dir.join("data_mov.txt").to_str().unwrap(), "--calibration", dir.join("data_parada.txt").to_str().unwrap()]);
     let stdout = text(&output.stdout);
     assert!(output.status.success(), "{}", text(&output.stderr));
     // METHOD.md: calibrated on data_parada.txt, 2.38202 / 5.06805 / 3.49655 and 7.31751 / 2.39856 / 1.53.

@@ -69,7 +69,9 @@ fn a_perfect_board_gives_triad_and_strapdown_within_integration_error() {
 fn gyroscope_bias_comes_from_the_rest_capture() {
     let lab = simulate_lab(9, &SimulatorSettings::default());
     let analysis = analyze(&lab[3].capture, Some(&lab[0].capture), &CorrectedSettings::default()).unwrap();
-    assert!(matches!(&analysis.bias_source, BiasSource::Calibration { capture, window } if capture == "sim_rest.csv" && window.len() == 1000));
+    assert!(
+        matches!(&analysis.bias_source, BiasSource::Calibration { capture, window } if capture == "sim_rest.csv" && window.len() == 1000)
+    );
     let expected = BoardErrors::default().gyroscope_bias / 14.375;
     assert_relative_eq!(analysis.gyroscope_bias.map(f64::to_degrees), expected, epsilon = 0.02);
 }
@@ -104,8 +106,7 @@ fn gimbal_lock_is_flagged_only_around_the_90_degree_pitch_swings() {
     let motion = simulate(Scenario::Motion, 2, &SimulatorSettings::default());
     let analysis = analyze(&motion.capture, None, &CorrectedSettings::default()).unwrap();
     let strapdown = analysis.method(Method::Strapdown);
-    let flagged: Vec<f64> =
-        strapdown.gimbal_lock.iter().zip(&analysis.body.time_s).filter(|(&f, _)| f).map(|(_, &t)| t).collect();
+    let flagged: Vec<f64> = strapdown.gimbal_lock.iter().zip(&analysis.body.time_s).filter(|(&f, _)| f).map(|(_, &t)| t).collect();
     assert!(!flagged.is_empty());
     // The y swing peaks at ±90° at 4 s and 8 s (2 s lead-in, 2 s legs).
     assert!(flagged.iter().all(|t| (3.0..5.0).contains(t) || (7.0..9.0).contains(t)), "{flagged:?}");

@@ -74,7 +74,8 @@ fn decimal_commas_with_semicolons() {
 
 #[test]
 fn timestamps_are_detected_and_can_be_forced() {
-    let text = "0,0,256,300,0,-100,0,0,0,1000\n0,0,256,300,0,-100,0,0,0,1033\n0,0,256,300,0,-100,0,0,0,1066\n0,0,256,300,0,-100,0,0,0,1100\n";
+    let text =
+        "0,0,256,300,0,-100,0,0,0,1000\n0,0,256,300,0,-100,0,0,0,1033\n0,0,256,300,0,-100,0,0,0,1066\n0,0,256,300,0,-100,0,0,0,1100\n";
     let capture = detect(text.as_bytes()).unwrap();
     assert_eq!(capture.time_column, TimeColumn::Timestamp);
     assert_eq!(capture.time_s, vec![1.0, 1.033, 1.066, 1.1]);

@@ -15,12 +15,12 @@ fn stream(seed: u64) -> (Vec<u8>, Vec<String>, u64) {
     let mut bytes = b"# attitude-lab stream v1 rate_hz=30 baud=115200\r\n".to_vec();
     let mut invalid = 0;
     let junk: [&[u8]; 6] = [
-        b"\xff\xfe\x00\x13",                   // bytes that are not text
-        b"-26,-18,278,308",                    // a line cut short by a reset
-        b"1,2,3,4,5,6,7,8,9,x",                // a corrupted field
-        b"1,2,3,4,5,6,7,8,9,10,11",            // too many fields
+        b"\xff\xfe\x00\x13",                    // bytes that are not text
+        b"-26,-18,278,308",                     // a line cut short by a reset
+        b"1,2,3,4,5,6,7,8,9,x",                 // a corrupted field
+        b"1,2,3,4,5,6,7,8,9,10,11",             // too many fields
         b"???????????????????????????????????", // noise
-        b"1,2,3,4,5,6,7,8,9,-4",               // a negative interval
+        b"1,2,3,4,5,6,7,8,9,-4",                // a negative interval
     ];
     for line in &valid {
         if rng.random_bool(0.02) {

@@ -24,7 +24,10 @@ fn roles_are_guessed_and_the_motion_capture_is_analysed_on_the_rest_one() {
     assert_eq!(roles, [Role::Rest, Role::Interference, Role::Interference, Role::Motion]);
     assert_eq!(workspace.selected(), Some(3));
     assert_eq!(workspace.calibration(), Some(0));
-    assert_eq!(workspace.interference_captures().iter().map(|c| c.name.as_str()).collect::<Vec<_>>(), ["sim_rest.csv", "sim_phone.csv", "sim_clap.csv"]);
+    assert_eq!(
+        workspace.interference_captures().iter().map(|c| c.name.as_str()).collect::<Vec<_>>(),
+        ["sim_rest.csv", "sim_phone.csv", "sim_clap.csv"]
+    );
 }
 
 #[test]
@@ -131,8 +134,15 @@ fn tables_cover_timing_report_metrics_alignment_and_interference() {
     assert_eq!(
         ids,
         [
-            "timing", "report-triad", "report-quaternion", "report-offsets", "calibration", "alignment", "metrics",
-            "interference-channels", "interference-summary"
+            "timing",
+            "report-triad",
+            "report-quaternion",
+            "report-offsets",
+            "calibration",
+            "alignment",
+            "metrics",
+            "interference-channels",
+            "interference-summary"
         ]
     );
     for table in &tables {

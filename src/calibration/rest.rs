@@ -72,9 +72,7 @@ pub fn rest_windows(series: &BodySeries, settings: &RestDetection) -> Vec<Range<
     let mut at_rest = vec![false; n];
     for start in 0..=(n - window) {
         let range = start..start + window;
-        if gyroscope.max_std(range.clone()) <= gyroscope_limit
-            && accelerometer.max_std(range.clone()) <= settings.accelerometer_std_max_g
-        {
+        if gyroscope.max_std(range.clone()) <= gyroscope_limit && accelerometer.max_std(range.clone()) <= settings.accelerometer_std_max_g {
             at_rest[range].iter_mut().for_each(|flag| *flag = true);
         }
     }

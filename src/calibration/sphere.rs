@@ -26,10 +26,7 @@ pub struct SphereFit {
 /// accepted spread (see [`SphereFit::spread`]); a capture at rest is refused.
 pub fn fit_sphere(points: &[Vector3<f64>], min_spread: f64) -> Result<SphereFit> {
     if points.len() < 10 {
-        return Err(Error::Analysis(format!(
-            "a hard-iron sphere fit needs at least 10 magnetometer samples, found {}",
-            points.len()
-        )));
+        return Err(Error::Analysis(format!("a hard-iron sphere fit needs at least 10 magnetometer samples, found {}", points.len())));
     }
     let n = points.len() as f64;
     let mean = points.iter().sum::<Vector3<f64>>() / n;
@@ -45,10 +42,8 @@ pub fn fit_sphere(points: &[Vector3<f64>], min_spread: f64) -> Result<SphereFit>
         rhs += row * d.norm_squared();
         scatter += d * d.transpose();
     }
-    let solution = normal
-        .lu()
-        .solve(&rhs)
-        .ok_or_else(|| Error::Analysis("the magnetometer samples do not determine a sphere".to_string()))?;
+    let solution =
+        normal.lu().solve(&rhs).ok_or_else(|| Error::Analysis("the magnetometer samples do not determine a sphere".to_string()))?;
     let center_offset = Vector3::new(solution[0], solution[1], solution[2]);
     let radius_squared = solution[3] + center_offset.norm_squared();
     if !(radius_squared.is_finite() && radius_squared > 0.0) {

@@ -9,7 +9,7 @@ mod time;
 mod write;
 
 pub use parse::{parse, ParseOptions};
-pub use time::{TimeColumn, TimingDiagnostics, Gap};
+pub use time::{Gap, TimeColumn, TimingDiagnostics};
 pub use write::to_lab_format;
 
 use nalgebra::Vector3;

@@ -82,23 +82,13 @@ pub fn parse(name: &str, bytes: &[u8], options: ParseOptions) -> Result<Capture>
         if record.len() != FIELD_NAMES.len() {
             return Err(Error::Parse {
                 location: Location { file: name.to_string(), line, column: None, field: None },
-                message: format!(
-                    "expected {} fields ({}), found {}",
-                    FIELD_NAMES.len(),
-                    FIELD_NAMES.join(","),
-                    record.len()
-                ),
+                message: format!("expected {} fields ({}), found {}", FIELD_NAMES.len(), FIELD_NAMES.join(","), record.len()),
             });
         }
         let mut values = [0.0f64; 10];
         for (column, field) in record.iter().enumerate() {
             values[column] = parse_number(field, decimal_comma).map_err(|message| Error::Parse {
-                location: Location {
-                    file: name.to_string(),
-                    line,
-                    column: Some(column + 1),
-                    field: Some(FIELD_NAMES[column]),
-                },
+                location: Location { file: name.to_string(), line, column: Some(column + 1), field: Some(FIELD_NAMES[column]) },
                 message,
             })?;
         }
@@ -114,11 +104,7 @@ pub fn parse(name: &str, bytes: &[u8], options: ParseOptions) -> Result<Capture>
     if samples.is_empty() {
         return Err(Error::Capture {
             file: name.to_string(),
-            message: format!(
-                "no samples found: expected lines of {} numbers ({})",
-                FIELD_NAMES.len(),
-                FIELD_NAMES.join(",")
-            ),
+            message: format!("no samples found: expected lines of {} numbers ({})", FIELD_NAMES.len(), FIELD_NAMES.join(",")),
         });
     }
 
@@ -177,10 +163,8 @@ fn comment_lines(bytes: &[u8]) -> Vec<String> {
 
 /// `;` or tab when the first data line has one, else `,`.
 fn detect_delimiter(bytes: &[u8]) -> u8 {
-    let first_data_line = bytes
-        .split(|&b| b == b'\n')
-        .find(|line| !line.starts_with(b"#") && line.iter().any(|b| !b.is_ascii_whitespace()))
-        .unwrap_or(&[]);
+    let first_data_line =
+        bytes.split(|&b| b == b'\n').find(|line| !line.starts_with(b"#") && line.iter().any(|b| !b.is_ascii_whitespace())).unwrap_or(&[]);
     if first_data_line.contains(&b';') {
         b';'
     } else if first_data_line.contains(&b'\t') && !first_data_line.contains(&b',') {

@@ -66,10 +66,7 @@ impl FromStr for TimeColumn {
         match text.trim().to_ascii_lowercase().as_str() {
             "interval" | "dt" => Ok(TimeColumn::Interval),
             "timestamp" | "time" => Ok(TimeColumn::Timestamp),
-            other => Err(Error::setting(
-                "time column",
-                format!("expected `interval` or `timestamp`, found `{other}`"),
-            )),
+            other => Err(Error::setting("time column", format!("expected `interval` or `timestamp`, found `{other}`"))),
         }
     }
 }
@@ -131,11 +128,7 @@ impl TimingDiagnostics {
             .iter()
             .enumerate()
             .filter(|(_, &interval)| interval > 3.0 * median)
-            .map(|(i, &interval_ms)| Gap {
-                index: i + 1,
-                line: lines.get(i + 1).copied().unwrap_or(0),
-                interval_ms,
-            })
+            .map(|(i, &interval_ms)| Gap { index: i + 1, line: lines.get(i + 1).copied().unwrap_or(0), interval_ms })
             .collect();
         TimingDiagnostics {
             samples: time_s.len(),

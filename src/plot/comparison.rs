@@ -38,9 +38,14 @@ pub fn draw_comparison<DB: DrawingBackend>(
             lines: shown
                 .iter()
                 .map(|&method| {
-                    let line = Line::new(method.label(), method_color(method), t, analysis.method(method).euler.iter().map(|e| e.degrees()[k]));
+                    let line =
+                        Line::new(method.label(), method_color(method), t, analysis.method(method).euler.iter().map(|e| e.degrees()[k]));
                     // The quaternion is TRIAD's matrix converted: dash it so both show.
-                    if method == Method::Quaternion { line.dashed() } else { line }
+                    if method == Method::Quaternion {
+                        line.dashed()
+                    } else {
+                        line
+                    }
                 })
                 .collect(),
             gimbal_lock: locked.clone(),

@@ -29,9 +29,7 @@ pub fn draw_method<DB: DrawingBackend>(
     let panel = Panel {
         title,
         y_label: "angle (°)".to_string(),
-        lines: (0..3)
-            .map(|k| Line::new(names[k], AXIS_COLORS[k], t, result.euler.iter().map(|e| e.degrees()[k])))
-            .collect(),
+        lines: (0..3).map(|k| Line::new(names[k], AXIS_COLORS[k], t, result.euler.iter().map(|e| e.degrees()[k]))).collect(),
         gimbal_lock: spans(t, &result.gimbal_lock),
         y_range: None,
     };
@@ -75,9 +73,7 @@ pub fn draw_report_method<DB: DrawingBackend>(
             Panel {
                 title: format!("{} — {label}", analysis.capture_name),
                 y_label: "angle (°)".to_string(),
-                lines: (0..3)
-                    .map(|k| Line::new(angle_names[k], AXIS_COLORS[k], &t, analysis.samples.iter().map(|s| pick(s)[k])))
-                    .collect(),
+                lines: (0..3).map(|k| Line::new(angle_names[k], AXIS_COLORS[k], &t, analysis.samples.iter().map(|s| pick(s)[k]))).collect(),
                 gimbal_lock: if method == ReportMethod::Triad { report_gimbal_spans(analysis, 10.0) } else { Vec::new() },
                 y_range: None,
             }

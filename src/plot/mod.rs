@@ -168,8 +168,7 @@ fn padded_range(low: f64, high: f64) -> std::ops::Range<f64> {
 /// Draws one panel on `area`: title, axes with units, legend, lines, and
 /// shaded gimbal-lock spans.
 pub fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panel: &Panel, style: &ChartStyle) -> Result<()> {
-    let lines: Vec<(&Line, Vec<(f64, f64)>)> =
-        panel.lines.iter().map(|line| (line, decimate(&line.points, style.max_points))).collect();
+    let lines: Vec<(&Line, Vec<(f64, f64)>)> = panel.lines.iter().map(|line| (line, decimate(&line.points, style.max_points))).collect();
     let (mut t0, mut t1, mut y0, mut y1) = (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY);
     for (_, points) in &lines {
         for &(t, y) in points {
@@ -223,9 +222,7 @@ pub fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panel: &Pan
         let color = line.color;
         let stroke = color.stroke_width(width);
         let series = if line.dashed {
-            chart
-                .draw_series(DashedLineSeries::new(points, style.px(6.0), style.px(4.0), stroke))
-                .map_err(chart_error)?
+            chart.draw_series(DashedLineSeries::new(points, style.px(6.0), style.px(4.0), stroke)).map_err(chart_error)?
         } else {
             chart.draw_series(LineSeries::new(points, stroke)).map_err(chart_error)?
         };

@@ -5,7 +5,6 @@
 
 use std::fmt;
 use std::ops::Range;
-use std::str::FromStr;
 
 use nalgebra::{Unit, UnitQuaternion, Vector3};
 
@@ -15,7 +14,7 @@ use crate::calibration::{fit_sphere, mean_over, rest_windows, RestDetection, Sph
 use crate::capture::Capture;
 use crate::compare::{compare_attitudes, AttitudeComparison};
 use crate::error::{Error, Result};
-use crate::keyed::{parse_key, Keyed};
+use crate::keyed::Keyed;
 use crate::sensor::{AxisMaps, BodySeries, SensorModel};
 
 /// Settings of the corrected preset.
@@ -117,12 +116,7 @@ impl fmt::Display for Method {
     }
 }
 
-impl FromStr for Method {
-    type Err = Error;
-    fn from_str(text: &str) -> Result<Self> {
-        parse_key(text)
-    }
-}
+crate::keyed_text!(Method);
 
 /// Where the gyroscope bias came from.
 #[derive(Debug, Clone, PartialEq)]
@@ -227,8 +221,8 @@ pub fn analyze(capture: &Capture, calibration: Option<&Capture>, settings: &Corr
 
     let mut triad_attitudes = Vec::with_capacity(body.len());
     for i in 0..body.len() {
-        let rotation = triad(&body.accelerometer[i], &body.magnetometer[i], &reference.accelerometer, &reference.magnetometer)
-            .ok_or_else(|| {
+        let rotation =
+            triad(&body.accelerometer[i], &body.magnetometer[i], &reference.accelerometer, &reference.magnetometer).ok_or_else(|| {
                 Error::Analysis(format!(
                     "{}: line {}: the accelerometer and magnetometer are parallel or zero, so TRIAD is undefined",
                     capture.name, capture.lines[i]
@@ -236,14 +230,11 @@ pub fn analyze(capture: &Capture, calibration: Option<&Capture>, settings: &Corr
             })?;
         triad_attitudes.push(rotation);
     }
-    let triad_quaternions: Vec<UnitQuaternion<f64>> =
-        triad_attitudes.iter().map(UnitQuaternion::from_rotation_matrix).collect();
+    let triad_quaternions: Vec<UnitQuaternion<f64>> = triad_attitudes.iter().map(UnitQuaternion::from_rotation_matrix).collect();
     let strapdown_attitudes = strapdown(UnitQuaternion::identity(), &body.time_s, &body.gyroscope);
     let trapezoid_angles = trapezoid_per_axis(&body.time_s, &body.gyroscope);
-    let trapezoid_attitudes: Vec<UnitQuaternion<f64>> = trapezoid_angles
-        .iter()
-        .map(|a| UnitQuaternion::from_euler_angles(a.x, a.y, a.z))
-        .collect();
+    let trapezoid_attitudes: Vec<UnitQuaternion<f64>> =
+        trapezoid_angles.iter().map(|a| UnitQuaternion::from_euler_angles(a.x, a.y, a.z)).collect();
 
     let margin = settings.gimbal_lock_margin_deg.to_radians();
     let result = |method: Method, attitudes: Vec<UnitQuaternion<f64>>| {
@@ -251,10 +242,8 @@ pub fn analyze(capture: &Capture, calibration: Option<&Capture>, settings: &Corr
             Method::Trapezoid => trapezoid_angles.iter().map(|a| EulerAngles { roll: a.x, pitch: a.y, yaw: a.z }).collect(),
             _ => attitudes.iter().map(|q| EulerAngles::from_quaternion(q, settings.euler_sequence)).collect(),
         };
-        let gimbal_lock = attitudes
-            .iter()
-            .map(|q| EulerAngles::from_quaternion(q, settings.euler_sequence).near_gimbal_lock(margin))
-            .collect();
+        let gimbal_lock =
+            attitudes.iter().map(|q| EulerAngles::from_quaternion(q, settings.euler_sequence).near_gimbal_lock(margin)).collect();
         MethodResult { method, attitudes, euler, gimbal_lock }
     };
     let methods = vec![
@@ -268,10 +257,7 @@ pub fn analyze(capture: &Capture, calibration: Option<&Capture>, settings: &Corr
     let comparisons = methods[..3]
         .iter()
         .map(|m| {
-            (
-                m.method,
-                compare_attitudes(&m.attitudes, &strapdown_result.attitudes, settings.euler_sequence, &reference.accelerometer),
-            )
+            (m.method, compare_attitudes(&m.attitudes, &strapdown_result.attitudes, settings.euler_sequence, &reference.accelerometer))
         })
         .collect();
 

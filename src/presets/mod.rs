@@ -3,11 +3,7 @@
 pub mod corrected;
 pub mod report;
 
-use std::fmt;
-use std::str::FromStr;
-
-use crate::error::{Error, Result};
-use crate::keyed::{parse_key, Keyed};
+use crate::keyed::Keyed;
 
 /// Which pipeline to run.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -39,15 +35,4 @@ impl Preset {
     }
 }
 
-impl fmt::Display for Preset {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.name())
-    }
-}
-
-impl FromStr for Preset {
-    type Err = Error;
-    fn from_str(text: &str) -> Result<Self> {
-        parse_key(text)
-    }
-}
+crate::keyed_text!(Preset, display);

@@ -129,11 +129,7 @@ pub fn analyze(capture: &Capture, calibration: Option<&Capture>, settings: &Repo
     let scaled = Scaled::from_capture(capture, &settings.sensor)?;
     let calibration = calibration.unwrap_or(capture);
     let offsets = {
-        let reference = if std::ptr::eq(calibration, capture) {
-            None
-        } else {
-            Some(Scaled::from_capture(calibration, &settings.sensor)?)
-        };
+        let reference = if std::ptr::eq(calibration, capture) { None } else { Some(Scaled::from_capture(calibration, &settings.sensor)?) };
         let reference = reference.as_ref().unwrap_or(&scaled);
         ReportOffsets {
             accelerometer: Vector3::new(0.0, 0.0, 1.0) - mean(&reference.accelerometer),
@@ -150,10 +146,12 @@ pub fn analyze(capture: &Capture, calibration: Option<&Capture>, settings: &Repo
         let magnetometer = maps.magnetometer.apply(&(scaled.magnetometer[i] + offsets.magnetometer));
         let gyroscope = maps.gyroscope.apply(&(scaled.gyroscope[i] + offsets.gyroscope));
 
-        let rotation = report_triad(&accelerometer, &magnetometer).ok_or_else(|| Error::Analysis(format!(
-            "{}: line {}: the accelerometer and magnetometer are parallel, so TRIAD is undefined",
-            capture.name, capture.lines[i]
-        )))?;
+        let rotation = report_triad(&accelerometer, &magnetometer).ok_or_else(|| {
+            Error::Analysis(format!(
+                "{}: line {}: the accelerometer and magnetometer are parallel, so TRIAD is undefined",
+                capture.name, capture.lines[i]
+            ))
+        })?;
 
         if i > 0 {
             let previous = maps.gyroscope.apply(&(scaled.gyroscope[i - 1] + offsets.gyroscope));
@@ -179,13 +177,7 @@ pub fn analyze(capture: &Capture, calibration: Option<&Capture>, settings: &Repo
         quaternion: [0, 1, 2].map(|k| relative_error(&column(&|s| s.quaternion[k].to_degrees()), &trapezoid_columns[k])),
     };
 
-    Ok(ReportAnalysis {
-        capture_name: capture.name.clone(),
-        calibration_name: calibration.name.clone(),
-        offsets,
-        samples,
-        errors,
-    })
+    Ok(ReportAnalysis { capture_name: capture.name.clone(), calibration_name: calibration.name.clone(), offsets, samples, errors })
 }
 
 /// The report's TRIAD: `t1 = a` (not normalised), reference vectors

@@ -100,11 +100,7 @@ fn finish(counts: Vector3<f64>, quantise: bool) -> Vector3<f64> {
 }
 
 /// Raw accelerometer counts for a body-frame specific force in g.
-pub(super) fn accelerometer_counts(
-    specific_force: &Vector3<f64>,
-    settings: &SimulatorSettings,
-    rng: &mut impl Rng,
-) -> Vector3<f64> {
+pub(super) fn accelerometer_counts(specific_force: &Vector3<f64>, settings: &SimulatorSettings, rng: &mut impl Rng) -> Vector3<f64> {
     let errors = &settings.errors;
     let sensor = settings.mounting.accelerometer.inverse().apply(specific_force);
     let counts = (sensor * settings.sensor.accelerometer_lsb_per_g).component_mul(&errors.accelerometer_scale_error.add_scalar(1.0))

@@ -127,10 +127,7 @@ impl SimulatedCapture {
         let mut text = String::from("t_s,qw,qx,qy,qz,roll_deg,pitch_deg,yaw_deg\n");
         for (t, q) in self.capture.time_s.iter().zip(&self.truth) {
             let [roll, pitch, yaw] = EulerAngles::from_quaternion(q, EulerSequence::ZyxYawPitchRoll).degrees();
-            text.push_str(&format!(
-                "{t:.3},{:.9},{:.9},{:.9},{:.9},{roll:.6},{pitch:.6},{yaw:.6}\n",
-                q.w, q.i, q.j, q.k
-            ));
+            text.push_str(&format!("{t:.3},{:.9},{:.9},{:.9},{:.9},{roll:.6},{pitch:.6},{yaw:.6}\n", q.w, q.i, q.j, q.k));
         }
         text
     }
@@ -149,7 +146,9 @@ pub fn simulate(scenario: Scenario, seed: u64, settings: &SimulatorSettings) -> 
         let interval = if k == 0 {
             settings.first_interval_ms
         } else {
-            (settings.interval_ms + settings.interval_jitter_ms * Distribution::<f64>::sample(&StandardNormal, &mut rng)).round().clamp(settings.interval_ms - 4.0, settings.interval_ms + 4.0)
+            (settings.interval_ms + settings.interval_jitter_ms * Distribution::<f64>::sample(&StandardNormal, &mut rng))
+                .round()
+                .clamp(settings.interval_ms - 4.0, settings.interval_ms + 4.0)
         };
         elapsed_ms += interval;
         intervals_ms.push(interval);

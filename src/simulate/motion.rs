@@ -2,15 +2,12 @@
 //! specific force and the field it feels.
 
 use std::f64::consts::PI;
-use std::fmt;
-use std::str::FromStr;
 
 use nalgebra::{Unit, UnitQuaternion, Vector3};
 use rand::Rng;
 
 use super::MagneticField;
-use crate::error::{Error, Result};
-use crate::keyed::{parse_key, Keyed};
+use crate::keyed::Keyed;
 
 /// The lab's four captures.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -60,18 +57,7 @@ impl Scenario {
     }
 }
 
-impl fmt::Display for Scenario {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.key())
-    }
-}
-
-impl FromStr for Scenario {
-    type Err = Error;
-    fn from_str(text: &str) -> Result<Self> {
-        parse_key(text)
-    }
-}
+crate::keyed_text!(Scenario, display);
 
 /// The board's attitude at rest: level, y axis north (yaw −90° in NED), as in the lab.
 pub fn resting_attitude() -> UnitQuaternion<f64> {

@@ -284,11 +284,7 @@ impl Session {
     /// ```
     #[wasm_bindgen(js_name = captureCsv)]
     pub fn capture_csv(&self, index: usize) -> Result<String, JsError> {
-        self.workspace
-            .captures()
-            .get(index)
-            .map(|c| to_lab_format(&c.capture))
-            .ok_or_else(|| JsError::new(&format!("no capture {index}")))
+        self.workspace.captures().get(index).map(|c| to_lab_format(&c.capture)).ok_or_else(|| JsError::new(&format!("no capture {index}")))
     }
 
     /// Starts a live stream (call after the port opened); resets counters and plots.
