@@ -112,6 +112,32 @@ test('the sample is analysed on first open, with every plot drawn and nothing fe
   await page.close();
 });
 
+test('on a high-density screen every canvas has device pixels, with text and lines at their CSS size', async () => {
+  const page = await browser.newPage({ viewport: { width: 1280, height: 800 }, deviceScaleFactor: 2 });
+  await page.goto(base);
+  await page.waitForSelector('body[data-ready]');
+  const sizes = await page.$$eval('canvas[data-chart]', (canvases) => canvases.map((c) => [c.width, c.height, c.clientWidth, c.clientHeight]));
+  assert.ok(sizes.length >= 6);
+  for (const [width, height, cssWidth, cssHeight] of sizes) {
+    assert.equal(width, Math.round(cssWidth * 2));
+    assert.equal(height, Math.round(cssHeight * 2));
+  }
+  // The same chart at twice the pixels holds about four times the ink: the
+  // drawing scaled with the ratio rather than shrinking into a corner.
+  const ink = await page.evaluate(() => {
+    const canvas = document.querySelector('canvas[data-chart="comparison"]');
+    const { data } = canvas.getContext('2d').getImageData(0, 0, canvas.width, canvas.height);
+    let count = 0;
+    for (let i = 0; i < data.length; i += 4) if (data[i] < 250 || data[i + 1] < 250 || data[i + 2] < 250) count += 1;
+    return count;
+  });
+  const single = await openPage();
+  const inkAtOne = (await canvasInk(single.page)).comparison.ink;
+  assert.ok(ink > 2.5 * inkAtOne && ink < 6 * inkAtOne, `${ink} inked pixels at 2×, ${inkAtOne} at 1×`);
+  await single.page.close();
+  await page.close();
+});
+
 test('every control is reachable by keyboard', async () => {
   const { page } = await openPage();
   const reached = new Set();
