@@ -455,6 +455,13 @@ impl Workspace {
         self.live.as_ref()
     }
 
+    /// Measures the live reference and gyroscope bias again from the next
+    /// second of samples (hold the board still).
+    pub fn live_rezero(&mut self) -> Result<()> {
+        self.live_mut()?.rezero();
+        Ok(())
+    }
+
     fn live_mut(&mut self) -> Result<&mut LiveStream> {
         self.live.as_mut().ok_or_else(|| Error::Analysis("no board connected".to_string()))
     }

@@ -229,6 +229,8 @@ fn live_streaming_recording_and_drawing() {
         assert!(data > 300, "{key}: {data} data pixels");
     }
     assert!(session.live_draw("live-pie", canvas(10, 10), 1.0).is_err());
+    session.live_rezero().unwrap();
+    assert_eq!(get(&session.live_status(), "settled"), JsValue::FALSE);
 
     // Stop with nothing recorded adds nothing; a disconnect keeps a partial recording.
     session.live_record(0, "motion").unwrap();

@@ -137,6 +137,7 @@ function wire() {
     elements: {
       connect: $('connect'),
       disconnect: $('disconnect'),
+      rezero: $('rezero'),
       baud: $('baud'),
       support: $('serial-support'),
       message: $('live-message'),

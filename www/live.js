@@ -9,7 +9,7 @@ import { openPort, serialAvailable, unavailableReason } from './serial.js';
  * runs after a recording was added to the captures.
  */
 export function setupLive({ session, elements, onCapture }) {
-  const { connect, disconnect, baud, support, message, counters, recordCount, recordRole, recordStart, recordStop, section, sensorsCanvas, attitudeCanvas } = elements;
+  const { connect, disconnect, rezero, baud, support, message, counters, recordCount, recordRole, recordStart, recordStop, section, sensorsCanvas, attitudeCanvas } = elements;
   let connection = null;
   let dirty = false;
   let framesDrawn = 0;
@@ -31,6 +31,7 @@ export function setupLive({ session, elements, onCapture }) {
   const setConnected = (connected) => {
     connect.disabled = connected || !serialAvailable();
     disconnect.disabled = !connected;
+    rezero.disabled = !connected;
     baud.disabled = connected;
     recordStart.disabled = !connected;
     recordStop.disabled = true;
@@ -127,6 +128,15 @@ export function setupLive({ session, elements, onCapture }) {
   });
 
   disconnect.addEventListener('click', () => connection?.close());
+
+  rezero.addEventListener('click', () => {
+    try {
+      session.liveRezero();
+      say('Hold the board still: the live attitude restarts from the next second of samples.');
+    } catch (error) {
+      say(error.message ?? String(error), true);
+    }
+  });
 
   recordStart.addEventListener('click', () => {
     const count = Math.max(0, Math.floor(Number(recordCount.value) || 0));

@@ -72,17 +72,4 @@ impl Capture {
     pub fn timing(&self) -> TimingDiagnostics {
         TimingDiagnostics::from_times(&self.time_s, &self.lines)
     }
-
-    /// A copy holding only the samples in `range` (names and comments kept).
-    pub fn slice(&self, range: std::ops::Range<usize>) -> Capture {
-        Capture {
-            name: self.name.clone(),
-            samples: self.samples[range.clone()].to_vec(),
-            time_s: self.time_s[range.clone()].to_vec(),
-            time_column: self.time_column,
-            lines: self.lines[range].to_vec(),
-            header: self.header.clone(),
-            comments: self.comments.clone(),
-        }
-    }
 }

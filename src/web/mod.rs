@@ -338,6 +338,16 @@ impl Session {
         ])
     }
 
+    /// Restarts the live attitude from the next second of samples (hold the board still).
+    ///
+    /// ```js
+    /// session.liveRezero();
+    /// ```
+    #[wasm_bindgen(js_name = liveRezero)]
+    pub fn live_rezero(&mut self) -> Result<(), JsError> {
+        self.workspace.live_rezero().map_err(js_error)
+    }
+
     /// Starts recording `count` samples (0: until `liveStopRecording`) as a
     /// capture of `role`.
     ///
