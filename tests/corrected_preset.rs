@@ -25,6 +25,11 @@ const SEEDS: [u64; 4] = [1, 2, 3, 4];
 ///   errors of up to 2 % on a 90° swing give 1.8°; the trapezoid rule at 30 Hz
 ///   on these swings adds about 0.3°; the residual bias is under 0.01 °/s.
 ///   So maximum ≤ 2.5°, RMS ≤ 1.2°.
+/// - complementary filter: it follows the gyroscope (the strapdown bound)
+///   and is pulled towards TRIAD with a 5 s time constant, so TRIAD's
+///   offset errors during the 2 s swings come through attenuated to about a
+///   quarter: RMS ≤ 1.5°, 95th percentile ≤ 2.5°, maximum ≤ 3° — well under
+///   TRIAD's own.
 #[test]
 fn every_method_stays_within_its_error_bound_against_truth() {
     for seed in SEEDS {
@@ -38,6 +43,7 @@ fn every_method_stays_within_its_error_bound_against_truth() {
             let (rms, p95, max) = match method {
                 Method::Triad | Method::Quaternion => (4.0, 6.5, 10.0),
                 Method::Strapdown | Method::Trapezoid => (1.2, 2.5, 2.5),
+                Method::Complementary => (1.5, 2.5, 3.0),
             };
             assert!(
                 error.rms_deg <= rms && error.p95_deg <= p95 && error.max_deg <= max,
@@ -48,6 +54,27 @@ fn every_method_stays_within_its_error_bound_against_truth() {
             );
         }
     }
+}
+
+#[test]
+fn without_a_bias_estimate_the_complementary_filter_holds_where_strapdown_drifts() {
+    // Rest detection off and no calibration capture: the gyroscope bias
+    // (−2.9, 2.7, 0.6) °/s, 4 °/s in all, stays in the rates.
+    let lab = simulate_lab(6, &SimulatorSettings::default());
+    let settings = CorrectedSettings {
+        rest: attitude_lab::calibration::RestDetection { gyroscope_std_max_deg_s: 0.0, ..Default::default() },
+        ..Default::default()
+    };
+    let analysis = analyze(&lab[3].capture, None, &settings).unwrap();
+    assert_eq!(analysis.bias_source, BiasSource::None);
+    let truth = lab[3].truth_from_start();
+    let error =
+        |method| compare_attitudes(&analysis.method(method).attitudes, &truth, Default::default(), &analysis.reference.accelerometer).total;
+    let (strapdown, filter) = (error(Method::Strapdown), error(Method::Complementary));
+    // Strapdown drifts by about 4 °/s × 33 s; the filter's proportional part
+    // alone would hold bias/gain = 20°, and its integral term learns the bias.
+    assert!(strapdown.max_deg > 80.0, "{strapdown:?}");
+    assert!(filter.max_deg < 20.0 && filter.max_deg < strapdown.max_deg / 5.0, "{filter:?}");
 }
 
 #[test]

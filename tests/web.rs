@@ -123,7 +123,7 @@ fn settings_are_read_and_refused_values_keep_the_old_ones() {
     session.set_setting("preset", "report").unwrap();
     assert_eq!(text(&session.settings(), "accelerometerMap"), "(x, -y, z)");
     session.set_setting("show-quat", "false").unwrap();
-    assert_eq!(js_sys::Array::from(&get(&session.settings(), "shown")).length(), 3);
+    assert_eq!(js_sys::Array::from(&get(&session.settings(), "shown")).length(), 4);
 }
 
 #[wasm_bindgen_test]

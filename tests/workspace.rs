@@ -110,7 +110,7 @@ fn a_setting_change_reruns_the_analysis() {
 fn every_chart_of_both_presets_draws() {
     let mut workspace = sample();
     // Sensors, each method (no strapdown in the report), comparison, interference.
-    for (preset, count) in [("corrected", 7), ("report", 6)] {
+    for (preset, count) in [("corrected", 8), ("report", 6)] {
         workspace.set_setting("preset", preset).unwrap();
         let charts = workspace.charts();
         assert_eq!(charts.len(), count, "{preset}: {charts:?}");

@@ -17,7 +17,7 @@ export function renderSettings(form, settings, captures, calibrationChoice) {
   set('magnetometer-scale', settings.magnetometerScale);
   set('gyroscope-scale', settings.gyroscopeScale);
   set('euler', settings.euler);
-  for (const method of ['triad', 'trapz', 'quat', 'strapdown']) {
+  for (const method of ['triad', 'trapz', 'quat', 'strapdown', 'complementary']) {
     form.elements[`show-${method}`].checked = settings.shown.includes(method);
   }
   // Strapdown and Euler sequence are the corrected preset's.

@@ -16,6 +16,7 @@ pub fn method_color(method: Method) -> RGBColor {
         Method::Trapezoid => RGBColor(255, 127, 14),
         Method::Quaternion => RGBColor(44, 160, 44),
         Method::Strapdown => RGBColor(40, 40, 40),
+        Method::Complementary => RGBColor(148, 103, 189),
     }
 }
 

@@ -9,7 +9,9 @@ use std::ops::Range;
 use nalgebra::{Unit, UnitQuaternion, Vector3};
 
 use crate::alignment::{check_alignment, AlignmentCheck};
-use crate::attitude::{strapdown, trapezoid_per_axis, triad, EulerAngles, EulerSequence};
+use crate::attitude::{
+    complementary, strapdown, trapezoid_per_axis, triad, ComplementarySettings, EulerAngles, EulerSequence, VectorReferences,
+};
 use crate::calibration::{fit_sphere, mean_over, rest_windows, RestDetection, SphereFit};
 use crate::capture::Capture;
 use crate::compare::{compare_attitudes, AttitudeComparison};
@@ -43,6 +45,8 @@ pub struct CorrectedSettings {
     pub gimbal_lock_margin_deg: f64,
     /// Whether to run the alignment check (it searches 576 map pairs). Default true.
     pub check_alignment: bool,
+    /// The complementary filter. Default [`ComplementarySettings::default`].
+    pub complementary: ComplementarySettings,
 }
 
 impl Default for CorrectedSettings {
@@ -57,6 +61,7 @@ impl Default for CorrectedSettings {
             hard_iron_min_spread: 0.1,
             gimbal_lock_margin_deg: 10.0,
             check_alignment: true,
+            complementary: ComplementarySettings::default(),
         }
     }
 }
@@ -73,6 +78,9 @@ pub enum Method {
     Quaternion,
     /// Strapdown quaternion integration with the trapezoid-average rate.
     Strapdown,
+    /// Strapdown corrected slowly towards the accelerometer (tilt) and the
+    /// magnetometer (heading): a complementary filter.
+    Complementary,
 }
 
 impl Keyed for Method {
@@ -86,13 +94,14 @@ impl Keyed for Method {
             Method::Trapezoid => "trapz",
             Method::Quaternion => "quat",
             Method::Strapdown => "strapdown",
+            Method::Complementary => "complementary",
         }
     }
 }
 
 impl Method {
     /// Every method, in the order results list them.
-    pub const ALL: [Method; 4] = [Method::Triad, Method::Trapezoid, Method::Quaternion, Method::Strapdown];
+    pub const ALL: [Method; 5] = [Method::Triad, Method::Trapezoid, Method::Quaternion, Method::Strapdown, Method::Complementary];
 
     /// The column prefix in result files (see [`Keyed::key`]).
     pub fn key(self) -> &'static str {
@@ -106,6 +115,7 @@ impl Method {
             Method::Trapezoid => "Trapezoid (per axis)",
             Method::Quaternion => "Quaternion (from TRIAD)",
             Method::Strapdown => "Strapdown",
+            Method::Complementary => "Complementary filter",
         }
     }
 }
@@ -141,6 +151,8 @@ pub struct ReferenceVectors {
     pub accelerometer: Unit<Vector3<f64>>,
     /// Direction of the magnetic field in the reference frame, unit.
     pub magnetometer: Unit<Vector3<f64>>,
+    /// Magnitude of the mean specific force over the window, in g.
+    pub accelerometer_magnitude: f64,
     /// The samples averaged.
     pub window: Range<usize>,
     /// Whether that window is a detected rest window (else the first samples).
@@ -235,6 +247,15 @@ pub fn analyze(capture: &Capture, calibration: Option<&Capture>, settings: &Corr
     let trapezoid_angles = trapezoid_per_axis(&body.time_s, &body.gyroscope);
     let trapezoid_attitudes: Vec<UnitQuaternion<f64>> =
         trapezoid_angles.iter().map(|a| UnitQuaternion::from_euler_angles(a.x, a.y, a.z)).collect();
+    let vectors = VectorReferences {
+        accelerometer: &body.accelerometer,
+        magnetometer: &body.magnetometer,
+        up: reference.accelerometer,
+        field: reference.magnetometer,
+        up_magnitude: reference.accelerometer_magnitude,
+    };
+    let complementary_attitudes =
+        complementary(UnitQuaternion::identity(), &body.time_s, &body.gyroscope, &vectors, &settings.complementary);
 
     let margin = settings.gimbal_lock_margin_deg.to_radians();
     let result = |method: Method, attitudes: Vec<UnitQuaternion<f64>>| {
@@ -251,11 +272,13 @@ pub fn analyze(capture: &Capture, calibration: Option<&Capture>, settings: &Corr
         result(Method::Trapezoid, trapezoid_attitudes),
         result(Method::Quaternion, triad_quaternions),
         result(Method::Strapdown, strapdown_attitudes),
+        result(Method::Complementary, complementary_attitudes),
     ];
 
     let strapdown_result = &methods[3];
-    let comparisons = methods[..3]
+    let comparisons = methods
         .iter()
+        .filter(|m| m.method != Method::Strapdown)
         .map(|m| {
             (m.method, compare_attitudes(&m.attitudes, &strapdown_result.attitudes, settings.euler_sequence, &reference.accelerometer))
         })
@@ -351,7 +374,8 @@ fn reference_vectors(
             window.end
         ))
     };
-    let accelerometer = Unit::try_new(mean_over(&body.accelerometer, window.clone()), 1e-12).ok_or_else(|| degenerate("accelerometer"))?;
+    let mean_force = mean_over(&body.accelerometer, window.clone());
+    let accelerometer = Unit::try_new(mean_force, 1e-12).ok_or_else(|| degenerate("accelerometer"))?;
     let magnetometer = Unit::try_new(mean_over(&body.magnetometer, window.clone()), 1e-12).ok_or_else(|| degenerate("magnetometer"))?;
-    Ok(ReferenceVectors { accelerometer, magnetometer, window, at_rest })
+    Ok(ReferenceVectors { accelerometer, magnetometer, accelerometer_magnitude: mean_force.norm(), window, at_rest })
 }
