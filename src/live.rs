@@ -9,7 +9,7 @@ use nalgebra::{Unit, UnitQuaternion, Vector3};
 use crate::attitude::triad;
 use crate::capture::{parse, Capture, ParseOptions, RawSample};
 use crate::error::Result;
-use crate::sensor::{AxisMaps, SensorModel};
+use crate::sensor::{body_sample, AxisMaps, SensorModel};
 use crate::serial::{Frame, FrameCounts, FramerSettings, LineFramer};
 
 /// Settings of a live stream.
@@ -157,11 +157,7 @@ impl LiveStream {
     }
 
     fn accept(&mut self, raw: RawSample, text: String) -> Option<Vec<String>> {
-        let model = &self.settings.sensor;
-        let maps = &self.settings.maps;
-        let accelerometer = maps.accelerometer.apply(&(raw.accelerometer / model.accelerometer_lsb_per_g));
-        let magnetometer = maps.magnetometer.apply(&(raw.magnetometer / model.magnetometer_lsb_per_gauss));
-        let rate = maps.gyroscope.apply(&(raw.gyroscope * 1f64.to_radians() / model.gyroscope_lsb_per_deg_s));
+        let (accelerometer, magnetometer, rate) = body_sample(&raw, &self.settings.sensor, &self.settings.maps);
         let interval_s = raw.time_value / 1000.0;
         self.time_s += interval_s;
 

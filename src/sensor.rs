@@ -6,7 +6,7 @@ use std::str::FromStr;
 
 use nalgebra::{Matrix3, Vector3};
 
-use crate::capture::Capture;
+use crate::capture::{Capture, RawSample};
 use crate::error::{Error, Result};
 
 /// Scale factors of the three chips.
@@ -218,11 +218,20 @@ pub struct BodySeries {
     pub gyroscope: Vec<Vector3<f64>>,
 }
 
+/// One sample's counts in physical units in the body frame: specific force
+/// in g, magnetic field in gauss, angular rate in rad/s.
+pub fn body_sample(sample: &RawSample, model: &SensorModel, maps: &AxisMaps) -> (Vector3<f64>, Vector3<f64>, Vector3<f64>) {
+    (
+        maps.accelerometer.apply(&(sample.accelerometer / model.accelerometer_lsb_per_g)),
+        maps.magnetometer.apply(&(sample.magnetometer / model.magnetometer_lsb_per_gauss)),
+        maps.gyroscope.apply(&(sample.gyroscope * (1.0f64.to_radians() / model.gyroscope_lsb_per_deg_s))),
+    )
+}
+
 impl BodySeries {
     /// Scales a capture's counts and maps every sensor into the body frame.
     pub fn from_capture(capture: &Capture, model: &SensorModel, maps: &AxisMaps) -> Result<BodySeries> {
         model.validate()?;
-        let gyroscope_scale = 1.0f64.to_radians() / model.gyroscope_lsb_per_deg_s;
         let mut series = BodySeries {
             time_s: capture.time_s.clone(),
             accelerometer: Vec::with_capacity(capture.len()),
@@ -230,9 +239,10 @@ impl BodySeries {
             gyroscope: Vec::with_capacity(capture.len()),
         };
         for sample in &capture.samples {
-            series.accelerometer.push(maps.accelerometer.apply(&(sample.accelerometer / model.accelerometer_lsb_per_g)));
-            series.magnetometer.push(maps.magnetometer.apply(&(sample.magnetometer / model.magnetometer_lsb_per_gauss)));
-            series.gyroscope.push(maps.gyroscope.apply(&(sample.gyroscope * gyroscope_scale)));
+            let (accelerometer, magnetometer, gyroscope) = body_sample(sample, model, maps);
+            series.accelerometer.push(accelerometer);
+            series.magnetometer.push(magnetometer);
+            series.gyroscope.push(gyroscope);
         }
         Ok(series)
     }

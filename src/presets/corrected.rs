@@ -259,12 +259,12 @@ pub fn analyze(capture: &Capture, calibration: Option<&Capture>, settings: &Corr
 
     let margin = settings.gimbal_lock_margin_deg.to_radians();
     let result = |method: Method, attitudes: Vec<UnitQuaternion<f64>>| {
-        let euler: Vec<EulerAngles> = match method {
+        let in_sequence: Vec<EulerAngles> = attitudes.iter().map(|q| EulerAngles::from_quaternion(q, settings.euler_sequence)).collect();
+        let gimbal_lock = in_sequence.iter().map(|e| e.near_gimbal_lock(margin)).collect();
+        let euler = match method {
             Method::Trapezoid => trapezoid_angles.iter().map(|a| EulerAngles { roll: a.x, pitch: a.y, yaw: a.z }).collect(),
-            _ => attitudes.iter().map(|q| EulerAngles::from_quaternion(q, settings.euler_sequence)).collect(),
+            _ => in_sequence,
         };
-        let gimbal_lock =
-            attitudes.iter().map(|q| EulerAngles::from_quaternion(q, settings.euler_sequence).near_gimbal_lock(margin)).collect();
         MethodResult { method, attitudes, euler, gimbal_lock }
     };
     let methods = vec![
