@@ -8,7 +8,7 @@ use crate::presets::Preset;
 use crate::{results, summary};
 
 /// Settings of a whole analysis.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, PartialEq, Default)]
 pub struct Settings {
     /// Which preset's per-sample results to export. Default corrected.
     pub preset: Preset,
@@ -33,7 +33,7 @@ pub struct Analysis {
 /// capture (the report's offsets, the corrected gyroscope bias) when given.
 pub fn analyze(capture: &Capture, calibration: Option<&Capture>, settings: &Settings) -> Result<Analysis> {
     Ok(Analysis {
-        settings: *settings,
+        settings: settings.clone(),
         report: report::analyze(capture, calibration, &settings.report)?,
         corrected: corrected::analyze(capture, calibration, &settings.corrected)?,
     })

@@ -27,10 +27,12 @@
 pub mod alignment;
 pub mod analysis;
 pub mod attitude;
+pub mod benchmark;
 pub mod calibration;
 pub mod capture;
 pub mod compare;
 pub mod error;
+pub mod estimators;
 pub mod keyed;
 pub mod live;
 pub mod plot;
@@ -42,6 +44,7 @@ pub mod simulate;
 pub mod stats;
 pub mod summary;
 pub mod tables;
+pub mod truth;
 pub mod workspace;
 
 pub use error::{Error, Result};

@@ -1,5 +1,5 @@
 //! A live stream from the board: framing, a rolling window for the live
-//! plots, the live attitude (corrected preset: TRIAD and strapdown), and
+//! plots, the live attitude (TRIAD and any online method of the table), and
 //! recording captures. Pure: the page feeds it bytes and the time.
 
 use std::collections::VecDeque;
@@ -9,11 +9,12 @@ use nalgebra::{Unit, UnitQuaternion, Vector3};
 use crate::attitude::triad;
 use crate::capture::{parse, Capture, ParseOptions, RawSample};
 use crate::error::Result;
+use crate::estimators::{Estimator, Method, MethodSettings, References, Sample};
 use crate::sensor::{body_sample, AxisMaps, SensorModel};
 use crate::serial::{Frame, FrameCounts, FramerSettings, LineFramer};
 
 /// Settings of a live stream.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct LiveSettings {
     /// Length of the rolling window the live plots show, in s. Default 10.
     pub window_s: f64,
@@ -26,6 +27,11 @@ pub struct LiveSettings {
     pub maps: AxisMaps,
     /// Line framing limits. Default [`FramerSettings::default`].
     pub framer: FramerSettings,
+    /// The online method drawn beside TRIAD. Default: the first online
+    /// method of the table (VQF).
+    pub method: Method,
+    /// The methods' settings the user changed. Default: none.
+    pub methods: MethodSettings,
 }
 
 impl Default for LiveSettings {
@@ -36,8 +42,15 @@ impl Default for LiveSettings {
             sensor: SensorModel::default(),
             maps: AxisMaps::default(),
             framer: FramerSettings::default(),
+            method: default_live_method(),
+            methods: MethodSettings::default(),
         }
     }
+}
+
+/// The first online method of the table.
+pub fn default_live_method() -> Method {
+    Method::all().iter().copied().find(|m| m.is_online()).unwrap_or_else(Method::triad)
 }
 
 /// One sample in the rolling window.
@@ -49,8 +62,8 @@ pub struct LivePoint {
     pub raw: RawSample,
     /// TRIAD attitude, once settled (and when the vectors are not parallel).
     pub triad: Option<UnitQuaternion<f64>>,
-    /// Strapdown attitude, once settled.
-    pub strapdown: Option<UnitQuaternion<f64>>,
+    /// The live method's attitude, once settled.
+    pub estimate: Option<UnitQuaternion<f64>>,
 }
 
 /// The reference frame and bias measured while settling.
@@ -89,8 +102,17 @@ pub struct LiveStatus {
     pub last_invalid: Option<String>,
 }
 
+/// The live method's estimator.
+struct LiveEstimator(Box<dyn Estimator>);
+
+impl std::fmt::Debug for LiveEstimator {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("LiveEstimator")
+    }
+}
+
 /// A live stream.
-#[derive(Debug, Clone)]
+#[derive(Debug)]
 pub struct LiveStream {
     settings: LiveSettings,
     framer: LineFramer,
@@ -98,10 +120,9 @@ pub struct LiveStream {
     window: VecDeque<LivePoint>,
     time_s: f64,
     header: Option<String>,
-    settling: Vec<(Vector3<f64>, Vector3<f64>, Vector3<f64>)>,
+    settling: Vec<(Vector3<f64>, Vector3<f64>, Vector3<f64>, f64)>,
     reference: Option<Reference>,
-    strapdown: UnitQuaternion<f64>,
-    previous_rate: Option<Vector3<f64>>,
+    estimator: Option<LiveEstimator>,
     recording: Option<Recording>,
     arrivals: VecDeque<(f64, u64)>,
     last_invalid: Option<String>,
@@ -111,7 +132,6 @@ impl LiveStream {
     /// A stream that has received nothing yet.
     pub fn new(settings: LiveSettings) -> Self {
         LiveStream {
-            settings,
             framer: LineFramer::new(settings.framer),
             frames: Vec::new(),
             window: VecDeque::new(),
@@ -119,11 +139,11 @@ impl LiveStream {
             header: None,
             settling: Vec::new(),
             reference: None,
-            strapdown: UnitQuaternion::identity(),
-            previous_rate: None,
+            estimator: None,
             recording: None,
             arrivals: VecDeque::new(),
             last_invalid: None,
+            settings,
         }
     }
 
@@ -161,26 +181,25 @@ impl LiveStream {
         let interval_s = raw.time_value / 1000.0;
         self.time_s += interval_s;
 
-        let (mut triad_attitude, mut strapdown_attitude) = (None, None);
+        let (mut triad_attitude, mut estimate) = (None, None);
         match self.reference {
             None => {
-                self.settling.push((accelerometer, magnetometer, rate));
+                self.settling.push((accelerometer, magnetometer, rate, interval_s));
                 if self.settling.len() >= self.settings.settle_samples.max(1) {
                     self.reference = self.settle();
                 }
             }
             Some(reference) => {
-                let rate = rate - reference.gyroscope_bias;
-                if let Some(previous) = self.previous_rate {
-                    self.strapdown *= UnitQuaternion::from_scaled_axis(0.5 * (previous + rate) * interval_s);
+                let sample = Sample { gyroscope: rate - reference.gyroscope_bias, accelerometer, magnetometer, interval_s };
+                if let Some(estimator) = self.estimator.as_mut() {
+                    estimator.0.update(&sample);
+                    estimate = Some(estimator.0.attitude());
                 }
-                self.previous_rate = Some(rate);
-                strapdown_attitude = Some(self.strapdown);
                 triad_attitude =
                     triad(&accelerometer, &magnetometer, &reference.up, &reference.field).map(|r| UnitQuaternion::from_rotation_matrix(&r));
             }
         }
-        self.window.push_back(LivePoint { time_s: self.time_s, raw, triad: triad_attitude, strapdown: strapdown_attitude });
+        self.window.push_back(LivePoint { time_s: self.time_s, raw, triad: triad_attitude, estimate });
         while self.window.front().is_some_and(|p| self.time_s - p.time_s > self.settings.window_s) {
             self.window.pop_front();
         }
@@ -197,12 +216,16 @@ impl LiveStream {
     /// their mean accelerometer or magnetometer is zero.
     fn settle(&mut self) -> Option<Reference> {
         let n = self.settling.len() as f64;
-        let sum =
-            self.settling.iter().fold((Vector3::zeros(), Vector3::zeros(), Vector3::zeros()), |s, v| (s.0 + v.0, s.1 + v.1, s.2 + v.2));
+        let sum = self
+            .settling
+            .iter()
+            .fold((Vector3::zeros(), Vector3::zeros(), Vector3::zeros(), 0.0), |s, v| (s.0 + v.0, s.1 + v.1, s.2 + v.2, s.3 + v.3));
         self.settling.clear();
-        self.strapdown = UnitQuaternion::identity();
-        self.previous_rate = None;
-        Some(Reference { up: Unit::try_new(sum.0 / n, 1e-9)?, field: Unit::try_new(sum.1 / n, 1e-9)?, gyroscope_bias: sum.2 / n })
+        let up = Unit::try_new(sum.0 / n, 1e-9)?;
+        let references = References { up, field: Unit::try_new(sum.1 / n, 1e-9)?, up_magnitude_g: (sum.0 / n).norm() };
+        let interval_s = if sum.3 > 0.0 { sum.3 / n } else { 0.033 };
+        self.estimator = self.settings.method.start(references, interval_s, &self.settings.methods).map(LiveEstimator);
+        Some(Reference { up, field: references.field, gyroscope_bias: sum.2 / n })
     }
 
     /// Measures the reference and bias again from the next samples (hold the board still).
@@ -297,9 +320,9 @@ mod tests {
         assert!(status.settled);
         assert!((status.sample_rate_hz - 30.3).abs() < 1.5, "{}", status.sample_rate_hz);
         assert_eq!(status.counts.samples, 1000);
-        // At the end the board is back at rest: strapdown near the start attitude.
+        // At the end the board is back at rest: the live method near the start attitude.
         let last = live.points().last().unwrap();
-        assert!(last.strapdown.unwrap().angle().to_degrees() < 3.0);
+        assert!(last.estimate.unwrap().angle().to_degrees() < 3.0);
         assert!(live.points().count() < 400, "the window holds the last 10 s");
     }
 }

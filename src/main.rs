@@ -2,7 +2,10 @@
 //!
 //! ```text
 //! attitude-lab analyze CAPTURE [--calibration REST_CAPTURE] [--preset report|corrected] [--out results.csv]
+//! attitude-lab evaluate CAPTURE --truth TRUTH.csv [--calibration REST_CAPTURE]
+//! attitude-lab benchmark DIR
 //! attitude-lab simulate --out DIR [--seed N]
+//! attitude-lab methods
 //! ```
 
 use std::path::{Path, PathBuf};
@@ -11,9 +14,13 @@ use std::process::ExitCode;
 use attitude_lab::analysis::{analyze, Settings};
 use attitude_lab::attitude::EulerSequence;
 use attitude_lab::capture::{parse, Capture, ParseOptions, TimeColumn};
+use attitude_lab::estimators::Method;
+use attitude_lab::presets::corrected::{self, CorrectedSettings};
 use attitude_lab::presets::Preset;
 use attitude_lab::sensor::AxisMap;
 use attitude_lab::simulate::{simulate_lab, SimulatorSettings};
+use attitude_lab::tables::score_table;
+use attitude_lab::truth::{parse_truth, score_methods};
 use attitude_lab::{Error, Result};
 
 const USAGE: &str = "\
@@ -32,6 +39,19 @@ Usage:
       --accelerometer-map M   corrected preset's map, e.g. x,-y,-z (default)
       --magnetometer-map M    corrected preset's map, e.g. -y,x,z (default)
       --euler S               3-2-1 (default) | 1-2-3
+      --set METHOD.NAME=VALUE a method's setting (see `attitude-lab methods`);
+                              may be repeated
+  attitude-lab evaluate CAPTURE --truth TRUTH.csv [options]
+      Scores every method of the corrected preset against a truth file
+      (header with qw,qx,qy,qz and optionally movement, one row per capture
+      row): RMSE, median and max of the attitude error in degrees, and its
+      heading and inclination parts. Takes --calibration and --set as above.
+  attitude-lab benchmark DIR [--set METHOD.NAME=VALUE]...
+      Scores every method on each TRIAL.csv of DIR that has a TRIAL.truth.csv
+      and prints a table per method and trial with the mean; scores that
+      DIR/README.md lists per trial are printed beside them.
+  attitude-lab methods
+      Lists the methods with their settings, defaults and ranges.
   attitude-lab simulate --out DIR [--seed N]
       Writes the lab's four simulated captures (sim_rest.csv, sim_phone.csv,
       sim_clap.csv, sim_motion.csv) and their truth (sim_*_truth.csv).
@@ -101,6 +121,37 @@ impl Options {
     fn get(&self, name: &str) -> Option<&str> {
         self.named.iter().rev().find(|(n, _)| n == name).map(|(_, v)| v.as_str())
     }
+
+    fn all<'a>(&'a self, name: &'a str) -> impl Iterator<Item = &'a str> + 'a {
+        self.named.iter().filter(move |(n, _)| n == name).map(|(_, v)| v.as_str())
+    }
+}
+
+/// Applies every `--set METHOD.NAME=VALUE`.
+fn apply_sets(options: &Options, settings: &mut CorrectedSettings) -> Result<()> {
+    for assignment in options.all("set") {
+        let (name, value) = assignment
+            .split_once('=')
+            .ok_or_else(|| Error::setting("--set", format!("expected METHOD.NAME=VALUE, found `{assignment}`")))?;
+        settings.methods.set_by_name(name, value)?;
+    }
+    Ok(())
+}
+
+fn methods_text() -> String {
+    let mut text = String::new();
+    for method in Method::all() {
+        let info = method.info();
+        let kind = if method.is_online() { "online" } else { "offline" };
+        text.push_str(&format!("{} — {} ({kind}): {}\n", info.key, info.label, info.description));
+        for setting in method.settings() {
+            text.push_str(&format!(
+                "    {}.{} = {} (from {} to {}): {}\n",
+                info.key, setting.name, setting.default, setting.min, setting.max, setting.doc
+            ));
+        }
+    }
+    text
 }
 
 fn run(arguments: &[String]) -> std::result::Result<(), Failure> {
@@ -114,6 +165,12 @@ fn run(arguments: &[String]) -> std::result::Result<(), Failure> {
             Ok(())
         }
         Some("analyze") => run_analyze(&arguments[1..]),
+        Some("evaluate") => run_evaluate(&arguments[1..]),
+        Some("benchmark") => run_benchmark(&arguments[1..]),
+        Some("methods") => {
+            print!("{}", methods_text());
+            Ok(())
+        }
         Some("simulate") => run_simulate(&arguments[1..]),
         Some(other) => Err(Failure::Usage(format!("unknown command `{other}`"))),
     }
@@ -130,8 +187,10 @@ fn write_file(path: &Path, text: &str) -> Result<()> {
 }
 
 fn run_analyze(arguments: &[String]) -> std::result::Result<(), Failure> {
-    let options =
-        Options::parse(arguments, &["calibration", "preset", "out", "time-column", "accelerometer-map", "magnetometer-map", "euler"])?;
+    let options = Options::parse(
+        arguments,
+        &["calibration", "preset", "out", "time-column", "accelerometer-map", "magnetometer-map", "euler", "set"],
+    )?;
     let [capture_path] = options.positional.as_slice() else {
         return Err(Failure::Usage("analyze takes exactly one CAPTURE file".to_string()));
     };
@@ -150,6 +209,7 @@ fn run_analyze(arguments: &[String]) -> std::result::Result<(), Failure> {
     if let Some(sequence) = options.get("euler") {
         settings.corrected.euler_sequence = sequence.parse::<EulerSequence>()?;
     }
+    apply_sets(&options, &mut settings.corrected)?;
 
     let capture = read_capture(capture_path, parse_options)?;
     let calibration = options.get("calibration").map(|path| read_capture(path, parse_options)).transpose()?;
@@ -182,5 +242,40 @@ fn run_simulate(arguments: &[String]) -> std::result::Result<(), Failure> {
         write_file(&truth_path, &simulated.truth_csv())?;
         println!("wrote {} and {}", capture_path.display(), truth_path.display());
     }
+    Ok(())
+}
+
+fn run_evaluate(arguments: &[String]) -> std::result::Result<(), Failure> {
+    let options = Options::parse(arguments, &["truth", "calibration", "time-column", "set"])?;
+    let [capture_path] = options.positional.as_slice() else {
+        return Err(Failure::Usage("evaluate takes exactly one CAPTURE file".to_string()));
+    };
+    let truth_path = options.get("truth").ok_or_else(|| Failure::Usage("evaluate needs --truth TRUTH.csv".to_string()))?;
+    let parse_options = ParseOptions { time_column: options.get("time-column").map(str::parse::<TimeColumn>).transpose()? };
+    let mut settings = CorrectedSettings { check_alignment: false, ..CorrectedSettings::default() };
+    apply_sets(&options, &mut settings)?;
+    let capture = read_capture(capture_path, parse_options)?;
+    let calibration = options.get("calibration").map(|path| read_capture(path, parse_options)).transpose()?;
+    let truth = read_truth(truth_path)?;
+    let analysis = corrected::analyze(&capture, calibration.as_ref(), &settings)?;
+    print!("{}", score_table(&truth.name, &score_methods(&analysis, &truth)?).to_text(0));
+    Ok(())
+}
+
+fn read_truth(path: &str) -> Result<attitude_lab::truth::Truth> {
+    let bytes = std::fs::read(path).map_err(|error| Error::Io { path: path.to_string(), message: error.to_string() })?;
+    let name = Path::new(path).file_name().map_or(path.to_string(), |n| n.to_string_lossy().into_owned());
+    parse_truth(&name, &bytes)
+}
+
+fn run_benchmark(arguments: &[String]) -> std::result::Result<(), Failure> {
+    let options = Options::parse(arguments, &["set"])?;
+    let [directory] = options.positional.as_slice() else {
+        return Err(Failure::Usage("benchmark takes exactly one DIR".to_string()));
+    };
+    let mut settings = CorrectedSettings { check_alignment: false, ..CorrectedSettings::default() };
+    apply_sets(&options, &mut settings)?;
+    let report = attitude_lab::benchmark::run_directory(Path::new(directory), &settings)?;
+    print!("{report}");
     Ok(())
 }

@@ -36,7 +36,7 @@ pub fn report_csv(analysis: &ReportAnalysis) -> String {
 /// for `trapz`, its per-axis angles).
 pub fn corrected_columns() -> Vec<String> {
     let mut columns = vec!["t_s".to_string()];
-    for method in Method::ALL {
+    for method in Method::all() {
         for suffix in ["qw", "qx", "qy", "qz", "roll_deg", "pitch_deg", "yaw_deg"] {
             columns.push(format!("{}_{suffix}", method.key()));
         }

@@ -194,12 +194,12 @@ pub fn calibration_table(analysis: &CorrectedAnalysis) -> Table {
     table
 }
 
-/// Errors of each method against strapdown, in degrees.
+/// Errors of each method against the reference method, in degrees.
 pub fn metrics_table(analysis: &CorrectedAnalysis) -> Table {
     let sequence = analysis.settings.euler_sequence;
     let mut table = Table::new(
         "metrics",
-        format!("Errors against strapdown, in ° (corrected preset, {sequence} Euler angles)"),
+        format!("Errors against {}, in ° (corrected preset, {sequence} Euler angles)", analysis.reference_method().label()),
         &[
             "method",
             "roll MAE",
@@ -235,7 +235,7 @@ pub fn metrics_table(analysis: &CorrectedAnalysis) -> Table {
         ]);
         table.rows.push(row);
     }
-    let locked = analysis.method(Method::Strapdown).gimbal_lock.iter().filter(|&&f| f).count();
+    let locked = analysis.method(analysis.reference_method()).gimbal_lock.iter().filter(|&&f| f).count();
     let mut note = "Euler errors wrapped to ±180°; total = rotation angle between the attitudes, split into heading (about the measured vertical) and inclination as in the BROAD benchmark.".to_string();
     if locked > 0 {
         let _ = write!(
@@ -342,12 +342,37 @@ pub fn interference_tables(captures: &[&Capture], model: &SensorModel, settings:
 
 /// TRIAD's heading change (°) at each sample from the capture's own start.
 fn heading_change(capture: &Capture, model: &SensorModel, settings: &CorrectedSettings) -> Result<Vec<f64>> {
-    let analysis = corrected::analyze(capture, None, &CorrectedSettings { check_alignment: false, sensor: *model, ..*settings })?;
+    let analysis = corrected::analyze(capture, None, &CorrectedSettings { check_alignment: false, sensor: *model, ..settings.clone() })?;
     let vertical = analysis.reference.accelerometer;
     Ok(analysis
-        .method(Method::Triad)
+        .method(Method::triad())
         .attitudes
         .iter()
         .map(|q| heading_inclination(q, &UnitQuaternion::identity(), &vertical).0.to_degrees())
         .collect())
+}
+
+/// Each method's score against a truth file, in degrees.
+pub fn score_table(truth_name: &str, scores: &[(Method, crate::truth::Score)]) -> Table {
+    let mut table = Table::new(
+        "truth",
+        format!("Errors against the truth in {truth_name}, in ° (movement phase)"),
+        &["method", "RMSE", "median", "max", "heading RMSE", "inclination RMSE", "samples"],
+    );
+    for (method, score) in scores {
+        table.rows.push(vec![
+            method.label().to_string(),
+            format!("{:.2}", score.rmse_deg),
+            format!("{:.2}", score.median_deg),
+            format!("{:.1}", score.max_deg),
+            format!("{:.2}", score.heading_rmse_deg),
+            format!("{:.2}", score.inclination_rmse_deg),
+            score.samples.to_string(),
+        ]);
+    }
+    table.note = Some(
+        "Both series re-based at the first row with truth; error = rotation angle between them, RMSE over the movement phase; heading = the part about the vertical."
+            .to_string(),
+    );
+    table
 }

@@ -159,7 +159,7 @@ impl FromStr for Chart {
             Chart::ReportMethod(ReportMethod::Quaternion),
         ]
         .into_iter()
-        .chain(Method::ALL.map(Chart::Method));
+        .chain(Method::all().iter().copied().map(Chart::Method));
         all.into_iter().find(|c| c.key() == text).ok_or_else(|| Error::setting("chart", format!("no chart `{text}`")))
     }
 }
@@ -173,13 +173,14 @@ fn preset_maps(settings: &mut Settings) -> &mut crate::sensor::AxisMaps {
 }
 
 /// Captures, roles, settings and the cached analysis.
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Default)]
 pub struct Workspace {
     captures: Vec<LoadedCapture>,
     settings: Settings,
     calibration: CalibrationChoice,
     selected: Option<usize>,
     hidden_methods: Vec<Method>,
+    live_method: Option<Method>,
     cached: Option<Analysis>,
     live: Option<LiveStream>,
     live_role: Option<Role>,
@@ -297,7 +298,7 @@ impl Workspace {
     /// `gyroscope-scale` (LSB per °/s), `euler` (3-2-1 | 1-2-3),
     /// `show-<method>` (true | false). Nothing changes when the value is refused.
     pub fn set_setting(&mut self, name: &str, value: &str) -> Result<()> {
-        let mut settings = self.settings;
+        let mut settings = self.settings.clone();
         let number = || -> Result<f64> {
             let parsed: f64 =
                 value.trim().replace(',', ".").parse().map_err(|_| Error::setting(name, format!("expected a number, found `{value}`")))?;
@@ -334,9 +335,14 @@ impl Workspace {
         Ok(())
     }
 
+    /// The online method live capture runs beside TRIAD.
+    pub fn live_method(&self) -> Method {
+        self.live_method.unwrap_or_else(crate::live::default_live_method)
+    }
+
     /// The methods shown in the comparison chart.
     pub fn shown_methods(&self) -> Vec<Method> {
-        Method::ALL.into_iter().filter(|m| !self.hidden_methods.contains(m)).collect()
+        Method::all().iter().copied().filter(|m| !self.hidden_methods.contains(m)).collect()
     }
 
     fn selected_capture(&self) -> Result<&Capture> {
@@ -371,7 +377,7 @@ impl Workspace {
     pub fn charts(&self) -> Vec<Chart> {
         let mut charts = vec![Chart::Sensors];
         match self.settings.preset {
-            Preset::Corrected => charts.extend(Method::ALL.map(Chart::Method)),
+            Preset::Corrected => charts.extend(Method::all().iter().copied().map(Chart::Method)),
             Preset::Report => {
                 charts.extend([ReportMethod::Triad, ReportMethod::Trapezoid, ReportMethod::Quaternion].map(Chart::ReportMethod))
             }
@@ -407,7 +413,7 @@ impl Workspace {
     /// corrected calibration, alignment check and metrics, the interference study.
     pub fn tables(&mut self) -> Result<Vec<Table>> {
         let model = self.settings.corrected.sensor;
-        let corrected_settings = self.settings.corrected;
+        let corrected_settings = self.settings.corrected.clone();
         let all: Vec<&Capture> = self.captures.iter().map(|c| &c.capture).collect();
         let mut result = vec![tables::timing_table(&all)];
         let interference = tables::interference_tables(&self.interference_captures(), &model, &corrected_settings);
@@ -444,8 +450,13 @@ impl Workspace {
     /// Starts a new live stream (after connecting), with the current sensor
     /// model and corrected axis maps.
     pub fn live_start(&mut self) {
-        let settings =
-            LiveSettings { sensor: self.settings.corrected.sensor, maps: self.settings.corrected.maps, ..LiveSettings::default() };
+        let settings = LiveSettings {
+            sensor: self.settings.corrected.sensor,
+            maps: self.settings.corrected.maps,
+            method: self.live_method(),
+            methods: self.settings.corrected.methods.clone(),
+            ..LiveSettings::default()
+        };
         self.live = Some(LiveStream::new(settings));
         self.live_role = None;
     }

@@ -66,13 +66,13 @@ fn sensors_chart_has_three_panels_with_units_and_xyz_lines() {
 fn method_charts_shade_gimbal_lock_during_the_pitch_swing() {
     let lab = lab();
     let analysis = corrected::analyze(&lab[3].capture, Some(&lab[0].capture), &CorrectedSettings::default()).unwrap();
-    for method in Method::ALL {
+    for &method in Method::all() {
         let svg = svg(|area| draw_method(area, &analysis, method, &ChartStyle::default()).unwrap());
         assert_axes(&svg);
         assert!(svg.contains("angle (°)"));
         assert!(svg.contains("roll") && svg.contains("pitch") && svg.contains("yaw"), "{method}");
         assert!(lines_in(&svg, "#2CA02C") >= 1, "{method}");
-        if method != Method::Trapezoid {
+        if method.key() != "trapz" {
             assert!(svg.contains("near gimbal lock"), "{method}");
             assert!(svg.contains("fill=\"#FFAA00\""), "{method}: no shading");
         }
@@ -83,7 +83,7 @@ fn method_charts_shade_gimbal_lock_during_the_pitch_swing() {
 fn a_rest_capture_has_no_gimbal_lock_shading() {
     let lab = lab();
     let analysis = corrected::analyze(&lab[0].capture, None, &CorrectedSettings::default()).unwrap();
-    let svg = svg(|area| draw_method(area, &analysis, Method::Strapdown, &ChartStyle::default()).unwrap());
+    let svg = svg(|area| draw_method(area, &analysis, method("strapdown"), &ChartStyle::default()).unwrap());
     assert!(!svg.contains("near gimbal lock"));
 }
 
@@ -91,7 +91,7 @@ fn a_rest_capture_has_no_gimbal_lock_shading() {
 fn comparison_overlays_the_shown_methods_per_axis() {
     let lab = lab();
     let analysis = corrected::analyze(&lab[3].capture, Some(&lab[0].capture), &CorrectedSettings::default()).unwrap();
-    let svg = svg(|area| draw_comparison(area, &analysis, &Method::ALL, &ChartStyle::default()).unwrap());
+    let svg = svg(|area| draw_comparison(area, &analysis, Method::all(), &ChartStyle::default()).unwrap());
     for text in ["roll, every method", "pitch, every method", "yaw, every method", "TRIAD", "Strapdown", "Trapezoid (per axis)"] {
         assert!(svg.contains(text), "missing {text}");
     }
@@ -103,7 +103,7 @@ fn comparison_overlays_the_shown_methods_per_axis() {
 }
 
 fn svg_only(analysis: &corrected::CorrectedAnalysis) -> String {
-    svg(|area| draw_comparison(area, analysis, &[Method::Triad], &ChartStyle::default()).unwrap())
+    svg(|area| draw_comparison(area, analysis, &[method("triad")], &ChartStyle::default()).unwrap())
 }
 
 #[test]
@@ -145,4 +145,9 @@ fn a_long_capture_is_drawn_decimated() {
     // Nine lines of at most 2000 points each, not 900 000.
     let points: usize = svg.split("points=\"").skip(1).map(|rest| rest.split('"').next().unwrap().split(' ').count()).sum();
     assert!(points < 9 * 2100, "{points}");
+}
+
+/// The method with this key.
+fn method(key: &str) -> Method {
+    Method::from_key(key).unwrap_or_else(|| panic!("no method {key}"))
 }

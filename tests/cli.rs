@@ -73,9 +73,10 @@ fn analyze_prints_both_presets_and_writes_the_chosen_results() {
     assert!(output.status.success(), "{}", text(&output.stderr));
     let results = std::fs::read_to_string(&corrected_out).unwrap();
     let header: Vec<&str> = results.lines().next().unwrap().split(',').collect();
-    assert_eq!(header.len(), 1 + 5 * 7);
+    let methods = attitude_lab::estimators::Method::all();
+    assert_eq!(header.len(), 1 + methods.len() * 7);
     assert_eq!(header[0], "t_s");
-    for method in ["triad", "trapz", "quat", "strapdown", "complementary"] {
+    for method in methods.iter().map(|m| m.key()) {
         for suffix in ["qw", "qx", "qy", "qz", "roll_deg", "pitch_deg", "yaw_deg"] {
             assert!(header.contains(&format!("{method}_{suffix}").as_str()), "{method}_{suffix}");
         }
@@ -83,7 +84,7 @@ fn analyze_prints_both_presets_and_writes_the_chosen_results() {
     // Each row's quaternions are unit length.
     for line in results.lines().skip(1).take(50) {
         let values: Vec<f64> = line.split(',').map(|v| v.parse().unwrap()).collect();
-        for m in 0..5 {
+        for m in 0..methods.len() {
             let q = &values[1 + 7 * m..5 + 7 * m];
             let norm = q.iter().map(|v| v * v).sum::<f64>().sqrt();
             assert!((norm - 1.0).abs() < 1e-9, "{line}");
@@ -107,7 +108,7 @@ fn analyze_prints_the_report_tables_on_the_real_captures() {
         assert!(stdout.contains(value), "missing {value} in\n{stdout}");
     }
     assert!(stdout.contains("The axis maps agree with the gyroscope"), "{stdout}");
-    assert!(stdout.contains("Errors against strapdown"), "{stdout}");
+    assert!(stdout.contains("Errors against Smoother (offline)"), "{stdout}");
 }
 
 #[test]

@@ -30,6 +30,9 @@ const SEEDS: [u64; 4] = [1, 2, 3, 4];
 ///   offset errors during the 2 s swings come through attenuated to about a
 ///   quarter: RMS ≤ 1.5°, 95th percentile ≤ 2.5°, maximum ≤ 3° — well under
 ///   TRIAD's own.
+/// - smoother, VQF, Madgwick: they too weigh TRIAD in over seconds (the
+///   smoother from both sides in time, so it does best): bounds between the
+///   two groups above, from their RMS on seeds 1–4 with a third of margin.
 #[test]
 fn every_method_stays_within_its_error_bound_against_truth() {
     for seed in SEEDS {
@@ -38,12 +41,18 @@ fn every_method_stays_within_its_error_bound_against_truth() {
         let analysis = analyze(&motion.capture, Some(&rest.capture), &CorrectedSettings::default()).unwrap();
         let truth = motion.truth_from_start();
         let vertical = analysis.reference.accelerometer;
-        for method in Method::ALL {
+        for &method in Method::all() {
             let error = compare_attitudes(&analysis.method(method).attitudes, &truth, Default::default(), &vertical).total;
-            let (rms, p95, max) = match method {
-                Method::Triad | Method::Quaternion => (4.0, 6.5, 10.0),
-                Method::Strapdown | Method::Trapezoid => (1.2, 2.5, 2.5),
-                Method::Complementary => (1.5, 2.5, 3.0),
+            let (rms, p95, max) = match method.key() {
+                "triad" | "quat" => (4.0, 6.5, 10.0),
+                "strapdown" | "trapz" => (1.2, 2.5, 2.5),
+                "complementary" => (1.5, 2.5, 3.0),
+                // Filters that weigh TRIAD in over seconds: between the two.
+                "smoother" => (1.2, 2.5, 3.0),
+                "vqf" => (2.5, 4.0, 5.0),
+                // Madgwick's fixed-size gradient step jitters by 2β·Δt.
+                "madgwick" => (2.5, 4.5, 6.0),
+                other => panic!("no bound for {other}"),
             };
             assert!(
                 error.rms_deg <= rms && error.p95_deg <= p95 && error.max_deg <= max,
@@ -70,7 +79,7 @@ fn without_a_bias_estimate_the_complementary_filter_holds_where_strapdown_drifts
     let truth = lab[3].truth_from_start();
     let error =
         |method| compare_attitudes(&analysis.method(method).attitudes, &truth, Default::default(), &analysis.reference.accelerometer).total;
-    let (strapdown, filter) = (error(Method::Strapdown), error(Method::Complementary));
+    let (strapdown, filter) = (error(method("strapdown")), error(method("complementary")));
     // Strapdown drifts by about 4 °/s × 33 s; the filter's proportional part
     // alone would hold bias/gain = 20°, and its integral term learns the bias.
     assert!(strapdown.max_deg > 80.0, "{strapdown:?}");
@@ -83,8 +92,8 @@ fn a_perfect_board_gives_triad_and_strapdown_within_integration_error() {
     let analysis = analyze(&simulated.capture, None, &CorrectedSettings::default()).unwrap();
     let truth = simulated.truth_from_start();
     let vertical = analysis.reference.accelerometer;
-    let triad = compare_attitudes(&analysis.method(Method::Triad).attitudes, &truth, Default::default(), &vertical);
-    let strapdown = compare_attitudes(&analysis.method(Method::Strapdown).attitudes, &truth, Default::default(), &vertical);
+    let triad = compare_attitudes(&analysis.method(method("triad")).attitudes, &truth, Default::default(), &vertical);
+    let strapdown = compare_attitudes(&analysis.method(method("strapdown")).attitudes, &truth, Default::default(), &vertical);
     // TRIAD only errs by the reference window catching the first instant of motion.
     assert!(triad.total.max_deg < 0.01, "{:?}", triad.total);
     // The trapezoid-average rate at 30 Hz on 70 °/s half-cosine swings.
@@ -132,7 +141,7 @@ fn the_hard_iron_fit_finds_the_offset_on_motion_and_refuses_rest() {
 fn gimbal_lock_is_flagged_only_around_the_90_degree_pitch_swings() {
     let motion = simulate(Scenario::Motion, 2, &SimulatorSettings::default());
     let analysis = analyze(&motion.capture, None, &CorrectedSettings::default()).unwrap();
-    let strapdown = analysis.method(Method::Strapdown);
+    let strapdown = analysis.method(method("strapdown"));
     let flagged: Vec<f64> = strapdown.gimbal_lock.iter().zip(&analysis.body.time_s).filter(|(&f, _)| f).map(|(_, &t)| t).collect();
     assert!(!flagged.is_empty());
     // The y swing peaks at ±90° at 4 s and 8 s (2 s lead-in, 2 s legs).
@@ -185,4 +194,9 @@ fn real_rest_captures_are_not_alignment_checked_and_keep_a_rest_bias() {
         let triad = &analysis.comparisons[0].1;
         assert!(triad.total.p95_deg < 3.0, "{file}: {:?}", triad.total);
     }
+}
+
+/// The method with this key.
+fn method(key: &str) -> Method {
+    Method::from_key(key).unwrap_or_else(|| panic!("no method {key}"))
 }

@@ -73,7 +73,7 @@ fn removing_captures_keeps_the_choices_pointing_at_the_same_captures() {
 #[test]
 fn refused_settings_change_nothing() {
     let mut workspace = sample();
-    let before = *workspace.settings();
+    let before = workspace.settings().clone();
     for (name, value) in [
         ("accelerometer-map", "x,x,z"),
         ("gyroscope-scale", "0"),

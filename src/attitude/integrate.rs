@@ -1,6 +1,20 @@
-//! Integrating angular rates over time.
+//! Integrating angular rates over a whole series: batch forms of the
+//! [`Strapdown`] and [`Trapezoid`] estimators, for callers that have only
+//! times and rates.
 
 use nalgebra::{UnitQuaternion, Vector3};
+
+use crate::estimators::{Estimator, Sample, Strapdown, Trapezoid};
+
+fn rate_samples<'a>(time_s: &'a [f64], rates: &'a [Vector3<f64>]) -> impl Iterator<Item = Sample> + 'a {
+    let n = time_s.len().min(rates.len());
+    (0..n).map(move |k| Sample {
+        gyroscope: rates[k],
+        accelerometer: Vector3::zeros(),
+        magnetometer: Vector3::zeros(),
+        interval_s: if k == 0 { 0.0 } else { time_s[k] - time_s[k - 1] },
+    })
+}
 
 /// Strapdown attitude integration with the trapezoid-average rate
 /// (METHOD.md §3.4): `q_{k+1} = q_k ⊗ exp(½ ω̄ Δt)`, `ω̄ = ½(ω_k + ω_{k+1})`.
@@ -19,24 +33,13 @@ use nalgebra::{UnitQuaternion, Vector3};
 /// assert_relative_eq!(attitude[100].angle(), std::f64::consts::FRAC_PI_2, epsilon = 1e-12);
 /// ```
 pub fn strapdown(initial: UnitQuaternion<f64>, time_s: &[f64], gyroscope: &[Vector3<f64>]) -> Vec<UnitQuaternion<f64>> {
-    let n = time_s.len().min(gyroscope.len());
-    let mut attitudes = Vec::with_capacity(n);
-    if n == 0 {
-        return attitudes;
-    }
-    let mut attitude = initial;
-    attitudes.push(attitude);
-    for k in 1..n {
-        let interval = time_s[k] - time_s[k - 1];
-        let mean_rate = 0.5 * (gyroscope[k - 1] + gyroscope[k]);
-        attitude *= UnitQuaternion::from_scaled_axis(mean_rate * interval);
-        // Renormalise now and then so rounding cannot drift off the unit sphere.
-        if k % 64 == 0 {
-            attitude.renormalize();
-        }
-        attitudes.push(attitude);
-    }
-    attitudes
+    let mut estimator = Strapdown::new(initial);
+    rate_samples(time_s, gyroscope)
+        .map(|sample| {
+            estimator.update(&sample);
+            estimator.attitude()
+        })
+        .collect()
 }
 
 /// Per-axis trapezoid integration (the lab report's method): each axis's
@@ -47,14 +50,11 @@ pub fn strapdown(initial: UnitQuaternion<f64>, time_s: &[f64], gyroscope: &[Vect
 /// It is the attitude only for rotations about one fixed axis: a small-angle
 /// approximation otherwise.
 pub fn trapezoid_per_axis(time_s: &[f64], rates: &[Vector3<f64>]) -> Vec<Vector3<f64>> {
-    let n = time_s.len().min(rates.len());
-    let mut angles = Vec::with_capacity(n);
-    let mut angle = Vector3::zeros();
-    for k in 0..n {
-        if k > 0 {
-            angle += 0.5 * (rates[k] + rates[k - 1]) * (time_s[k] - time_s[k - 1]);
-        }
-        angles.push(angle);
-    }
-    angles
+    let mut estimator = Trapezoid::default();
+    rate_samples(time_s, rates)
+        .map(|sample| {
+            estimator.update(&sample);
+            estimator.angles().unwrap_or_else(Vector3::zeros)
+        })
+        .collect()
 }

@@ -5,12 +5,10 @@
 //! `v_reference = q * v_body`. Quaternions are nalgebra's `UnitQuaternion`
 //! (scalar part `w`), matrices `Rotation3`.
 
-mod complementary;
 mod euler;
 mod integrate;
 mod triad;
 
-pub use complementary::{complementary, ComplementarySettings, VectorReferences};
 pub use euler::{EulerAngles, EulerSequence};
 pub use integrate::{strapdown, trapezoid_per_axis};
 pub use triad::triad;

@@ -11,17 +11,15 @@ use crate::presets::report::ReportAnalysis;
 
 /// A method's colour in comparisons.
 pub fn method_color(method: Method) -> RGBColor {
-    match method {
-        Method::Triad => RGBColor(31, 119, 180),
-        Method::Trapezoid => RGBColor(255, 127, 14),
-        Method::Quaternion => RGBColor(44, 160, 44),
-        Method::Strapdown => RGBColor(40, 40, 40),
-        Method::Complementary => RGBColor(148, 103, 189),
-    }
+    let (r, g, b) = method.info().color;
+    RGBColor(r, g, b)
 }
 
+/// The report's three methods' colours in its comparison.
+const REPORT_COLORS: [RGBColor; 3] = [RGBColor(31, 119, 180), RGBColor(255, 127, 14), RGBColor(44, 160, 44)];
+
 /// Draws roll, pitch and yaw (°) of each method in `shown`, overlaid, with
-/// the spans where strapdown is near gimbal lock shaded.
+/// the spans where the reference method is near gimbal lock shaded.
 pub fn draw_comparison<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     analysis: &CorrectedAnalysis,
@@ -29,7 +27,7 @@ pub fn draw_comparison<DB: DrawingBackend>(
     style: &ChartStyle,
 ) -> Result<()> {
     let t = &analysis.body.time_s;
-    let locked = spans(t, &analysis.method(Method::Strapdown).gimbal_lock);
+    let locked = spans(t, &analysis.method(analysis.reference_method()).gimbal_lock);
     let panels: Vec<Panel> = ["roll", "pitch", "yaw"]
         .iter()
         .enumerate()
@@ -41,8 +39,9 @@ pub fn draw_comparison<DB: DrawingBackend>(
                 .map(|&method| {
                     let line =
                         Line::new(method.label(), method_color(method), t, analysis.method(method).euler.iter().map(|e| e.degrees()[k]));
-                    // The quaternion is TRIAD's matrix converted: dash it so both show.
-                    if method == Method::Quaternion {
+                    // A method that may lie on another (the quaternion is
+                    // TRIAD's matrix converted) is dashed so both show.
+                    if method.info().dashed {
                         line.dashed()
                     } else {
                         line
@@ -72,11 +71,11 @@ pub fn draw_report_comparison<DB: DrawingBackend>(
             title: format!("{} — {angle}: TRIAD, trapezoid, rad2deg(q{}) (report)", analysis.capture_name, k + 1),
             y_label: format!("{angle} (°)"),
             lines: vec![
-                Line::new("TRIAD", method_color(Method::Triad), &t, analysis.samples.iter().map(|s| s.triad_deg[k])),
-                Line::new("trapezoid", method_color(Method::Trapezoid), &t, analysis.samples.iter().map(|s| s.trapezoid_deg[k])),
+                Line::new("TRIAD", REPORT_COLORS[0], &t, analysis.samples.iter().map(|s| s.triad_deg[k])),
+                Line::new("trapezoid", REPORT_COLORS[1], &t, analysis.samples.iter().map(|s| s.trapezoid_deg[k])),
                 Line::new(
                     format!("rad2deg(q{})", k + 1),
-                    method_color(Method::Quaternion),
+                    REPORT_COLORS[2],
                     &t,
                     analysis.samples.iter().map(|s| s.quaternion[k].to_degrees()),
                 ),

@@ -19,14 +19,15 @@ pub fn draw_live_sensors<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, live
     draw_stacked(area, &raw_sensor_panels("live", &time, &samples, &live.settings().sensor), style)
 }
 
-/// Draws the live roll, pitch and yaw (3-2-1, °) by TRIAD and strapdown,
-/// relative to the attitude while settling.
+/// Draws the live roll, pitch and yaw (3-2-1, °) by TRIAD and the live
+/// method, relative to the attitude while settling.
 pub fn draw_live_attitude<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, live: &LiveStream, style: &ChartStyle) -> Result<()> {
     let sequence = EulerSequence::ZyxYawPitchRoll;
+    let live_method = live.settings().method;
     let series = |method: Method, axis: usize| -> Vec<(f64, f64)> {
         live.points()
             .filter_map(|p| {
-                let q = if method == Method::Triad { p.triad } else { p.strapdown }?;
+                let q = if method == live_method { p.estimate } else { p.triad }?;
                 Some((p.time_s, EulerAngles::from_quaternion(&q, sequence).degrees()[axis]))
             })
             .collect()
@@ -35,9 +36,9 @@ pub fn draw_live_attitude<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, liv
         .iter()
         .enumerate()
         .map(|(axis, name)| Panel {
-            title: format!("live — {name} (TRIAD and strapdown, from the attitude at connection)"),
+            title: format!("live — {name} (TRIAD and {}, from the attitude at connection)", live_method.label()),
             y_label: format!("{name} (°)"),
-            lines: [Method::Triad, Method::Strapdown]
+            lines: [Method::triad(), live_method]
                 .iter()
                 .map(|&m| Line { label: m.label().to_string(), color: method_color(m), dashed: false, points: series(m, axis) })
                 .collect(),

@@ -5,6 +5,7 @@ use plotters::prelude::*;
 
 use super::{draw_stacked, spans, ChartStyle, Line, Panel, AXIS_COLORS};
 use crate::error::Result;
+use crate::estimators::EULER;
 use crate::presets::corrected::{CorrectedAnalysis, Method};
 use crate::presets::report::ReportAnalysis;
 
@@ -18,13 +19,13 @@ pub fn draw_method<DB: DrawingBackend>(
 ) -> Result<()> {
     let result = analysis.method(method);
     let t = &analysis.body.time_s;
-    let names = match method {
-        Method::Trapezoid => ["∫ωx (roll)", "∫ωy (pitch)", "∫ωz (yaw)"],
-        _ => ["roll", "pitch", "yaw"],
-    };
-    let title = match method {
-        Method::Trapezoid => format!("{} — trapezoid per axis (the report's small-angle approximation)", analysis.capture_name),
-        _ => format!("{} — {} ({} Euler angles)", analysis.capture_name, method.label(), analysis.settings.euler_sequence),
+    let info = method.info();
+    let names = info.angle_names;
+    // A method with angles of its own (the trapezoid) says what they are.
+    let title = if names == EULER {
+        format!("{} — {} ({} Euler angles)", analysis.capture_name, method.label(), analysis.settings.euler_sequence)
+    } else {
+        format!("{} — {} ({})", analysis.capture_name, method.label(), info.description)
     };
     let panel = Panel {
         title,

@@ -3,24 +3,21 @@
 //! vectors, standard TRIAD, Shepperd quaternions, strapdown integration, and
 //! attitude errors in degrees.
 
-use std::fmt;
 use std::ops::Range;
 
 use nalgebra::{Unit, UnitQuaternion, Vector3};
 
 use crate::alignment::{check_alignment, AlignmentCheck};
-use crate::attitude::{
-    complementary, strapdown, trapezoid_per_axis, triad, ComplementarySettings, EulerAngles, EulerSequence, VectorReferences,
-};
+use crate::attitude::{triad, EulerAngles, EulerSequence};
 use crate::calibration::{fit_sphere, mean_over, rest_windows, RestDetection, SphereFit};
 use crate::capture::Capture;
 use crate::compare::{compare_attitudes, AttitudeComparison};
 use crate::error::{Error, Result};
-use crate::keyed::Keyed;
+use crate::estimators::{Flags, MethodSettings, References};
 use crate::sensor::{AxisMaps, BodySeries, SensorModel};
 
 /// Settings of the corrected preset.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct CorrectedSettings {
     /// Scale factors. Default [`SensorModel::default`].
     pub sensor: SensorModel,
@@ -45,8 +42,9 @@ pub struct CorrectedSettings {
     pub gimbal_lock_margin_deg: f64,
     /// Whether to run the alignment check (it searches 576 map pairs). Default true.
     pub check_alignment: bool,
-    /// The complementary filter. Default [`ComplementarySettings::default`].
-    pub complementary: ComplementarySettings,
+    /// The methods' settings the user changed (by name, see
+    /// [`MethodSettings`]). Default: none, every method at its defaults.
+    pub methods: MethodSettings,
 }
 
 impl Default for CorrectedSettings {
@@ -61,72 +59,12 @@ impl Default for CorrectedSettings {
             hard_iron_min_spread: 0.1,
             gimbal_lock_margin_deg: 10.0,
             check_alignment: true,
-            complementary: ComplementarySettings::default(),
+            methods: MethodSettings::default(),
         }
     }
 }
 
-/// The attitude methods of the corrected preset.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum Method {
-    /// TRIAD from accelerometer and magnetometer, per sample.
-    Triad,
-    /// Per-axis trapezoid integration of the gyroscope: the report's method, a
-    /// small-angle approximation (angles read as 3-2-1 for comparisons).
-    Trapezoid,
-    /// The TRIAD matrix as a unit quaternion (Shepperd's method, by nalgebra).
-    Quaternion,
-    /// Strapdown quaternion integration with the trapezoid-average rate.
-    Strapdown,
-    /// Strapdown corrected slowly towards the accelerometer (tilt) and the
-    /// magnetometer (heading): a complementary filter.
-    Complementary,
-}
-
-impl Keyed for Method {
-    const ALL: &'static [Method] = &Method::ALL;
-    const SETTING: &'static str = "method";
-
-    /// The column prefix in result files: `triad`, `trapz`, `quat`, `strapdown`.
-    fn key(self) -> &'static str {
-        match self {
-            Method::Triad => "triad",
-            Method::Trapezoid => "trapz",
-            Method::Quaternion => "quat",
-            Method::Strapdown => "strapdown",
-            Method::Complementary => "complementary",
-        }
-    }
-}
-
-impl Method {
-    /// Every method, in the order results list them.
-    pub const ALL: [Method; 5] = [Method::Triad, Method::Trapezoid, Method::Quaternion, Method::Strapdown, Method::Complementary];
-
-    /// The column prefix in result files (see [`Keyed::key`]).
-    pub fn key(self) -> &'static str {
-        Keyed::key(self)
-    }
-
-    /// A short name for tables and legends.
-    pub fn label(self) -> &'static str {
-        match self {
-            Method::Triad => "TRIAD",
-            Method::Trapezoid => "Trapezoid (per axis)",
-            Method::Quaternion => "Quaternion (from TRIAD)",
-            Method::Strapdown => "Strapdown",
-            Method::Complementary => "Complementary filter",
-        }
-    }
-}
-
-impl fmt::Display for Method {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.label())
-    }
-}
-
-crate::keyed_text!(Method);
+pub use crate::estimators::Method;
 
 /// Where the gyroscope bias came from.
 #[derive(Debug, Clone, PartialEq)]
@@ -170,6 +108,10 @@ pub struct MethodResult {
     pub euler: Vec<EulerAngles>,
     /// Whether each sample is near gimbal lock.
     pub gimbal_lock: Vec<bool>,
+    /// What the method noticed at each sample.
+    pub flags: Vec<Flags>,
+    /// Its gyroscope-bias estimate at each sample, in rad/s (on top of the preset's).
+    pub bias: Vec<Vector3<f64>>,
 }
 
 /// The corrected preset's analysis of one capture.
@@ -189,11 +131,9 @@ pub struct CorrectedAnalysis {
     pub hard_iron: std::result::Result<SphereFit, String>,
     /// The reference vectors.
     pub reference: ReferenceVectors,
-    /// Per-axis trapezoid angles (x, y, z), in rad.
-    pub trapezoid_angles: Vec<Vector3<f64>>,
-    /// Every method's attitudes, in [`Method::ALL`] order.
+    /// Every method's attitudes, in [`Method::all`] order.
     pub methods: Vec<MethodResult>,
-    /// Each other method against strapdown.
+    /// Each other method against the reference method ([`Method::best`]).
     pub comparisons: Vec<(Method, AttitudeComparison)>,
     /// The alignment check, when enabled.
     pub alignment: Option<AlignmentCheck>,
@@ -204,8 +144,22 @@ pub struct CorrectedAnalysis {
 impl CorrectedAnalysis {
     /// The result of one method.
     pub fn method(&self, method: Method) -> &MethodResult {
-        // `methods` always holds every method in `Method::ALL` order.
-        &self.methods[Method::ALL.iter().position(|m| *m == method).unwrap_or(0)]
+        // `methods` always holds every method of the table.
+        self.methods.iter().find(|m| m.method == method).unwrap_or(&self.methods[0])
+    }
+
+    /// The method the error tables compare the others with.
+    pub fn reference_method(&self) -> Method {
+        Method::best()
+    }
+
+    /// The reference frame the methods share.
+    pub fn references(&self) -> References {
+        References {
+            up: self.reference.accelerometer,
+            field: self.reference.magnetometer,
+            up_magnitude_g: self.reference.accelerometer_magnitude,
+        }
     }
 }
 
@@ -231,58 +185,43 @@ pub fn analyze(capture: &Capture, calibration: Option<&Capture>, settings: &Corr
 
     let reference = reference_vectors(capture, &body, &windows, settings, &mut notes)?;
 
-    let mut triad_attitudes = Vec::with_capacity(body.len());
+    // TRIAD is undefined where the vectors are parallel: say where.
     for i in 0..body.len() {
-        let rotation =
-            triad(&body.accelerometer[i], &body.magnetometer[i], &reference.accelerometer, &reference.magnetometer).ok_or_else(|| {
-                Error::Analysis(format!(
-                    "{}: line {}: the accelerometer and magnetometer are parallel or zero, so TRIAD is undefined",
-                    capture.name, capture.lines[i]
-                ))
-            })?;
-        triad_attitudes.push(rotation);
+        if triad(&body.accelerometer[i], &body.magnetometer[i], &reference.accelerometer, &reference.magnetometer).is_none() {
+            return Err(Error::Analysis(format!(
+                "{}: line {}: the accelerometer and magnetometer are parallel or zero, so TRIAD is undefined",
+                capture.name, capture.lines[i]
+            )));
+        }
     }
-    let triad_quaternions: Vec<UnitQuaternion<f64>> = triad_attitudes.iter().map(UnitQuaternion::from_rotation_matrix).collect();
-    let strapdown_attitudes = strapdown(UnitQuaternion::identity(), &body.time_s, &body.gyroscope);
-    let trapezoid_angles = trapezoid_per_axis(&body.time_s, &body.gyroscope);
-    let trapezoid_attitudes: Vec<UnitQuaternion<f64>> =
-        trapezoid_angles.iter().map(|a| UnitQuaternion::from_euler_angles(a.x, a.y, a.z)).collect();
-    let vectors = VectorReferences {
-        accelerometer: &body.accelerometer,
-        magnetometer: &body.magnetometer,
-        up: reference.accelerometer,
-        field: reference.magnetometer,
-        up_magnitude: reference.accelerometer_magnitude,
-    };
-    let complementary_attitudes =
-        complementary(UnitQuaternion::identity(), &body.time_s, &body.gyroscope, &vectors, &settings.complementary);
+    let references =
+        References { up: reference.accelerometer, field: reference.magnetometer, up_magnitude_g: reference.accelerometer_magnitude };
 
     let margin = settings.gimbal_lock_margin_deg.to_radians();
-    let result = |method: Method, attitudes: Vec<UnitQuaternion<f64>>| {
-        let in_sequence: Vec<EulerAngles> = attitudes.iter().map(|q| EulerAngles::from_quaternion(q, settings.euler_sequence)).collect();
-        let gimbal_lock = in_sequence.iter().map(|e| e.near_gimbal_lock(margin)).collect();
-        let euler = match method {
-            Method::Trapezoid => trapezoid_angles.iter().map(|a| EulerAngles { roll: a.x, pitch: a.y, yaw: a.z }).collect(),
-            _ => in_sequence,
-        };
-        MethodResult { method, attitudes, euler, gimbal_lock }
-    };
-    let methods = vec![
-        result(Method::Triad, triad_quaternions.clone()),
-        result(Method::Trapezoid, trapezoid_attitudes),
-        result(Method::Quaternion, triad_quaternions),
-        result(Method::Strapdown, strapdown_attitudes),
-        result(Method::Complementary, complementary_attitudes),
-    ];
-
-    let strapdown_result = &methods[3];
-    let comparisons = methods
+    let methods: Vec<MethodResult> = Method::all()
         .iter()
-        .filter(|m| m.method != Method::Strapdown)
-        .map(|m| {
-            (m.method, compare_attitudes(&m.attitudes, &strapdown_result.attitudes, settings.euler_sequence, &reference.accelerometer))
+        .map(|&method| {
+            let estimate = method.run(&body, references, &settings.methods);
+            let in_sequence: Vec<EulerAngles> =
+                estimate.attitudes.iter().map(|q| EulerAngles::from_quaternion(q, settings.euler_sequence)).collect();
+            let gimbal_lock = in_sequence.iter().map(|e| e.near_gimbal_lock(margin)).collect();
+            let euler = match &estimate.angles {
+                Some(angles) => angles.iter().map(|a| EulerAngles { roll: a.x, pitch: a.y, yaw: a.z }).collect(),
+                None => in_sequence,
+            };
+            MethodResult { method, attitudes: estimate.attitudes, euler, gimbal_lock, flags: estimate.flags, bias: estimate.bias }
         })
         .collect();
+
+    let reference_result = methods.iter().find(|m| m.method == Method::best()).unwrap_or(&methods[0]);
+    let comparisons = methods
+        .iter()
+        .filter(|m| m.method != reference_result.method)
+        .map(|m| {
+            (m.method, compare_attitudes(&m.attitudes, &reference_result.attitudes, settings.euler_sequence, &reference.accelerometer))
+        })
+        .collect();
+    let strapdown_result = methods.iter().find(|m| m.method == Method::strapdown()).unwrap_or(&methods[0]);
 
     let alignment = settings.check_alignment.then(|| {
         check_alignment(
@@ -298,13 +237,12 @@ pub fn analyze(capture: &Capture, calibration: Option<&Capture>, settings: &Corr
 
     Ok(CorrectedAnalysis {
         capture_name: capture.name.clone(),
-        settings: *settings,
+        settings: settings.clone(),
         body,
         gyroscope_bias,
         bias_source,
         hard_iron,
         reference,
-        trapezoid_angles,
         methods,
         comparisons,
         alignment,

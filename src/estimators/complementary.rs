@@ -8,7 +8,9 @@
 //! tilt the estimate, and accelerometer samples whose magnitude is off by
 //! more than a margin (the board accelerating, a clap) are not used.
 
-use nalgebra::{Unit, UnitQuaternion, Vector3};
+use nalgebra::{UnitQuaternion, Vector3};
+
+use super::{strapdown_step, Estimator, Flags, References, Sample, Setting, Tunable};
 
 /// Settings of the complementary filter.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -36,90 +38,174 @@ impl Default for ComplementarySettings {
     }
 }
 
-/// Vector observations for the filter, body frame, and their reference directions.
-#[derive(Debug, Clone, Copy)]
-pub struct VectorReferences<'a> {
-    /// Specific force at each sample, in g, body frame.
-    pub accelerometer: &'a [Vector3<f64>],
-    /// Magnetic field at each sample (any unit), body frame.
-    pub magnetometer: &'a [Vector3<f64>],
-    /// "Up" (the specific force at rest) in the reference frame.
-    pub up: Unit<Vector3<f64>>,
-    /// The magnetic field's direction in the reference frame.
-    pub field: Unit<Vector3<f64>>,
-    /// The specific force's magnitude at rest, in g.
-    pub up_magnitude: f64,
+impl Tunable for ComplementarySettings {
+    const SETTINGS: &'static [Setting<Self>] = &[
+        Setting {
+            name: "gain_per_s",
+            doc: "correction gain, 1/s: errors decay with a time constant of 1/gain",
+            min: 0.0,
+            max: 10.0,
+            get: |s| s.gain,
+            set: |s, v| s.gain = v,
+        },
+        Setting {
+            name: "accelerometer_rejection",
+            doc: "largest relative deviation of |a| from 1 g for a sample to correct tilt (fraction)",
+            min: 0.0,
+            max: 10.0,
+            get: |s| s.accelerometer_rejection,
+            set: |s, v| s.accelerometer_rejection = v,
+        },
+        Setting {
+            name: "magnetometer_weight",
+            doc: "weight of the magnetometer's heading correction relative to the accelerometer's",
+            min: 0.0,
+            max: 10.0,
+            get: |s| s.magnetometer_weight,
+            set: |s, v| s.magnetometer_weight = v,
+        },
+        Setting {
+            name: "bias_gain_per_s2",
+            doc: "integral gain, 1/s²: how fast a residual gyroscope bias is learned",
+            min: 0.0,
+            max: 10.0,
+            get: |s| s.bias_gain,
+            set: |s, v| s.bias_gain = v,
+        },
+    ];
 }
 
 /// Below this squared horizontal fraction of the field (a dip within about
 /// 13° of vertical) the magnetometer gives no heading.
 const MIN_HORIZONTAL_SQUARED: f64 = 0.05;
 
-/// Runs the filter from `initial` (body → reference); `time_s` in s,
-/// `gyroscope` in rad/s (body frame, bias removed as far as known).
-pub fn complementary(
-    initial: UnitQuaternion<f64>,
-    time_s: &[f64],
-    gyroscope: &[Vector3<f64>],
-    vectors: &VectorReferences,
-    settings: &ComplementarySettings,
-) -> Vec<UnitQuaternion<f64>> {
-    let n = time_s.len().min(gyroscope.len()).min(vectors.accelerometer.len()).min(vectors.magnetometer.len());
-    let mut attitudes = Vec::with_capacity(n);
-    if n == 0 {
-        return attitudes;
-    }
-    let mut attitude = initial;
-    let mut bias = Vector3::zeros();
-    attitudes.push(attitude);
-    for k in 1..n {
-        let interval = time_s[k] - time_s[k - 1];
-        let rate = 0.5 * (gyroscope[k - 1] + gyroscope[k]) - bias;
-        // Predict with the gyroscope, then correct against this sample's
-        // vectors (comparing with the previous estimate would lag a step).
-        attitude *= UnitQuaternion::from_scaled_axis(rate * interval);
-        let correction = vector_error(&attitude, k, vectors, settings);
-        attitude *= UnitQuaternion::from_scaled_axis(settings.gain * correction * interval);
-        bias -= settings.bias_gain * correction * interval;
-        if k % 64 == 0 {
-            attitude.renormalize();
-        }
-        attitudes.push(attitude);
-    }
-    attitudes
+/// The complementary filter's state.
+#[derive(Debug, Clone)]
+pub struct Complementary {
+    settings: ComplementarySettings,
+    references: References,
+    attitude: UnitQuaternion<f64>,
+    bias: Vector3<f64>,
+    previous_rate: Option<Vector3<f64>>,
+    flags: Flags,
+    steps: u64,
 }
 
-/// Mahony's error `Σ wᵢ vᵢ × v̂ᵢ` (measured × predicted, body frame): the
-/// rotation rate that turns the estimate towards the measurements. Tilt
-/// comes from the accelerometer; heading from the field's horizontal
-/// direction, measured (tilt-compensated by the measured "up") against
-/// predicted, so that a tilt error does not leak into heading.
-fn vector_error(attitude: &UnitQuaternion<f64>, k: usize, vectors: &VectorReferences, settings: &ComplementarySettings) -> Vector3<f64> {
-    let to_body = attitude.inverse();
-    let predicted_up = to_body * vectors.up.into_inner();
-    let mut error = Vector3::zeros();
-    let force = vectors.accelerometer[k];
-    let magnitude = force.norm();
-    let trusted_up = (magnitude > 0.0 && ((magnitude / vectors.up_magnitude) - 1.0).abs() <= settings.accelerometer_rejection)
-        .then(|| force / magnitude);
-    if let Some(measured_up) = trusted_up {
-        error += measured_up.cross(&predicted_up);
+impl Complementary {
+    /// Starts at `initial` (body → reference) with no bias learned.
+    pub fn new(settings: ComplementarySettings, references: References, initial: UnitQuaternion<f64>) -> Self {
+        Complementary {
+            settings,
+            references,
+            attitude: initial,
+            bias: Vector3::zeros(),
+            previous_rate: None,
+            flags: Flags::default(),
+            steps: 0,
+        }
     }
-    let horizontal = |field: Vector3<f64>, up: Vector3<f64>| {
-        let part = field - field.dot(&up) * up;
-        (part.norm_squared() > MIN_HORIZONTAL_SQUARED * field.norm_squared()).then(|| part.normalize())
-    };
-    let measured = horizontal(vectors.magnetometer[k], trusted_up.unwrap_or(predicted_up));
-    let predicted = horizontal(to_body * vectors.field.into_inner(), predicted_up);
-    if let (Some(measured), Some(predicted)) = (measured, predicted) {
-        error += settings.magnetometer_weight * measured.cross(&predicted).dot(&predicted_up) * predicted_up;
+
+    /// Mahony's error `Σ wᵢ vᵢ × v̂ᵢ` (measured × predicted, body frame): the
+    /// rotation rate that turns the estimate towards the measurements. Tilt
+    /// comes from the accelerometer; heading from the field's horizontal
+    /// direction, measured (tilt-compensated by the measured "up") against
+    /// predicted, so that a tilt error does not leak into heading.
+    fn vector_error(&mut self, sample: &Sample) -> Vector3<f64> {
+        let to_body = self.attitude.inverse();
+        let references = &self.references;
+        let predicted_up = to_body * references.up.into_inner();
+        let mut error = Vector3::zeros();
+        let force = sample.accelerometer;
+        let magnitude = force.norm();
+        let trusted_up = (magnitude > 0.0
+            && ((magnitude / references.up_magnitude_g) - 1.0).abs() <= self.settings.accelerometer_rejection)
+            .then(|| force / magnitude);
+        self.flags.accelerometer_rejected = trusted_up.is_none();
+        if let Some(measured_up) = trusted_up {
+            error += measured_up.cross(&predicted_up);
+        }
+        let horizontal = |field: Vector3<f64>, up: Vector3<f64>| {
+            let part = field - field.dot(&up) * up;
+            (part.norm_squared() > MIN_HORIZONTAL_SQUARED * field.norm_squared()).then(|| part.normalize())
+        };
+        let measured = horizontal(sample.magnetometer, trusted_up.unwrap_or(predicted_up));
+        let predicted = horizontal(to_body * references.field.into_inner(), predicted_up);
+        if let (Some(measured), Some(predicted)) = (measured, predicted) {
+            error += self.settings.magnetometer_weight * measured.cross(&predicted).dot(&predicted_up) * predicted_up;
+        }
+        error
     }
-    error
+}
+
+impl Estimator for Complementary {
+    fn update(&mut self, sample: &Sample) {
+        let Some(previous) = self.previous_rate.replace(sample.gyroscope) else {
+            return;
+        };
+        // Predict with the gyroscope, then correct against this sample's
+        // vectors (comparing with the previous estimate would lag a step).
+        let interval = sample.interval_s;
+        self.attitude = strapdown_step(&self.attitude, &(previous - self.bias), &(sample.gyroscope - self.bias), interval);
+        let correction = self.vector_error(sample);
+        self.attitude *= UnitQuaternion::from_scaled_axis(self.settings.gain * correction * interval);
+        self.bias -= self.settings.bias_gain * correction * interval;
+        self.steps += 1;
+        if self.steps % 64 == 0 {
+            self.attitude.renormalize();
+        }
+    }
+
+    fn attitude(&self) -> UnitQuaternion<f64> {
+        self.attitude
+    }
+
+    fn flags(&self) -> Flags {
+        self.flags
+    }
+
+    fn bias(&self) -> Vector3<f64> {
+        self.bias
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use nalgebra::Unit;
+
+    /// The vectors of a test run, as the batch run below takes them.
+    struct VectorReferences<'a> {
+        accelerometer: &'a [Vector3<f64>],
+        magnetometer: &'a [Vector3<f64>],
+        up: Unit<Vector3<f64>>,
+        field: Unit<Vector3<f64>>,
+        up_magnitude: f64,
+    }
+
+    /// Runs the filter over a series, one update per sample.
+    fn complementary(
+        initial: UnitQuaternion<f64>,
+        time_s: &[f64],
+        gyroscope: &[Vector3<f64>],
+        vectors: &VectorReferences,
+        settings: &ComplementarySettings,
+    ) -> Vec<UnitQuaternion<f64>> {
+        let references = References { up: vectors.up, field: vectors.field, up_magnitude_g: vectors.up_magnitude };
+        let mut filter = Complementary::new(*settings, references, initial);
+        (0..time_s.len())
+            .map(|k| {
+                let interval_s = if k == 0 { 0.0 } else { time_s[k] - time_s[k - 1] };
+                let sample = Sample {
+                    gyroscope: gyroscope[k],
+                    accelerometer: vectors.accelerometer[k],
+                    magnetometer: vectors.magnetometer[k],
+                    interval_s,
+                };
+                filter.update(&sample);
+                filter.attitude()
+            })
+            .collect()
+    }
 
     fn constant(v: Vector3<f64>, n: usize) -> Vec<Vector3<f64>> {
         vec![v; n]
@@ -174,7 +260,19 @@ mod tests {
         assert!(worst < 5.0 * 2f64.sqrt(), "{worst}");
         assert!(attitudes[12000].angle().to_degrees() < 0.1, "{}", attitudes[12000].angle().to_degrees());
         let time: Vec<f64> = (0..3001).map(|k| k as f64 * 0.01).collect();
-        let strapdown = crate::attitude::strapdown(UnitQuaternion::identity(), &time, &constant(bias, 3001));
+        let strapdown = complementary(
+            UnitQuaternion::identity(),
+            &time,
+            &constant(bias, 3001),
+            &VectorReferences {
+                accelerometer: &constant(Vector3::z(), 3001),
+                magnetometer: &constant(Vector3::x(), 3001),
+                up: Vector3::z_axis(),
+                field: Vector3::x_axis(),
+                up_magnitude: 1.0,
+            },
+            &ComplementarySettings { gain: 0.0, bias_gain: 0.0, ..Default::default() },
+        );
         assert!(strapdown[3000].angle().to_degrees() > 40.0);
     }
 

@@ -1,0 +1,171 @@
+//! Attitude estimators, all of one shape.
+//!
+//! An estimator has settings (a struct with a documented `Default`, every
+//! field in physical units), a state, and a per-sample
+//! [`Estimator::update`] taking one [`Sample`] (gyroscope in rad/s,
+//! accelerometer in g, magnetometer in gauss, all in the body frame, and the
+//! interval since the previous sample in s). After each update it reports its
+//! attitude (body → reference, the frame measured at the start, see
+//! [`References`]), its [`Flags`] and its gyroscope-bias estimate.
+//! [`run_online`] is the batch wrapper over the per-sample update. Offline
+//! estimators, which need the whole capture, produce the same [`Estimate`].
+//!
+//! [`Method`] is one row of the method table ([`table`]): key, label,
+//! colour, settings with ranges, and how to run it. The corrected preset,
+//! the CLI, the page and live capture all go through that table.
+
+mod complementary;
+mod madgwick;
+mod settings;
+mod smoother;
+mod strapdown;
+mod table;
+mod trapezoid;
+mod triad;
+mod vqf;
+
+pub use complementary::{Complementary, ComplementarySettings};
+pub use madgwick::{Madgwick, MadgwickSettings};
+pub use settings::{MethodSettings, Setting, SettingInfo, Tunable};
+pub use smoother::{Smoother, SmootherSettings};
+pub use strapdown::{strapdown_step, Strapdown};
+pub use table::{Context, Method, MethodInfo, Run, EULER};
+pub use trapezoid::Trapezoid;
+pub use triad::Triad;
+pub use vqf::{Vqf, VqfSettings};
+
+use nalgebra::{Unit, UnitQuaternion, Vector3};
+
+use crate::sensor::BodySeries;
+
+/// One sample of the three sensors in the body frame.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sample {
+    /// Angular rate, in rad/s.
+    pub gyroscope: Vector3<f64>,
+    /// Specific force, in g.
+    pub accelerometer: Vector3<f64>,
+    /// Magnetic field, in gauss.
+    pub magnetometer: Vector3<f64>,
+    /// Time since the previous sample, in s (0 for the first).
+    pub interval_s: f64,
+}
+
+/// What an estimator noticed at a sample. Each is `false` for methods that
+/// never look.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Flags {
+    /// The board is at rest (the bias estimate is being refined).
+    pub rest: bool,
+    /// The magnetic field is disturbed: the magnetometer is not trusted.
+    pub magnetic_disturbance: bool,
+    /// The accelerometer was left out (the board accelerating).
+    pub accelerometer_rejected: bool,
+}
+
+/// The reference frame: "up" and the magnetic field measured in it, as the
+/// corrected preset measures them over a window at the start.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct References {
+    /// Direction of the specific force at rest ("up"), unit, reference frame.
+    pub up: Unit<Vector3<f64>>,
+    /// Direction of the magnetic field, unit, reference frame.
+    pub field: Unit<Vector3<f64>>,
+    /// Magnitude of the specific force at rest, in g.
+    pub up_magnitude_g: f64,
+}
+
+impl References {
+    /// The frame of a board lying flat with its x axis towards magnetic
+    /// north: up = z, field = (cos 60°, 0, −sin 60°).
+    pub fn level() -> Self {
+        References { up: Vector3::z_axis(), field: Unit::new_normalize(Vector3::new(0.5, 0.0, -(3f64.sqrt()) / 2.0)), up_magnitude_g: 1.0 }
+    }
+
+    /// The rotation from an earth frame whose up is z and whose horizontal
+    /// field direction is `north` (a unit vector in the x-y plane) to this
+    /// reference frame. Estimators that work in such a frame (VQF, Madgwick)
+    /// report `to_reference(north) ⊗ q` so that every method shares one
+    /// reference frame.
+    pub fn from_earth(&self, north: Vector3<f64>) -> UnitQuaternion<f64> {
+        crate::attitude::triad(&Vector3::z(), &north, &self.up, &self.field)
+            .map(|rotation| UnitQuaternion::from_rotation_matrix(&rotation))
+            .unwrap_or_else(UnitQuaternion::identity)
+    }
+}
+
+/// An estimator advanced one sample at a time.
+pub trait Estimator {
+    /// Takes one sample.
+    fn update(&mut self, sample: &Sample);
+    /// The attitude after the last update, body → reference.
+    fn attitude(&self) -> UnitQuaternion<f64>;
+    /// What the estimator noticed at the last update.
+    fn flags(&self) -> Flags {
+        Flags::default()
+    }
+    /// The gyroscope-bias estimate, in rad/s, body frame (added to what the
+    /// preset already removed).
+    fn bias(&self) -> Vector3<f64> {
+        Vector3::zeros()
+    }
+    /// Angles the method reports directly instead of its attitude's Euler
+    /// angles (roll, pitch, yaw in rad): only the per-axis trapezoid.
+    fn angles(&self) -> Option<Vector3<f64>> {
+        None
+    }
+}
+
+/// A method's output over a whole capture.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Estimate {
+    /// Attitude body → reference at every sample.
+    pub attitudes: Vec<UnitQuaternion<f64>>,
+    /// Flags at every sample.
+    pub flags: Vec<Flags>,
+    /// Gyroscope-bias estimate at every sample, in rad/s.
+    pub bias: Vec<Vector3<f64>>,
+    /// Per-axis angles (rad), for methods that report them (see [`Estimator::angles`]).
+    pub angles: Option<Vec<Vector3<f64>>>,
+}
+
+/// The samples of a body series, with intervals from its times.
+pub fn samples(body: &BodySeries) -> impl Iterator<Item = Sample> + '_ {
+    (0..body.len()).map(move |i| Sample {
+        gyroscope: body.gyroscope[i],
+        accelerometer: body.accelerometer[i],
+        magnetometer: body.magnetometer[i],
+        interval_s: if i == 0 { 0.0 } else { body.time_s[i] - body.time_s[i - 1] },
+    })
+}
+
+/// Runs a per-sample estimator over a whole series: the batch form.
+pub fn run_online(estimator: &mut dyn Estimator, body: &BodySeries) -> Estimate {
+    let n = body.len();
+    let mut estimate =
+        Estimate { attitudes: Vec::with_capacity(n), flags: Vec::with_capacity(n), bias: Vec::with_capacity(n), angles: None };
+    let mut angles = Vec::new();
+    for sample in samples(body) {
+        estimator.update(&sample);
+        estimate.attitudes.push(estimator.attitude());
+        estimate.flags.push(estimator.flags());
+        estimate.bias.push(estimator.bias());
+        if let Some(a) = estimator.angles() {
+            angles.push(a);
+        }
+    }
+    if angles.len() == n && n > 0 {
+        estimate.angles = Some(angles);
+    }
+    estimate
+}
+
+/// The median sample interval of a series, in s (0.01 when it has none):
+/// the nominal rate for filters designed at a fixed sample time.
+pub fn median_interval_s(body: &BodySeries) -> f64 {
+    let intervals: Vec<f64> = body.time_s.windows(2).map(|w| w[1] - w[0]).filter(|d| d.is_finite() && *d > 0.0).collect();
+    if intervals.is_empty() {
+        return 0.01;
+    }
+    crate::stats::median_of_sorted(&crate::stats::sorted(&intervals))
+}

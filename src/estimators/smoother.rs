@@ -1,0 +1,340 @@
+//! The offline estimator: an error-state Kalman filter over the whole
+//! capture, forward, then a Rauch–Tung–Striebel smoother backward.
+//!
+//! **State.** Nominal attitude `q` (body → reference) and gyroscope bias
+//! `b` (rad/s); the error state is `x = [δθ, δb]` with the true attitude
+//! `q ⊗ exp(δθ)` (δθ a rotation vector in the body frame) and true bias
+//! `b + δb`.
+//!
+//! **Prediction** with the bias-corrected rate `ω̂ = ω − b`: the strapdown
+//! step for `q`, and for the error `F = [[exp(−[ω̂Δt]×), −IΔt], [0, I]]`,
+//! `Q = diag(σ_g²Δt·I, σ_b²Δt·I)`.
+//!
+//! **Corrections.**
+//! - Accelerometer: its direction `s = a/|a|` against the predicted "up"
+//!   `p = q⁻¹·up`; residual `s − p`, `H = [[p]×, 0]`. Its noise grows with
+//!   how far `|a|` is from 1 g and with the rate of turn, and a sample whose
+//!   residual is implausible (a Mahalanobis test) is left out, so
+//!   accelerations of the board do not tilt the estimate.
+//! - Magnetometer, heading only: the angle about "up" from the reference
+//!   field's horizontal part to the measured one's (taken to the reference
+//!   frame with `q`), `H = [−uᵀ, 0]` with `u = q⁻¹·up`. A field whose norm or
+//!   dip departs from the capture's median is a disturbance and is not used,
+//!   so a magnet can turn neither tilt nor heading.
+//! - At rest (the rest windows the preset finds, looking both ways in time)
+//!   the rate is zero: residual `ω − b`, `H = [0, I]`, which learns the bias.
+//!
+//! **Smoothing.** From the last sample back, the correction of sample k is
+//! `e_k = C_k (e_{k+1} + d_{k+1})`, `C_k = P_{k|k} Fᵀ P_{k+1|k}⁻¹`, where
+//! `d_{k+1}` is the correction the forward pass applied at k+1. The attitude
+//! at each sample then draws on the measurements before and after it: a
+//! disturbance is bridged from both sides and the bias learned at a later
+//! rest corrects the motion before it.
+
+use std::ops::Range;
+
+use nalgebra::{Matrix3, Rotation3, SMatrix, SVector, UnitQuaternion, Vector3};
+
+use super::{strapdown_step, Estimate, Flags, References, Setting, Tunable};
+use crate::calibration::{rest_windows, RestDetection};
+use crate::sensor::BodySeries;
+
+type Matrix6 = SMatrix<f64, 6, 6>;
+type Vector6 = SVector<f64, 6>;
+
+/// Settings of the smoother.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SmootherSettings {
+    /// Gyroscope noise density, in rad/s/√Hz. Default 0.005.
+    pub gyroscope_noise: f64,
+    /// Gyroscope-bias random walk, in rad/s²/√Hz. Default 0.0002.
+    pub bias_random_walk: f64,
+    /// Noise of the accelerometer's direction at rest, in rad. Default 0.03.
+    pub accelerometer_noise_rad: f64,
+    /// Extra accelerometer noise per g of |a| away from 1 g, in rad. Default 5.
+    pub acceleration_noise_rad_per_g: f64,
+    /// Extra accelerometer noise per rad/s of rotation rate, in rad. Default 0.05.
+    pub rotation_noise_rad_per_rad_s: f64,
+    /// Mahalanobis distance (squared) beyond which an accelerometer sample
+    /// is left out. Default 16.
+    pub accelerometer_gate: f64,
+    /// Noise of the magnetometer's heading, in rad. Default 0.1.
+    pub magnetometer_noise_rad: f64,
+    /// Largest relative departure of |m| from the capture's median for the
+    /// field to count as undisturbed. Default 0.06.
+    pub magnetic_norm_tolerance: f64,
+    /// Largest departure of the field's dip from the capture's median, in °. Default 5.
+    pub magnetic_dip_tolerance_deg: f64,
+    /// Noise of the zero-rate measurement at rest, in rad/s. Default 0.005.
+    pub rest_rate_noise: f64,
+    /// Initial uncertainty of the attitude, in rad. Default 0.05.
+    pub initial_attitude_sigma_rad: f64,
+    /// Initial uncertainty of the residual bias, in rad/s. Default 0.01.
+    pub initial_bias_sigma: f64,
+}
+
+impl Default for SmootherSettings {
+    fn default() -> Self {
+        SmootherSettings {
+            gyroscope_noise: 0.005,
+            bias_random_walk: 0.0002,
+            accelerometer_noise_rad: 0.03,
+            acceleration_noise_rad_per_g: 5.0,
+            rotation_noise_rad_per_rad_s: 0.05,
+            accelerometer_gate: 16.0,
+            magnetometer_noise_rad: 0.1,
+            magnetic_norm_tolerance: 0.06,
+            magnetic_dip_tolerance_deg: 5.0,
+            rest_rate_noise: 0.005,
+            initial_attitude_sigma_rad: 0.05,
+            initial_bias_sigma: 0.01,
+        }
+    }
+}
+
+macro_rules! setting {
+    ($field:ident, $doc:expr, $min:expr, $max:expr) => {
+        Setting { name: stringify!($field), doc: $doc, min: $min, max: $max, get: |s| s.$field, set: |s, v| s.$field = v }
+    };
+}
+
+impl Tunable for SmootherSettings {
+    const SETTINGS: &'static [Setting<Self>] = &[
+        setting!(gyroscope_noise, "gyroscope noise density, rad/s/√Hz", 1e-6, 1.0),
+        setting!(bias_random_walk, "gyroscope-bias random walk, rad/s²/√Hz", 0.0, 1.0),
+        setting!(accelerometer_noise_rad, "noise of the accelerometer's direction at rest, rad", 1e-4, 10.0),
+        setting!(acceleration_noise_rad_per_g, "extra accelerometer noise per g of |a| away from 1 g, rad", 0.0, 1000.0),
+        setting!(rotation_noise_rad_per_rad_s, "extra accelerometer noise per rad/s of rotation rate, rad", 0.0, 100.0),
+        setting!(accelerometer_gate, "squared Mahalanobis distance beyond which an accelerometer sample is left out", 1.0, 1e9),
+        setting!(magnetometer_noise_rad, "noise of the magnetometer's heading, rad", 1e-4, 10.0),
+        setting!(magnetic_norm_tolerance, "largest relative departure of |m| from its median before the field is disturbed", 0.0, 10.0),
+        setting!(magnetic_dip_tolerance_deg, "largest departure of the dip from its median before the field is disturbed, °", 0.0, 90.0),
+        setting!(rest_rate_noise, "noise of the zero-rate measurement at rest, rad/s", 1e-6, 1.0),
+        setting!(initial_attitude_sigma_rad, "initial uncertainty of the attitude, rad", 1e-6, 10.0),
+        setting!(initial_bias_sigma, "initial uncertainty of the residual gyroscope bias, rad/s", 1e-6, 1.0),
+    ];
+}
+
+/// The smoother: settings and the reference frame.
+#[derive(Debug, Clone)]
+pub struct Smoother {
+    settings: SmootherSettings,
+    references: References,
+}
+
+/// What the forward pass keeps of each step for the backward pass.
+struct Step {
+    /// `C_k`, the smoother gain from sample k+1 back to k.
+    gain: Matrix6,
+    /// The correction the forward pass applied at sample k+1.
+    correction: Vector6,
+}
+
+/// The undisturbed field, as the capture's medians describe it.
+struct FieldReference {
+    norm: f64,
+    dip_rad: f64,
+}
+
+impl Smoother {
+    /// The smoother for a capture whose reference frame is `references`.
+    pub fn new(settings: SmootherSettings, references: References) -> Self {
+        Smoother { settings, references }
+    }
+
+    /// Runs it over the whole series: forward filter, backward smoother.
+    pub fn run(&self, body: &BodySeries) -> Estimate {
+        let n = body.len();
+        if n == 0 {
+            return Estimate::default();
+        }
+        let s = &self.settings;
+        let up = self.references.up.into_inner();
+        let rest = rest_flags(body);
+        let field = self.field_reference(body);
+        let reference_heading = horizontal(&self.references.field, &up);
+
+        let mut attitude = UnitQuaternion::identity();
+        let mut bias = Vector3::zeros();
+        let mut covariance = Matrix6::zeros();
+        covariance.fixed_view_mut::<3, 3>(0, 0).fill_diagonal(s.initial_attitude_sigma_rad.powi(2));
+        covariance.fixed_view_mut::<3, 3>(3, 3).fill_diagonal(s.initial_bias_sigma.powi(2));
+
+        let mut attitudes = Vec::with_capacity(n);
+        let mut biases = Vec::with_capacity(n);
+        let mut flags = Vec::with_capacity(n);
+        let mut steps: Vec<Step> = Vec::with_capacity(n.saturating_sub(1));
+
+        for k in 0..n {
+            let mut flag = Flags { rest: rest[k], ..Flags::default() };
+            let mut predicted_covariance = covariance;
+            let mut transition = Matrix6::identity();
+            if k > 0 {
+                let interval = body.time_s[k] - body.time_s[k - 1];
+                let interval = if interval.is_finite() && interval > 0.0 { interval } else { 0.0 };
+                let previous_rate = body.gyroscope[k - 1] - bias;
+                let rate = body.gyroscope[k] - bias;
+                attitude = strapdown_step(&attitude, &previous_rate, &rate, interval);
+                let mean_rate = 0.5 * (previous_rate + rate);
+                let turn = Rotation3::from_scaled_axis(-mean_rate * interval);
+                transition.fixed_view_mut::<3, 3>(0, 0).copy_from(turn.matrix());
+                transition.fixed_view_mut::<3, 3>(0, 3).copy_from(&(-Matrix3::identity() * interval));
+                let mut noise = Matrix6::zeros();
+                noise.fixed_view_mut::<3, 3>(0, 0).fill_diagonal(s.gyroscope_noise.powi(2) * interval);
+                noise.fixed_view_mut::<3, 3>(3, 3).fill_diagonal(s.bias_random_walk.powi(2) * interval);
+                predicted_covariance = transition * covariance * transition.transpose() + noise;
+            }
+
+            let mut state = Vector6::zeros();
+            let mut updated = predicted_covariance;
+
+            // Accelerometer: tilt.
+            let force = body.accelerometer[k];
+            let magnitude = force.norm();
+            if magnitude > 0.0 && magnitude.is_finite() {
+                let measured = force / magnitude;
+                let predicted = attitude.inverse() * up;
+                let departure = (magnitude / self.references.up_magnitude_g - 1.0).abs();
+                let rate = body.gyroscope[k].norm();
+                let sigma = if rest[k] {
+                    s.accelerometer_noise_rad
+                } else {
+                    s.accelerometer_noise_rad + s.acceleration_noise_rad_per_g * departure + s.rotation_noise_rad_per_rad_s * rate
+                };
+                let mut h = SMatrix::<f64, 3, 6>::zeros();
+                h.fixed_view_mut::<3, 3>(0, 0).copy_from(&predicted.cross_matrix());
+                let residual = measured - predicted;
+                // The residual along `predicted` is second order: keep the
+                // innovation covariance invertible with the full noise.
+                let innovation = h * updated * h.transpose() + Matrix3::identity() * sigma.powi(2);
+                if let Some(inverse) = innovation.try_inverse() {
+                    let distance = (residual.transpose() * inverse * residual)[0];
+                    if distance <= s.accelerometer_gate || rest[k] {
+                        let gain = updated * h.transpose() * inverse;
+                        state += gain * residual;
+                        updated = joseph(&updated, &gain, &h, &(Matrix3::identity() * sigma.powi(2)));
+                    } else {
+                        flag.accelerometer_rejected = true;
+                    }
+                }
+            }
+
+            // Magnetometer: heading only, when the field is undisturbed.
+            let m = body.magnetometer[k];
+            let disturbed = !field.undisturbed(&m, &force, s);
+            flag.magnetic_disturbance = disturbed;
+            if !disturbed {
+                let corrected = apply(&attitude, &state);
+                let measured_reference = corrected * m;
+                if let (Some(measured), Some(reference)) = (horizontal(&measured_reference, &up), reference_heading) {
+                    let angle = reference.cross(&measured).dot(&up).atan2(reference.dot(&measured));
+                    let u = corrected.inverse() * up;
+                    let mut h = SMatrix::<f64, 1, 6>::zeros();
+                    h.fixed_view_mut::<1, 3>(0, 0).copy_from(&(-u.transpose()));
+                    let variance = s.magnetometer_noise_rad.powi(2);
+                    let innovation = (h * updated * h.transpose())[0] + variance;
+                    // `angle` is already about the state corrected so far.
+                    let residual = angle;
+                    let gain = updated * h.transpose() / innovation;
+                    state += gain * residual;
+                    updated = joseph(&updated, &gain, &h, &SMatrix::<f64, 1, 1>::new(variance));
+                }
+            }
+
+            // At rest the true rate is zero: the gyroscope reads the bias.
+            if rest[k] {
+                let mut h = SMatrix::<f64, 3, 6>::zeros();
+                h.fixed_view_mut::<3, 3>(0, 3).copy_from(&Matrix3::identity());
+                let noise = Matrix3::identity() * s.rest_rate_noise.powi(2);
+                let residual = body.gyroscope[k] - bias - h * state;
+                if let Some(inverse) = (h * updated * h.transpose() + noise).try_inverse() {
+                    let gain = updated * h.transpose() * inverse;
+                    state += gain * residual;
+                    updated = joseph(&updated, &gain, &h, &noise);
+                }
+            }
+
+            attitude = apply(&attitude, &state);
+            bias += state.fixed_rows::<3>(3);
+            if k % 64 == 0 {
+                attitude.renormalize();
+            }
+            if k > 0 {
+                let smoother_gain = (covariance * transition.transpose())
+                    * predicted_covariance.try_inverse().unwrap_or_else(|| predicted_covariance.pseudo_inverse(1e-30).unwrap_or_default());
+                steps.push(Step { gain: smoother_gain, correction: state });
+            }
+            covariance = updated;
+            attitudes.push(attitude);
+            biases.push(bias);
+            flags.push(flag);
+        }
+
+        // Backward: corrections from the future, one sample at a time.
+        let mut error = Vector6::zeros();
+        for k in (0..n.saturating_sub(1)).rev() {
+            let step = &steps[k];
+            error = step.gain * (error + step.correction);
+            attitudes[k] = apply(&attitudes[k], &error);
+            biases[k] += error.fixed_rows::<3>(3);
+        }
+        Estimate { attitudes, flags, bias: biases, angles: None }
+    }
+
+    /// The undisturbed field's norm and dip: medians over the capture (an
+    /// offline estimator may look at all of it).
+    fn field_reference(&self, body: &BodySeries) -> FieldReference {
+        let mut norms = Vec::with_capacity(body.len());
+        let mut dips = Vec::with_capacity(body.len());
+        for (m, a) in body.magnetometer.iter().zip(&body.accelerometer) {
+            if let Some(dip) = dip(m, a) {
+                norms.push(m.norm());
+                dips.push(dip);
+            }
+        }
+        let median = |values: &[f64]| crate::stats::median_of_sorted(&crate::stats::sorted(values));
+        FieldReference { norm: median(&norms), dip_rad: median(&dips) }
+    }
+}
+
+impl FieldReference {
+    fn undisturbed(&self, m: &Vector3<f64>, a: &Vector3<f64>, settings: &SmootherSettings) -> bool {
+        let Some(dip) = dip(m, a) else { return false };
+        (m.norm() / self.norm - 1.0).abs() <= settings.magnetic_norm_tolerance
+            && (dip - self.dip_rad).abs() <= settings.magnetic_dip_tolerance_deg.to_radians()
+    }
+}
+
+/// The field's dip below the horizontal, from the accelerometer's "up", in rad.
+fn dip(m: &Vector3<f64>, a: &Vector3<f64>) -> Option<f64> {
+    let (m_unit, a_unit) = (m.try_normalize(1e-12)?, a.try_normalize(1e-12)?);
+    Some((-m_unit.dot(&a_unit)).clamp(-1.0, 1.0).asin())
+}
+
+/// The unit horizontal part of `v` (perpendicular to `up`), if it has one.
+fn horizontal(v: &Vector3<f64>, up: &Vector3<f64>) -> Option<Vector3<f64>> {
+    let part = v - v.dot(up) * up;
+    (part.norm_squared() > 0.05 * v.norm_squared()).then(|| part.normalize())
+}
+
+/// The attitude corrected by an error state's rotation part.
+fn apply(attitude: &UnitQuaternion<f64>, error: &Vector6) -> UnitQuaternion<f64> {
+    attitude * UnitQuaternion::from_scaled_axis(error.fixed_rows::<3>(0).into_owned())
+}
+
+/// The Joseph form `(I − KH) P (I − KH)ᵀ + K R Kᵀ`: stays symmetric and
+/// positive under rounding.
+fn joseph<const M: usize>(covariance: &Matrix6, gain: &SMatrix<f64, 6, M>, h: &SMatrix<f64, M, 6>, noise: &SMatrix<f64, M, M>) -> Matrix6 {
+    let a = Matrix6::identity() - gain * h;
+    a * covariance * a.transpose() + gain * noise * gain.transpose()
+}
+
+/// Whether each sample lies in a rest window.
+fn rest_flags(body: &BodySeries) -> Vec<bool> {
+    let mut flags = vec![false; body.len()];
+    let windows: Vec<Range<usize>> = rest_windows(body, &RestDetection::default());
+    for window in windows {
+        flags[window].iter_mut().for_each(|f| *f = true);
+    }
+    flags
+}

@@ -1,0 +1,302 @@
+//! The method table: every attitude method, its metadata and how to run it.
+//! The corrected preset, the CLI, the page and live capture read it; adding
+//! a method is its own file and one row here.
+
+use std::fmt;
+
+use nalgebra::UnitQuaternion;
+
+use super::{
+    run_online, Complementary, ComplementarySettings, Estimate, Estimator, Madgwick, MadgwickSettings, MethodSettings, References,
+    SettingInfo, Smoother, SmootherSettings, Strapdown, Trapezoid, Triad, Tunable, Vqf, VqfSettings,
+};
+use crate::keyed::Keyed;
+use crate::sensor::BodySeries;
+
+/// What a method needs to start.
+#[derive(Debug, Clone, Copy)]
+pub struct Context<'a> {
+    /// The reference frame measured at the start.
+    pub references: References,
+    /// The capture's median sample interval, in s.
+    pub nominal_interval_s: f64,
+    /// The user's setting changes.
+    pub settings: &'a MethodSettings,
+    /// The method's key, to look its settings up.
+    pub key: &'static str,
+}
+
+impl Context<'_> {
+    /// The method's settings struct with the user's changes applied.
+    pub fn settings<S: Tunable>(&self) -> S {
+        S::with_changes(self.key, self.settings)
+    }
+}
+
+/// How a method runs.
+#[derive(Clone, Copy)]
+pub enum Run {
+    /// Sample by sample: it can run live.
+    Online(fn(&Context) -> Box<dyn Estimator>),
+    /// Over the whole capture at once.
+    Offline(fn(&Context, &BodySeries) -> Estimate),
+}
+
+/// One row of the table.
+pub struct MethodInfo {
+    /// Short stable key: CSV column prefix, setting prefix, chart key.
+    pub key: &'static str,
+    /// Name for tables and legends.
+    pub label: &'static str,
+    /// One sentence on what it does.
+    pub description: &'static str,
+    /// Colour in comparison charts, RGB.
+    pub color: (u8, u8, u8),
+    /// Drawn dashed in comparisons (it may lie on top of another method).
+    pub dashed: bool,
+    /// Names of its three angles in its chart (its Euler angles, or the
+    /// trapezoid's per-axis integrals).
+    pub angle_names: [&'static str; 3],
+    /// Its settings, with their defaults and ranges.
+    pub settings: fn() -> Vec<SettingInfo>,
+    /// How it runs.
+    pub run: Run,
+}
+
+fn no_settings() -> Vec<SettingInfo> {
+    Vec::new()
+}
+
+/// The angle names of a method read as Euler angles.
+pub const EULER: [&str; 3] = ["roll", "pitch", "yaw"];
+
+/// The table, in the order results list the methods: the best estimate
+/// first; it is also the reference of the error tables.
+static TABLE: [MethodInfo; 8] = [
+    MethodInfo {
+        key: "smoother",
+        label: "Smoother (offline)",
+        description: "error-state Kalman filter with gyroscope-bias states, run forward, then smoothed backward over the whole capture",
+        color: (214, 39, 40),
+        dashed: false,
+        angle_names: EULER,
+        settings: SmootherSettings::describe,
+        run: Run::Offline(|context, body| Smoother::new(context.settings(), context.references).run(body)),
+    },
+    MethodInfo {
+        key: "vqf",
+        label: "VQF",
+        description:
+            "the authors' VQF: inclination and heading corrections with rest detection, bias estimation and magnetic-disturbance rejection",
+        color: (23, 190, 207),
+        dashed: false,
+        angle_names: EULER,
+        settings: VqfSettings::describe,
+        run: Run::Online(|context| Box::new(Vqf::new(context.settings(), context.references, context.nominal_interval_s))),
+    },
+    MethodInfo {
+        key: "madgwick",
+        label: "Madgwick",
+        description: "Madgwick's gradient-descent filter, MARG form",
+        color: (188, 189, 34),
+        dashed: false,
+        angle_names: EULER,
+        settings: MadgwickSettings::describe,
+        run: Run::Online(|context| Box::new(Madgwick::new(context.settings(), context.references))),
+    },
+    MethodInfo {
+        key: "complementary",
+        label: "Complementary filter",
+        description: "Mahony's explicit complementary filter on SO(3), heading-only magnetometer, accelerometer rejection",
+        color: (148, 103, 189),
+        dashed: false,
+        angle_names: EULER,
+        settings: ComplementarySettings::describe,
+        run: Run::Online(|context| {
+            Box::new(Complementary::new(context.settings::<ComplementarySettings>(), context.references, UnitQuaternion::identity()))
+        }),
+    },
+    MethodInfo {
+        key: "strapdown",
+        label: "Strapdown",
+        description: "strapdown quaternion integration of the gyroscope with the trapezoid-average rate",
+        color: (40, 40, 40),
+        dashed: false,
+        angle_names: EULER,
+        settings: no_settings,
+        run: Run::Online(|_| Box::new(Strapdown::new(UnitQuaternion::identity()))),
+    },
+    MethodInfo {
+        key: "triad",
+        label: "TRIAD",
+        description: "TRIAD from the accelerometer and the magnetometer, each sample on its own",
+        color: (31, 119, 180),
+        dashed: false,
+        angle_names: EULER,
+        settings: no_settings,
+        run: Run::Online(|context| Box::new(Triad::new(context.references))),
+    },
+    MethodInfo {
+        key: "quat",
+        label: "Quaternion (from TRIAD)",
+        description: "the TRIAD matrix as a unit quaternion (Shepperd's method)",
+        color: (44, 160, 44),
+        dashed: true,
+        angle_names: EULER,
+        settings: no_settings,
+        run: Run::Online(|context| Box::new(Triad::new(context.references))),
+    },
+    MethodInfo {
+        key: "trapz",
+        label: "Trapezoid (per axis)",
+        description: "the report's per-axis trapezoid integration: a small-angle approximation",
+        color: (255, 127, 14),
+        dashed: false,
+        angle_names: ["∫ωx (roll)", "∫ωy (pitch)", "∫ωz (yaw)"],
+        settings: no_settings,
+        run: Run::Online(|_| Box::new(Trapezoid::default())),
+    },
+];
+
+static ALL: [Method; 8] = {
+    let mut all = [Method(&TABLE[0]); 8];
+    let mut i = 1;
+    while i < 8 {
+        all[i] = Method(&TABLE[i]);
+        i += 1;
+    }
+    all
+};
+
+/// A method: a row of the table.
+#[derive(Clone, Copy)]
+pub struct Method(&'static MethodInfo);
+
+impl Method {
+    /// Every method, in the table's order.
+    pub fn all() -> &'static [Method] {
+        &ALL
+    }
+
+    /// The best estimate: the first row, shown first and the reference of
+    /// the error tables when no truth is loaded.
+    pub fn best() -> Method {
+        ALL[0]
+    }
+
+    /// The method with this key.
+    pub fn from_key(key: &str) -> Option<Method> {
+        ALL.iter().copied().find(|m| m.key() == key)
+    }
+
+    /// TRIAD, which the interference study and live capture use for its own sake.
+    pub fn triad() -> Method {
+        Method::named("triad")
+    }
+
+    /// Strapdown, which the alignment check compares TRIAD with.
+    pub fn strapdown() -> Method {
+        Method::named("strapdown")
+    }
+
+    fn named(key: &str) -> Method {
+        Method::from_key(key).unwrap_or(ALL[0])
+    }
+
+    /// Its row.
+    pub fn info(self) -> &'static MethodInfo {
+        self.0
+    }
+
+    /// Its key (see [`MethodInfo::key`]).
+    pub fn key(self) -> &'static str {
+        self.0.key
+    }
+
+    /// Its label (see [`MethodInfo::label`]).
+    pub fn label(self) -> &'static str {
+        self.0.label
+    }
+
+    /// Whether it runs sample by sample (and so live).
+    pub fn is_online(self) -> bool {
+        matches!(self.0.run, Run::Online(_))
+    }
+
+    /// Its settings with their defaults and ranges.
+    pub fn settings(self) -> Vec<SettingInfo> {
+        (self.0.settings)()
+    }
+
+    /// A per-sample estimator, for online methods.
+    pub fn start(self, references: References, nominal_interval_s: f64, settings: &MethodSettings) -> Option<Box<dyn Estimator>> {
+        let context = Context { references, nominal_interval_s, settings, key: self.key() };
+        match self.0.run {
+            Run::Online(start) => Some(start(&context)),
+            Run::Offline(_) => None,
+        }
+    }
+
+    /// Runs it over a whole series.
+    pub fn run(self, body: &BodySeries, references: References, settings: &MethodSettings) -> Estimate {
+        let context = Context { references, nominal_interval_s: super::median_interval_s(body), settings, key: self.key() };
+        match self.0.run {
+            Run::Online(start) => run_online(start(&context).as_mut(), body),
+            Run::Offline(run) => run(&context, body),
+        }
+    }
+}
+
+impl PartialEq for Method {
+    fn eq(&self, other: &Self) -> bool {
+        std::ptr::eq(self.0, other.0)
+    }
+}
+
+impl Eq for Method {}
+
+impl std::hash::Hash for Method {
+    fn hash<H: std::hash::Hasher>(&self, state: &mut H) {
+        self.0.key.hash(state);
+    }
+}
+
+impl fmt::Debug for Method {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "Method({})", self.0.key)
+    }
+}
+
+impl fmt::Display for Method {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.label())
+    }
+}
+
+impl Keyed for Method {
+    const ALL: &'static [Method] = &ALL;
+    const SETTING: &'static str = "method";
+
+    fn key(self) -> &'static str {
+        self.0.key
+    }
+}
+
+crate::keyed_text!(Method);
+
+impl MethodSettings {
+    /// Sets `<method>.<setting>` from text (a number; `,` read as a decimal
+    /// point): the one path the CLI's `--set` and the page share.
+    pub fn set_by_name(&mut self, name: &str, value: &str) -> crate::Result<()> {
+        let (key, setting) = name
+            .split_once('.')
+            .ok_or_else(|| crate::Error::setting(name, "expected METHOD.SETTING, for example vqf.tau_accelerometer_s"))?;
+        let method: Method = key.parse()?;
+        let number: f64 = value
+            .trim()
+            .replace(',', ".")
+            .parse()
+            .map_err(|_| crate::Error::setting(name, format!("expected a number, found `{value}`")))?;
+        self.set(method.key(), &method.settings(), setting, number)
+    }
+}

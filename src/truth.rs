@@ -1,0 +1,226 @@
+//! Ground truth from a reference system (optical motion capture, a
+//! turntable) and the score of an attitude series against it.
+//!
+//! **Truth file.** CSV with a header naming at least `qw,qx,qy,qz` (the
+//! true attitude as a unit quaternion, body → the truth's own frame) and
+//! optionally `t_s` and `movement` (1 in the movement phase, 0 at rest;
+//! without it every row counts). One row per capture row; rows without truth
+//! hold `nan`.
+//!
+//! **Score** (the BROAD benchmark's): let `i0` be the first row with finite
+//! truth; re-base the estimate there, `r_i = q_i0⁻¹ ⊗ q_i`, and the truth
+//! likewise, so that a constant offset between the two reference frames
+//! cancels. The error of row i is the angle of the rotation between `r_i`
+//! and `t_i`, `e_i = 4·asin(min(|r_i − t_i|, |r_i + t_i|)/2)`; the score is
+//! the RMSE of `e_i` over the rows in the movement phase with finite truth
+//! and estimate. The error splits into heading (about the vertical at `i0`)
+//! and inclination as in [`crate::compare::heading_inclination`].
+
+use nalgebra::{Quaternion, Unit, UnitQuaternion, Vector3};
+
+use crate::compare::heading_inclination;
+use crate::error::{Error, Location, Result};
+use crate::estimators::Method;
+use crate::presets::corrected::CorrectedAnalysis;
+use crate::stats;
+
+/// A truth file, parsed.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Truth {
+    /// The file's name.
+    pub name: String,
+    /// The true attitude per row (`None` where the file has `nan`).
+    pub attitudes: Vec<Option<UnitQuaternion<f64>>>,
+    /// Whether each row is in the movement phase (all true without the column).
+    pub movement: Vec<bool>,
+}
+
+/// One method's score against the truth, in degrees.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Score {
+    /// Root mean square of the error: the benchmark's score.
+    pub rmse_deg: f64,
+    /// Median error.
+    pub median_deg: f64,
+    /// Largest error.
+    pub max_deg: f64,
+    /// RMSE of the heading part (about the vertical).
+    pub heading_rmse_deg: f64,
+    /// RMSE of the inclination part.
+    pub inclination_rmse_deg: f64,
+    /// Rows scored.
+    pub samples: usize,
+    /// The error at every row, NaN where it is not scored.
+    pub errors_deg: Vec<f64>,
+}
+
+/// Parses a truth file: header with `qw,qx,qy,qz` (and optionally
+/// `movement`), one row per capture row.
+pub fn parse_truth(name: &str, bytes: &[u8]) -> Result<Truth> {
+    let text = std::str::from_utf8(bytes).map_err(|error| {
+        let line = bytes[..error.valid_up_to()].iter().filter(|&&b| b == b'\n').count() as u64 + 1;
+        Error::Parse { location: Location { file: name.to_string(), line, column: None, field: None }, message: "not UTF-8 text".into() }
+    })?;
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+    let mut lines = text.lines().enumerate().filter(|(_, l)| !l.trim().is_empty() && !l.trim_start().starts_with('#'));
+    let at = |line: usize, column: Option<usize>, message: String| Error::Parse {
+        location: Location { file: name.to_string(), line: line as u64 + 1, column, field: None },
+        message,
+    };
+    let (header_line, header) = lines.next().ok_or_else(|| at(0, None, "the truth file is empty".into()))?;
+    let columns: Vec<String> = header.split(',').map(|c| c.trim().to_ascii_lowercase()).collect();
+    let find = |wanted: &str| columns.iter().position(|c| c == wanted);
+    let mut quaternion = [0usize; 4];
+    for (slot, wanted) in quaternion.iter_mut().zip(["qw", "qx", "qy", "qz"]) {
+        *slot = find(wanted).ok_or_else(|| {
+            at(header_line, None, format!("the header needs columns qw,qx,qy,qz (and optionally movement); found `{}`", clip(header)))
+        })?;
+    }
+    let movement_column = find("movement");
+    let mut truth = Truth { name: name.to_string(), attitudes: Vec::new(), movement: Vec::new() };
+    for (index, line) in lines {
+        let cells: Vec<&str> = line.split(',').map(str::trim).collect();
+        let number = |column: usize| -> Result<f64> {
+            let cell = cells.get(column).ok_or_else(|| at(index, Some(column + 1), format!("expected {} columns", columns.len())))?;
+            cell.parse::<f64>()
+                .map_err(|_| at(index, Some(column + 1), format!("`{}` in column {} is not a number", clip(cell), columns[column])))
+        };
+        let q = quaternion.map(|c| number(c));
+        let mut values = [0.0; 4];
+        for (value, q) in values.iter_mut().zip(q) {
+            *value = q?;
+        }
+        let attitude = if values.iter().all(|v| v.is_finite()) {
+            let q = Quaternion::new(values[0], values[1], values[2], values[3]);
+            if (q.norm() - 1.0).abs() > 1e-3 {
+                return Err(at(index, Some(quaternion[0] + 1), format!("the quaternion's norm is {:.6}, not 1", q.norm())));
+            }
+            Some(UnitQuaternion::from_quaternion(q))
+        } else {
+            None
+        };
+        let moving = match movement_column {
+            Some(column) => {
+                let value = number(column)?;
+                value.is_finite() && value != 0.0
+            }
+            None => true,
+        };
+        truth.attitudes.push(attitude);
+        truth.movement.push(moving);
+    }
+    Ok(truth)
+}
+
+/// At most 40 characters of a cell or line, for messages.
+fn clip(text: &str) -> String {
+    let mut clipped: String = text.chars().take(40).collect();
+    if text.chars().count() > 40 {
+        clipped.push('…');
+    }
+    clipped
+}
+
+/// Scores `estimate` (body → its reference frame, one per row) against
+/// `truth`; `up` is the vertical in the estimate's reference frame, for the
+/// heading / inclination split.
+pub fn score(estimate: &[UnitQuaternion<f64>], truth: &Truth, up: &Unit<Vector3<f64>>) -> Result<Score> {
+    if estimate.len() != truth.attitudes.len() {
+        return Err(Error::Analysis(format!(
+            "{}: {} truth rows for {} capture rows; the truth needs one row per capture row",
+            truth.name,
+            truth.attitudes.len(),
+            estimate.len()
+        )));
+    }
+    let start = truth
+        .attitudes
+        .iter()
+        .position(Option::is_some)
+        .ok_or_else(|| Error::Analysis(format!("{}: no row has a finite truth quaternion", truth.name)))?;
+    let (truth_start, estimate_start) = (truth.attitudes[start].unwrap_or_default(), estimate[start]);
+    // The vertical in the frame both are re-based to (the body at `start`).
+    let vertical = Unit::new_normalize(estimate_start.inverse() * up.into_inner());
+    let mut errors_deg = vec![f64::NAN; estimate.len()];
+    let (mut scored, mut headings, mut inclinations) = (Vec::new(), Vec::new(), Vec::new());
+    for (i, (q, t)) in estimate.iter().zip(&truth.attitudes).enumerate() {
+        let Some(t) = t else { continue };
+        let r = estimate_start.inverse() * q;
+        let t = truth_start.inverse() * t;
+        let (a, b) = (r.into_inner().coords, t.into_inner().coords);
+        let distance = (a - b).norm().min((a + b).norm());
+        let error = (4.0 * (distance / 2.0).min(1.0).asin()).to_degrees();
+        if !error.is_finite() || !truth.movement[i] {
+            continue;
+        }
+        errors_deg[i] = error;
+        scored.push(error);
+        let (heading, inclination) = heading_inclination(&r, &t, &vertical);
+        headings.push(heading.to_degrees());
+        inclinations.push(inclination.to_degrees());
+    }
+    if scored.is_empty() {
+        return Err(Error::Analysis(format!("{}: no row in the movement phase has both truth and estimate", truth.name)));
+    }
+    let rms = |values: &[f64]| (values.iter().map(|v| v * v).sum::<f64>() / values.len() as f64).sqrt();
+    let sorted = stats::sorted(&scored);
+    Ok(Score {
+        rmse_deg: rms(&scored),
+        median_deg: stats::median_of_sorted(&sorted),
+        max_deg: sorted.last().copied().unwrap_or(0.0),
+        heading_rmse_deg: rms(&headings),
+        inclination_rmse_deg: rms(&inclinations),
+        samples: scored.len(),
+        errors_deg,
+    })
+}
+
+/// The reference vertical for [`score`] when the estimate's frame has "up" along z.
+pub fn z_up() -> Unit<Vector3<f64>> {
+    Vector3::z_axis()
+}
+
+/// Every method of a corrected analysis scored against `truth`, in the table's order.
+pub fn score_methods(analysis: &CorrectedAnalysis, truth: &Truth) -> Result<Vec<(Method, Score)>> {
+    analysis.methods.iter().map(|result| Ok((result.method, score(&result.attitudes, truth, &analysis.reference.accelerometer)?))).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    fn truth_of(attitudes: &[UnitQuaternion<f64>]) -> Truth {
+        Truth { name: "t.csv".into(), attitudes: attitudes.iter().map(|q| Some(*q)).collect(), movement: vec![true; attitudes.len()] }
+    }
+
+    #[test]
+    fn a_constant_frame_offset_cancels_and_a_heading_error_is_measured() {
+        let truth: Vec<UnitQuaternion<f64>> = (0..100).map(|k| UnitQuaternion::from_euler_angles(0.01 * k as f64, 0.2, 0.0)).collect();
+        let offset = UnitQuaternion::from_euler_angles(0.5, -1.0, 2.0);
+        let estimate: Vec<UnitQuaternion<f64>> = truth.iter().map(|q| offset * q).collect();
+        let score = score(&estimate, &truth_of(&truth), &z_up()).unwrap();
+        assert!(score.rmse_deg < 1e-6, "{}", score.rmse_deg);
+        // A 3° heading error (about the estimate's vertical) from row 1 on.
+        let yawed: Vec<UnitQuaternion<f64>> = truth
+            .iter()
+            .enumerate()
+            .map(|(k, q)| if k == 0 { *q } else { UnitQuaternion::from_axis_angle(&Vector3::z_axis(), 3f64.to_radians()) * q })
+            .collect();
+        let score = super::score(&yawed, &truth_of(&truth), &z_up()).unwrap();
+        assert_relative_eq!(score.max_deg, 3.0, epsilon = 1e-9);
+        assert_relative_eq!(score.heading_rmse_deg, score.rmse_deg, epsilon = 1e-6);
+        assert!(score.inclination_rmse_deg < 1e-6);
+        assert_relative_eq!(score.rmse_deg, 3.0 * (99.0f64 / 100.0).sqrt(), epsilon = 1e-9);
+    }
+
+    #[test]
+    fn truth_files_name_the_line_of_a_bad_cell() {
+        let text = "t_s,qw,qx,qy,qz,movement\n0,1,0,0,0,0\n0.1,nan,nan,nan,nan,1\n0.2,1,x,0,0,1\n";
+        let error = parse_truth("t.csv", text.as_bytes()).unwrap_err().to_string();
+        assert!(error.contains("t.csv") && error.contains('4') && error.contains("qx"), "{error}");
+        let good = parse_truth("t.csv", b"t_s,qw,qx,qy,qz,movement\n0,1,0,0,0,0\n0.1,nan,nan,nan,nan,1\n").unwrap();
+        assert_eq!(good.attitudes.len(), 2);
+        assert!(good.attitudes[1].is_none() && !good.movement[0] && good.movement[1]);
+    }
+}
