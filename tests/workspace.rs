@@ -110,7 +110,8 @@ fn a_setting_change_reruns_the_analysis() {
 fn every_chart_of_both_presets_draws() {
     let mut workspace = sample();
     // Sensors, each method (no strapdown in the report), comparison, interference.
-    for (preset, count) in [("corrected", 8), ("report", 6)] {
+    let methods = attitude_lab::estimators::Method::all().len();
+    for (preset, count) in [("corrected", 3 + methods), ("report", 6)] {
         workspace.set_setting("preset", preset).unwrap();
         let charts = workspace.charts();
         assert_eq!(charts.len(), count, "{preset}: {charts:?}");
@@ -177,7 +178,8 @@ fn results_are_named_after_the_capture_and_preset() {
     let mut workspace = sample();
     let (name, csv) = workspace.results_csv().unwrap();
     assert_eq!(name, "sim_motion_corrected_results.csv");
-    assert!(csv.starts_with("t_s,triad_qw"));
+    let first = attitude_lab::estimators::Method::best().key();
+    assert!(csv.starts_with(&format!("t_s,{first}_qw")), "{}", &csv[..40]);
     workspace.set_setting("preset", "report").unwrap();
     let (name, csv) = workspace.results_csv().unwrap();
     assert_eq!(name, "sim_motion_report_results.csv");
