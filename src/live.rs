@@ -102,6 +102,9 @@ pub struct LiveStatus {
     pub last_invalid: Option<String>,
 }
 
+/// A settling sample: accelerometer (g), magnetometer (gauss), gyroscope (rad/s), interval (s).
+type SettlingSample = (Vector3<f64>, Vector3<f64>, Vector3<f64>, f64);
+
 /// The live method's estimator.
 struct LiveEstimator(Box<dyn Estimator>);
 
@@ -120,7 +123,7 @@ pub struct LiveStream {
     window: VecDeque<LivePoint>,
     time_s: f64,
     header: Option<String>,
-    settling: Vec<(Vector3<f64>, Vector3<f64>, Vector3<f64>, f64)>,
+    settling: Vec<SettlingSample>,
     reference: Option<Reference>,
     estimator: Option<LiveEstimator>,
     recording: Option<Recording>,

@@ -169,13 +169,44 @@ pub fn calibration_table(analysis: &CorrectedAnalysis) -> Table {
         BiasSource::None => "nothing: not removed".to_string(),
     };
     table.rows.push(vec!["gyroscope bias (°/s)".to_string(), vector(&analysis.gyroscope_bias.map(f64::to_degrees), 3), source]);
-    match &analysis.hard_iron {
-        Ok(fit) => table.rows.push(vec![
-            "magnetometer hard iron (mG, body frame)".to_string(),
-            vector(&(fit.center * 1000.0), 1),
-            format!("sphere fit: field {:.0} mG, residual {:.1} mG rms", fit.radius * 1000.0, fit.residual_rms * 1000.0),
-        ]),
-        Err(reason) => table.rows.push(vec!["magnetometer hard iron".to_string(), "not removed".to_string(), reason.clone()]),
+    match &analysis.magnetometer {
+        Ok(fit) => {
+            let model = match fit.model {
+                crate::calibration::FitModel::Sphere => "sphere fit (hard iron only)",
+                crate::calibration::FitModel::Ellipsoid => "ellipsoid fit (hard and soft iron)",
+            };
+            table.rows.push(vec![
+                "magnetometer hard iron (mG, body frame)".to_string(),
+                vector(&(fit.hard_iron * 1000.0), 1),
+                format!(
+                    "{model}: field {:.0} mG, residual {:.1} mG rms ({:.1} %), spread {:.2}",
+                    fit.radius * 1000.0,
+                    fit.residual_rms * 1000.0,
+                    100.0 * fit.residual_rms / fit.radius,
+                    fit.spread
+                ),
+            ]);
+            if fit.model == crate::calibration::FitModel::Ellipsoid {
+                let s = &fit.soft_iron;
+                table.rows.push(vec![
+                    "magnetometer soft iron (rows)".to_string(),
+                    format!(
+                        "({:.3}, {:.3}, {:.3}) ({:.3}, {:.3}, {:.3}) ({:.3}, {:.3}, {:.3})",
+                        s[(0, 0)],
+                        s[(0, 1)],
+                        s[(0, 2)],
+                        s[(1, 0)],
+                        s[(1, 1)],
+                        s[(1, 2)],
+                        s[(2, 0)],
+                        s[(2, 1)],
+                        s[(2, 2)]
+                    ),
+                    "m' = W (m − hard iron)".to_string(),
+                ]);
+            }
+        }
+        Err(reason) => table.rows.push(vec!["magnetometer calibration".to_string(), "not applied".to_string(), reason.clone()]),
     }
     let reference = &analysis.reference;
     table.rows.push(vec![

@@ -85,7 +85,7 @@ pub fn parse_truth(name: &str, bytes: &[u8]) -> Result<Truth> {
             cell.parse::<f64>()
                 .map_err(|_| at(index, Some(column + 1), format!("`{}` in column {} is not a number", clip(cell), columns[column])))
         };
-        let q = quaternion.map(|c| number(c));
+        let q = quaternion.map(&number);
         let mut values = [0.0; 4];
         for (value, q) in values.iter_mut().zip(q) {
             *value = q?;

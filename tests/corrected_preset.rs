@@ -98,7 +98,7 @@ fn a_perfect_board_gives_triad_and_strapdown_within_integration_error() {
     assert!(triad.total.max_deg < 0.01, "{:?}", triad.total);
     // The trapezoid-average rate at 30 Hz on 70 °/s half-cosine swings.
     assert!(strapdown.total.max_deg < 0.4, "{:?}", strapdown.total);
-    assert!(analysis.hard_iron.unwrap().center.norm() < 1e-9);
+    assert!(analysis.magnetometer.unwrap().hard_iron.norm() < 1e-9);
 }
 
 #[test]
@@ -128,13 +128,13 @@ fn without_calibration_the_bias_comes_from_a_rest_window_of_the_capture() {
 fn the_hard_iron_fit_finds_the_offset_on_motion_and_refuses_rest() {
     let lab = simulate_lab(11, &SimulatorSettings::default());
     let motion = analyze(&lab[3].capture, Some(&lab[0].capture), &CorrectedSettings::default()).unwrap();
-    let fit = motion.hard_iron.unwrap();
+    let fit = motion.magnetometer.unwrap();
     // The simulated offset, in the magnetometer's axes, mapped to the body frame.
     let expected = AxisMaps::default().magnetometer.apply(&BoardErrors::default().magnetometer_offset);
-    assert!((fit.center - expected).norm() < 0.004, "{:?} vs {expected:?}", fit.center);
+    assert!((fit.hard_iron - expected).norm() < 0.004, "{:?} vs {expected:?}", fit.hard_iron);
     assert_relative_eq!(fit.radius, 0.30, epsilon = 0.01);
     let rest = analyze(&lab[0].capture, None, &CorrectedSettings::default()).unwrap();
-    assert!(rest.hard_iron.unwrap_err().contains("too few directions"));
+    assert!(rest.magnetometer.unwrap_err().contains("too few directions"));
 }
 
 #[test]

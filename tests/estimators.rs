@@ -62,10 +62,7 @@ impl ReferenceOutput {
 
 /// The largest difference between two quaternion series (as 4-vectors, either sign).
 fn largest_difference(a: &[UnitQuaternion<f64>], b: &[UnitQuaternion<f64>]) -> f64 {
-    a.iter()
-        .zip(b)
-        .map(|(p, q)| (p.coords - q.coords).norm().min((p.coords + q.coords).norm()))
-        .fold(0.0, f64::max)
+    a.iter().zip(b).map(|(p, q)| (p.coords - q.coords).norm().min((p.coords + q.coords).norm())).fold(0.0, f64::max)
 }
 
 #[test]

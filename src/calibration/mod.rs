@@ -1,9 +1,11 @@
 //! Calibration from the data itself: rest windows and gyroscope bias, and the
-//! magnetometer's hard-iron offset by a sphere fit. (The report's own
+//! magnetometer's hard and soft iron by an ellipsoid or sphere fit. (The report's own
 //! "ideal − mean" offsets live with the report preset.)
 
+mod magnetometer;
 mod rest;
 mod sphere;
 
+pub use magnetometer::{fit_ellipsoid, FitModel, MagnetometerCalibration, MagnetometerFit};
 pub use rest::{mean_over, rest_windows, RestDetection};
 pub use sphere::{fit_sphere, SphereFit};

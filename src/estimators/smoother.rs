@@ -165,8 +165,8 @@ impl Smoother {
         let mut flags = Vec::with_capacity(n);
         let mut steps: Vec<Step> = Vec::with_capacity(n.saturating_sub(1));
 
-        for k in 0..n {
-            let mut flag = Flags { rest: rest[k], ..Flags::default() };
+        for (k, &at_rest) in rest.iter().enumerate() {
+            let mut flag = Flags { rest: at_rest, ..Flags::default() };
             let mut predicted_covariance = covariance;
             let mut transition = Matrix6::identity();
             if k > 0 {
@@ -196,7 +196,7 @@ impl Smoother {
                 let predicted = attitude.inverse() * up;
                 let departure = (magnitude / self.references.up_magnitude_g - 1.0).abs();
                 let rate = body.gyroscope[k].norm();
-                let sigma = if rest[k] {
+                let sigma = if at_rest {
                     s.accelerometer_noise_rad
                 } else {
                     s.accelerometer_noise_rad + s.acceleration_noise_rad_per_g * departure + s.rotation_noise_rad_per_rad_s * rate
@@ -209,7 +209,7 @@ impl Smoother {
                 let innovation = h * updated * h.transpose() + Matrix3::identity() * sigma.powi(2);
                 if let Some(inverse) = innovation.try_inverse() {
                     let distance = (residual.transpose() * inverse * residual)[0];
-                    if distance <= s.accelerometer_gate || rest[k] {
+                    if distance <= s.accelerometer_gate || at_rest {
                         let gain = updated * h.transpose() * inverse;
                         state += gain * residual;
                         updated = joseph(&updated, &gain, &h, &(Matrix3::identity() * sigma.powi(2)));
@@ -242,7 +242,7 @@ impl Smoother {
             }
 
             // At rest the true rate is zero: the gyroscope reads the bias.
-            if rest[k] {
+            if at_rest {
                 let mut h = SMatrix::<f64, 3, 6>::zeros();
                 h.fixed_view_mut::<3, 3>(0, 3).copy_from(&Matrix3::identity());
                 let noise = Matrix3::identity() * s.rest_rate_noise.powi(2);

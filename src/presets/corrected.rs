@@ -9,7 +9,7 @@ use nalgebra::{Unit, UnitQuaternion, Vector3};
 
 use crate::alignment::{check_alignment, AlignmentCheck};
 use crate::attitude::{triad, EulerAngles, EulerSequence};
-use crate::calibration::{fit_sphere, mean_over, rest_windows, RestDetection, SphereFit};
+use crate::calibration::{mean_over, rest_windows, MagnetometerCalibration, MagnetometerFit, RestDetection};
 use crate::capture::Capture;
 use crate::compare::{compare_attitudes, AttitudeComparison};
 use crate::error::{Error, Result};
@@ -30,13 +30,9 @@ pub struct CorrectedSettings {
     /// Length of the reference window, in s, when the capture does not start
     /// at rest. Default 0.5.
     pub reference_window_s: f64,
-    /// Whether to fit and remove the magnetometer's hard-iron offset. Default true.
-    pub hard_iron: bool,
-    /// Smallest spread of the magnetometer samples (fraction of the field
-    /// magnitude, see [`SphereFit::spread`]) accepted for the hard-iron fit.
-    /// Default 0.1: the lab's capture turned ±90° about each axis reaches
-    /// about 0.2, one at rest about 0.01.
-    pub hard_iron_min_spread: f64,
+    /// The magnetometer's hard- and soft-iron calibration. Default
+    /// [`MagnetometerCalibration::default`].
+    pub magnetometer: MagnetometerCalibration,
     /// Margin from ±90° pitch inside which the Euler angles are flagged as
     /// near gimbal lock, in °. Default 10.
     pub gimbal_lock_margin_deg: f64,
@@ -55,8 +51,7 @@ impl Default for CorrectedSettings {
             euler_sequence: EulerSequence::default(),
             rest: RestDetection::default(),
             reference_window_s: 0.5,
-            hard_iron: true,
-            hard_iron_min_spread: 0.1,
+            magnetometer: MagnetometerCalibration::default(),
             gimbal_lock_margin_deg: 10.0,
             check_alignment: true,
             methods: MethodSettings::default(),
@@ -127,8 +122,8 @@ pub struct CorrectedAnalysis {
     pub gyroscope_bias: Vector3<f64>,
     /// Where the bias came from.
     pub bias_source: BiasSource,
-    /// The hard-iron fit (gauss, body frame), or why there is none.
-    pub hard_iron: std::result::Result<SphereFit, String>,
+    /// The magnetometer calibration applied (gauss, body frame), or why there is none.
+    pub magnetometer: std::result::Result<MagnetometerFit, String>,
     /// The reference vectors.
     pub reference: ReferenceVectors,
     /// Every method's attitudes, in [`Method::all`] order.
@@ -174,13 +169,9 @@ pub fn analyze(capture: &Capture, calibration: Option<&Capture>, settings: &Corr
     let (gyroscope_bias, bias_source) = gyroscope_bias(&body, &windows, calibration, settings, &mut notes)?;
     body.gyroscope.iter_mut().for_each(|w| *w -= gyroscope_bias);
 
-    let hard_iron = if settings.hard_iron {
-        fit_sphere(&body.magnetometer, settings.hard_iron_min_spread).map_err(|error| error.to_string())
-    } else {
-        Err("hard-iron calibration is switched off".to_string())
-    };
-    if let Ok(fit) = &hard_iron {
-        body.magnetometer.iter_mut().for_each(|m| *m -= fit.center);
+    let magnetometer = settings.magnetometer.fit(&body.magnetometer);
+    if let Ok(fit) = &magnetometer {
+        body.magnetometer.iter_mut().for_each(|m| *m = fit.apply(m));
     }
 
     let reference = reference_vectors(capture, &body, &windows, settings, &mut notes)?;
@@ -228,7 +219,7 @@ pub fn analyze(capture: &Capture, calibration: Option<&Capture>, settings: &Corr
             capture,
             &settings.sensor,
             &settings.maps,
-            hard_iron.as_ref().ok().map(|fit| fit.center),
+            magnetometer.as_ref().ok().map(|fit| fit.hard_iron),
             &strapdown_result.attitudes,
             &body.gyroscope,
             reference.window.clone(),
@@ -241,7 +232,7 @@ pub fn analyze(capture: &Capture, calibration: Option<&Capture>, settings: &Corr
         body,
         gyroscope_bias,
         bias_source,
-        hard_iron,
+        magnetometer,
         reference,
         methods,
         comparisons,
