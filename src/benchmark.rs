@@ -51,7 +51,7 @@ pub fn score_trial(directory: &Path, trial: &str, settings: &CorrectedSettings) 
 }
 
 /// Columns of other tools' scores from a Markdown table: `(heading, value per trial)`.
-fn anchors(readme: &str, trials: &[String]) -> Vec<(String, Vec<Option<f64>>)> {
+pub fn anchors(readme: &str, trials: &[String]) -> Vec<(String, Vec<Option<f64>>)> {
     let cells = |line: &str| -> Vec<String> {
         line.trim().trim_matches('|').split('|').map(|c| c.trim().trim_matches('`').trim_matches('*').to_string()).collect()
     };

@@ -6,8 +6,11 @@ mod common;
 
 use std::path::PathBuf;
 
+use attitude_lab::benchmark::TrialScores;
+use attitude_lab::calibration::MagnetometerCalibration;
 use attitude_lab::capture::{parse, Capture, ParseOptions};
-use attitude_lab::estimators::{samples, Estimator, References, Vqf, VqfSettings};
+use attitude_lab::estimators::{samples, Estimator, Method, References, Vqf, VqfSettings};
+use attitude_lab::presets::corrected::CorrectedSettings;
 use attitude_lab::sensor::{AxisMaps, BodySeries, SensorModel};
 use attitude_lab::truth::{parse_truth, score, Truth};
 use nalgebra::{Quaternion, UnitQuaternion};
@@ -105,5 +108,80 @@ fn scoring_the_reference_quaternions_gives_the_published_scores() {
         let result = score(&reference.quaternions(prefix), &truth, &attitude_lab::truth::z_up()).unwrap();
         assert!((result.rmse_deg - published).abs() <= 0.005, "{prefix}: {:.4}", result.rmse_deg);
         assert!(result.median_deg < result.rmse_deg * 1.5 && result.max_deg > result.rmse_deg);
+    }
+}
+
+/// The benchmark's scores per trial, by method key (RMSE in °).
+fn benchmark(settings: &CorrectedSettings) -> Option<Vec<TrialScores>> {
+    let dir = broad_dir();
+    let trials = attitude_lab::benchmark::trials(&dir).unwrap_or_default();
+    if trials.len() < 14 {
+        eprintln!("SKIPPED: the 14 BROAD trials are not in {}, so this test checks nothing here", dir.display());
+        return None;
+    }
+    Some(trials.iter().map(|t| attitude_lab::benchmark::score_trial(&dir, t, settings).unwrap()).collect())
+}
+
+fn mean_of(results: &[TrialScores], key: &str) -> f64 {
+    let values: Vec<f64> = results.iter().map(|r| r.scores.iter().find(|(m, _)| m.key() == key).unwrap().1).collect();
+    values.iter().sum::<f64>() / values.len() as f64
+}
+
+/// The authors' offline VQF on each trial, from the shared folder's README.
+fn vqf_offline(results: &[TrialScores]) -> Vec<f64> {
+    let readme = std::fs::read_to_string(broad_dir().join("README.md")).unwrap();
+    let trials: Vec<String> = results.iter().map(|r| r.trial.clone()).collect();
+    let columns = attitude_lab::benchmark::anchors(&readme, &trials);
+    let (_, values) = columns.iter().find(|(heading, _)| heading == "VQF offline").expect("a VQF offline column");
+    values.iter().map(|v| v.expect("a score for every trial")).collect()
+}
+
+#[test]
+fn the_methods_score_as_measured_on_the_fourteen_trials() {
+    let Some(results) = benchmark(&CorrectedSettings { check_alignment: false, ..Default::default() }) else {
+        return;
+    };
+    // Means measured on 2026-12-14 (README), with a margin of 5 % so that a
+    // regression fails while rounding across platforms does not.
+    for (key, measured) in
+        [("smoother", 2.155), ("vqf", 3.311), ("madgwick", 5.27), ("complementary", 10.08), ("strapdown", 9.77), ("triad", 48.9)]
+    {
+        let mean = mean_of(&results, key);
+        assert!(mean <= measured * 1.05, "{key}: mean {mean:.3}° against {measured}° measured");
+    }
+    // The best method beats the authors' offline VQF on the mean, and stays
+    // within 1° of it on every trial.
+    assert!(mean_of(&results, "smoother") <= 2.40);
+    for (result, anchor) in results.iter().zip(vqf_offline(&results)) {
+        let score = result.scores[0].1;
+        assert_eq!(result.scores[0].0, Method::best());
+        assert!(score <= anchor + 1.0, "{}: {score:.2}° against VQF offline's {anchor}°", result.trial);
+    }
+}
+
+#[test]
+fn on_the_attached_magnet_trials_the_calibration_is_no_worse_than_the_sphere_fit() {
+    let dir = broad_dir();
+    let sphere_only = CorrectedSettings {
+        check_alignment: false,
+        magnetometer: MagnetometerCalibration { ellipsoid_min_spread: f64::INFINITY, ..Default::default() },
+        ..Default::default()
+    };
+    let default = CorrectedSettings { check_alignment: false, ..Default::default() };
+    for trial in [
+        "32_disturbed_attached_magnet_1cm",
+        "34_disturbed_attached_magnet_3cm",
+        "35_disturbed_attached_magnet_4cm",
+        "36_disturbed_attached_magnet_5cm",
+    ] {
+        if !dir.join(format!("{trial}.csv")).exists() {
+            eprintln!("SKIPPED: {trial} is absent");
+            return;
+        }
+        let with_default = attitude_lab::benchmark::score_trial(&dir, trial, &default).unwrap();
+        let with_sphere = attitude_lab::benchmark::score_trial(&dir, trial, &sphere_only).unwrap();
+        for ((method, a), (_, b)) in with_default.scores.iter().zip(&with_sphere.scores) {
+            assert!(*a <= b + 1e-9, "{trial}, {method}: {a:.3}° with the default calibration, {b:.3}° with the sphere fit");
+        }
     }
 }

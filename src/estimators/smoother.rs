@@ -16,11 +16,16 @@
 //!   how far `|a|` is from 1 g and with the rate of turn, and a sample whose
 //!   residual is implausible (a Mahalanobis test) is left out, so
 //!   accelerations of the board do not tilt the estimate.
-//! - Magnetometer, heading only: the angle about "up" from the reference
-//!   field's horizontal part to the measured one's (taken to the reference
-//!   frame with `q`), `H = [−uᵀ, 0]` with `u = q⁻¹·up`. A field whose norm or
-//!   dip departs from the capture's median is a disturbance and is not used,
-//!   so a magnet can turn neither tilt nor heading.
+//! - Magnetometer: its direction `m/|m|` against the predicted field
+//!   `q⁻¹·f` (f the reference field's direction), `H = [[q⁻¹f]×, 0]`, with a
+//!   larger noise than the accelerometer's, so that it mostly sets heading.
+//!   The whole vector rather than its horizontal part: with the field
+//!   dipping steeply (about 65° here) a small tilt error would turn into a
+//!   large heading error in the projection, while the filter weighs the two
+//!   by their covariances. A field whose norm or dip (against the estimated
+//!   vertical, not the accelerating accelerometer's) departs from the
+//!   capture's median is a disturbance and is not used, so a magnet can turn
+//!   neither tilt nor heading.
 //! - At rest (the rest windows the preset finds, looking both ways in time)
 //!   the rate is zero: residual `ω − b`, `H = [0, I]`, which learns the bias.
 //!
@@ -45,27 +50,37 @@ type Vector6 = SVector<f64, 6>;
 /// Settings of the smoother.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SmootherSettings {
-    /// Gyroscope noise density, in rad/s/√Hz. Default 0.005.
+    /// Gyroscope noise density, in rad/s/√Hz. Default 0.005 (0.3 °/s at
+    /// 100 Hz, about what the ITG-3200 and the BROAD IMU show at rest).
     pub gyroscope_noise: f64,
-    /// Gyroscope-bias random walk, in rad/s²/√Hz. Default 0.0002.
+    /// Gyroscope-bias random walk, in rad/s²/√Hz. Default 0.0002 (the bias
+    /// may wander by 0.1 °/s over a few minutes).
     pub bias_random_walk: f64,
     /// Noise of the accelerometer's direction at rest, in rad. Default 0.03.
     pub accelerometer_noise_rad: f64,
-    /// Extra accelerometer noise per g of |a| away from 1 g, in rad. Default 5.
+    /// Extra accelerometer noise per g of |a| away from 1 g, in rad.
+    /// Default 10: a 0.1 g push makes a sample worth a hundredth of one at rest.
     pub acceleration_noise_rad_per_g: f64,
-    /// Extra accelerometer noise per rad/s of rotation rate, in rad. Default 0.05.
+    /// Extra accelerometer noise per rad/s of rotation rate, in rad. Default
+    /// 0.05 (a turning hand also accelerates the board).
     pub rotation_noise_rad_per_rad_s: f64,
-    /// Mahalanobis distance (squared) beyond which an accelerometer sample
-    /// is left out. Default 16.
+    /// Squared Mahalanobis distance beyond which an accelerometer sample is
+    /// left out. Default 100: only the grossly implausible (taps, knocks);
+    /// the noise model handles ordinary accelerations.
     pub accelerometer_gate: f64,
-    /// Noise of the magnetometer's heading, in rad. Default 0.1.
+    /// Noise of the magnetometer's direction, in rad. Default 0.25: the
+    /// field indoors is bent by a few degrees from place to place, and the
+    /// error is correlated over time, so each sample is worth little.
     pub magnetometer_noise_rad: f64,
     /// Largest relative departure of |m| from the capture's median for the
-    /// field to count as undisturbed. Default 0.06.
+    /// field to count as undisturbed. Default 0.02: a clean field holds its
+    /// magnitude within 1–1.5 %; an offline estimator can afford to be
+    /// strict, as it bridges the gaps from both sides.
     pub magnetic_norm_tolerance: f64,
-    /// Largest departure of the field's dip from the capture's median, in °. Default 5.
+    /// Largest departure of the field's dip from the capture's median, in °. Default 8.
     pub magnetic_dip_tolerance_deg: f64,
-    /// Noise of the zero-rate measurement at rest, in rad/s. Default 0.005.
+    /// Noise of the zero-rate measurement at rest, in rad/s. Default 0.02
+    /// (rest windows allow a 0.5 °/s spread, and a hand-held pause trembles).
     pub rest_rate_noise: f64,
     /// Initial uncertainty of the attitude, in rad. Default 0.05.
     pub initial_attitude_sigma_rad: f64,
@@ -79,13 +94,13 @@ impl Default for SmootherSettings {
             gyroscope_noise: 0.005,
             bias_random_walk: 0.0002,
             accelerometer_noise_rad: 0.03,
-            acceleration_noise_rad_per_g: 5.0,
+            acceleration_noise_rad_per_g: 10.0,
             rotation_noise_rad_per_rad_s: 0.05,
-            accelerometer_gate: 16.0,
-            magnetometer_noise_rad: 0.1,
-            magnetic_norm_tolerance: 0.06,
-            magnetic_dip_tolerance_deg: 5.0,
-            rest_rate_noise: 0.005,
+            accelerometer_gate: 100.0,
+            magnetometer_noise_rad: 0.25,
+            magnetic_norm_tolerance: 0.02,
+            magnetic_dip_tolerance_deg: 8.0,
+            rest_rate_noise: 0.02,
             initial_attitude_sigma_rad: 0.05,
             initial_bias_sigma: 0.01,
         }
@@ -106,7 +121,7 @@ impl Tunable for SmootherSettings {
         setting!(acceleration_noise_rad_per_g, "extra accelerometer noise per g of |a| away from 1 g, rad", 0.0, 1000.0),
         setting!(rotation_noise_rad_per_rad_s, "extra accelerometer noise per rad/s of rotation rate, rad", 0.0, 100.0),
         setting!(accelerometer_gate, "squared Mahalanobis distance beyond which an accelerometer sample is left out", 1.0, 1e9),
-        setting!(magnetometer_noise_rad, "noise of the magnetometer's heading, rad", 1e-4, 10.0),
+        setting!(magnetometer_noise_rad, "noise of the magnetometer's direction, rad", 1e-4, 10.0),
         setting!(magnetic_norm_tolerance, "largest relative departure of |m| from its median before the field is disturbed", 0.0, 10.0),
         setting!(magnetic_dip_tolerance_deg, "largest departure of the dip from its median before the field is disturbed, °", 0.0, 90.0),
         setting!(rest_rate_noise, "noise of the zero-rate measurement at rest, rad/s", 1e-6, 1.0),
@@ -152,7 +167,6 @@ impl Smoother {
         let up = self.references.up.into_inner();
         let rest = rest_flags(body);
         let field = self.field_reference(body);
-        let reference_heading = horizontal(&self.references.field, &up);
 
         let mut attitude = UnitQuaternion::identity();
         let mut bias = Vector3::zeros();
@@ -219,25 +233,25 @@ impl Smoother {
                 }
             }
 
-            // Magnetometer: heading only, when the field is undisturbed.
+            // Magnetometer, when the field is undisturbed.
             let m = body.magnetometer[k];
-            let disturbed = !field.undisturbed(&m, &force, s);
+            let corrected = apply(&attitude, &state);
+            // The dip against the estimated vertical: the accelerometer's
+            // own would read every acceleration as a disturbance.
+            let disturbed = !field.undisturbed(&m, &(corrected.inverse() * up), s);
             flag.magnetic_disturbance = disturbed;
             if !disturbed {
-                let corrected = apply(&attitude, &state);
-                let measured_reference = corrected * m;
-                if let (Some(measured), Some(reference)) = (horizontal(&measured_reference, &up), reference_heading) {
-                    let angle = reference.cross(&measured).dot(&up).atan2(reference.dot(&measured));
-                    let u = corrected.inverse() * up;
-                    let mut h = SMatrix::<f64, 1, 6>::zeros();
-                    h.fixed_view_mut::<1, 3>(0, 0).copy_from(&(-u.transpose()));
-                    let variance = s.magnetometer_noise_rad.powi(2);
-                    let innovation = (h * updated * h.transpose())[0] + variance;
-                    // `angle` is already about the state corrected so far.
-                    let residual = angle;
-                    let gain = updated * h.transpose() / innovation;
+                let measured = m.normalize();
+                let predicted = corrected.inverse() * self.references.field.into_inner();
+                let mut h = SMatrix::<f64, 3, 6>::zeros();
+                h.fixed_view_mut::<3, 3>(0, 0).copy_from(&predicted.cross_matrix());
+                // The residual about the state corrected so far.
+                let residual = measured - predicted;
+                let noise = Matrix3::identity() * s.magnetometer_noise_rad.powi(2);
+                if let Some(inverse) = (h * updated * h.transpose() + noise).try_inverse() {
+                    let gain = updated * h.transpose() * inverse;
                     state += gain * residual;
-                    updated = joseph(&updated, &gain, &h, &SMatrix::<f64, 1, 1>::new(variance));
+                    updated = joseph(&updated, &gain, &h, &noise);
                 }
             }
 
@@ -309,12 +323,6 @@ impl FieldReference {
 fn dip(m: &Vector3<f64>, a: &Vector3<f64>) -> Option<f64> {
     let (m_unit, a_unit) = (m.try_normalize(1e-12)?, a.try_normalize(1e-12)?);
     Some((-m_unit.dot(&a_unit)).clamp(-1.0, 1.0).asin())
-}
-
-/// The unit horizontal part of `v` (perpendicular to `up`), if it has one.
-fn horizontal(v: &Vector3<f64>, up: &Vector3<f64>) -> Option<Vector3<f64>> {
-    let part = v - v.dot(up) * up;
-    (part.norm_squared() > 0.05 * v.norm_squared()).then(|| part.normalize())
 }
 
 /// The attitude corrected by an error state's rotation part.
