@@ -231,6 +231,12 @@ impl LiveStream {
         Some(Reference { up, field: references.field, gyroscope_bias: sum.2 / n })
     }
 
+    /// Runs `method` (an online one) from the next settled samples.
+    pub fn set_method(&mut self, method: Method) {
+        self.settings.method = method;
+        self.rezero();
+    }
+
     /// Measures the reference and bias again from the next samples (hold the board still).
     pub fn rezero(&mut self) {
         self.reference = None;

@@ -52,6 +52,19 @@ pub struct Score {
     pub samples: usize,
     /// The error at every row, NaN where it is not scored.
     pub errors_deg: Vec<f64>,
+    /// Its heading part at every row, NaN where it is not scored.
+    pub heading_deg: Vec<f64>,
+}
+
+/// Whether `bytes` look like a truth file: the first line that is not a
+/// comment names the column `qw`.
+pub fn looks_like_truth(bytes: &[u8]) -> bool {
+    let head = &bytes[..bytes.len().min(4096)];
+    let text = String::from_utf8_lossy(head);
+    text.lines()
+        .map(|l| l.trim_start_matches('\u{feff}').trim())
+        .find(|l| !l.is_empty() && !l.starts_with('#'))
+        .is_some_and(|l| l.split(',').any(|c| c.trim().eq_ignore_ascii_case("qw")))
 }
 
 /// Parses a truth file: header with `qw,qx,qy,qz` (and optionally
@@ -142,6 +155,7 @@ pub fn score(estimate: &[UnitQuaternion<f64>], truth: &Truth, up: &Unit<Vector3<
     // The vertical in the frame both are re-based to (the body at `start`).
     let vertical = Unit::new_normalize(estimate_start.inverse() * up.into_inner());
     let mut errors_deg = vec![f64::NAN; estimate.len()];
+    let mut heading_deg = vec![f64::NAN; estimate.len()];
     let (mut scored, mut headings, mut inclinations) = (Vec::new(), Vec::new(), Vec::new());
     for (i, (q, t)) in estimate.iter().zip(&truth.attitudes).enumerate() {
         let Some(t) = t else { continue };
@@ -157,6 +171,7 @@ pub fn score(estimate: &[UnitQuaternion<f64>], truth: &Truth, up: &Unit<Vector3<
         scored.push(error);
         let (heading, inclination) = heading_inclination(&r, &t, &vertical);
         headings.push(heading.to_degrees());
+        heading_deg[i] = heading.to_degrees();
         inclinations.push(inclination.to_degrees());
     }
     if scored.is_empty() {
@@ -172,6 +187,7 @@ pub fn score(estimate: &[UnitQuaternion<f64>], truth: &Truth, up: &Unit<Vector3<
         inclination_rmse_deg: rms(&inclinations),
         samples: scored.len(),
         errors_deg,
+        heading_deg,
     })
 }
 

@@ -19,6 +19,7 @@ use crate::presets::corrected::Method;
 use crate::presets::Preset;
 use crate::sensor::{AxisMap, SensorModel};
 use crate::tables::{self, Table};
+use crate::truth::{Score, Truth};
 
 /// What a capture is for in the lab.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -102,6 +103,17 @@ pub struct LoadedCapture {
     pub capture: Capture,
     /// Its role, guessed on load and changeable.
     pub role: Role,
+    /// Ground truth attached to it, one row per capture row.
+    pub truth: Option<Truth>,
+}
+
+/// What a file added to the workspace became.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Added {
+    /// A capture, at this index.
+    Capture(usize),
+    /// A truth file, attached to the capture at this index.
+    Truth(usize),
 }
 
 /// The charts a workspace can draw.
@@ -115,6 +127,8 @@ pub enum Chart {
     ReportMethod(ReportMethod),
     /// Every method overlaid, per axis.
     Comparison,
+    /// One method's error against the analysed capture's truth.
+    TruthErrors(Method),
     /// Rest and interference captures side by side.
     Interference,
 }
@@ -129,8 +143,14 @@ impl Chart {
             Chart::ReportMethod(ReportMethod::Trapezoid) => "report-trapz".to_string(),
             Chart::ReportMethod(ReportMethod::Quaternion) => "report-quat".to_string(),
             Chart::Comparison => "comparison".to_string(),
+            Chart::TruthErrors(method) => format!("truth-{}", method.key()),
             Chart::Interference => "interference".to_string(),
         }
+    }
+
+    /// Whether it stacks several panels (the page gives it a tall canvas).
+    pub fn tall(self) -> bool {
+        matches!(self, Chart::Sensors | Chart::Comparison | Chart::Interference)
     }
 
     /// A heading for the page.
@@ -142,6 +162,7 @@ impl Chart {
             Chart::ReportMethod(ReportMethod::Trapezoid) => "Trapezoid (report)".to_string(),
             Chart::ReportMethod(ReportMethod::Quaternion) => "Quaternion (report)".to_string(),
             Chart::Comparison => "Comparison".to_string(),
+            Chart::TruthErrors(method) => format!("{} against the truth", method.label()),
             Chart::Interference => "Interference study".to_string(),
         }
     }
@@ -159,7 +180,8 @@ impl FromStr for Chart {
             Chart::ReportMethod(ReportMethod::Quaternion),
         ]
         .into_iter()
-        .chain(Method::all().iter().copied().map(Chart::Method));
+        .chain(Method::all().iter().copied().map(Chart::Method))
+        .chain(Method::all().iter().copied().map(Chart::TruthErrors));
         all.into_iter().find(|c| c.key() == text).ok_or_else(|| Error::setting("chart", format!("no chart `{text}`")))
     }
 }
@@ -182,6 +204,7 @@ pub struct Workspace {
     hidden_methods: Vec<Method>,
     live_method: Option<Method>,
     cached: Option<Analysis>,
+    cached_scores: Option<Vec<(Method, Score)>>,
     live: Option<LiveStream>,
     live_role: Option<Role>,
     recordings: usize,
@@ -197,12 +220,12 @@ impl Workspace {
     /// capture, or the first capture, becomes the analysed one.
     pub fn add(&mut self, capture: Capture) -> usize {
         let role = guess_role(&capture, &self.settings.corrected.sensor);
-        self.captures.push(LoadedCapture { capture, role });
+        self.captures.push(LoadedCapture { capture, role, truth: None });
         let index = self.captures.len() - 1;
         if self.selected.is_none() || role == Role::Motion {
             self.selected = Some(index);
         }
-        self.cached = None;
+        self.invalidate();
         index
     }
 
@@ -235,7 +258,7 @@ impl Workspace {
             CalibrationChoice::Capture(c) => CalibrationChoice::Capture(shift(c)),
             other => other,
         };
-        self.cached = None;
+        self.invalidate();
         Ok(())
     }
 
@@ -243,7 +266,7 @@ impl Workspace {
     pub fn set_role(&mut self, index: usize, role: Role) -> Result<()> {
         self.check(index)?;
         self.captures[index].role = role;
-        self.cached = None;
+        self.invalidate();
         Ok(())
     }
 
@@ -251,7 +274,7 @@ impl Workspace {
     pub fn select(&mut self, index: usize) -> Result<()> {
         self.check(index)?;
         self.selected = Some(index);
-        self.cached = None;
+        self.invalidate();
         Ok(())
     }
 
@@ -266,7 +289,7 @@ impl Workspace {
             self.check(index)?;
         }
         self.calibration = choice;
-        self.cached = None;
+        self.invalidate();
         Ok(())
     }
 
@@ -296,7 +319,9 @@ impl Workspace {
     /// `gyroscope-map` (e.g. `x,-y,-z`; for the current preset),
     /// `accelerometer-scale` (LSB/g), `magnetometer-scale` (LSB/gauss),
     /// `gyroscope-scale` (LSB per °/s), `euler` (3-2-1 | 1-2-3),
-    /// `show-<method>` (true | false). Nothing changes when the value is refused.
+    /// `show-<method>` (true | false), `live-method` (an online method's
+    /// key), and `<method>.<setting>` (a number, see
+    /// [`MethodSettings::set_by_name`]). Nothing changes when the value is refused.
     pub fn set_setting(&mut self, name: &str, value: &str) -> Result<()> {
         let mut settings = self.settings.clone();
         let number = || -> Result<f64> {
@@ -313,6 +338,18 @@ impl Workspace {
             "magnetometer-scale" => settings.corrected.sensor.magnetometer_lsb_per_gauss = number()?,
             "gyroscope-scale" => settings.corrected.sensor.gyroscope_lsb_per_deg_s = number()?,
             "euler" => settings.corrected.euler_sequence = value.parse::<EulerSequence>()?,
+            "live-method" => {
+                let method: Method = value.parse()?;
+                if !method.is_online() {
+                    return Err(Error::setting(name, format!("{} needs the whole capture, so it cannot run live", method.label())));
+                }
+                self.live_method = Some(method);
+                if let Some(live) = self.live.as_mut() {
+                    live.set_method(method);
+                }
+                return Ok(());
+            }
+            _ if name.contains('.') => settings.corrected.methods.set_by_name(name, value)?,
             _ => {
                 if let Some(method) = name.strip_prefix("show-") {
                     let method: Method = method.parse()?;
@@ -331,7 +368,7 @@ impl Workspace {
         // One sensor model for both presets.
         settings.report.sensor = settings.corrected.sensor;
         self.settings = settings;
-        self.cached = None;
+        self.invalidate();
         Ok(())
     }
 
@@ -343,6 +380,82 @@ impl Workspace {
     /// The methods shown in the comparison chart.
     pub fn shown_methods(&self) -> Vec<Method> {
         Method::all().iter().copied().filter(|m| !self.hidden_methods.contains(m)).collect()
+    }
+
+    /// Adds a file: a truth file (its header names `qw,qx,qy,qz`) is
+    /// attached to the capture it is named after (`X.truth.csv` to `X.csv`
+    /// or `X.txt`), else to the analysed capture; anything else is parsed as
+    /// a capture.
+    pub fn add_file(&mut self, name: &str, bytes: &[u8], options: crate::capture::ParseOptions) -> Result<Added> {
+        if !crate::truth::looks_like_truth(bytes) {
+            let capture = crate::capture::parse(name, bytes, options)?;
+            return Ok(Added::Capture(self.add(capture)));
+        }
+        let stem = |n: &str| n.rsplit_once('.').map_or(n.to_string(), |(s, _)| s.to_string());
+        let truth_stem = name.strip_suffix(".csv").and_then(|n| n.strip_suffix(".truth")).map(str::to_string).unwrap_or_else(|| stem(name));
+        let index = self
+            .captures
+            .iter()
+            .rposition(|c| stem(&c.capture.name) == truth_stem)
+            .or(self.selected)
+            .ok_or_else(|| Error::Analysis(format!("{name} is a truth file: load its capture first, then the truth")))?;
+        self.attach_truth(index, name, bytes)?;
+        Ok(Added::Truth(index))
+    }
+
+    /// Attaches a truth file to capture `index`; it needs one row per capture row.
+    pub fn attach_truth(&mut self, index: usize, name: &str, bytes: &[u8]) -> Result<()> {
+        self.check(index)?;
+        let truth = crate::truth::parse_truth(name, bytes)?;
+        let capture = &self.captures[index].capture;
+        if truth.attitudes.len() != capture.len() {
+            return Err(Error::Analysis(format!(
+                "{name}: {} truth rows for the {} rows of {}; a truth file needs one row per capture row",
+                truth.attitudes.len(),
+                capture.len(),
+                capture.name
+            )));
+        }
+        if truth.attitudes.iter().all(Option::is_none) {
+            return Err(Error::Analysis(format!("{name}: no row has a finite truth quaternion")));
+        }
+        self.captures[index].truth = Some(truth);
+        self.invalidate();
+        Ok(())
+    }
+
+    /// Removes the truth attached to capture `index`.
+    pub fn remove_truth(&mut self, index: usize) -> Result<()> {
+        self.check(index)?;
+        self.captures[index].truth = None;
+        self.invalidate();
+        Ok(())
+    }
+
+    /// Forgets the cached analysis and scores after a change.
+    fn invalidate(&mut self) {
+        self.cached = None;
+        self.cached_scores = None;
+    }
+
+    fn selected_truth(&self) -> Option<&Truth> {
+        self.selected.and_then(|i| self.captures.get(i)).and_then(|c| c.truth.as_ref())
+    }
+
+    /// Every method's score against the analysed capture's truth, if it has
+    /// one (corrected preset), computed once per change.
+    pub fn truth_scores(&mut self) -> Result<Option<&[(Method, Score)]>> {
+        if self.selected_truth().is_none() || self.settings.preset != Preset::Corrected {
+            return Ok(None);
+        }
+        if self.cached_scores.is_none() {
+            self.analysis()?;
+            let (Some(analysis), Some(truth)) = (self.cached.as_ref(), self.selected_truth()) else {
+                return Ok(None);
+            };
+            self.cached_scores = Some(crate::truth::score_methods(&analysis.corrected, truth)?);
+        }
+        Ok(self.cached_scores.as_deref())
     }
 
     fn selected_capture(&self) -> Result<&Capture> {
@@ -383,6 +496,9 @@ impl Workspace {
             }
         }
         charts.push(Chart::Comparison);
+        if self.settings.preset == Preset::Corrected && self.selected_truth().is_some() {
+            charts.extend(self.shown_methods().into_iter().map(Chart::TruthErrors));
+        }
         if !self.interference_captures().is_empty() {
             charts.push(Chart::Interference);
         }
@@ -406,6 +522,17 @@ impl Workspace {
                     Preset::Report => plot::draw_report_comparison(area, &analysis.report, style),
                 }
             }
+            Chart::TruthErrors(method) => {
+                if self.truth_scores()?.is_none() {
+                    return Err(Error::Analysis("the analysed capture has no truth attached".to_string()));
+                }
+                let (Some(analysis), Some(scores)) = (self.cached.as_ref(), self.cached_scores.as_deref()) else {
+                    return Err(Error::Analysis("the analysis is unavailable".to_string()));
+                };
+                let (_, score) =
+                    scores.iter().find(|(m, _)| *m == method).ok_or_else(|| Error::Analysis(format!("no score for {}", method.label())))?;
+                plot::draw_truth_errors(area, &analysis.corrected, method, score, style)
+            }
         }
     }
 
@@ -424,7 +551,12 @@ impl Workspace {
         if let Some(check) = &analysis.corrected.alignment {
             result.push(tables::alignment_table(check));
         }
-        result.push(tables::metrics_table(&analysis.corrected));
+        let metrics = tables::metrics_table(&analysis.corrected);
+        let name = self.selected_truth().map(|t| t.name.clone()).unwrap_or_default();
+        if let Some(scores) = self.truth_scores()? {
+            result.push(tables::score_table(&name, scores));
+        }
+        result.push(metrics);
         result.extend(interference);
         Ok(result)
     }

@@ -123,7 +123,54 @@ fn settings_are_read_and_refused_values_keep_the_old_ones() {
     session.set_setting("preset", "report").unwrap();
     assert_eq!(text(&session.settings(), "accelerometerMap"), "(x, -y, z)");
     session.set_setting("show-quat", "false").unwrap();
-    assert_eq!(js_sys::Array::from(&get(&session.settings(), "shown")).length(), 4);
+    let methods = attitude_lab::estimators::Method::all().len() as u32;
+    assert_eq!(js_sys::Array::from(&get(&session.settings(), "shown")).length(), methods - 1);
+}
+
+#[wasm_bindgen_test]
+fn the_method_table_and_its_settings_reach_the_page() {
+    let mut session = sample();
+    let methods = session.methods();
+    let keys: Vec<String> = methods.iter().map(|m| text(&m, "key")).collect();
+    let core: Vec<&str> = attitude_lab::estimators::Method::all().iter().map(|m| m.key()).collect();
+    assert_eq!(keys, core);
+    let madgwick = methods.iter().find(|m| text(m, "key") == "madgwick").unwrap();
+    let beta = js_sys::Array::from(&get(&madgwick, "settings")).get(0);
+    assert_eq!(text(&beta, "name"), "beta_rad_s");
+    assert_eq!(get(&beta, "value").as_f64(), Some(0.1));
+    session.set_setting("madgwick.beta_rad_s", "0,05").unwrap();
+    let madgwick = session.methods().iter().find(|m| text(m, "key") == "madgwick").unwrap();
+    assert_eq!(get(&js_sys::Array::from(&get(&madgwick, "settings")).get(0), "value").as_f64(), Some(0.05));
+    assert!(session.set_setting("madgwick.beta_rad_s", "-3").is_err());
+    assert!(session.set_setting("madgwick.gamma", "1").is_err());
+    // Live capture runs online methods only.
+    assert!(session.set_setting("live-method", "madgwick").is_ok());
+    assert_eq!(text(&session.settings(), "liveMethod"), "madgwick");
+    assert!(session.set_setting("live-method", "smoother").is_err());
+}
+
+#[wasm_bindgen_test]
+fn a_truth_file_attaches_to_its_capture_and_adds_its_table_and_charts() {
+    let mut session = sample();
+    let rows = session.capture_csv(3).unwrap().lines().count();
+    let mut truth = String::from("t_s,qw,qx,qy,qz,movement\n");
+    for _ in 0..rows {
+        truth.push_str("0,1,0,0,0,1\n");
+    }
+    let added = session.add_file("sim_motion.truth.csv", truth.as_bytes()).unwrap();
+    assert_eq!(text(&added, "kind"), "truth");
+    assert_eq!(get(&added, "index").as_f64(), Some(3.0));
+    assert_eq!(text(&session.captures().get(3), "truth"), "sim_motion.truth.csv");
+    let tables = session.tables().unwrap();
+    assert!(tables.iter().any(|t| text(&t, "id") == "truth"));
+    let keys: Vec<String> = session.charts().iter().map(|c| text(&c, "key")).collect();
+    assert!(keys.contains(&"truth-smoother".to_string()), "{keys:?}");
+    session.draw_chart("truth-smoother", canvas(600, 300), 1.0).unwrap();
+    // A truth file of the wrong length is refused, naming both files.
+    let short = message(session.attach_truth(0, "short.truth.csv", b"qw,qx,qy,qz\n1,0,0,0\n").err().unwrap());
+    assert!(short.contains("short.truth.csv") && short.contains("sim_rest.csv"), "{short}");
+    session.remove_truth(3).unwrap();
+    assert!(session.captures().get(3).is_object() && get(&session.captures().get(3), "truth").is_null());
 }
 
 #[wasm_bindgen_test]
@@ -141,7 +188,8 @@ fn tables_and_exports() {
 
     let results = session.results_csv().unwrap();
     assert_eq!(text(&results, "name"), "sim_motion_corrected_results.csv");
-    assert!(text(&results, "text").starts_with("t_s,triad_qw,"));
+    let best = attitude_lab::estimators::Method::best().key();
+    assert!(text(&results, "text").starts_with(&format!("t_s,{best}_qw,")));
     assert_eq!(text(&results, "text").lines().count(), 1001);
     let capture = session.capture_csv(0).unwrap();
     assert_eq!(capture.lines().count(), 1000);

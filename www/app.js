@@ -6,7 +6,7 @@ import { drawOnCanvas, layoutCharts } from './charts.js';
 import { saveText } from './download.js';
 import { setupFileDrop } from './files.js';
 import { setupLive } from './live.js';
-import { renderSettings, watchSettings } from './settings.js';
+import { renderLiveMethods, renderSettings, watchSettings } from './settings.js';
 import { renderTables } from './tables.js';
 
 const $ = (id) => document.getElementById(id);
@@ -37,7 +37,9 @@ async function refresh() {
   const stale = () => mine !== generation;
   setStatus('Analysing…', 'busy');
   const captures = session.captures();
-  renderSettings($('settings'), session.settings(), captures, session.calibrationChoice);
+  const methods = session.methods();
+  renderSettings($('settings'), session.settings(), methods, captures, session.calibrationChoice);
+  renderLiveMethods($('live-method'), methods, session.settings().liveMethod);
   renderCaptures($('capture-list').tBodies[0], captures, captureActions);
   if (captures.length === 0) {
     $('charts').replaceChildren();
@@ -90,12 +92,22 @@ const captureActions = {
   setRole: (index, role) => act(() => session.setRole(index, role)),
   remove: (index) => act(() => session.removeCapture(index)),
   download: (index) => saveText(session.captureName(index), session.captureCsv(index)),
+  removeTruth: (index) => act(() => session.removeTruth(index)),
+  attachTruth: async (index, file) => {
+    const bytes = new Uint8Array(await file.arrayBuffer());
+    try {
+      session.attachTruth(index, file.name, bytes);
+    } catch (error) {
+      showFileError($('file-errors'), errorText(error));
+    }
+    refresh();
+  },
 };
 
 function addFiles(files) {
   for (const { name, bytes } of files) {
     try {
-      session.addCapture(name, bytes);
+      session.addFile(name, bytes);
     } catch (error) {
       // The other captures stay loaded; the error stays until dismissed.
       showFileError($('file-errors'), errorText(error));
@@ -107,6 +119,7 @@ function addFiles(files) {
 function wire() {
   setupFileDrop({ zone: $('drop-zone'), button: $('choose-files'), input: $('file-input'), onFiles: addFiles });
   $('load-sample').addEventListener('click', () => act(() => session.loadSample(1)));
+  $('live-method').addEventListener('change', (event) => act(() => session.setSetting('live-method', event.target.value)));
   watchSettings($('settings'), (name, value) => {
     $('settings-error').textContent = '';
     try {

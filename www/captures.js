@@ -12,9 +12,25 @@ function cell(row, ...children) {
   return td;
 }
 
+/** A button that opens a file picker and hands the chosen file to `onFile(file)`. */
+function fileButton(text, label, onFile) {
+  const input = document.createElement('input');
+  input.type = 'file';
+  input.accept = '.csv,.txt,text/csv,text/plain';
+  input.hidden = true;
+  input.addEventListener('change', () => {
+    if (input.files.length > 0) onFile(input.files[0]);
+    input.value = '';
+  });
+  const open = button(text, label, () => input.click());
+  open.append(input);
+  return open;
+}
+
 /**
  * Renders `captures` (from `session.captures()`) into `tbody`. `actions`
- * has `select(index)`, `setRole(index, role)`, `download(index)`, `remove(index)`.
+ * has `select(index)`, `setRole(index, role)`, `download(index)`, `remove(index)`,
+ * `attachTruth(index, file)` and `removeTruth(index)`.
  * `analysisError`, when set, is shown under the analysed capture.
  */
 export function renderCaptures(tbody, captures, actions, analysisError) {
@@ -39,7 +55,14 @@ export function renderCaptures(tbody, captures, actions, analysisError) {
     meta.className = 'meta';
     const gaps = capture.gaps > 0 ? `, ${capture.gaps} gaps` : '';
     meta.textContent = `${capture.rows} rows · ${capture.rateHz.toFixed(1)} Hz · ${capture.durationS.toFixed(1)} s · ${capture.timeColumn}${gaps}`;
-    const info = cell(row, name, meta);
+    const truth = document.createElement('div');
+    truth.className = 'truth';
+    if (capture.truth) {
+      truth.append(`truth: ${capture.truth} `, button('✕', `remove the truth of ${capture.name}`, () => actions.removeTruth(capture.index)));
+    } else {
+      truth.append(fileButton('truth…', `attach a truth file to ${capture.name}`, (file) => actions.attachTruth(capture.index, file)));
+    }
+    const info = cell(row, name, meta, truth);
     if (capture.analysed && analysisError) {
       const error = document.createElement('div');
       error.className = 'error';

@@ -4,17 +4,15 @@
 import { button } from './dom.js';
 import { saveCanvas } from './download.js';
 
-const TALL = new Set(['sensors', 'comparison', 'interference']);
-
 /**
  * Makes sure `container` holds one figure per chart in `charts`
- * (`[{key, title}]`), in order; returns the canvases by key.
+ * (`[{key, title, tall}]`), in order; returns the canvases by key.
  */
 export function layoutCharts(container, charts, fileStem) {
   const wanted = charts.map((c) => c.key).join(',');
   if (container.dataset.keys !== wanted) {
     container.replaceChildren();
-    for (const { key, title } of charts) {
+    for (const { key, title, tall } of charts) {
       const figure = document.createElement('figure');
       const caption = document.createElement('figcaption');
       const heading = document.createElement('span');
@@ -23,7 +21,7 @@ export function layoutCharts(container, charts, fileStem) {
       canvas.dataset.chart = key;
       canvas.setAttribute('role', 'img');
       canvas.setAttribute('aria-label', `${title} chart`);
-      if (TALL.has(key)) canvas.classList.add('tall');
+      if (tall) canvas.classList.add('tall');
       const png = button('PNG', `download the ${title} chart as PNG`, () => saveCanvas(`${container.dataset.stem}_${key}.png`, canvas));
       caption.append(heading, png);
       figure.append(caption, canvas);

@@ -4,7 +4,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::methods::report_gimbal_spans;
-use super::{draw_stacked, spans, ChartStyle, Line, Panel};
+use super::{draw_stacked, spans, ChartStyle, Line, Panel, Shading};
 use crate::error::Result;
 use crate::presets::corrected::{CorrectedAnalysis, Method};
 use crate::presets::report::ReportAnalysis;
@@ -48,7 +48,7 @@ pub fn draw_comparison<DB: DrawingBackend>(
                     }
                 })
                 .collect(),
-            gimbal_lock: locked.clone(),
+            shading: vec![Shading::gimbal_lock(locked.clone())],
             y_range: None,
         })
         .collect();
@@ -80,7 +80,7 @@ pub fn draw_report_comparison<DB: DrawingBackend>(
                     analysis.samples.iter().map(|s| s.quaternion[k].to_degrees()),
                 ),
             ],
-            gimbal_lock: locked.clone(),
+            shading: vec![Shading::gimbal_lock(locked.clone())],
             y_range: None,
         })
         .collect();

@@ -42,7 +42,7 @@ pub fn draw_live_attitude<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, liv
                 .iter()
                 .map(|&m| Line { label: m.label().to_string(), color: method_color(m), dashed: false, points: series(m, axis) })
                 .collect(),
-            gimbal_lock: Vec::new(),
+            shading: Vec::new(),
             y_range: None,
         })
         .collect();

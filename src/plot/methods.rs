@@ -3,11 +3,14 @@
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::{draw_stacked, spans, ChartStyle, Line, Panel, AXIS_COLORS};
+use super::comparison::method_color;
+use super::{draw_stacked, spans, ChartStyle, Line, Panel, Shading, AXIS_COLORS};
 use crate::error::Result;
+use crate::estimators::Flags;
 use crate::estimators::EULER;
-use crate::presets::corrected::{CorrectedAnalysis, Method};
+use crate::presets::corrected::{CorrectedAnalysis, Method, MethodResult};
 use crate::presets::report::ReportAnalysis;
+use crate::truth::Score;
 
 /// Draws one corrected-preset method: roll, pitch and yaw (°) over time,
 /// with the spans near gimbal lock shaded.
@@ -31,7 +34,50 @@ pub fn draw_method<DB: DrawingBackend>(
         title,
         y_label: "angle (°)".to_string(),
         lines: (0..3).map(|k| Line::new(names[k], AXIS_COLORS[k], t, result.euler.iter().map(|e| e.degrees()[k]))).collect(),
-        gimbal_lock: spans(t, &result.gimbal_lock),
+        shading: method_shading(t, result),
+        y_range: None,
+    };
+    draw_stacked(area, &[panel], style)
+}
+
+/// Gimbal lock and the method's own flags as shaded spans.
+fn method_shading(t: &[f64], result: &MethodResult) -> Vec<Shading> {
+    let flag = |label: &str, color: RGBColor, pick: fn(&Flags) -> bool| Shading {
+        label: label.to_string(),
+        color,
+        spans: spans(t, &result.flags.iter().map(pick).collect::<Vec<bool>>()),
+    };
+    vec![
+        Shading::gimbal_lock(spans(t, &result.gimbal_lock)),
+        flag("rest detected", RGBColor(44, 160, 44), |f| f.rest),
+        flag("magnetic disturbance", RGBColor(148, 103, 189), |f| f.magnetic_disturbance),
+        flag("accelerometer rejected", RGBColor(127, 127, 127), |f| f.accelerometer_rejected),
+    ]
+    .into_iter()
+    .filter(|s| !s.spans.is_empty())
+    .collect()
+}
+
+/// Draws a method's error against a truth file over time (°): the total
+/// and its heading part, with the method's flags shaded.
+pub fn draw_truth_errors<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    analysis: &CorrectedAnalysis,
+    method: Method,
+    score: &Score,
+    style: &ChartStyle,
+) -> Result<()> {
+    let t = &analysis.body.time_s;
+    let mut shading = method_shading(t, analysis.method(method));
+    shading.retain(|s| s.label != "near gimbal lock");
+    let panel = Panel {
+        title: format!("{} — {} against the truth: RMSE {:.2}°", analysis.capture_name, method.label(), score.rmse_deg),
+        y_label: "error (°)".to_string(),
+        lines: vec![
+            Line::new("total", method_color(method), t, score.errors_deg.iter().copied()),
+            Line::new("heading part", RGBColor(90, 90, 90), t, score.heading_deg.iter().copied()).dashed(),
+        ],
+        shading,
         y_range: None,
     };
     draw_stacked(area, &[panel], style)
@@ -75,7 +121,11 @@ pub fn draw_report_method<DB: DrawingBackend>(
                 title: format!("{} — {label}", analysis.capture_name),
                 y_label: "angle (°)".to_string(),
                 lines: (0..3).map(|k| Line::new(angle_names[k], AXIS_COLORS[k], &t, analysis.samples.iter().map(|s| pick(s)[k]))).collect(),
-                gimbal_lock: if method == ReportMethod::Triad { report_gimbal_spans(analysis, 10.0) } else { Vec::new() },
+                shading: vec![Shading::gimbal_lock(if method == ReportMethod::Triad {
+                    report_gimbal_spans(analysis, 10.0)
+                } else {
+                    Vec::new()
+                })],
                 y_range: None,
             }
         }
@@ -90,7 +140,7 @@ pub fn draw_report_method<DB: DrawingBackend>(
                     Line::new(*name, color, &t, analysis.samples.iter().map(|s| s.quaternion[k]))
                 })
                 .collect(),
-            gimbal_lock: Vec::new(),
+            shading: Vec::new(),
             y_range: None,
         },
     };

@@ -14,7 +14,7 @@ mod sensors;
 pub use comparison::{draw_comparison, draw_report_comparison};
 pub use interference::draw_interference;
 pub use live::{draw_live_attitude, draw_live_sensors};
-pub use methods::{draw_method, draw_report_method, ReportMethod};
+pub use methods::{draw_method, draw_report_method, draw_truth_errors, ReportMethod};
 pub use sensors::draw_sensors;
 
 use plotters::coord::Shift;
@@ -64,15 +64,35 @@ pub struct Line {
 }
 
 impl Line {
-    /// A solid line from times and values.
+    /// A solid line from times and values; non-finite values (no data
+    /// there) are left out.
     pub fn new(label: impl Into<String>, color: RGBColor, time_s: &[f64], values: impl IntoIterator<Item = f64>) -> Line {
-        Line { label: label.into(), color, dashed: false, points: time_s.iter().copied().zip(values).collect() }
+        let points = time_s.iter().copied().zip(values).filter(|(t, v)| t.is_finite() && v.is_finite()).collect();
+        Line { label: label.into(), color, dashed: false, points }
     }
 
     /// The same line, dashed.
     pub fn dashed(mut self) -> Line {
         self.dashed = true;
         self
+    }
+}
+
+/// Time spans shaded in a panel, with a legend entry.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Shading {
+    /// Legend text.
+    pub label: String,
+    /// Colour (drawn translucent).
+    pub color: RGBColor,
+    /// Time spans `(start, end)` in s.
+    pub spans: Vec<(f64, f64)>,
+}
+
+impl Shading {
+    /// Spans near gimbal lock (orange).
+    pub fn gimbal_lock(spans: Vec<(f64, f64)>) -> Shading {
+        Shading { label: "near gimbal lock".to_string(), color: RGBColor(255, 170, 0), spans }
     }
 }
 
@@ -85,8 +105,8 @@ pub struct Panel {
     pub y_label: String,
     /// The lines.
     pub lines: Vec<Line>,
-    /// Time spans (s) shaded as near gimbal lock.
-    pub gimbal_lock: Vec<(f64, f64)>,
+    /// Shaded time spans: near gimbal lock, a method's flags.
+    pub shading: Vec<Shading>,
     /// A fixed y range, to share scales between panels; `None` fits the data.
     pub y_range: Option<(f64, f64)>,
 }
@@ -166,7 +186,7 @@ fn padded_range(low: f64, high: f64) -> std::ops::Range<f64> {
 }
 
 /// Draws one panel on `area`: title, axes with units, legend, lines, and
-/// shaded gimbal-lock spans.
+/// shaded spans.
 pub fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panel: &Panel, style: &ChartStyle) -> Result<()> {
     let lines: Vec<(&Line, Vec<(f64, f64)>)> = panel.lines.iter().map(|line| (line, decimate(&line.points, style.max_points))).collect();
     let (mut t0, mut t1, mut y0, mut y1) = (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY);
@@ -203,16 +223,18 @@ pub fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panel: &Pan
         .draw()
         .map_err(chart_error)?;
 
-    let shade = RGBColor(255, 170, 0).mix(0.22);
-    for (i, &(start, end)) in panel.gimbal_lock.iter().enumerate() {
-        let series = chart
-            .draw_series(std::iter::once(Rectangle::new([(start, y_range.start), (end, y_range.end)], shade.filled())))
-            .map_err(chart_error)?;
-        if i == 0 {
-            let legend_size = style.px(10.0) as i32;
-            series.label("near gimbal lock").legend(move |(x, y)| {
-                Rectangle::new([(x, y - legend_size / 2), (x + 2 * legend_size, y + legend_size / 2)], shade.filled())
-            });
+    for shading in &panel.shading {
+        let shade = shading.color.mix(0.22);
+        for (i, &(start, end)) in shading.spans.iter().enumerate() {
+            let series = chart
+                .draw_series(std::iter::once(Rectangle::new([(start, y_range.start), (end, y_range.end)], shade.filled())))
+                .map_err(chart_error)?;
+            if i == 0 {
+                let legend_size = style.px(10.0) as i32;
+                series.label(shading.label.as_str()).legend(move |(x, y)| {
+                    Rectangle::new([(x, y - legend_size / 2), (x + 2 * legend_size, y + legend_size / 2)], shade.filled())
+                });
+            }
         }
     }
 

@@ -24,7 +24,7 @@ pub(super) fn raw_sensor_panels(label: &str, time_s: &[f64], samples: &[RawSampl
             .enumerate()
             .map(|(axis, name)| Line::new(*name, AXIS_COLORS[axis], time_s, samples.iter().map(|s| pick(s, axis))))
             .collect(),
-        gimbal_lock: Vec::new(),
+        shading: Vec::new(),
         y_range: None,
     };
     [

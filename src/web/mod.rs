@@ -13,9 +13,10 @@ use wasm_bindgen::prelude::*;
 use web_sys::HtmlCanvasElement;
 
 use crate::capture::{parse, to_lab_format, ParseOptions};
+use crate::estimators::Method;
 use crate::plot::ChartStyle;
 use crate::simulate::{simulate_lab, SimulatorSettings};
-use crate::workspace::{CalibrationChoice, Chart, Role, Workspace};
+use crate::workspace::{Added, CalibrationChoice, Chart, Role, Workspace};
 use convert::{array, object};
 
 fn js_error(error: crate::Error) -> JsError {
@@ -87,6 +88,78 @@ impl Session {
         Ok(self.workspace.add(capture))
     }
 
+    /// Adds a file as the core decides: a truth file (header with
+    /// `qw,qx,qy,qz`) is attached to the capture it is named after, or to
+    /// the analysed one; anything else is parsed as a capture. Returns
+    /// `{kind: "capture" | "truth", index}`.
+    ///
+    /// ```js
+    /// const { kind, index } = session.addFile(file.name, bytes);
+    /// ```
+    #[wasm_bindgen(js_name = addFile)]
+    pub fn add_file(&mut self, name: &str, bytes: &[u8]) -> Result<JsValue, JsError> {
+        let (kind, index) = match self.workspace.add_file(name, bytes, ParseOptions::default()).map_err(js_error)? {
+            Added::Capture(index) => ("capture", index),
+            Added::Truth(index) => ("truth", index),
+        };
+        Ok(object(&[("kind", kind.into()), ("index", index.into())]))
+    }
+
+    /// Attaches a truth file to capture `index` (one row per capture row).
+    ///
+    /// ```js
+    /// session.attachTruth(3, 'motion.truth.csv', bytes);
+    /// ```
+    #[wasm_bindgen(js_name = attachTruth)]
+    pub fn attach_truth(&mut self, index: usize, name: &str, bytes: &[u8]) -> Result<(), JsError> {
+        self.workspace.attach_truth(index, name, bytes).map_err(js_error)
+    }
+
+    /// Removes the truth attached to capture `index`.
+    ///
+    /// ```js
+    /// session.removeTruth(3);
+    /// ```
+    #[wasm_bindgen(js_name = removeTruth)]
+    pub fn remove_truth(&mut self, index: usize) -> Result<(), JsError> {
+        self.workspace.remove_truth(index).map_err(js_error)
+    }
+
+    /// The method table as `[{key, label, description, color, online,
+    /// settings: [{name, doc, min, max, default, value}]}]`, in the order the
+    /// page shows them (the best estimate first); `value` is the setting in
+    /// effect.
+    ///
+    /// ```js
+    /// for (const m of session.methods()) addCheckbox(`show-${m.key}`, m.label);
+    /// ```
+    pub fn methods(&self) -> js_sys::Array {
+        let changes = &self.workspace.settings().corrected.methods;
+        array(Method::all().iter().map(|method| {
+            let info = method.info();
+            let (r, g, b) = info.color;
+            let settings = array(method.settings().into_iter().map(|s| {
+                let value = changes.get(info.key, s.name).unwrap_or(s.default);
+                object(&[
+                    ("name", s.name.into()),
+                    ("doc", s.doc.into()),
+                    ("min", s.min.into()),
+                    ("max", s.max.into()),
+                    ("default", s.default.into()),
+                    ("value", value.into()),
+                ])
+            }));
+            object(&[
+                ("key", info.key.into()),
+                ("label", info.label.into()),
+                ("description", info.description.into()),
+                ("color", format!("#{r:02x}{g:02x}{b:02x}").into()),
+                ("online", method.is_online().into()),
+                ("settings", settings.into()),
+            ])
+        }))
+    }
+
     /// Removes capture `index`.
     ///
     /// ```js
@@ -118,7 +191,8 @@ impl Session {
     }
 
     /// Every capture as `{index, name, rows, durationS, rateHz, timeColumn,
-    /// role, analysed, calibration, gaps}`.
+    /// role, analysed, calibration, gaps, truth}` (`truth`: the attached
+    /// truth file's name, or null).
     ///
     /// ```js
     /// for (const c of session.captures()) console.log(c.name, c.role);
@@ -139,6 +213,7 @@ impl Session {
                 ("role", loaded.role.key().into()),
                 ("analysed", (self.workspace.selected() == Some(index)).into()),
                 ("calibration", (calibration == Some(index)).into()),
+                ("truth", loaded.truth.as_ref().map_or(JsValue::NULL, |t| t.name.as_str().into())),
             ])
         }))
     }
@@ -197,7 +272,7 @@ impl Session {
 
     /// The settings as `{preset, accelerometerMap, magnetometerMap,
     /// gyroscopeMap, accelerometerScale, magnetometerScale, gyroscopeScale,
-    /// euler, shown}` (maps of the current preset).
+    /// euler, shown, liveMethod}` (maps of the current preset).
     ///
     /// ```js
     /// const { preset, euler } = session.settings();
@@ -219,6 +294,7 @@ impl Session {
             ("gyroscopeScale", sensor.gyroscope_lsb_per_deg_s.into()),
             ("euler", settings.corrected.euler_sequence.name().into()),
             ("shown", array(self.workspace.shown_methods().iter().map(|m| m.key().into())).into()),
+            ("liveMethod", self.workspace.live_method().key().into()),
         ])
     }
 
@@ -233,13 +309,19 @@ impl Session {
         self.workspace.set_setting(name, value).map_err(js_error)
     }
 
-    /// The charts of the current preset as `[{key, title}]`.
+    /// The charts of the current preset as `[{key, title, tall}]` (`tall`:
+    /// several stacked panels).
     ///
     /// ```js
     /// for (const { key, title } of session.charts()) addCanvas(key, title);
     /// ```
     pub fn charts(&self) -> js_sys::Array {
-        array(self.workspace.charts().into_iter().map(|chart| object(&[("key", chart.key().into()), ("title", chart.title().into())])))
+        array(
+            self.workspace
+                .charts()
+                .into_iter()
+                .map(|chart| object(&[("key", chart.key().into()), ("title", chart.title().into()), ("tall", chart.tall().into())])),
+        )
     }
 
     /// Draws chart `key` on `canvas`, at its pixel size; `scale` is the

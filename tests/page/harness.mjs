@@ -48,3 +48,40 @@ export async function startHarness() {
     },
   };
 }
+
+/** Waits until a refresh after `previous` has finished. */
+export async function waitForRefresh(page, previous) {
+  await page.waitForFunction((before) => Number(document.body.dataset.ready) > before, previous, { timeout: 120000 });
+}
+
+export const readyCount = (page) => page.evaluate(() => Number(document.body.dataset.ready ?? 0));
+
+/** Non-white pixels of every chart canvas, by chart key. */
+export function canvasInk(page) {
+  return page.evaluate(() => Object.fromEntries([...document.querySelectorAll('canvas[data-chart]')].map((canvas) => {
+    const { data } = canvas.getContext('2d').getImageData(0, 0, canvas.width, canvas.height);
+    let ink = 0;
+    for (let i = 0; i < data.length; i += 4) if (data[i] < 250 || data[i + 1] < 250 || data[i + 2] < 250) ink += 1;
+    return [canvas.dataset.chart, { ink, width: canvas.width, cssWidth: canvas.clientWidth }];
+  })));
+}
+
+/** A table's body cells by its id, as text. */
+export function tableRows(page, id) {
+  return page.evaluate((tableId) => [...document.querySelectorAll(`table[data-table="${tableId}"] tbody tr`)]
+    .map((row) => [...row.cells].map((cell) => cell.textContent)), id);
+}
+
+/** Drops files (`[{name, text}]`) on the drop zone as a user's drag would. */
+export async function dropFiles(page, files) {
+  const previous = await readyCount(page);
+  await page.evaluate((list) => {
+    const transfer = new DataTransfer();
+    for (const { name, text } of list) transfer.items.add(new File([text], name, { type: 'text/csv' }));
+    const zone = document.getElementById('drop-zone');
+    zone.dispatchEvent(new DragEvent('dragover', { dataTransfer: transfer, bubbles: true, cancelable: true }));
+    zone.dispatchEvent(new DragEvent('drop', { dataTransfer: transfer, bubbles: true, cancelable: true }));
+  }, files);
+  await waitForRefresh(page, previous);
+}
+

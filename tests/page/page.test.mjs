@@ -7,7 +7,7 @@ import assert from 'node:assert/strict';
 import { execFileSync } from 'node:child_process';
 import { existsSync, mkdirSync, readFileSync, writeFileSync } from 'node:fs';
 import { join, resolve } from 'node:path';
-import { cli, output, root, startHarness } from './harness.mjs';
+import { canvasInk, cli, dropFiles, output, readyCount, root, startHarness, tableRows, waitForRefresh } from './harness.mjs';
 
 const realData = resolve(root, '../shared/data/ufabc-lab4');
 
@@ -35,42 +35,6 @@ async function openPage() {
   await page.goto(base);
   await page.waitForSelector('body[data-ready]');
   return { page, errors };
-}
-
-/** Waits until a refresh after `previous` has finished. */
-async function waitForRefresh(page, previous) {
-  await page.waitForFunction((before) => Number(document.body.dataset.ready) > before, previous, { timeout: 120000 });
-}
-
-const readyCount = (page) => page.evaluate(() => Number(document.body.dataset.ready ?? 0));
-
-/** Non-white pixels of every chart canvas, by chart key. */
-function canvasInk(page) {
-  return page.evaluate(() => Object.fromEntries([...document.querySelectorAll('canvas[data-chart]')].map((canvas) => {
-    const { data } = canvas.getContext('2d').getImageData(0, 0, canvas.width, canvas.height);
-    let ink = 0;
-    for (let i = 0; i < data.length; i += 4) if (data[i] < 250 || data[i + 1] < 250 || data[i + 2] < 250) ink += 1;
-    return [canvas.dataset.chart, { ink, width: canvas.width, cssWidth: canvas.clientWidth }];
-  })));
-}
-
-/** A table's body cells by its id, as text. */
-function tableRows(page, id) {
-  return page.evaluate((tableId) => [...document.querySelectorAll(`table[data-table="${tableId}"] tbody tr`)]
-    .map((row) => [...row.cells].map((cell) => cell.textContent)), id);
-}
-
-/** Drops files (`[{name, text}]`) on the drop zone as a user's drag would. */
-async function dropFiles(page, files) {
-  const previous = await readyCount(page);
-  await page.evaluate((list) => {
-    const transfer = new DataTransfer();
-    for (const { name, text } of list) transfer.items.add(new File([text], name, { type: 'text/csv' }));
-    const zone = document.getElementById('drop-zone');
-    zone.dispatchEvent(new DragEvent('dragover', { dataTransfer: transfer, bubbles: true, cancelable: true }));
-    zone.dispatchEvent(new DragEvent('drop', { dataTransfer: transfer, bubbles: true, cancelable: true }));
-  }, files);
-  await waitForRefresh(page, previous);
 }
 
 async function assertEveryCanvasDrawn(page, label) {
@@ -197,7 +161,10 @@ test('the real captures in both presets match the CLI, export their results, and
   assert.equal(file.suggestedFilename(), 'data_mov_corrected_results.csv');
   let csv = readFileSync(await file.path(), 'utf8').trim().split('\n');
   assert.equal(csv.length, 1001);
-  assert.match(csv[0], /^t_s,triad_qw,triad_qx,triad_qy,triad_qz,triad_roll_deg,/);
+  // The CLI's columns: every method of the core's table, the best first.
+  const cliCorrected = join(output, 'cli_corrected.csv');
+  execFileSync(cli, ['analyze', join(realData, 'data_mov.txt'), '--calibration', join(realData, 'data_parada.txt'), '--out', cliCorrected]);
+  assert.equal(csv[0], readFileSync(cliCorrected, 'utf8').split('\n')[0]);
   writeFileSync(join(output, 'data_mov_corrected_results.csv'), csv.join('\n'));
 
   await page.screenshot({ path: join(output, 'page-corrected.png'), fullPage: true });
