@@ -6,8 +6,9 @@
 //!
 //! Data flows one way, each stage knowing nothing of the next:
 //! bytes → [`capture::Capture`] → [`sensor::BodySeries`] (physical units, body
-//! frame) → attitude series per method ([`presets`]) → comparisons
-//! ([`compare`], [`alignment`]) → text, tables and charts.
+//! frame, calibrated) → attitude series per method ([`estimators`], run by
+//! [`presets`]) → comparisons ([`compare`], [`alignment`], [`truth`]) → text,
+//! tables and charts.
 //!
 //! ## Frames, units and conventions
 //! - **Body frame**: the gyroscope's axes. The accelerometer and magnetometer

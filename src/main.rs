@@ -142,8 +142,8 @@ fn methods_text() -> String {
     let mut text = String::new();
     for method in Method::all() {
         let info = method.info();
-        let kind = if method.is_online() { "online" } else { "offline" };
-        text.push_str(&format!("{} — {} ({kind}): {}\n", info.key, info.label, info.description));
+        let kind = if method.is_online() { "online: runs live" } else { "offline: needs the whole capture" };
+        text.push_str(&format!("{} — {} [{kind}]: {}\n", info.key, info.label, info.description));
         for setting in method.settings() {
             text.push_str(&format!(
                 "    {}.{} = {} (from {} to {}): {}\n",

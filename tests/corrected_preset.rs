@@ -32,7 +32,8 @@ const SEEDS: [u64; 4] = [1, 2, 3, 4];
 ///   TRIAD's own.
 /// - smoother, VQF, Madgwick: they too weigh TRIAD in over seconds (the
 ///   smoother from both sides in time, so it does best): bounds between the
-///   two groups above, from their RMS on seeds 1–4 with a third of margin.
+///   two groups above, from their errors on seeds 1–4 with about a fifth
+///   (smoother) to a third of margin.
 #[test]
 fn every_method_stays_within_its_error_bound_against_truth() {
     for seed in SEEDS {
@@ -48,7 +49,7 @@ fn every_method_stays_within_its_error_bound_against_truth() {
                 "strapdown" | "trapz" => (1.2, 2.5, 2.5),
                 "complementary" => (1.5, 2.5, 3.0),
                 // Filters that weigh TRIAD in over seconds: between the two.
-                "smoother" => (1.2, 2.5, 3.0),
+                "smoother" => (1.0, 2.2, 2.6),
                 "vqf" => (2.5, 4.0, 5.0),
                 // Madgwick's fixed-size gradient step jitters by 2β·Δt.
                 "madgwick" => (2.5, 4.5, 6.0),

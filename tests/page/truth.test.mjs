@@ -46,7 +46,7 @@ function cliTable(text, title) {
 /** The method keys and labels the CLI lists. */
 function cliMethods() {
   return execFileSync(cli, ['methods'], { encoding: 'utf8' }).split('\n').filter((line) => /^\S/.test(line))
-    .map((line) => { const [key, rest] = line.split(' — '); return { key, label: rest.replace(/ \((online|offline)\):.*$/, ''), online: / \(online\):/.test(line) }; });
+    .map((line) => { const [key, rest] = line.split(' — '); return { key, label: rest.replace(/ \[(online|offline)[^\]]*\]:.*$/, ''), online: / \[online/.test(line) }; });
 }
 
 test('the method checkboxes and the live method come from the core', async () => {
