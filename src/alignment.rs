@@ -1,5 +1,5 @@
 //! Checking the accelerometer and magnetometer axis maps against the
-//! gyroscope (METHOD.md §3.6).
+//! gyroscope.
 //!
 //! On a capture that turns the board, TRIAD (from the mapped accelerometer and
 //! magnetometer) and the integrated gyroscope must describe the same motion.

@@ -183,7 +183,7 @@ pub struct AxisMaps {
 }
 
 impl Default for AxisMaps {
-    /// The corrected maps (METHOD.md §3.6), which agree with the gyroscope.
+    /// The corrected maps, which agree with the gyroscope (the alignment check shows it).
     fn default() -> Self {
         AxisMaps {
             accelerometer: AxisMap { axis: [0, 1, 2], negative: [false, true, true] },

@@ -103,7 +103,7 @@ fn analyze_prints_the_report_tables_on_the_real_captures() {
         run(&["analyze", dir.join("data_mov.txt").to_str().unwrap(), "--calibration", dir.join("data_parada.txt").to_str().unwrap()]);
     let stdout = text(&output.stdout);
     assert!(output.status.success(), "{}", text(&output.stderr));
-    // METHOD.md: calibrated on data_parada.txt, 2.38202 / 5.06805 / 3.49655 and 7.31751 / 2.39856 / 1.53.
+    // The lab report's values, calibrated on data_parada.txt: 2.38202 / 5.06805 / 3.49655 and 7.31751 / 2.39856 / 1.53.
     for value in ["2.382019", "5.068051", "3.496546", "7.317512", "2.398556", "1.530001"] {
         assert!(stdout.contains(value), "missing {value} in\n{stdout}");
     }

@@ -53,7 +53,8 @@ fn every_method_stays_within_its_error_bound_against_truth() {
                 "vqf" => (2.5, 4.0, 5.0),
                 // Madgwick's fixed-size gradient step jitters by 2β·Δt.
                 "madgwick" => (2.5, 4.5, 6.0),
-                other => panic!("no bound for {other}"),
+                // A method added later must at least do what TRIAD does.
+                _ => (4.0, 6.5, 10.0),
             };
             assert!(
                 error.rms_deg <= rms && error.p95_deg <= p95 && error.max_deg <= max,
@@ -168,7 +169,7 @@ fn the_alignment_check_on_the_real_motion_capture() {
     let (Some(motion), Some(rest)) = (common::real_capture("data_mov.txt"), common::real_capture("data_parada.txt")) else {
         return;
     };
-    // METHOD.md §3.6: about 5° median with the corrected maps; the report's
+    // The lab's motion capture: about 5° median with the corrected maps; the report's
     // maps disagree by a median 15–36° with a 95th percentile near 150°.
     let corrected = analyze(&motion, Some(&rest), &CorrectedSettings::default()).unwrap().alignment.unwrap();
     assert!(corrected.configured.median_deg < 7.0, "{:?}", corrected.configured);
@@ -188,7 +189,7 @@ fn real_rest_captures_are_not_alignment_checked_and_keep_a_rest_bias() {
         let Some(capture) = common::real_capture(file) else { return };
         let analysis = analyze(&capture, None, &CorrectedSettings::default()).unwrap();
         assert!(!analysis.alignment.unwrap().moving, "{file}");
-        // METHOD.md: gyro bias about (−2.9, 2.7, 0.5) °/s.
+        // The lab's rest capture: gyro bias about (−2.9, 2.7, 0.5) °/s.
         let bias = analysis.gyroscope_bias.map(f64::to_degrees);
         assert!((bias - Vector3::new(-2.9, 2.7, 0.5)).norm() < 0.15, "{file}: {bias:?}");
         // At rest every method stays near the identity.

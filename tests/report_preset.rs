@@ -1,4 +1,4 @@
-//! The report preset reproduces METHOD.md §2's values on the real captures.
+//! The report preset reproduces the lab report's values on the real captures.
 #![cfg(not(target_arch = "wasm32"))]
 
 mod common;
@@ -6,7 +6,7 @@ mod common;
 use approx::assert_relative_eq;
 use attitude_lab::presets::report::{analyze, ReportSettings};
 
-/// METHOD.md: mean relative errors on data_mov.txt, TRIAD then quaternion,
+/// The lab report's mean relative errors on data_mov.txt, TRIAD then quaternion,
 /// each theta, phi, psi.
 fn assert_means(calibration_file: Option<&str>, triad: [f64; 3], quaternion: [f64; 3]) {
     let Some(capture) = common::real_capture("data_mov.txt") else { return };

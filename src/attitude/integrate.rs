@@ -17,7 +17,7 @@ fn rate_samples<'a>(time_s: &'a [f64], rates: &'a [Vector3<f64>]) -> impl Iterat
 }
 
 /// Strapdown attitude integration with the trapezoid-average rate
-/// (METHOD.md §3.4): `q_{k+1} = q_k ⊗ exp(½ ω̄ Δt)`, `ω̄ = ½(ω_k + ω_{k+1})`.
+/// (README, "The methods"): `q_{k+1} = q_k ⊗ exp(½ ω̄ Δt)`, `ω̄ = ½(ω_k + ω_{k+1})`.
 ///
 /// `time_s` in s, `gyroscope` in rad/s (body frame), `initial` the attitude
 /// body → reference at the first sample. Exact for a constant rate about a

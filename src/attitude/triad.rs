@@ -3,7 +3,7 @@
 use nalgebra::{Matrix3, Rotation3, Vector3};
 
 /// The rotation body → reference that maps the body triad onto the
-/// reference triad (standard TRIAD, METHOD.md §3.1).
+/// reference triad (standard TRIAD).
 ///
 /// The primary pair (usually gravity) is matched exactly; the secondary pair
 /// (usually the magnetic field) fixes the rotation about it. Vectors need not

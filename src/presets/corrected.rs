@@ -1,4 +1,4 @@
-//! The corrected pipeline (METHOD.md §3), the default: gyroscope bias from a
+//! The corrected pipeline, the default: gyroscope bias from a
 //! rest capture or window, hard-iron magnetometer fit, measured reference
 //! vectors, standard TRIAD, Shepperd quaternions, strapdown integration, and
 //! attitude errors in degrees.

@@ -8,10 +8,10 @@ use crate::keyed::Keyed;
 /// Which pipeline to run.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Preset {
-    /// METHOD.md §3: the corrected pipeline. The default.
+    /// The corrected pipeline. The default.
     #[default]
     Corrected,
-    /// METHOD.md §2: the lab report's pipeline, mistakes included.
+    /// The lab report's pipeline, mistakes included.
     Report,
 }
 

@@ -1,4 +1,4 @@
-//! The lab report's pipeline, reproduced exactly (METHOD.md §2), mistakes
+//! The lab report's pipeline, reproduced exactly, mistakes
 //! included. Use it to check the report's numbers; use the corrected preset
 //! for attitudes.
 
@@ -212,7 +212,7 @@ pub fn report_triad_angles(r: &Matrix3<f64>) -> [f64; 3] {
 /// The report's quaternion `[q1, q2, q3, q4]` from its TRIAD matrix:
 /// `alpha = acos((tr R − 1)/2)`, `v = (R23 − R32, R31 − R13, R12 − R21)·sin(alpha/2)`,
 /// `q4 = cos(alpha/2)`, keeping MATLAB's real parts where the acos argument
-/// leaves [−1, 1] (METHOD.md §2.7).
+/// leaves [−1, 1] (as MATLAB's `acos` does).
 pub fn report_quaternion(r: &Matrix3<f64>) -> [f64; 4] {
     let c = (r.trace() - 1.0) / 2.0;
     let v = Vector3::new(r[(1, 2)] - r[(2, 1)], r[(2, 0)] - r[(0, 2)], r[(0, 1)] - r[(1, 0)]);

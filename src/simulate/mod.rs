@@ -1,7 +1,7 @@
 //! A seeded simulator of the lab's four captures, with ground truth.
 //!
 //! The board (SparkFun 9DOF Sensor Stick) is modelled from the datasheets and
-//! from what the real captures show (METHOD.md §1): offsets, noise, scale
+//! from what the lab's real captures show: offsets, noise, scale
 //! errors, integer counts, a magnetometer slower than the loop (so rows repeat
 //! its previous triple), and loop intervals jittering around 33 ms. Each chip
 //! writes its own raw axes as mounted: the default corrected axis maps turn

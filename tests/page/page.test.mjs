@@ -145,7 +145,7 @@ test('the real captures in both presets match the CLI, export their results, and
     const cliMatch = id === 'report-triad' ? cliRows[0] : cliRows[1];
     assert.deepEqual(pageRow, cliMatch, `${id} ${label}`);
   }
-  // METHOD.md's reference value, calibrated on data_parada.txt.
+  // The lab report's reference value, calibrated on data_parada.txt.
   const triadTheta = (await tableRows(page, 'report-triad'))[0][1];
   assert.ok(Math.abs(Number(triadTheta) - 2.38202) < 1e-4, triadTheta);
   const configured = (await tableRows(page, 'alignment')).find((row) => row[0] === 'configured');
