@@ -179,7 +179,11 @@ fn run(arguments: &[String]) -> std::result::Result<(), Failure> {
 fn read_capture(path: &str, options: ParseOptions) -> Result<Capture> {
     let bytes = std::fs::read(path).map_err(|error| Error::Io { path: path.to_string(), message: error.to_string() })?;
     let name = Path::new(path).file_name().map_or(path.to_string(), |n| n.to_string_lossy().into_owned());
-    parse(&name, &bytes, options)
+    let capture = parse(&name, &bytes, options)?;
+    for line in capture.warning_lines(20) {
+        eprintln!("attitude-lab: warning: {line}");
+    }
+    Ok(capture)
 }
 
 fn write_file(path: &Path, text: &str) -> Result<()> {

@@ -156,12 +156,110 @@ fn negative_intervals_are_refused() {
 }
 
 #[test]
-fn timestamps_running_back_are_refused() {
-    let text = "0,0,0,1,0,0,0,0,0,100\n0,0,0,1,0,0,0,0,0,133\n0,0,0,1,0,0,0,0,0,120\n";
-    let error = parse("t.csv", text.as_bytes(), ParseOptions { time_column: Some(TimeColumn::Timestamp) }).unwrap_err();
-    let (location, message) = location_of(error);
-    assert_eq!((location.line, location.field), (3, Some("dt")));
-    assert!(message.contains("not before the previous"), "{message}");
+fn a_timestamp_stepping_back_is_reported_by_line_and_time_keeps_going() {
+    let text = "0,0,0,1,0,0,0,0,0,100\n0,0,0,1,0,0,0,0,0,133\n0,0,0,1,0,0,0,0,0,120\n0,0,0,1,0,0,0,0,0,199\n";
+    let capture = parse("t.csv", text.as_bytes(), ParseOptions { time_column: Some(TimeColumn::Timestamp) }).unwrap();
+    assert_eq!(capture.warnings.len(), 1);
+    assert_eq!(capture.warnings[0].line, 3);
+    assert!(capture.warnings[0].message.contains("steps back by 13 ms"), "{:?}", capture.warnings);
+    assert!(capture.time_s.windows(2).all(|w| w[1] >= w[0]), "{:?}", capture.time_s);
+}
+
+/// `n` lab lines at rest with `dt` from `interval(i)` (1-based line i).
+fn lines_with(n: usize, interval: impl Fn(usize) -> String) -> String {
+    (1..=n).map(|i| format!("-26,-18,278,308,-8,-139,-42,39,6,{}\n", interval(i))).collect()
+}
+
+#[test]
+fn timestamps_are_detected_despite_a_step_back_or_repeats() {
+    // One step back in 400.
+    let stepped = lines_with(400, |i| if i == 200 { "6000".into() } else { (33 * i).to_string() });
+    let capture = detect(stepped.as_bytes()).unwrap();
+    assert_eq!(capture.time_column, TimeColumn::Timestamp);
+    assert_eq!(capture.warnings.len(), 1, "{:?}", capture.warnings);
+    assert_eq!(capture.warnings[0].line, 200);
+    // The glitch costs at most its own size (0.6 s), never the capture's scale.
+    assert!((capture.duration_s() - 399.0 * 0.033).abs() < 0.7, "{}", capture.duration_s());
+    // A 30 Hz loop read by a 40 Hz millisecond clock: a quarter of the steps repeat.
+    let repeated = lines_with(400, |i| (33 * (i - i / 4)).to_string());
+    assert_eq!(detect(repeated.as_bytes()).unwrap().time_column, TimeColumn::Timestamp);
+}
+
+#[test]
+fn a_capture_whose_time_never_advances_is_refused() {
+    let error = detect(lines_with(50, |_| "0".into()).as_bytes()).unwrap_err().to_string();
+    assert!(error.contains("test.csv") && error.contains("no usable time"), "{error}");
+}
+
+#[test]
+fn an_absurd_interval_is_a_break_reported_by_line_not_a_stretch_of_time() {
+    for absurd in ["1e23", "600000"] {
+        let text = lines_with(1000, |i| if i == 501 { absurd.into() } else { "33".into() });
+        let capture = detect(text.as_bytes()).unwrap();
+        assert_eq!(capture.warnings.len(), 1, "{absurd}");
+        assert_eq!(capture.warnings[0].line, 501);
+        assert!(capture.warnings[0].message.contains("break"), "{}", capture.warnings[0].message);
+        assert_relative_eq!(capture.duration_s(), 999.0 * 0.033, epsilon = 1e-6);
+        // Every later interval is still 33 ms.
+        assert!(capture.time_s.windows(2).all(|w| ((w[1] - w[0]) - 0.033).abs() < 1e-9));
+    }
+}
+
+#[test]
+fn counts_no_chip_can_output_are_refused_where_they_are() {
+    for (column, value, chip) in [(2, "2147483648", "ADXL345"), (2, "1e308", "ADXL345"), (4, "2048", "HMC5883L"), (7, "40000", "ITG-3200")]
+    {
+        let mut text = lines_with(600, |_| "33".into());
+        let mut lines: Vec<String> = text.lines().map(str::to_string).collect();
+        let mut fields: Vec<String> = lines[500].split(',').map(str::to_string).collect();
+        fields[column - 1] = value.to_string();
+        lines[500] = fields.join(",");
+        text = lines.join("\n");
+        let (location, message) = location_of(detect(text.as_bytes()).unwrap_err());
+        assert_eq!((location.line, location.column), (501, Some(column)), "{value}");
+        assert!(message.contains(chip), "{message}");
+    }
+}
+
+#[test]
+fn a_magnetometer_overflow_is_a_flagged_sample_not_data() {
+    let text = "-26,-18,278,308,-8,-139,-42,39,6,33\n-26,-18,278,-4096,-8,-139,-42,39,6,33\n";
+    let capture = detect(text.as_bytes()).unwrap();
+    assert_eq!(capture.samples[1].magnetometer, capture.samples[0].magnetometer);
+    assert_eq!(capture.warnings.len(), 1);
+    assert_eq!(capture.warnings[0].line, 2);
+    assert!(capture.warnings[0].message.contains("overflow"));
+}
+
+#[test]
+fn old_mac_line_ends_count_lines() {
+    let mut text = lines_with(25, |_| "33".into()).replace('\n', "\r");
+    text = text.replacen("-26,-18,278,308,-8,-139,-42,39,6,33\r", "", 0);
+    let mut lines: Vec<&str> = text.split('\r').collect();
+    lines[20] = "1,2,3,4,5,6,7,8,nine,33";
+    let text = lines.join("\r");
+    let (location, _) = location_of(detect(text.as_bytes()).unwrap_err());
+    assert_eq!(location.line, 21);
+}
+
+#[test]
+fn utf16_and_binary_files_are_named_for_what_they_are() {
+    let utf16: Vec<u8> = LAB.encode_utf16().flat_map(|u| u.to_le_bytes()).collect();
+    for bytes in [[b"\xFF\xFE".as_slice(), &utf16].concat(), utf16.clone()] {
+        let message = detect(&bytes).unwrap_err().to_string();
+        assert!(message.contains("UTF-16") && !message.contains('\0'), "{message}");
+    }
+    let binary: Vec<u8> = (0..=255u8).cycle().take(3000).collect();
+    let message = detect(&binary).unwrap_err().to_string();
+    assert!(message.contains("binary") && !message.contains('\0'), "{message}");
+}
+
+#[test]
+fn a_huge_field_is_quoted_short() {
+    let text = format!("1,2,3,4,5,6,7,8,{},33\n", "9".repeat(10_000_000));
+    let message = detect(text.as_bytes()).unwrap_err().to_string();
+    assert!(message.len() < 300, "{} bytes", message.len());
+    assert!(message.contains("10000000 characters"), "{message}");
 }
 
 #[test]

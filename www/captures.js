@@ -63,6 +63,16 @@ export function renderCaptures(tbody, captures, actions, analysisError) {
       truth.append(fileButton('truth…', `attach a truth file to ${capture.name}`, (file) => actions.attachTruth(capture.index, file)));
     }
     const info = cell(row, name, meta, truth);
+    if (capture.warnings.length > 0) {
+      const warnings = document.createElement('ul');
+      warnings.className = 'warnings';
+      for (const text of capture.warnings) {
+        const item = document.createElement('li');
+        item.textContent = text;
+        warnings.append(item);
+      }
+      info.append(warnings);
+    }
     if (capture.analysed && analysisError) {
       const error = document.createElement('div');
       error.className = 'error';

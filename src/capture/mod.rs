@@ -9,7 +9,7 @@ mod time;
 mod write;
 
 pub use parse::{parse, ParseOptions};
-pub use time::{Gap, TimeColumn, TimingDiagnostics};
+pub use time::{Gap, TimeColumn, TimingDiagnostics, MAX_GAP_FACTOR, MIN_GAP_S};
 pub use write::to_lab_format;
 
 use nalgebra::Vector3;
@@ -47,6 +47,34 @@ pub struct Capture {
     pub header: Option<Vec<String>>,
     /// Comment lines (starting with `#`), without the `#`, in file order.
     pub comments: Vec<String>,
+    /// What was read but looked wrong and was handled, by line.
+    pub warnings: Vec<Warning>,
+}
+
+/// Something in a capture that was handled rather than refused: a
+/// magnetometer overflow, a break in time. Each names its line.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Warning {
+    /// The 1-based file line.
+    pub line: u64,
+    /// What was found and what was done about it.
+    pub message: String,
+}
+
+/// What each chip can output, in counts: a value outside is not a reading.
+pub mod limits {
+    /// ADXL345 at full resolution: 13 bits at ±16 g, ±4096 counts.
+    pub const ACCELEROMETER: f64 = 4096.0;
+    /// HMC5883L: −2048 to 2047 counts per axis.
+    pub const MAGNETOMETER_MIN: f64 = -2048.0;
+    /// HMC5883L: −2048 to 2047 counts per axis.
+    pub const MAGNETOMETER_MAX: f64 = 2047.0;
+    /// HMC5883L's overflow marker: the axis saturated.
+    pub const MAGNETOMETER_OVERFLOW: f64 = -4096.0;
+    /// ITG-3200: 16-bit signed.
+    pub const GYROSCOPE_MIN: f64 = -32768.0;
+    /// ITG-3200: 16-bit signed.
+    pub const GYROSCOPE_MAX: f64 = 32767.0;
 }
 
 impl Capture {
@@ -66,6 +94,17 @@ impl Capture {
             (Some(first), Some(last)) => last - first,
             _ => 0.0,
         }
+    }
+
+    /// The warnings as `name: line N: message`, at most `limit` of them, then
+    /// one line saying how many more there are.
+    pub fn warning_lines(&self, limit: usize) -> Vec<String> {
+        let mut lines: Vec<String> =
+            self.warnings.iter().take(limit).map(|w| format!("{}: line {}: {}", self.name, w.line, w.message)).collect();
+        if self.warnings.len() > limit {
+            lines.push(format!("{}: {} more warnings like these", self.name, self.warnings.len() - limit));
+        }
+        lines
     }
 
     /// Sampling diagnostics: rate, interval statistics and gaps.

@@ -2,7 +2,7 @@
 
 use nalgebra::Vector3;
 
-use super::{Capture, RawSample, TimeColumn, FIELD_NAMES};
+use super::{limits, Capture, RawSample, TimeColumn, Warning, FIELD_NAMES, MAX_GAP_FACTOR, MIN_GAP_S};
 use crate::error::{Error, Location, Result};
 
 /// How to read a capture file. The default detects everything.
@@ -34,6 +34,15 @@ const UTF8_BOM: &[u8] = b"\xEF\xBB\xBF";
 /// ```
 pub fn parse(name: &str, bytes: &[u8], options: ParseOptions) -> Result<Capture> {
     let bytes = bytes.strip_prefix(UTF8_BOM).unwrap_or(bytes);
+    check_encoding(name, bytes)?;
+    // Old Mac line ends (CR only): read each CR as a line end, so line numbers count.
+    let converted;
+    let bytes = if !bytes.contains(&b'\n') && bytes.contains(&b'\r') {
+        converted = bytes.iter().map(|&b| if b == b'\r' { b'\n' } else { b }).collect::<Vec<u8>>();
+        converted.as_slice()
+    } else {
+        bytes
+    };
     let comments = comment_lines(bytes);
     let delimiter = detect_delimiter(bytes);
     let decimal_comma = delimiter != b',';
@@ -62,6 +71,7 @@ pub fn parse(name: &str, bytes: &[u8], options: ParseOptions) -> Result<Capture>
 
     let mut samples = Vec::new();
     let mut lines = Vec::new();
+    let mut warnings = Vec::new();
     let mut header = None;
     let mut record = csv::ByteRecord::new();
     loop {
@@ -87,14 +97,25 @@ pub fn parse(name: &str, bytes: &[u8], options: ParseOptions) -> Result<Capture>
         }
         let mut values = [0.0f64; 10];
         for (column, field) in record.iter().enumerate() {
-            values[column] = parse_number(field, decimal_comma).map_err(|message| Error::Parse {
+            let at = |message| Error::Parse {
                 location: Location { file: name.to_string(), line, column: Some(column + 1), field: Some(FIELD_NAMES[column]) },
                 message,
-            })?;
+            };
+            values[column] = parse_number(field, decimal_comma).map_err(at)?;
+            check_range(column, values[column]).map_err(at)?;
+        }
+        let mut magnetometer = Vector3::new(values[3], values[4], values[5]);
+        if magnetometer.iter().any(|&v| v == limits::MAGNETOMETER_OVERFLOW) {
+            // A saturated axis is no reading: hold the last good field.
+            let held = samples.last().map(|s: &RawSample| s.magnetometer);
+            let what =
+                if held.is_some() { "the previous sample's field is used instead" } else { "no earlier field to hold: left as read" };
+            warnings.push(Warning { line, message: format!("the HMC5883L reported an overflow (−4096 counts): {what}") });
+            magnetometer = held.unwrap_or(magnetometer);
         }
         samples.push(RawSample {
             accelerometer: Vector3::new(values[0], values[1], values[2]),
-            magnetometer: Vector3::new(values[3], values[4], values[5]),
+            magnetometer,
             gyroscope: Vector3::new(values[6], values[7], values[8]),
             time_value: values[9],
         });
@@ -110,18 +131,65 @@ pub fn parse(name: &str, bytes: &[u8], options: ParseOptions) -> Result<Capture>
 
     let time_values: Vec<f64> = samples.iter().map(|sample| sample.time_value).collect();
     let time_column = options.time_column.unwrap_or_else(|| TimeColumn::detect(&time_values));
-    let time_s = sample_times(name, &time_values, &lines, time_column)?;
+    let time_s = sample_times(name, &time_values, &lines, time_column, &mut warnings)?;
 
-    Ok(Capture { name: name.to_string(), samples, time_s, time_column, lines, header, comments })
+    Ok(Capture { name: name.to_string(), samples, time_s, time_column, lines, header, comments, warnings })
 }
 
-/// Sample times in s from the time column, checking that time never runs back.
-fn sample_times(name: &str, values: &[f64], lines: &[u64], kind: TimeColumn) -> Result<Vec<f64>> {
+/// Refuses text that is not ASCII or UTF-8, saying what it is.
+fn check_encoding(name: &str, bytes: &[u8]) -> Result<()> {
+    let refuse = |message: &str| Err(Error::Capture { file: name.to_string(), message: message.to_string() });
+    if bytes.starts_with(b"\xFF\xFE") || bytes.starts_with(b"\xFE\xFF") {
+        return refuse("the file is UTF-16 text (it starts with a UTF-16 byte order mark): save it as UTF-8 or ASCII and load it again");
+    }
+    let head = &bytes[..bytes.len().min(4096)];
+    let zeros = head.iter().filter(|&&b| b == 0).count();
+    if zeros > 0 {
+        // UTF-16 text without a mark has a zero byte beside each ASCII character.
+        let (even, odd) = head
+            .iter()
+            .enumerate()
+            .filter(|(_, &b)| b == 0)
+            .fold((0, 0), |(e, o), (i, _)| if i % 2 == 0 { (e + 1, o) } else { (e, o + 1) });
+        if zeros * 3 >= head.len() && (even * 10 < odd || odd * 10 < even) {
+            return refuse(
+                "the file looks like UTF-16 text (a zero byte beside every character): save it as UTF-8 or ASCII and load it again",
+            );
+        }
+        return refuse("the file holds binary data (zero bytes), not a text capture");
+    }
+    Ok(())
+}
+
+/// Checks a count against what its chip can output.
+fn check_range(column: usize, value: f64) -> std::result::Result<(), String> {
+    let (low, high, chip, what) = match column {
+        0..=2 => (-limits::ACCELEROMETER, limits::ACCELEROMETER, "ADXL345", "±4096 counts at full resolution"),
+        3..=5 if value == limits::MAGNETOMETER_OVERFLOW => return Ok(()),
+        3..=5 => (limits::MAGNETOMETER_MIN, limits::MAGNETOMETER_MAX, "HMC5883L", "−2048 to 2047 counts, −4096 for an overflow"),
+        6..=8 => (limits::GYROSCOPE_MIN, limits::GYROSCOPE_MAX, "ITG-3200", "−32768 to 32767 counts"),
+        _ => return Ok(()),
+    };
+    if value < low || value > high {
+        return Err(format!("{} is not a reading the {chip} can output ({what})", quote(&value.to_string())));
+    }
+    Ok(())
+}
+
+/// Sample times in s from the time column.
+///
+/// Intervals must not be negative. A step back in a timestamp column, and
+/// an interval longer than [`MAX_GAP_FACTOR`] median intervals (and
+/// [`MIN_GAP_S`]), are breaks in the log, not time that passed with the board
+/// unobserved: each is read as one median interval and reported by line, so
+/// that one bad value cannot stretch the capture or empty the windows
+/// around it. A capture whose time never advances is refused.
+fn sample_times(name: &str, values: &[f64], lines: &[u64], kind: TimeColumn, warnings: &mut Vec<Warning>) -> Result<Vec<f64>> {
     let location = |i: usize| Location { file: name.to_string(), line: lines[i], column: Some(10), field: Some("dt") };
-    let mut times = Vec::with_capacity(values.len());
+    // Intervals in ms, the first sample's own (its dt, or 0 for a timestamp).
+    let mut intervals = Vec::with_capacity(values.len());
     match kind {
         TimeColumn::Interval => {
-            let mut elapsed_ms = 0.0;
             for (i, &interval) in values.iter().enumerate() {
                 if interval < 0.0 {
                     return Err(Error::Parse {
@@ -129,26 +197,47 @@ fn sample_times(name: &str, values: &[f64], lines: &[u64], kind: TimeColumn) -> 
                         message: format!("expected an interval of 0 ms or more since the previous sample, found {interval}"),
                     });
                 }
-                elapsed_ms += interval;
-                times.push(elapsed_ms / 1000.0);
+                intervals.push(interval);
             }
         }
         TimeColumn::Timestamp => {
-            for (i, &timestamp) in values.iter().enumerate() {
-                if let Some(&previous) = times.last() {
-                    if timestamp / 1000.0 < previous {
-                        return Err(Error::Parse {
-                            location: location(i),
-                            message: format!(
-                                "expected a timestamp not before the previous one ({} ms), found {timestamp} ms",
-                                previous * 1000.0
-                            ),
-                        });
-                    }
-                }
-                times.push(timestamp / 1000.0);
-            }
+            intervals.push(0.0);
+            intervals.extend(values.windows(2).map(|w| w[1] - w[0]));
         }
+    }
+    let steps: Vec<f64> = intervals.iter().skip(1).copied().filter(|d| *d > 0.0).collect();
+    if steps.is_empty() && values.len() > 1 {
+        return Err(Error::Capture {
+            file: name.to_string(),
+            message: format!("no usable time: the {} column never advances (every interval is 0 ms)", kind.name()),
+        });
+    }
+    let median = if steps.is_empty() { 0.0 } else { crate::stats::median_of_sorted(&crate::stats::sorted(&steps)) };
+    let limit_ms = (MAX_GAP_FACTOR * median).max(MIN_GAP_S * 1000.0);
+    let mut times = Vec::with_capacity(values.len());
+    let mut elapsed_ms = if kind == TimeColumn::Timestamp { values[0] } else { 0.0 };
+    for (i, &interval) in intervals.iter().enumerate() {
+        let read = if i > 0 && interval < 0.0 {
+            warnings.push(Warning {
+                line: lines[i],
+                message: format!("the timestamp steps back by {} ms: read as one median interval ({median} ms)", -interval),
+            });
+            median
+        } else if interval > limit_ms {
+            warnings.push(Warning {
+                line: lines[i],
+                message: format!(
+                    "an interval of {} ms, {:.0} times the median ({median} ms): read as a break in the log, one median interval long",
+                    quote(&interval.to_string()),
+                    interval / median.max(f64::MIN_POSITIVE)
+                ),
+            });
+            median
+        } else {
+            interval
+        };
+        elapsed_ms += read;
+        times.push(elapsed_ms / 1000.0);
     }
     Ok(times)
 }
@@ -193,7 +282,17 @@ pub(crate) fn parse_number(field: &[u8], decimal_comma: bool) -> std::result::Re
     };
     match text.parse::<f64>() {
         Ok(value) if value.is_finite() => Ok(value),
-        _ => Err(format!("expected a number, found `{}`", String::from_utf8_lossy(field))),
+        _ => Err(format!("expected a number, found {}", quote(&String::from_utf8_lossy(field)))),
+    }
+}
+
+/// A value quoted for a message: at most about 40 characters of it.
+pub(crate) fn quote(text: &str) -> String {
+    let count = text.chars().count();
+    if count <= 40 {
+        format!("`{text}`")
+    } else {
+        format!("`{}…` ({count} characters)", text.chars().take(40).collect::<String>())
     }
 }
 

@@ -15,27 +15,28 @@ pub enum TimeColumn {
 }
 
 impl TimeColumn {
-    /// Guesses the kind from the values: a column that never decreases and
-    /// grows at (nearly) every step is a timestamp; anything else is intervals.
+    /// Guesses the kind from the values: a column that grows at most steps
+    /// and falls at almost none is a timestamp; anything else is intervals.
     ///
-    /// Intervals jitter (32, 33, 32, …) or repeat (33, 33, …), so they fail one
-    /// of the two tests; a timestamp column passes both.
+    /// Intervals jitter (32, 33, 32, …: they fall at a third or more of the
+    /// steps) or repeat (33, 33, …: they never grow), so they fail one of the
+    /// two tests. A timestamp column passes both even with a few steps back
+    /// (a glitch, reported when the times are read) and many repeats (a
+    /// millisecond clock read twice).
     pub fn detect(values: &[f64]) -> TimeColumn {
         if values.len() < 3 {
             return TimeColumn::Interval;
         }
-        let steps = values.windows(2).map(|w| w[1] - w[0]);
-        let mut increasing = 0usize;
-        for step in steps {
-            if step < 0.0 {
-                return TimeColumn::Interval;
-            }
-            if step > 0.0 {
+        let (mut increasing, mut decreasing) = (0usize, 0usize);
+        for w in values.windows(2) {
+            if w[1] > w[0] {
                 increasing += 1;
+            } else if w[1] < w[0] {
+                decreasing += 1;
             }
         }
-        // Allow a few equal timestamps (a millisecond clock seen twice).
-        if increasing as f64 >= 0.9 * (values.len() - 1) as f64 {
+        let steps = (values.len() - 1) as f64;
+        if increasing as f64 >= 0.6 * steps && (decreasing as f64) <= (0.01 * steps).max(1.0) {
             TimeColumn::Timestamp
         } else {
             TimeColumn::Interval
@@ -70,6 +71,13 @@ impl FromStr for TimeColumn {
         }
     }
 }
+
+/// Intervals longer than this many median intervals are breaks in the log
+/// (see the parser), not time with the board unobserved.
+pub const MAX_GAP_FACTOR: f64 = 100.0;
+
+/// ... and longer than this, in s: a slow log's pause is not a break.
+pub const MIN_GAP_S: f64 = 1.0;
 
 /// An interval longer than three median intervals.
 #[derive(Debug, Clone, Copy, PartialEq)]

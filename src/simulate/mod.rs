@@ -195,6 +195,7 @@ pub fn simulate(scenario: Scenario, seed: u64, settings: &SimulatorSettings) -> 
         lines: (1..=n as u64).collect(),
         header: None,
         comments: Vec::new(),
+        warnings: Vec::new(),
     };
     SimulatedCapture { scenario, capture, truth, ideal }
 }

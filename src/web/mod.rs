@@ -191,8 +191,9 @@ impl Session {
     }
 
     /// Every capture as `{index, name, rows, durationS, rateHz, timeColumn,
-    /// role, analysed, calibration, gaps, truth}` (`truth`: the attached
-    /// truth file's name, or null).
+    /// role, analysed, calibration, gaps, truth, warnings}` (`truth`: the
+    /// attached truth file's name, or null; `warnings`: what the parser
+    /// handled, by line, at most five and a count of the rest).
     ///
     /// ```js
     /// for (const c of session.captures()) console.log(c.name, c.role);
@@ -214,6 +215,7 @@ impl Session {
                 ("analysed", (self.workspace.selected() == Some(index)).into()),
                 ("calibration", (calibration == Some(index)).into()),
                 ("truth", loaded.truth.as_ref().map_or(JsValue::NULL, |t| t.name.as_str().into())),
+                ("warnings", array(capture.warning_lines(5).into_iter().map(JsValue::from)).into()),
             ])
         }))
     }

@@ -56,7 +56,10 @@ after(async () => {
  * `disconnectAtLine` lines, then idling like a quiet board.
  */
 function installStubSerial() {
-  const stub = { text: '', linesPerSecond: 3000, disconnectAtLine: null, opened: [], sentLines: 0, startedAt: 0, finishedAt: 0 };
+  // `held`: send nothing until `release()`, so a test can start recording
+  // first however slowly the machine clicks.
+  const stub = { text: '', linesPerSecond: 3000, disconnectAtLine: null, opened: [], sentLines: 0, startedAt: 0, finishedAt: 0, held: false };
+  stub.release = () => { stub.held = false; stub.startedAt = performance.now(); };
   window.__stub = stub;
   class StubPort {
     readable = null;
@@ -76,6 +79,7 @@ function installStubSerial() {
           // A pull that enqueues nothing is not called again while the
           // page's read waits: wait until bytes are due, then always send.
           const limit = Math.min(bytes.length, cutAt ?? Infinity);
+          while (stub.held) await new Promise((done) => setTimeout(done, 5));
           do {
             await new Promise((done) => setTimeout(done, 2));
           } while (sent < limit && (performance.now() - stub.startedAt) * bytesPerMs <= sent);
@@ -139,8 +143,8 @@ async function waitFor(page, condition, argument) {
   }
 }
 
-async function connect(page, { disconnectAtLine = null } = {}) {
-  await page.evaluate(({ text, disconnectAtLine }) => Object.assign(window.__stub, { text, disconnectAtLine }), { text: streamText, disconnectAtLine });
+async function connect(page, { disconnectAtLine = null, held = false } = {}) {
+  await page.evaluate(({ text, disconnectAtLine, held }) => Object.assign(window.__stub, { text, disconnectAtLine, held }), { text: streamText, disconnectAtLine, held });
   await page.click('#connect');
   await page.waitForFunction(() => document.getElementById('live-message').textContent.startsWith('Connected at 115200 baud'));
 }
@@ -175,8 +179,9 @@ test('every line arrives, the recording equals the source line for line, and the
   const { page, errors } = await openPage();
   await page.fill('#record-count', '2000');
   await page.selectOption('#record-role', 'motion');
-  await connect(page);
+  await connect(page, { held: true });
   await page.click('#record-start');
+  await page.evaluate(() => window.__stub.release());
 
   await page.waitForFunction(() => document.getElementById('live-section').hidden === false);
   await page.waitForFunction(() => Number(document.querySelector('[data-counter="samples"]').textContent) > 300);
@@ -221,8 +226,9 @@ test('a disconnect in the middle keeps the part already recorded, and connecting
   const { page, errors } = await openPage();
   await page.fill('#record-count', '0');
   await page.selectOption('#record-role', 'rest');
-  await connect(page, { disconnectAtLine: 1500 });
+  await connect(page, { disconnectAtLine: 1500, held: true });
   await page.click('#record-start');
+  await page.evaluate(() => window.__stub.release());
   await waitFor(page, () => /board was disconnected/.test(document.getElementById('live-message').textContent));
   const message = await page.textContent('#live-message');
   assert.match(message, /The board was disconnected \(The device has been lost\.\): recorded live_rest_1\.csv \((\d+) samples\)/);
