@@ -23,48 +23,101 @@ use attitude_lab::tables::score_table;
 use attitude_lab::truth::{parse_truth, score_methods};
 use attitude_lab::{Error, Result};
 
-const USAGE: &str = "\
-attitude-lab: IMU attitude determination for the SparkFun 9DOF Sensor Stick
+const HEADER: &str = "attitude-lab: IMU attitude determination for the SparkFun 9DOF Sensor Stick\n";
 
-Usage:
+/// Each subcommand's usage, in the order the overall help lists them.
+const COMMANDS: [(&str, &str); 5] = [
+    (
+        "analyze",
+        "
   attitude-lab analyze CAPTURE [options]
       Prints rate, duration, biases, the alignment check and the error tables
       of both presets; writes per-sample results with --out.
-      --calibration FILE      rest capture for offsets and gyroscope bias
+      -c, --calibration FILE  rest capture for offsets and gyroscope bias
                               (default: the report preset uses CAPTURE itself,
                               the corrected preset a rest window of it)
-      --preset P              report | corrected (default): which results --out writes
-      --out FILE              per-sample results CSV
+      -p, --preset P          report | corrected (default): which results --out writes
+      -o, --out FILE          per-sample results CSV (never one of the inputs;
+                              an existing file is replaced only once the whole
+                              new one is written)
       --time-column K         interval | timestamp (default: detected)
       --accelerometer-map M   corrected preset's map, e.g. x,-y,-z (default)
       --magnetometer-map M    corrected preset's map, e.g. -y,x,z (default)
       --euler S               3-2-1 (default) | 1-2-3
-      --set METHOD.NAME=VALUE a method's setting (see `attitude-lab methods`);
+      -s, --set METHOD.NAME=VALUE
+                              a method's setting (see `attitude-lab methods`);
                               may be repeated
+",
+    ),
+    (
+        "evaluate",
+        "
   attitude-lab evaluate CAPTURE --truth TRUTH.csv [options]
       Scores every method of the corrected preset against a truth file
       (header with qw,qx,qy,qz and optionally movement, one row per capture
       row): RMSE, median and max of the attitude error in degrees, and its
-      heading and inclination parts. Takes --calibration and --set as above.
-  attitude-lab benchmark DIR [--set METHOD.NAME=VALUE]...
+      heading and inclination parts.
+      -t, --truth FILE        the truth file
+      -c, --calibration FILE  rest capture for the gyroscope bias
+      --time-column K         interval | timestamp (default: detected)
+      -s, --set METHOD.NAME=VALUE
+                              a method's setting; may be repeated
+",
+    ),
+    (
+        "benchmark",
+        "
+  attitude-lab benchmark DIR [-s METHOD.NAME=VALUE]...
       Scores every method on each TRIAL.csv of DIR that has a TRIAL.truth.csv
       and prints a table per method and trial with the mean; scores that
       DIR/README.md lists per trial are printed beside them.
-  attitude-lab methods
-      Lists the methods with their settings, defaults and ranges.
+",
+    ),
+    ("methods", "  attitude-lab methods\n      Lists the methods with their settings, defaults and ranges.\n"),
+    (
+        "simulate",
+        "
   attitude-lab simulate --out DIR [--seed N]
       Writes the lab's four simulated captures (sim_rest.csv, sim_phone.csv,
       sim_clap.csv, sim_motion.csv) and their truth (sim_*_truth.csv).
-  attitude-lab --help | --version
-";
+      -o, --out DIR           the folder (created if missing)
+      --seed N                the simulator's seed (default 1)
+",
+    ),
+];
+
+/// The overall usage: every subcommand's.
+fn usage() -> String {
+    let mut text = format!("{HEADER}\nUsage:\n");
+    for (_, usage) in COMMANDS {
+        text.push_str(usage.trim_start_matches('\n'));
+    }
+    text.push_str("  attitude-lab --help | --version\n  attitude-lab COMMAND --help\n");
+    text
+}
+
+/// One subcommand's usage.
+fn command_usage(command: &str) -> String {
+    let usage = COMMANDS.iter().find(|(name, _)| *name == command).map_or("", |(_, usage)| usage);
+    format!("{HEADER}\nUsage:\n{}", usage.trim_start_matches('\n'))
+}
+
+/// Short options and the long ones they stand for.
+const SHORT: [(&str, &str); 5] = [("-o", "out"), ("-c", "calibration"), ("-p", "preset"), ("-t", "truth"), ("-s", "set")];
 
 fn main() -> ExitCode {
     let arguments: Vec<String> = std::env::args().skip(1).collect();
     match run(&arguments) {
         Ok(()) => ExitCode::SUCCESS,
         Err(Failure::Usage(message)) => {
-            eprintln!("attitude-lab: {message}\n\n{USAGE}");
+            let command = arguments.first().map(String::as_str).unwrap_or("");
+            let help = if COMMANDS.iter().any(|(name, _)| *name == command) { command_usage(command) } else { usage() };
+            eprintln!("attitude-lab: {message}\n\n{help}");
             ExitCode::from(2)
+        }
+        Err(Failure::Help(text)) => {
+            print!("{text}");
+            ExitCode::SUCCESS
         }
         Err(Failure::Data(error)) => {
             eprintln!("attitude-lab: {error}");
@@ -76,6 +129,8 @@ fn main() -> ExitCode {
 enum Failure {
     Usage(String),
     Data(Error),
+    /// `--help` after a subcommand: its usage, and a successful exit.
+    Help(String),
 }
 
 impl From<Error> for Failure {
@@ -94,11 +149,22 @@ struct Options {
 }
 
 impl Options {
-    fn parse(arguments: &[String], known: &[&str]) -> std::result::Result<Options, Failure> {
+    fn parse(command: &str, arguments: &[String], known: &[&str]) -> std::result::Result<Options, Failure> {
         let mut options = Options { positional: Vec::new(), named: Vec::new() };
         let mut iter = arguments.iter();
         while let Some(argument) = iter.next() {
-            if let Some(name) = argument.strip_prefix("--") {
+            if argument == "--help" || argument == "-h" {
+                return Err(Failure::Help(command_usage(command)));
+            }
+            if let Some(&(_, long)) = SHORT.iter().find(|(short, _)| short == argument) {
+                if !known.contains(&long) {
+                    return Err(Failure::Usage(format!("{command} takes no option {argument}")));
+                }
+                let value = iter.next().cloned().ok_or_else(|| Failure::Usage(format!("{argument} needs a value")))?;
+                options.named.push((long.to_string(), value));
+            } else if argument.starts_with('-') && argument.len() == 2 {
+                return Err(Failure::Usage(format!("unknown option {argument}")));
+            } else if let Some(name) = argument.strip_prefix("--") {
                 let (name, inline) = match name.split_once('=') {
                     Some((n, v)) => (n, Some(v.to_string())),
                     None => (name, None),
@@ -157,7 +223,7 @@ fn methods_text() -> String {
 fn run(arguments: &[String]) -> std::result::Result<(), Failure> {
     match arguments.first().map(String::as_str) {
         None | Some("--help" | "-h" | "help") => {
-            print!("{USAGE}");
+            print!("{}", usage());
             Ok(())
         }
         Some("--version" | "-V") => {
@@ -168,6 +234,7 @@ fn run(arguments: &[String]) -> std::result::Result<(), Failure> {
         Some("evaluate") => run_evaluate(&arguments[1..]),
         Some("benchmark") => run_benchmark(&arguments[1..]),
         Some("methods") => {
+            Options::parse("methods", &arguments[1..], &[])?;
             print!("{}", methods_text());
             Ok(())
         }
@@ -186,12 +253,54 @@ fn read_capture(path: &str, options: ParseOptions) -> Result<Capture> {
     Ok(capture)
 }
 
-fn write_file(path: &Path, text: &str) -> Result<()> {
-    std::fs::write(path, text).map_err(|error| Error::Io { path: path.display().to_string(), message: error.to_string() })
+/// Writes `text` to `path` as a whole or not at all: into a temporary file
+/// beside it, then renamed over it, so a full disk or a crash never leaves a
+/// cut file and an existing file is replaced only by a complete one. Refuses
+/// to write over any of `inputs`.
+fn write_file(path: &Path, text: &str, inputs: &[&str]) -> Result<()> {
+    let io = |error: std::io::Error| Error::Io { path: path.display().to_string(), message: error.to_string() };
+    check_output(path, inputs)?;
+    let name = path.file_name().ok_or_else(|| Error::setting("--out", format!("{} is not a file name", path.display())))?;
+    let temporary = path.with_file_name(format!(".{}.{}.partial", name.to_string_lossy(), std::process::id()));
+    let written = (|| -> std::io::Result<()> {
+        use std::io::Write;
+        let mut file = std::fs::File::create(&temporary)?;
+        file.write_all(text.as_bytes())?;
+        file.sync_all()?;
+        std::fs::rename(&temporary, path)
+    })();
+    if let Err(error) = written {
+        let _ = std::fs::remove_file(&temporary);
+        return Err(io(error));
+    }
+    Ok(())
+}
+
+/// Refuses an output that is one of the inputs.
+fn check_output(path: &Path, inputs: &[&str]) -> Result<()> {
+    let same = |input: &str| match (identity(Path::new(input)), identity(path)) {
+        (Some(a), Some(b)) => a == b,
+        _ => false,
+    };
+    match inputs.iter().find(|input| same(input)) {
+        Some(input) => Err(Error::setting("--out", format!("{} is the input {input}: choose another output file", path.display()))),
+        None => Ok(()),
+    }
+}
+
+/// A path's identity for comparing files: the canonical path of the file, or
+/// of its folder joined with its name when it does not exist yet.
+fn identity(path: &Path) -> Option<PathBuf> {
+    if let Ok(canonical) = path.canonicalize() {
+        return Some(canonical);
+    }
+    let parent = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    Some(parent.canonicalize().ok()?.join(path.file_name()?))
 }
 
 fn run_analyze(arguments: &[String]) -> std::result::Result<(), Failure> {
     let options = Options::parse(
+        "analyze",
         arguments,
         &["calibration", "preset", "out", "time-column", "accelerometer-map", "magnetometer-map", "euler", "set"],
     )?;
@@ -215,19 +324,24 @@ fn run_analyze(arguments: &[String]) -> std::result::Result<(), Failure> {
     }
     apply_sets(&options, &mut settings.corrected)?;
 
+    let mut inputs = vec![capture_path.as_str()];
+    inputs.extend(options.get("calibration"));
+    if let Some(out) = options.get("out") {
+        check_output(Path::new(out), &inputs)?;
+    }
     let capture = read_capture(capture_path, parse_options)?;
     let calibration = options.get("calibration").map(|path| read_capture(path, parse_options)).transpose()?;
     let analysis = analyze(&capture, calibration.as_ref(), &settings)?;
     print!("{}", analysis.summary(&capture, calibration.as_ref()));
     if let Some(out) = options.get("out") {
-        write_file(Path::new(out), &analysis.results_csv())?;
+        write_file(Path::new(out), &analysis.results_csv(), &inputs)?;
         println!("\nwrote {} results to {out}", settings.preset);
     }
     Ok(())
 }
 
 fn run_simulate(arguments: &[String]) -> std::result::Result<(), Failure> {
-    let options = Options::parse(arguments, &["out", "seed"])?;
+    let options = Options::parse("simulate", arguments, &["out", "seed"])?;
     if !options.positional.is_empty() {
         return Err(Failure::Usage(format!("simulate takes no file argument, found `{}`", options.positional[0])));
     }
@@ -242,15 +356,15 @@ fn run_simulate(arguments: &[String]) -> std::result::Result<(), Failure> {
     for simulated in simulate_lab(seed, &SimulatorSettings::default()) {
         let capture_path = out.join(simulated.scenario.file_name());
         let truth_path = out.join(format!("sim_{}_truth.csv", simulated.scenario.key()));
-        write_file(&capture_path, &simulated.lab_format())?;
-        write_file(&truth_path, &simulated.truth_csv())?;
+        write_file(&capture_path, &simulated.lab_format(), &[])?;
+        write_file(&truth_path, &simulated.truth_csv(), &[])?;
         println!("wrote {} and {}", capture_path.display(), truth_path.display());
     }
     Ok(())
 }
 
 fn run_evaluate(arguments: &[String]) -> std::result::Result<(), Failure> {
-    let options = Options::parse(arguments, &["truth", "calibration", "time-column", "set"])?;
+    let options = Options::parse("evaluate", arguments, &["truth", "calibration", "time-column", "set"])?;
     let [capture_path] = options.positional.as_slice() else {
         return Err(Failure::Usage("evaluate takes exactly one CAPTURE file".to_string()));
     };
@@ -273,7 +387,7 @@ fn read_truth(path: &str) -> Result<attitude_lab::truth::Truth> {
 }
 
 fn run_benchmark(arguments: &[String]) -> std::result::Result<(), Failure> {
-    let options = Options::parse(arguments, &["set"])?;
+    let options = Options::parse("benchmark", arguments, &["set"])?;
     let [directory] = options.positional.as_slice() else {
         return Err(Failure::Usage("benchmark takes exactly one DIR".to_string()));
     };

@@ -164,7 +164,12 @@ pub fn calibration_table(analysis: &CorrectedAnalysis) -> Table {
         "settings".to_string(),
     ]);
     let source = match &analysis.bias_source {
-        BiasSource::Calibration { capture, window } => format!("rest samples {}–{} of {capture}", window.start + 1, window.end),
+        BiasSource::Calibration { capture, window, at_rest: true } => {
+            format!("rest samples {}–{} of {capture}", window.start + 1, window.end)
+        }
+        BiasSource::Calibration { capture, window, at_rest: false } => {
+            format!("mean of all samples {}–{} of {capture}: it has no stretch at rest", window.start + 1, window.end)
+        }
         BiasSource::RestWindow(window) => format!("rest samples {}–{} of this capture", window.start + 1, window.end),
         BiasSource::None => "nothing: not removed".to_string(),
     };

@@ -146,3 +146,60 @@ fn bad_usage_exits_2_with_the_usage() {
     let help = run(&["--help"]);
     assert!(help.status.success() && text(&help.stdout).contains("attitude-lab analyze CAPTURE"));
 }
+
+#[test]
+fn every_subcommand_takes_help_and_the_usual_short_options() {
+    for command in ["analyze", "evaluate", "benchmark", "methods", "simulate"] {
+        for flag in ["--help", "-h"] {
+            let output = run(&[command, flag]);
+            assert_eq!(output.status.code(), Some(0), "{command} {flag}");
+            assert!(text(&output.stdout).contains(&format!("attitude-lab {command}")), "{command} {flag}");
+        }
+    }
+    let dir = scratch("short");
+    assert!(run(&["simulate", "-o", dir.to_str().unwrap()]).status.success());
+    let out = dir.join("results.csv");
+    let motion = dir.join("sim_motion.csv");
+    let rest = dir.join("sim_rest.csv");
+    let output = run(&["analyze", motion.to_str().unwrap(), "-c", rest.to_str().unwrap(), "-o", out.to_str().unwrap(), "-p", "report"]);
+    assert!(output.status.success(), "{}", text(&output.stderr));
+    assert!(std::fs::read_to_string(&out).unwrap().starts_with("t_s,triad_theta_deg"));
+    let unknown = run(&["analyze", motion.to_str().unwrap(), "-x", "1"]);
+    assert_eq!(unknown.status.code(), Some(2));
+}
+
+#[test]
+fn an_output_never_overwrites_an_input_and_a_failed_write_leaves_nothing() {
+    let dir = scratch("overwrite");
+    assert!(run(&["simulate", "--out", dir.to_str().unwrap()]).status.success());
+    let motion = dir.join("sim_motion.csv");
+    let rest = dir.join("sim_rest.csv");
+    let (motion_before, rest_before) = (std::fs::read(&motion).unwrap(), std::fs::read(&rest).unwrap());
+    // The capture itself, the calibration, and the same file by another path.
+    let other_path = dir.join(".").join("sim_rest.csv");
+    for out in [motion.clone(), rest.clone(), other_path] {
+        let output = run(&["analyze", motion.to_str().unwrap(), "--calibration", rest.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+        assert_eq!(output.status.code(), Some(2), "{}", out.display());
+        assert!(text(&output.stderr).contains("is the input"), "{}", text(&output.stderr));
+    }
+    assert_eq!(std::fs::read(&motion).unwrap(), motion_before);
+    assert_eq!(std::fs::read(&rest).unwrap(), rest_before);
+    // A write that cannot finish (the target is a folder) fails and leaves no partial file.
+    let folder = dir.join("taken");
+    std::fs::create_dir(&folder).unwrap();
+    let output = run(&["analyze", motion.to_str().unwrap(), "--out", folder.to_str().unwrap()]);
+    assert_eq!(output.status.code(), Some(1));
+    let leftovers: Vec<String> = std::fs::read_dir(&dir)
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .filter(|n| n.contains("partial"))
+        .collect();
+    assert!(leftovers.is_empty(), "{leftovers:?}");
+    // An existing results file is replaced as a whole.
+    let results = dir.join("results.csv");
+    std::fs::write(&results, "old contents that are much longer than nothing").unwrap();
+    assert!(run(&["analyze", motion.to_str().unwrap(), "-o", results.to_str().unwrap()]).status.success());
+    let written = std::fs::read_to_string(&results).unwrap();
+    assert!(written.starts_with("t_s,") && written.lines().count() == 1001);
+}

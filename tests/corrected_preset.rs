@@ -108,7 +108,7 @@ fn gyroscope_bias_comes_from_the_rest_capture() {
     let lab = simulate_lab(9, &SimulatorSettings::default());
     let analysis = analyze(&lab[3].capture, Some(&lab[0].capture), &CorrectedSettings::default()).unwrap();
     assert!(
-        matches!(&analysis.bias_source, BiasSource::Calibration { capture, window } if capture == "sim_rest.csv" && window.len() == 1000)
+        matches!(&analysis.bias_source, BiasSource::Calibration { capture, window, at_rest: true } if capture == "sim_rest.csv" && window.len() == 1000)
     );
     let expected = BoardErrors::default().gyroscope_bias / 14.375;
     assert_relative_eq!(analysis.gyroscope_bias.map(f64::to_degrees), expected, epsilon = 0.02);
@@ -201,4 +201,38 @@ fn real_rest_captures_are_not_alignment_checked_and_keep_a_rest_bias() {
 /// The method with this key.
 fn method(key: &str) -> Method {
     Method::from_key(key).unwrap_or_else(|| panic!("no method {key}"))
+}
+
+#[test]
+fn a_moving_calibration_capture_is_named_as_such_everywhere() {
+    // A calibration capture that shakes from start to end: no rest in it.
+    let lab = simulate_lab(3, &SimulatorSettings::default());
+    let mut shaking = lab[0].capture.clone();
+    for (k, sample) in shaking.samples.iter_mut().enumerate() {
+        sample.gyroscope.x += 300.0 * (k as f64 / 3.0).sin();
+    }
+    let analysis = analyze(&lab[3].capture, Some(&shaking), &CorrectedSettings::default()).unwrap();
+    assert!(matches!(analysis.bias_source, BiasSource::Calibration { at_rest: false, .. }), "{:?}", analysis.bias_source);
+    let table = attitude_lab::tables::calibration_table(&analysis);
+    let bias_row = table.rows.iter().find(|r| r[0].starts_with("gyroscope bias")).unwrap();
+    assert!(bias_row[2].contains("no stretch at rest") && !bias_row[2].contains("rest samples"), "{bias_row:?}");
+    assert!(table.note.unwrap().contains("no stretch at rest"));
+}
+
+#[test]
+fn samples_with_the_two_vectors_nearly_parallel_are_flagged_not_fatal() {
+    // Tilt the field onto the accelerometer (3° apart) for 100 samples.
+    let lab = simulate_lab(3, &SimulatorSettings::default());
+    let mut capture = lab[3].capture.clone();
+    for sample in &mut capture.samples[400..500] {
+        let a = AxisMaps::default().accelerometer.apply(&sample.accelerometer).normalize();
+        let tilted = nalgebra::UnitQuaternion::from_axis_angle(&nalgebra::Vector3::x_axis(), 3f64.to_radians()) * a;
+        sample.magnetometer = AxisMaps::default().magnetometer.inverse().apply(&(tilted * 300.0));
+    }
+    let analysis = analyze(&capture, Some(&lab[0].capture), &CorrectedSettings::default()).unwrap();
+    let note = analysis.notes.iter().find(|n| n.contains("TRIAD cannot separate")).expect("a note on the parallel vectors");
+    assert!(note.starts_with("100 samples") && note.contains(&format!("line {}", capture.lines[400])), "{note}");
+    // TRIAD holds across them.
+    let triad = &analysis.method(method("triad")).attitudes;
+    assert!(triad[400..500].iter().all(|q| q.angle_to(&triad[399]) < 1e-12));
 }

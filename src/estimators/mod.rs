@@ -31,7 +31,7 @@ pub use smoother::{Smoother, SmootherSettings};
 pub use strapdown::{strapdown_step, Strapdown};
 pub use table::{Context, Method, MethodInfo, Run, EULER};
 pub use trapezoid::Trapezoid;
-pub use triad::Triad;
+pub use triad::{Triad, MIN_ANGLE_DEG as TRIAD_MIN_ANGLE_DEG};
 pub use vqf::{Vqf, VqfSettings};
 
 use nalgebra::{Unit, UnitQuaternion, Vector3};

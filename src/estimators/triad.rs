@@ -4,9 +4,14 @@ use nalgebra::UnitQuaternion;
 
 use super::{Estimator, References, Sample};
 
+/// Below this angle between the two measured directions, in °, the second
+/// one is mostly noise: TRIAD keeps its previous attitude.
+pub const MIN_ANGLE_DEG: f64 = 10.0;
+
 /// TRIAD from the accelerometer (primary) and the magnetometer, as a unit
 /// quaternion (Shepperd's method, by nalgebra). Where the two vectors are
-/// parallel or zero TRIAD is undefined and the previous attitude is kept.
+/// within [`MIN_ANGLE_DEG`] of parallel, or zero, TRIAD is undefined and the
+/// previous attitude is kept.
 #[derive(Debug, Clone)]
 pub struct Triad {
     references: References,
@@ -23,7 +28,9 @@ impl Triad {
 impl Estimator for Triad {
     fn update(&mut self, sample: &Sample) {
         let r = &self.references;
-        if let Some(rotation) = crate::attitude::triad(&sample.accelerometer, &sample.magnetometer, &r.up, &r.field) {
+        let (a, m) = (&sample.accelerometer, &sample.magnetometer);
+        let apart = a.norm() > 0.0 && m.norm() > 0.0 && a.angle(m).sin() >= MIN_ANGLE_DEG.to_radians().sin();
+        if let Some(rotation) = crate::attitude::triad(a, m, &r.up, &r.field).filter(|_| apart) {
             self.attitude = UnitQuaternion::from_rotation_matrix(&rotation);
         }
     }

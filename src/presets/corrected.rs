@@ -8,12 +8,12 @@ use std::ops::Range;
 use nalgebra::{Unit, UnitQuaternion, Vector3};
 
 use crate::alignment::{check_alignment, AlignmentCheck};
-use crate::attitude::{triad, EulerAngles, EulerSequence};
+use crate::attitude::{EulerAngles, EulerSequence};
 use crate::calibration::{mean_over, rest_windows, MagnetometerCalibration, MagnetometerFit, RestDetection};
 use crate::capture::Capture;
 use crate::compare::{compare_attitudes, AttitudeComparison};
 use crate::error::{Error, Result};
-use crate::estimators::{Flags, MethodSettings, References};
+use crate::estimators::{Flags, MethodSettings, References, TRIAD_MIN_ANGLE_DEG};
 use crate::sensor::{AxisMaps, BodySeries, SensorModel};
 
 /// Settings of the corrected preset.
@@ -70,6 +70,9 @@ pub enum BiasSource {
         capture: String,
         /// The samples averaged.
         window: Range<usize>,
+        /// Whether they are a detected rest window (else the whole capture,
+        /// which had none).
+        at_rest: bool,
     },
     /// A rest window of the analysed capture itself.
     RestWindow(Range<usize>),
@@ -176,14 +179,22 @@ pub fn analyze(capture: &Capture, calibration: Option<&Capture>, settings: &Corr
 
     let reference = reference_vectors(capture, &body, &windows, settings, &mut notes)?;
 
-    // TRIAD is undefined where the vectors are parallel: say where.
-    for i in 0..body.len() {
-        if triad(&body.accelerometer[i], &body.magnetometer[i], &reference.accelerometer, &reference.magnetometer).is_none() {
-            return Err(Error::Analysis(format!(
-                "{}: line {}: the accelerometer and magnetometer are parallel or zero, so TRIAD is undefined",
-                capture.name, capture.lines[i]
-            )));
-        }
+    // TRIAD needs two directions well apart: flag the samples where they
+    // are not, and say where (TRIAD holds its last good attitude there).
+    let min_angle = TRIAD_MIN_ANGLE_DEG.to_radians();
+    let degenerate: Vec<usize> = (0..body.len())
+        .filter(|&i| {
+            let (a, m) = (&body.accelerometer[i], &body.magnetometer[i]);
+            a.norm() == 0.0 || m.norm() == 0.0 || a.angle(m).min(std::f64::consts::PI - a.angle(m)) < min_angle
+        })
+        .collect();
+    if let Some(&first) = degenerate.first() {
+        notes.push(format!(
+            "{} samples, the first on line {}, have the accelerometer within {}° of the magnetometer (or one of them zero): TRIAD cannot separate the two directions there and holds its last good attitude.",
+            degenerate.len(),
+            capture.lines[first],
+            TRIAD_MIN_ANGLE_DEG
+        ));
     }
     let references =
         References { up: reference.accelerometer, field: reference.magnetometer, up_magnitude_g: reference.accelerometer_magnitude };
@@ -254,15 +265,17 @@ fn gyroscope_bias(
 ) -> Result<(Vector3<f64>, BiasSource)> {
     if let Some(calibration) = calibration {
         let rest = BodySeries::from_capture(calibration, &settings.sensor, &settings.maps)?;
-        let window = longest(&rest_windows(&rest, &settings.rest)).unwrap_or_else(|| {
+        let found = longest(&rest_windows(&rest, &settings.rest));
+        if found.is_none() {
             notes.push(format!(
                 "{} has no stretch at rest by the rest-detection thresholds; its whole mean was taken as the gyroscope bias.",
                 calibration.name
             ));
-            0..rest.len()
-        });
+        }
+        let at_rest = found.is_some();
+        let window = found.unwrap_or(0..rest.len());
         let bias = mean_over(&rest.gyroscope, window.clone());
-        return Ok((bias, BiasSource::Calibration { capture: calibration.name.clone(), window }));
+        return Ok((bias, BiasSource::Calibration { capture: calibration.name.clone(), window, at_rest }));
     }
     match longest(windows) {
         Some(window) => Ok((mean_over(&body.gyroscope, window.clone()), BiasSource::RestWindow(window))),
