@@ -1,0 +1,79 @@
+//! The fuzz targets' bodies, shared by `cargo fuzz` (fuzz_targets/) and by
+//! the deterministic pass over the seed corpora in the test suite
+//! (tests/fuzz_corpus.rs). Each takes arbitrary bytes, must never panic,
+//! and checks what must hold for any input.
+
+use attitude_lab::analysis::{analyze, Settings};
+use attitude_lab::capture::{parse, ParseOptions};
+use attitude_lab::serial::{FramerSettings, LineFramer};
+use attitude_lab::workspace::Workspace;
+
+/// Bytes → capture: an error or a capture whose times are finite and in order.
+pub fn capture_parser(data: &[u8]) {
+    if let Ok(capture) = parse("fuzz.csv", data, ParseOptions::default()) {
+        assert_eq!(capture.samples.len(), capture.time_s.len());
+        assert_eq!(capture.samples.len(), capture.lines.len());
+        assert!(capture.time_s.iter().all(|t| t.is_finite()));
+        assert!(capture.time_s.windows(2).all(|w| w[1] >= w[0]));
+        assert!(capture.lines.windows(2).all(|w| w[1] > w[0]));
+    }
+}
+
+/// A byte stream in chunks cut where the data says: never fatal, and every
+/// byte counted once.
+pub fn serial_framer(data: &[u8]) {
+    let settings = FramerSettings { max_line_bytes: 256, max_comment_bytes: 512 };
+    let mut framer = LineFramer::new(settings);
+    let mut frames = Vec::new();
+    // The first byte picks the chunk size; the rest is the stream.
+    let (size, stream) = match data.split_first() {
+        Some((size, stream)) => (usize::from(*size % 64) + 1, stream),
+        None => return,
+    };
+    for chunk in stream.chunks(size) {
+        framer.push(chunk, &mut frames);
+    }
+    let counts = framer.counts();
+    assert_eq!(counts.bytes, stream.len() as u64);
+    assert!(counts.samples + counts.comments + counts.invalid <= counts.lines);
+    assert!(framer.pending_bytes() <= stream.len());
+}
+
+/// `name=value` lines as settings: each refused with a message or
+/// applied, never a panic, and what is applied is always valid. (What the
+/// analysis does with any settings is the pipeline target's business.)
+pub fn settings_text(data: &[u8]) {
+    let text = String::from_utf8_lossy(data);
+    let mut workspace = Workspace::new();
+    for line in text.lines().take(16) {
+        let (name, value) = line.split_once('=').unwrap_or((line, ""));
+        if let Err(error) = workspace.set_setting(name, value) {
+            assert!(!error.to_string().is_empty());
+        }
+    }
+    let settings = workspace.settings();
+    assert!(settings.corrected.sensor.validate().is_ok());
+    for (method, name, value) in settings.corrected.methods.changes() {
+        let info = attitude_lab::estimators::Method::from_key(method).and_then(|m| m.settings().into_iter().find(|s| s.name == name));
+        let info = info.expect("only a known setting is stored");
+        assert!(value >= info.min && value <= info.max);
+    }
+}
+
+/// Bytes → capture → both presets → tables, summary and results: an error
+/// naming what is wrong, never a panic, and finite attitudes.
+pub fn pipeline(data: &[u8]) {
+    let Ok(capture) = parse("fuzz.csv", data, ParseOptions::default()) else { return };
+    if capture.len() > 400 {
+        return;
+    }
+    let Ok(analysis) = analyze(&capture, None, &Settings::default()) else { return };
+    for method in &analysis.corrected.methods {
+        assert!(method.attitudes.iter().all(|q| q.coords.iter().all(|v| v.is_finite())), "{:?}", method.method);
+    }
+    let _ = analysis.summary(&capture, None);
+    let _ = analysis.results_csv();
+    let mut workspace = Workspace::new();
+    workspace.add(capture);
+    let _ = workspace.tables();
+}
