@@ -102,7 +102,7 @@ pub fn parse(name: &str, bytes: &[u8], options: ParseOptions) -> Result<Capture>
                 message,
             };
             values[column] = parse_number(field, decimal_comma).map_err(at)?;
-            check_range(column, values[column]).map_err(at)?;
+            check_range(column, values[column], &String::from_utf8_lossy(field)).map_err(at)?;
         }
         let mut magnetometer = Vector3::new(values[3], values[4], values[5]);
         if magnetometer.iter().any(|&v| v == limits::MAGNETOMETER_OVERFLOW) {
@@ -162,7 +162,7 @@ fn check_encoding(name: &str, bytes: &[u8]) -> Result<()> {
 }
 
 /// Checks a count against what its chip can output.
-fn check_range(column: usize, value: f64) -> std::result::Result<(), String> {
+fn check_range(column: usize, value: f64, written: &str) -> std::result::Result<(), String> {
     let (low, high, chip, what) = match column {
         0..=2 => (-limits::ACCELEROMETER, limits::ACCELEROMETER, "ADXL345", "±4096 counts at full resolution"),
         3..=5 if value == limits::MAGNETOMETER_OVERFLOW => return Ok(()),
@@ -171,7 +171,7 @@ fn check_range(column: usize, value: f64) -> std::result::Result<(), String> {
         _ => return Ok(()),
     };
     if value < low || value > high {
-        return Err(format!("{} is not a reading the {chip} can output ({what})", quote(&value.to_string())));
+        return Err(format!("{} is not a reading the {chip} can output ({what})", quote(written)));
     }
     Ok(())
 }
@@ -227,9 +227,9 @@ fn sample_times(name: &str, values: &[f64], lines: &[u64], kind: TimeColumn, war
             warnings.push(Warning {
                 line: lines[i],
                 message: format!(
-                    "an interval of {} ms, {:.0} times the median ({median} ms): read as a break in the log, one median interval long",
-                    quote(&interval.to_string()),
-                    interval / median.max(f64::MIN_POSITIVE)
+                    "an interval of {} ms, {} times the median ({median} ms): read as a break in the log, one median interval long",
+                    quote(&short_number(interval)),
+                    short_number((interval / median.max(f64::MIN_POSITIVE)).round())
                 ),
             });
             median
@@ -283,6 +283,15 @@ pub(crate) fn parse_number(field: &[u8], decimal_comma: bool) -> std::result::Re
     match text.parse::<f64>() {
         Ok(value) if value.is_finite() => Ok(value),
         _ => Err(format!("expected a number, found {}", quote(&String::from_utf8_lossy(field)))),
+    }
+}
+
+/// A number for a message: in full up to ten million, in `1e23` form beyond.
+fn short_number(value: f64) -> String {
+    if value.abs() >= 1e7 {
+        format!("{value:e}")
+    } else {
+        value.to_string()
     }
 }
 

@@ -72,12 +72,14 @@ export function tableRows(page, id) {
     .map((row) => [...row.cells].map((cell) => cell.textContent)), id);
 }
 
-/** Drops files (`[{name, text}]`) on the drop zone as a user's drag would. */
+/** Drops files (`[{name, text}]`, or `[{name, bytes}]` with bytes as an array of numbers) on the drop zone as a user's drag would. */
 export async function dropFiles(page, files) {
   const previous = await readyCount(page);
   await page.evaluate((list) => {
     const transfer = new DataTransfer();
-    for (const { name, text } of list) transfer.items.add(new File([text], name, { type: 'text/csv' }));
+    for (const { name, text, bytes } of list) {
+      transfer.items.add(new File([bytes ? new Uint8Array(bytes) : text], name, { type: 'text/csv' }));
+    }
     const zone = document.getElementById('drop-zone');
     zone.dispatchEvent(new DragEvent('dragover', { dataTransfer: transfer, bubbles: true, cancelable: true }));
     zone.dispatchEvent(new DragEvent('drop', { dataTransfer: transfer, bubbles: true, cancelable: true }));

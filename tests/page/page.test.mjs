@@ -221,6 +221,46 @@ test('a bad file shows its error beside the captures, and the others stay loaded
   await page.close();
 });
 
+test('hostile files each get a clear message, and every other capture stays', async () => {
+  const { page, errors } = await openPage();
+  const rest = '-26,-18,278,308,-8,-139,-42,39,6,33\n';
+  const utf16 = [0xff, 0xfe, ...[...rest.repeat(3)].flatMap((c) => [c.charCodeAt(0), 0])];
+  const binary = Array.from({ length: 3000 }, (_, i) => (i * 37) % 256);
+  const impossible = rest.repeat(10) + '-26,2147483648,278,308,-8,-139,-42,39,6,33\n';
+  const slowClock = rest.repeat(20) + '-26,-18,278,308,-8,-139,-42,39,6,1e23\n' + rest.repeat(20);
+  await dropFiles(page, [
+    { name: 'empty.csv', text: '' },
+    { name: 'binary.csv', bytes: binary },
+    { name: 'utf16.csv', bytes: utf16 },
+    { name: 'long.csv', text: `1,2,3,4,5,6,7,8,${'9'.repeat(10_000_000)},33\n` },
+    { name: 'impossible.csv', text: impossible },
+    { name: 'clock.csv', text: slowClock },
+  ]);
+  const messages = await page.$$eval('#file-errors li span', (items) => items.map((i) => i.textContent));
+  assert.equal(messages.length, 5, messages.join('\n'));
+  const expect = [
+    ['empty.csv', /no samples found/],
+    ['binary.csv', /binary data/],
+    ['utf16.csv', /UTF-16/],
+    ['long.csv', /line 1, column 9 \(gz\).*10000000 characters/],
+    ['impossible.csv', /line 11, column 2 \(ay\): `2147483648` is not a reading the ADXL345 can output/],
+  ];
+  for (const [name, pattern] of expect) {
+    const message = messages.find((m) => m.startsWith(`${name}:`));
+    assert.ok(message, `no message for ${name}: ${messages.join(' | ')}`);
+    assert.match(message, pattern);
+    assert.ok(message.length < 300 && !message.includes('\0'), `${name}: ${message.length} characters`);
+  }
+  // The interval of 1e23 ms loads with a warning naming its line, and the capture keeps its length in time.
+  const clock = page.locator('#capture-list tbody tr', { hasText: 'clock.csv' });
+  assert.match(await clock.locator('.warnings').textContent(), /clock\.csv: line 21: an interval of `1e23` ms/);
+  assert.match(await clock.locator('.meta').textContent(), /41 rows · 30\.3 Hz · 1\.3 s/);
+  const names = await page.$$eval('#capture-list tbody .name', (cells) => cells.map((c) => c.textContent));
+  assert.equal(names.length, 5, names.join(', '));
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
 test('a 100,000-row capture is analysed and drawn, and the page keeps answering', async () => {
   const { page, errors } = await openPage();
   // The simulated motion capture, downloaded from its row in the lab's format…
