@@ -78,8 +78,13 @@ struct Reference {
 #[derive(Debug, Clone, PartialEq)]
 struct Recording {
     target: Option<usize>,
+    /// Sample lines, and a comment line where the board restarted.
     lines: Vec<String>,
+    samples: usize,
 }
+
+/// No bytes for this long, in ms, and the panel says the stream stalled.
+pub const STALL_MS: f64 = 3000.0;
 
 /// What the page shows about the stream.
 #[derive(Debug, Clone, PartialEq)]
@@ -100,6 +105,8 @@ pub struct LiveStatus {
     pub settled: bool,
     /// Why the last invalid line was skipped.
     pub last_invalid: Option<String>,
+    /// Stream segments: 1, plus one for each board reset seen.
+    pub segments: usize,
 }
 
 /// A settling sample: accelerometer (g), magnetometer (gauss), gyroscope (rad/s), interval (s).
@@ -127,6 +134,8 @@ pub struct LiveStream {
     reference: Option<Reference>,
     estimator: Option<LiveEstimator>,
     recording: Option<Recording>,
+    last_bytes_ms: Option<f64>,
+    segments: usize,
     arrivals: VecDeque<(f64, u64)>,
     last_invalid: Option<String>,
 }
@@ -144,6 +153,8 @@ impl LiveStream {
             reference: None,
             estimator: None,
             recording: None,
+            last_bytes_ms: None,
+            segments: 1,
             arrivals: VecDeque::new(),
             last_invalid: None,
             settings,
@@ -153,6 +164,9 @@ impl LiveStream {
     /// Feeds one chunk of bytes received at `now_ms` (any monotonic clock,
     /// in ms). Returns the sample lines of a recording that reached its target.
     pub fn feed(&mut self, chunk: &[u8], now_ms: f64) -> Option<Vec<String>> {
+        if !chunk.is_empty() || self.last_bytes_ms.is_none() {
+            self.last_bytes_ms = Some(now_ms);
+        }
         let mut frames = std::mem::take(&mut self.frames);
         self.framer.push(chunk, &mut frames);
         let mut finished = None;
@@ -164,8 +178,12 @@ impl LiveStream {
                     }
                 }
                 Frame::Comment(comment) => {
-                    if self.header.is_none() && comment.trim_start().starts_with("attitude-lab stream") {
-                        self.header = Some(comment.trim().to_string());
+                    if comment.trim_start().starts_with("attitude-lab stream") {
+                        if self.header.is_some() {
+                            self.board_reset();
+                        } else {
+                            self.header = Some(comment.trim().to_string());
+                        }
                     }
                 }
                 Frame::Invalid(reason) => self.last_invalid = Some(reason),
@@ -209,7 +227,8 @@ impl LiveStream {
 
         let recording = self.recording.as_mut()?;
         recording.lines.push(text);
-        if recording.target.is_some_and(|target| recording.lines.len() >= target) {
+        recording.samples += 1;
+        if recording.target.is_some_and(|target| recording.samples >= target) {
             return self.recording.take().map(|r| r.lines);
         }
         None
@@ -237,6 +256,25 @@ impl LiveStream {
         self.rezero();
     }
 
+    /// The board restarted (its header came again): a new segment, a new
+    /// reference from the next samples, and a note in the recording.
+    fn board_reset(&mut self) {
+        self.segments += 1;
+        self.rezero();
+        if let Some(recording) = self.recording.as_mut() {
+            recording
+                .lines
+                .push(format!("# board reset after {} recorded samples: stream segment {} begins here", recording.samples, self.segments));
+        }
+    }
+
+    /// How long no bytes have come, in s, when that is at least [`STALL_MS`]
+    /// (`now_ms` on the clock `feed` is given).
+    pub fn stalled_for_s(&self, now_ms: f64) -> Option<f64> {
+        let last = self.last_bytes_ms?;
+        (now_ms - last >= STALL_MS).then(|| (now_ms - last) / 1000.0)
+    }
+
     /// Measures the reference and bias again from the next samples (hold the board still).
     pub fn rezero(&mut self) {
         self.reference = None;
@@ -245,7 +283,7 @@ impl LiveStream {
 
     /// Starts recording at the next sample, until `target` samples (or until stopped).
     pub fn start_recording(&mut self, target: Option<usize>) {
-        self.recording = Some(Recording { target: target.filter(|&t| t > 0), lines: Vec::new() });
+        self.recording = Some(Recording { target: target.filter(|&t| t > 0), lines: Vec::new(), samples: 0 });
     }
 
     /// Stops recording; returns the lines recorded so far (none when not recording).
@@ -276,10 +314,11 @@ impl LiveStream {
             lines_per_second,
             sample_rate_hz: if total_ms > 0.0 { recent.len() as f64 * 1000.0 / total_ms } else { 0.0 },
             header: self.header.clone(),
-            recorded: self.recording.as_ref().map(|r| r.lines.len()),
+            recorded: self.recording.as_ref().map(|r| r.samples),
             record_target: self.recording.as_ref().and_then(|r| r.target),
             settled: self.reference.is_some(),
             last_invalid: self.last_invalid.clone(),
+            segments: self.segments,
         }
     }
 
@@ -333,5 +372,39 @@ mod tests {
         let last = live.points().last().unwrap();
         assert!(last.estimate.unwrap().angle().to_degrees() < 3.0);
         assert!(live.points().count() < 400, "the window holds the last 10 s");
+    }
+
+    #[test]
+    fn a_board_reset_starts_a_new_segment_and_the_recording_keeps_going_with_a_note() {
+        let simulated = simulate(Scenario::Motion, 3, &SimulatorSettings::default());
+        let source = simulated.lab_format();
+        let lines: Vec<&str> = source.lines().collect();
+        let header = "# attitude-lab stream v1 rate_hz=30\n";
+        let text = format!("{header}{}\n{header}{}\n", lines[..100].join("\n"), lines[100..250].join("\n"));
+        let mut live = LiveStream::new(LiveSettings::default());
+        live.start_recording(None);
+        assert_eq!(live.feed(text.as_bytes(), 0.0), None);
+        let status = live.status();
+        assert_eq!(status.segments, 2);
+        assert_eq!(status.recorded, Some(250));
+        // The reset re-settles: not enough samples after it yet for a new reference… then there are.
+        assert!(status.settled);
+        let recorded = live.stop_recording().unwrap();
+        assert_eq!(recorded.len(), 251);
+        assert!(recorded[100].starts_with("# board reset after 100 recorded samples"), "{}", recorded[100]);
+        let capture = live.to_capture("live.csv", &recorded).unwrap();
+        assert_eq!(capture.len(), 250);
+        assert!(capture.comments.iter().any(|c| c.contains("board reset")));
+    }
+
+    #[test]
+    fn a_stream_that_goes_quiet_is_reported_after_three_seconds() {
+        let mut live = LiveStream::new(LiveSettings::default());
+        assert_eq!(live.stalled_for_s(10_000.0), None, "nothing expected before the first bytes");
+        live.feed(b"1,2,250,300,0,-100,0,0,0,33\n", 1000.0);
+        assert_eq!(live.stalled_for_s(3999.0), None);
+        assert_eq!(live.stalled_for_s(5000.0), Some(4.0));
+        live.feed(b"1,2,250,300,0,-100,0,0,0,33\n", 5000.0);
+        assert_eq!(live.stalled_for_s(5500.0), None);
     }
 }

@@ -239,7 +239,7 @@ fn charts_without_captures_say_what_is_missing() {
 #[wasm_bindgen_test]
 fn live_streaming_recording_and_drawing() {
     let mut session = sample();
-    assert!(session.live_status().is_null());
+    assert!(session.live_status(0.0).is_null());
     assert!(session.live_feed(b"1,2\n", 0.0).is_err(), "no stream started");
     session.live_start();
     let source = session.capture_csv(3).unwrap();
@@ -259,7 +259,7 @@ fn live_streaming_recording_and_drawing() {
     let rows: Vec<&str> = recorded.lines().filter(|l| !l.starts_with('#')).collect();
     assert_eq!(rows, source.lines().take(500).collect::<Vec<_>>());
 
-    let status = session.live_status();
+    let status = session.live_status(0.0);
     assert_eq!(get(&status, "samples").as_f64(), Some(1000.0));
     assert_eq!(get(&status, "invalid").as_f64(), Some(1.0));
     assert_eq!(get(&status, "comments").as_f64(), Some(1.0));
@@ -278,7 +278,7 @@ fn live_streaming_recording_and_drawing() {
     }
     assert!(session.live_draw("live-pie", canvas(10, 10), 1.0).is_err());
     session.live_rezero().unwrap();
-    assert_eq!(get(&session.live_status(), "settled"), JsValue::FALSE);
+    assert_eq!(get(&session.live_status(0.0), "settled"), JsValue::FALSE);
 
     // Stop with nothing recorded adds nothing; a disconnect keeps a partial recording.
     session.live_record(0, "motion").unwrap();

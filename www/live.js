@@ -45,9 +45,15 @@ export function setupLive({ session, elements, onCapture }) {
     return true;
   };
 
+  let segmentsSeen = 1;
   const renderCounters = () => {
-    const status = session.liveStatus();
+    const status = session.liveStatus(performance.now());
     if (!status) return;
+    if (status.segments > segmentsSeen) {
+      segmentsSeen = status.segments;
+      say(`The board restarted (its stream header came again): segment ${status.segments} begins; the live attitude settles again and the recording goes on, with a note where it happened.`);
+    }
+    const stream = status.header ?? (status.settled ? 'no stream header' : 'hold the board still…');
     const recording = status.recorded === null
       ? 'not recording'
       : `recording: ${status.recorded}${status.recordTarget ? ` / ${status.recordTarget}` : ''} samples`;
@@ -58,9 +64,12 @@ export function setupLive({ session, elements, onCapture }) {
       invalid: String(status.invalid) + (status.overlong ? ` (${status.overlong} overlong)` : ''),
       'frames-per-second': framesPerSecond.toFixed(0),
       recording,
-      stream: status.header ?? (status.settled ? 'no stream header' : 'hold the board still…'),
+      stream: status.stalledS !== null
+        ? `stalled: no data for ${status.stalledS.toFixed(0)} s — is the board still sending?`
+        : stream + (status.segments > 1 ? ` (segment ${status.segments})` : ''),
     };
     for (const [key, value] of Object.entries(values)) counters.querySelector(`[data-counter="${key}"]`).textContent = value;
+    counters.querySelector('[data-counter="stream"]').classList.toggle('error', status.stalledS !== null);
     recordStop.disabled = status.recorded === null;
   };
 
@@ -111,6 +120,7 @@ export function setupLive({ session, elements, onCapture }) {
   connect.addEventListener('click', async () => {
     say('Choose the board\'s port…');
     try {
+      segmentsSeen = 1;
       session.liveStart();
       connection = await openPort({ baudRate: Number(baud.value), onData, onEnd });
     } catch (error) {

@@ -393,17 +393,21 @@ impl Session {
         self.workspace.live_feed(bytes, now_ms).map_err(js_error)
     }
 
-    /// The live counters: `{bytes, lines, samples, comments, invalid,
-    /// overlong, linesPerSecond, sampleRateHz, header, recorded,
-    /// recordTarget, settled, lastInvalid}`, or `null` before a stream.
+    /// The live counters at `nowMs` (the clock given to `liveFeed`):
+    /// `{bytes, lines, samples, comments, invalid, overlong, linesPerSecond,
+    /// sampleRateHz, header, recorded, recordTarget, settled, lastInvalid,
+    /// segments, stalledS}`, or `null` before a stream. `segments` counts
+    /// board resets plus one; `stalledS` is how long no bytes came, once that
+    /// is 3 s or more, else `null`.
     ///
     /// ```js
-    /// const { linesPerSecond, invalid } = session.liveStatus();
+    /// const { linesPerSecond, invalid } = session.liveStatus(performance.now());
     /// ```
     #[wasm_bindgen(js_name = liveStatus)]
-    pub fn live_status(&self) -> JsValue {
+    pub fn live_status(&self, now_ms: f64) -> JsValue {
         let Some(live) = self.workspace.live() else { return JsValue::NULL };
         let status = live.status();
+        let stalled = live.stalled_for_s(now_ms).map_or(JsValue::NULL, JsValue::from);
         let optional = |value: Option<usize>| value.map_or(JsValue::NULL, |v| JsValue::from(v as f64));
         object(&[
             ("bytes", (status.counts.bytes as f64).into()),
@@ -419,6 +423,8 @@ impl Session {
             ("recordTarget", optional(status.record_target)),
             ("settled", status.settled.into()),
             ("lastInvalid", status.last_invalid.map_or(JsValue::NULL, |h| JsValue::from_str(&h))),
+            ("segments", (status.segments as f64).into()),
+            ("stalledS", stalled),
         ])
     }
 

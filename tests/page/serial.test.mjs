@@ -143,8 +143,8 @@ async function waitFor(page, condition, argument) {
   }
 }
 
-async function connect(page, { disconnectAtLine = null, held = false } = {}) {
-  await page.evaluate(({ text, disconnectAtLine, held }) => Object.assign(window.__stub, { text, disconnectAtLine, held }), { text: streamText, disconnectAtLine, held });
+async function connect(page, { disconnectAtLine = null, held = false, text = streamText } = {}) {
+  await page.evaluate(({ text, disconnectAtLine, held }) => Object.assign(window.__stub, { text, disconnectAtLine, held }), { text, disconnectAtLine, held });
   await page.click('#connect');
   await page.waitForFunction(() => document.getElementById('live-message').textContent.startsWith('Connected at 115200 baud'));
 }
@@ -246,6 +246,33 @@ test('a disconnect in the middle keeps the part already recorded, and connecting
   assert.equal(await page.evaluate(() => window.__stub.opened.length), 2);
   await page.click('#disconnect');
   await page.waitForFunction(() => document.getElementById('live-message').textContent === 'Disconnected.');
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
+test('a board reset mid-stream starts a new segment, the recording keeps every sample with a note, and a quiet board is reported', async () => {
+  const { page, errors } = await openPage();
+  await page.fill('#record-count', '0');
+  await page.selectOption('#record-role', 'motion');
+  const header = '# attitude-lab stream v1 rate_hz=30 baud=115200';
+  const first = sourceLines.slice(0, 400);
+  const second = sourceLines.slice(400, 900);
+  const text = `${[header, ...first, header, ...second].join('\r\n')}\r\n`;
+  await connect(page, { held: true, text });
+  await page.click('#record-start');
+  await page.evaluate(() => window.__stub.release());
+  await waitFor(page, (total) => Number(document.querySelector('[data-counter="samples"]').textContent) === total, first.length + second.length);
+  await waitFor(page, () => /The board restarted .*segment 2 begins/.test(document.getElementById('live-message').textContent));
+  assert.match(await counter(page, 'stream'), /segment 2|stalled/);
+  // The stub has sent everything and goes quiet: after 3 s the panel says so.
+  await waitFor(page, () => /^stalled: no data for \d+ s/.test(document.querySelector('[data-counter="stream"]').textContent));
+  await page.click('#record-stop');
+  await waitFor(page, () => [...document.querySelectorAll('#capture-list .name')].some((n) => n.textContent === 'live_motion_1.csv'));
+  const recorded = await downloadCapture(page, 'live_motion_1.csv');
+  const rows = recorded.filter((line) => !line.startsWith('#'));
+  assert.deepEqual(rows, [...first, ...second]);
+  assert.ok(recorded.some((line) => /^# board reset after 400 recorded samples: stream segment 2 begins here/.test(line)), recorded.slice(0, 3).join('\n'));
+  await page.click('#disconnect');
   assert.deepEqual(errors, []);
   await page.close();
 });
