@@ -7,7 +7,7 @@
 
 use nalgebra::Vector3;
 
-use crate::capture::parse::parse_number;
+use crate::capture::parse::{check_range, parse_number};
 use crate::capture::{RawSample, FIELD_NAMES};
 
 /// Settings of the framer.
@@ -156,10 +156,14 @@ pub fn read_line(line: &[u8]) -> Option<Frame> {
     }
     let mut values = [0.0f64; 10];
     for (column, field) in fields.iter().enumerate() {
-        match parse_number(field.as_bytes(), false) {
+        let checked = parse_number(field.as_bytes(), false).and_then(|value| check_range(column, value, field).map(|()| value));
+        match checked {
             Ok(value) => values[column] = value,
             Err(message) => return Some(Frame::Invalid(format!("column {} ({}): {message}", column + 1, FIELD_NAMES[column]))),
         }
+    }
+    if values[3..6].contains(&crate::capture::limits::MAGNETOMETER_OVERFLOW) {
+        return Some(Frame::Invalid("the HMC5883L reported an overflow (−4096 counts): no field in this sample".to_string()));
     }
     if values[9] < 0.0 {
         return Some(Frame::Invalid(format!("column 10 (dt): a negative interval, {}", values[9])));
@@ -205,5 +209,13 @@ mod tests {
         assert_eq!(counts, FrameCounts { bytes: counts.bytes, lines: 5, samples: 1, comments: 1, invalid: 3, overlong: 1 });
         assert_eq!(frames[0], Frame::Comment(" attitude-lab stream v1 rate_hz=30".to_string()));
         assert!(matches!(frames.last(), Some(Frame::Sample { .. })));
+    }
+
+    #[test]
+    fn impossible_counts_and_overflows_are_invalid_lines() {
+        let (frames, counts) = frame_all(&[b"1,2147483648,3,4,5,6,7,8,9,10\n1,2,3,-4096,5,6,7,8,9,10\n1,2,3,4,5,6,7,8,9,10\n"]);
+        assert_eq!((counts.samples, counts.invalid), (1, 2));
+        assert!(matches!(&frames[0], Frame::Invalid(reason) if reason.contains("ADXL345")), "{:?}", frames[0]);
+        assert!(matches!(&frames[1], Frame::Invalid(reason) if reason.contains("overflow")), "{:?}", frames[1]);
     }
 }

@@ -162,7 +162,7 @@ fn check_encoding(name: &str, bytes: &[u8]) -> Result<()> {
 }
 
 /// Checks a count against what its chip can output.
-fn check_range(column: usize, value: f64, written: &str) -> std::result::Result<(), String> {
+pub(crate) fn check_range(column: usize, value: f64, written: &str) -> std::result::Result<(), String> {
     let (low, high, chip, what) = match column {
         0..=2 => (-limits::ACCELEROMETER, limits::ACCELEROMETER, "ADXL345", "±4096 counts at full resolution"),
         3..=5 if value == limits::MAGNETOMETER_OVERFLOW => return Ok(()),
