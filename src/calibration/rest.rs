@@ -62,20 +62,32 @@ pub fn rest_windows(series: &BodySeries, settings: &RestDetection) -> Vec<Range<
     if n < 3 {
         return Vec::new();
     }
-    let duration = series.time_s[n - 1] - series.time_s[0];
-    let rate = if duration > 0.0 { (n - 1) as f64 / duration } else { 0.0 };
+    // The rate from the median interval: a gap in the log must not shrink
+    // the window for the whole capture.
+    let rate = 1.0 / crate::estimators::median_interval_s(series);
     let window = ((settings.window_s * rate).round() as usize).clamp(3, n);
     let gyroscope = RunningSums::new(&series.gyroscope);
     let accelerometer = RunningSums::new(&series.accelerometer);
     let gyroscope_limit = settings.gyroscope_std_max_deg_s.to_radians();
 
-    let mut at_rest = vec![false; n];
+    // Every sample covered by a quiet window: count the windows open at
+    // each sample (+1 where one starts, −1 after it ends), in O(n).
+    let mut opened = vec![0i64; n + 1];
     for start in 0..=(n - window) {
         let range = start..start + window;
         if gyroscope.max_std(range.clone()) <= gyroscope_limit && accelerometer.max_std(range.clone()) <= settings.accelerometer_std_max_g {
-            at_rest[range].iter_mut().for_each(|flag| *flag = true);
+            opened[start] += 1;
+            opened[start + window] -= 1;
         }
     }
+    let mut open = 0;
+    let at_rest: Vec<bool> = opened[..n]
+        .iter()
+        .map(|delta| {
+            open += delta;
+            open > 0
+        })
+        .collect();
 
     let mut windows = Vec::new();
     let mut start = None;
@@ -99,4 +111,39 @@ pub fn mean_over(values: &[Vector3<f64>], range: Range<usize>) -> Vector3<f64> {
         return Vector3::zeros();
     }
     values[range].iter().sum::<Vector3<f64>>() / n as f64
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// At rest at 30 Hz, with a shake from `shake.start` to `shake.end` and a
+    /// gap of `gap_s` after sample 100.
+    fn series(n: usize, shake: Range<usize>, gap_s: f64) -> BodySeries {
+        let time_s = (0..n).map(|i| i as f64 / 30.0 + if i > 100 { gap_s } else { 0.0 }).collect();
+        let gyroscope = (0..n)
+            .map(|i| {
+                if shake.contains(&i) {
+                    Vector3::new(0.5 * (std::f64::consts::TAU * i as f64 / 60.0).sin(), 0.0, 0.0)
+                } else {
+                    Vector3::new(1e-4 * (i as f64 * 0.7).sin(), 0.0, 0.0)
+                }
+            })
+            .collect();
+        BodySeries { time_s, accelerometer: vec![Vector3::z(); n], magnetometer: vec![Vector3::x(); n], gyroscope }
+    }
+
+    #[test]
+    fn rest_windows_skip_the_motion_and_a_gap_does_not_shrink_them() {
+        // A 10-minute gap once made the window 3 samples long for the whole
+        // capture, so the slow swing's turning points read as rest.
+        for gap_s in [0.0, 600.0] {
+            let windows = rest_windows(&series(600, 240..420, gap_s), &RestDetection::default());
+            assert_eq!(windows.len(), 2, "gap {gap_s}: {windows:?}");
+            assert_eq!(windows[0].start, 0);
+            assert!(windows[0].end <= 250 && windows[0].end > 220, "{windows:?}");
+            assert!(windows[1].start >= 410 && windows[1].start < 440, "{windows:?}");
+            assert_eq!(windows[1].end, 600);
+        }
+    }
 }
