@@ -47,6 +47,9 @@ const COMMANDS: [(&str, &str); 5] = [
       -s, --set METHOD.NAME=VALUE
                               a method's setting (see `attitude-lab methods`);
                               may be repeated
+      -m, --methods K,K,...   run only these methods (keys from `attitude-lab
+                              methods`, e.g. triad,quat,trapz); the first of
+                              them in table order is the tables' reference
 ",
     ),
     (
@@ -103,7 +106,8 @@ fn command_usage(command: &str) -> String {
 }
 
 /// Short options and the long ones they stand for.
-const SHORT: [(&str, &str); 5] = [("-o", "out"), ("-c", "calibration"), ("-p", "preset"), ("-t", "truth"), ("-s", "set")];
+const SHORT: [(&str, &str); 6] =
+    [("-o", "out"), ("-c", "calibration"), ("-p", "preset"), ("-t", "truth"), ("-s", "set"), ("-m", "methods")];
 
 fn main() -> ExitCode {
     let arguments: Vec<String> = std::env::args().skip(1).collect();
@@ -302,7 +306,7 @@ fn run_analyze(arguments: &[String]) -> std::result::Result<(), Failure> {
     let options = Options::parse(
         "analyze",
         arguments,
-        &["calibration", "preset", "out", "time-column", "accelerometer-map", "magnetometer-map", "euler", "set"],
+        &["calibration", "preset", "out", "time-column", "accelerometer-map", "magnetometer-map", "euler", "set", "methods"],
     )?;
     let [capture_path] = options.positional.as_slice() else {
         return Err(Failure::Usage("analyze takes exactly one CAPTURE file".to_string()));
@@ -323,6 +327,9 @@ fn run_analyze(arguments: &[String]) -> std::result::Result<(), Failure> {
         settings.corrected.euler_sequence = sequence.parse::<EulerSequence>()?;
     }
     apply_sets(&options, &mut settings.corrected)?;
+    if let Some(list) = options.get("methods") {
+        settings.corrected.only = list.split(',').map(str::parse::<Method>).collect::<Result<Vec<Method>>>()?;
+    }
 
     let mut inputs = vec![capture_path.as_str()];
     inputs.extend(options.get("calibration"));

@@ -34,9 +34,9 @@ pub fn report_csv(analysis: &ReportAnalysis) -> String {
 /// `<method>_qw,_qx,_qy,_qz` (attitude body → reference) and
 /// `<method>_roll_deg,_pitch_deg,_yaw_deg` (the settings' Euler sequence;
 /// for `trapz`, its per-axis angles).
-pub fn corrected_columns() -> Vec<String> {
+pub fn corrected_columns(methods: &[Method]) -> Vec<String> {
     let mut columns = vec!["t_s".to_string()];
-    for method in Method::all() {
+    for method in methods {
         for suffix in ["qw", "qx", "qy", "qz", "roll_deg", "pitch_deg", "yaw_deg"] {
             columns.push(format!("{}_{suffix}", method.key()));
         }
@@ -46,7 +46,8 @@ pub fn corrected_columns() -> Vec<String> {
 
 /// The corrected preset's results, one row per sample.
 pub fn corrected_csv(analysis: &CorrectedAnalysis) -> String {
-    let mut text = corrected_columns().join(",");
+    let run: Vec<Method> = analysis.methods.iter().map(|m| m.method).collect();
+    let mut text = corrected_columns(&run).join(",");
     text.push('\n');
     for (i, t) in analysis.body.time_s.iter().enumerate() {
         let _ = write!(text, "{t}");

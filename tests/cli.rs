@@ -203,3 +203,21 @@ fn an_output_never_overwrites_an_input_and_a_failed_write_leaves_nothing() {
     let written = std::fs::read_to_string(&results).unwrap();
     assert!(written.starts_with("t_s,") && written.lines().count() == 1001);
 }
+
+#[test]
+fn methods_picks_what_runs_and_writes() {
+    let dir = scratch("methods");
+    assert!(run(&["simulate", "--out", dir.to_str().unwrap()]).status.success());
+    let motion = dir.join("sim_motion.csv");
+    let out = dir.join("some.csv");
+    let output = run(&["analyze", motion.to_str().unwrap(), "--methods", "trapz,triad,quat", "-o", out.to_str().unwrap()]);
+    assert!(output.status.success(), "{}", text(&output.stderr));
+    let header = std::fs::read_to_string(&out).unwrap().lines().next().unwrap().to_string();
+    // In table order, whatever order they were given in.
+    assert!(header.starts_with("t_s,triad_qw,") && header.contains(",quat_qw,") && header.contains(",trapz_qw,"), "{header}");
+    assert_eq!(header.split(',').count(), 1 + 3 * 7);
+    assert!(text(&output.stdout).contains("Errors against TRIAD"), "{}", text(&output.stdout));
+    let bad = run(&["analyze", motion.to_str().unwrap(), "-m", "triad,best"]);
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(text(&bad.stderr).contains("expected one of smoother"), "{}", text(&bad.stderr));
+}

@@ -41,6 +41,9 @@ pub struct CorrectedSettings {
     /// The methods' settings the user changed (by name, see
     /// [`MethodSettings`]). Default: none, every method at its defaults.
     pub methods: MethodSettings,
+    /// The methods to run, in table order; empty (the default) runs every
+    /// method. The first one run is the reference of the error tables.
+    pub only: Vec<Method>,
 }
 
 impl Default for CorrectedSettings {
@@ -55,6 +58,7 @@ impl Default for CorrectedSettings {
             gimbal_lock_margin_deg: 10.0,
             check_alignment: true,
             methods: MethodSettings::default(),
+            only: Vec::new(),
         }
     }
 }
@@ -141,14 +145,21 @@ pub struct CorrectedAnalysis {
 
 impl CorrectedAnalysis {
     /// The result of one method.
-    pub fn method(&self, method: Method) -> &MethodResult {
-        // `methods` always holds every method of the table.
-        self.methods.iter().find(|m| m.method == method).unwrap_or(&self.methods[0])
+    /// The result of one method, if it was run.
+    pub fn try_method(&self, method: Method) -> Option<&MethodResult> {
+        self.methods.iter().find(|m| m.method == method)
     }
 
-    /// The method the error tables compare the others with.
+    /// The result of one method (the reference method's if it was not run).
+    pub fn method(&self, method: Method) -> &MethodResult {
+        // At least one method always runs.
+        self.try_method(method).unwrap_or(&self.methods[0])
+    }
+
+    /// The method the error tables compare the others with: the first
+    /// one run, the best of those chosen.
     pub fn reference_method(&self) -> Method {
-        Method::best()
+        self.methods.first().map_or_else(Method::best, |m| m.method)
     }
 
     /// The reference frame the methods share.
@@ -202,6 +213,7 @@ pub fn analyze(capture: &Capture, calibration: Option<&Capture>, settings: &Corr
     let margin = settings.gimbal_lock_margin_deg.to_radians();
     let methods: Vec<MethodResult> = Method::all()
         .iter()
+        .filter(|m| settings.only.is_empty() || settings.only.contains(m))
         .map(|&method| {
             let estimate = method.run(&body, references, &settings.methods);
             let in_sequence: Vec<EulerAngles> =
@@ -215,7 +227,9 @@ pub fn analyze(capture: &Capture, calibration: Option<&Capture>, settings: &Corr
         })
         .collect();
 
-    let reference_result = methods.iter().find(|m| m.method == Method::best()).unwrap_or(&methods[0]);
+    let Some(reference_result) = methods.first() else {
+        return Err(Error::setting("methods", "choose at least one method"));
+    };
     let comparisons = methods
         .iter()
         .filter(|m| m.method != reference_result.method)
@@ -223,7 +237,12 @@ pub fn analyze(capture: &Capture, calibration: Option<&Capture>, settings: &Corr
             (m.method, compare_attitudes(&m.attitudes, &reference_result.attitudes, settings.euler_sequence, &reference.accelerometer))
         })
         .collect();
-    let strapdown_result = methods.iter().find(|m| m.method == Method::strapdown()).unwrap_or(&methods[0]);
+    // The alignment check compares TRIAD with strapdown, run for it if not chosen.
+    let strapdown_attitudes = match methods.iter().find(|m| m.method == Method::strapdown()) {
+        Some(result) => result.attitudes.clone(),
+        None if settings.check_alignment => Method::strapdown().run(&body, references, &settings.methods).attitudes,
+        None => Vec::new(),
+    };
 
     let alignment = settings.check_alignment.then(|| {
         check_alignment(
@@ -231,7 +250,7 @@ pub fn analyze(capture: &Capture, calibration: Option<&Capture>, settings: &Corr
             &settings.sensor,
             &settings.maps,
             magnetometer.as_ref().ok().map(|fit| fit.hard_iron),
-            &strapdown_result.attitudes,
+            &strapdown_attitudes,
             &body.gyroscope,
             reference.window.clone(),
         )
