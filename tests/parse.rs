@@ -318,3 +318,29 @@ fn a_stray_quote_does_not_join_lines() {
     let (location, message) = location_of(detect(text.as_bytes()).unwrap_err());
     assert_eq!((location.line, location.field), (2, Some("ay")), "{message}");
 }
+
+#[test]
+fn a_stray_carriage_return_inside_a_line_does_not_split_it() {
+    // Found by fuzzing: a lone CR in a file of LF lines made two records of
+    // one line, both named after it.
+    let text = "-1;2;3;4;5;6;7;8;9;33\n1;2;3,5;4;5;6;7;8;9;33\n0,1;2;3;4;5;6;7;8;9;33\r1;2;3,5;4;5;6;7;8;9;33\n";
+    let (location, message) = location_of(detect(text.as_bytes()).unwrap_err());
+    assert_eq!(location.line, 3);
+    assert!(message.contains("expected 10 fields"), "{message}");
+    // CRLF files still read.
+    assert_eq!(detect(LAB.replace('\n', "\r\n").as_bytes()).unwrap().len(), 3);
+}
+
+#[test]
+fn an_absurd_interval_in_a_tiny_capture_is_a_break_too() {
+    // Found by fuzzing: with two steps the median was their mean, so a
+    // 10^60 ms interval set its own scale and reached the estimators.
+    let text = format!(
+        "-26,-36,278,308,-8,-139,-42,39,6,5\n-25,18,556,308,-8,-139,-42,39,7,532\n-196,2,-22,308,-8,-139,-441,1,8,3{}\n",
+        "5".repeat(60)
+    );
+    let capture = detect(text.as_bytes()).unwrap();
+    assert_eq!(capture.warnings.len(), 1);
+    assert_eq!(capture.warnings[0].line, 3);
+    assert!(capture.duration_s() < 1.1, "{}", capture.duration_s());
+}

@@ -34,6 +34,8 @@ function fileStem() {
 /** Re-renders everything from the session; a newer call cancels an older one. */
 async function refresh() {
   const mine = ++generation;
+  // The latest refresh started; `ready` below is the latest one finished.
+  document.body.dataset.started = String(mine);
   const stale = () => mine !== generation;
   setStatus('Analysing…', 'busy');
   const captures = session.captures();

@@ -9,7 +9,7 @@ mod time;
 mod write;
 
 pub use parse::{parse, ParseOptions};
-pub use time::{Gap, TimeColumn, TimingDiagnostics, MAX_GAP_FACTOR, MIN_GAP_S};
+pub use time::{Gap, TimeColumn, TimingDiagnostics, MAX_GAP_FACTOR, MAX_INTERVAL_S, MIN_GAP_S};
 pub use write::to_lab_format;
 
 use nalgebra::Vector3;

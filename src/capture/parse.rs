@@ -2,7 +2,7 @@
 
 use nalgebra::Vector3;
 
-use super::{limits, Capture, RawSample, TimeColumn, Warning, FIELD_NAMES, MAX_GAP_FACTOR, MIN_GAP_S};
+use super::{limits, Capture, RawSample, TimeColumn, Warning, FIELD_NAMES, MAX_GAP_FACTOR, MAX_INTERVAL_S, MIN_GAP_S};
 use crate::error::{Error, Location, Result};
 
 /// How to read a capture file. The default detects everything.
@@ -53,6 +53,9 @@ pub fn parse(name: &str, bytes: &[u8], options: ParseOptions) -> Result<Capture>
         .flexible(true)
         // The lab format has no quoting; a stray quote must not join lines.
         .quoting(false)
+        // Lines end at LF only (CRLF's CR is trimmed with the field): a stray
+        // CR inside a line must not split it, or line numbers would repeat.
+        .terminator(csv::Terminator::Any(b'\n'))
         .trim(csv::Trim::All)
         .from_reader(bytes);
 
@@ -180,7 +183,7 @@ pub(crate) fn check_range(column: usize, value: f64, written: &str) -> std::resu
 ///
 /// Intervals must not be negative. A step back in a timestamp column, and
 /// an interval longer than [`MAX_GAP_FACTOR`] median intervals (and
-/// [`MIN_GAP_S`]), are breaks in the log, not time that passed with the board
+/// [`MIN_GAP_S`]), or than [`MAX_INTERVAL_S`] in any case, are breaks in the log, not time that passed with the board
 /// unobserved: each is read as one median interval and reported by line, so
 /// that one bad value cannot stretch the capture or empty the windows
 /// around it. A capture whose time never advances is refused.
@@ -212,8 +215,11 @@ fn sample_times(name: &str, values: &[f64], lines: &[u64], kind: TimeColumn, war
             message: format!("no usable time: the {} column never advances (every interval is 0 ms)", kind.name()),
         });
     }
-    let median = if steps.is_empty() { 0.0 } else { crate::stats::median_of_sorted(&crate::stats::sorted(&steps)) };
-    let limit_ms = (MAX_GAP_FACTOR * median).max(MIN_GAP_S * 1000.0);
+    // The lower median: of two steps, the smaller, so one absurd value
+    // cannot set the scale it is judged by.
+    let sorted = crate::stats::sorted(&steps);
+    let median = sorted.get(sorted.len().saturating_sub(1) / 2).copied().unwrap_or(0.0);
+    let limit_ms = (MAX_GAP_FACTOR * median).max(MIN_GAP_S * 1000.0).min(MAX_INTERVAL_S * 1000.0);
     let mut times = Vec::with_capacity(values.len());
     let mut elapsed_ms = if kind == TimeColumn::Timestamp { values[0] } else { 0.0 };
     for (i, &interval) in intervals.iter().enumerate() {

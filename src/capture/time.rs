@@ -79,6 +79,11 @@ pub const MAX_GAP_FACTOR: f64 = 100.0;
 /// ... and longer than this, in s: a slow log's pause is not a break.
 pub const MIN_GAP_S: f64 = 1.0;
 
+/// An interval longer than this, in s, is a break whatever the median (a
+/// capture too short to have a trustworthy median must not pass a value
+/// like 10^60 ms on to the estimators).
+pub const MAX_INTERVAL_S: f64 = 3600.0;
+
 /// An interval longer than three median intervals.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Gap {

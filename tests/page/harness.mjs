@@ -49,9 +49,15 @@ export async function startHarness() {
   };
 }
 
-/** Waits until a refresh after `previous` has finished. */
+/**
+ * Waits until a refresh after `previous` has finished and none is still
+ * running (one started by, say, a resize must not count for the change).
+ */
 export async function waitForRefresh(page, previous) {
-  await page.waitForFunction((before) => Number(document.body.dataset.ready) > before, previous, { timeout: 120000 });
+  await page.waitForFunction((before) => {
+    const { ready, started } = document.body.dataset;
+    return Number(ready) > before && ready === started;
+  }, previous, { timeout: 120000 });
 }
 
 export const readyCount = (page) => page.evaluate(() => Number(document.body.dataset.ready ?? 0));
