@@ -26,6 +26,7 @@
 //! The lab report's own pipeline, mistakes included, is [`presets::report`].
 
 pub mod alignment;
+pub mod allan;
 pub mod analysis;
 pub mod attitude;
 pub mod benchmark;

@@ -26,7 +26,7 @@ use attitude_lab::{Error, Result};
 const HEADER: &str = "attitude-lab: IMU attitude determination for the SparkFun 9DOF Sensor Stick\n";
 
 /// Each subcommand's usage, in the order the overall help lists them.
-const COMMANDS: [(&str, &str); 5] = [
+const COMMANDS: [(&str, &str); 6] = [
     (
         "analyze",
         "
@@ -77,6 +77,18 @@ const COMMANDS: [(&str, &str); 5] = [
 ",
     ),
     ("methods", "  attitude-lab methods\n      Lists the methods with their settings, defaults and ranges.\n"),
+    (
+        "allan",
+        "
+  attitude-lab allan CAPTURE [--out adev.csv]
+      The overlapping Allan deviation of each gyroscope (°/s) and
+      accelerometer (g) axis of a capture at rest, at averaging times of
+      1, 2, 4, … samples up to (N − 1)/2, the sample time being the median
+      interval; prints it with the random walks and bias instabilities.
+      -o, --out FILE          the curve as CSV: tau_s,gx_deg_s,gy_deg_s,gz_deg_s,ax_g,ay_g,az_g
+      --time-column K         interval | timestamp (default: detected)
+",
+    ),
     (
         "simulate",
         "
@@ -237,6 +249,7 @@ fn run(arguments: &[String]) -> std::result::Result<(), Failure> {
         Some("analyze") => run_analyze(&arguments[1..]),
         Some("evaluate") => run_evaluate(&arguments[1..]),
         Some("benchmark") => run_benchmark(&arguments[1..]),
+        Some("allan") => run_allan(&arguments[1..]),
         Some("methods") => {
             Options::parse("methods", &arguments[1..], &[])?;
             print!("{}", methods_text());
@@ -402,5 +415,26 @@ fn run_benchmark(arguments: &[String]) -> std::result::Result<(), Failure> {
     apply_sets(&options, &mut settings)?;
     let report = attitude_lab::benchmark::run_directory(Path::new(directory), &settings)?;
     print!("{report}");
+    Ok(())
+}
+
+fn run_allan(arguments: &[String]) -> std::result::Result<(), Failure> {
+    let options = Options::parse("allan", arguments, &["out", "time-column"])?;
+    let [capture_path] = options.positional.as_slice() else {
+        return Err(Failure::Usage("allan takes exactly one CAPTURE file".to_string()));
+    };
+    if let Some(out) = options.get("out") {
+        check_output(Path::new(out), &[capture_path.as_str()])?;
+    }
+    let parse_options = ParseOptions { time_column: options.get("time-column").map(str::parse::<TimeColumn>).transpose()? };
+    let capture = read_capture(capture_path, parse_options)?;
+    let points = attitude_lab::allan::allan_deviation(&capture, &Default::default())?;
+    for table in attitude_lab::tables::allan_tables(&capture.name, &points) {
+        print!("{}", table.to_text(0));
+    }
+    if let Some(out) = options.get("out") {
+        write_file(Path::new(out), &attitude_lab::allan::allan_csv(&points), &[capture_path.as_str()])?;
+        println!("\nwrote the Allan deviation to {out}");
+    }
     Ok(())
 }

@@ -412,3 +412,37 @@ pub fn score_table(truth_name: &str, scores: &[(Method, crate::truth::Score)]) -
     );
     table
 }
+
+/// The Allan deviation per averaging time, and what it says of each axis.
+pub fn allan_tables(capture_name: &str, points: &[crate::allan::AllanPoint]) -> [Table; 2] {
+    let mut curve = Table::new(
+        "allan",
+        format!("Overlapping Allan deviation of {capture_name} (the chips' own axes)"),
+        &["τ (s)", "samples", "gx (°/s)", "gy (°/s)", "gz (°/s)", "ax (g)", "ay (g)", "az (g)"],
+    );
+    for p in points {
+        let mut row = vec![format!("{:.3}", p.tau_s), p.samples.to_string()];
+        row.extend(p.deviation.iter().map(|d| format!("{d:.3e}")));
+        curve.rows.push(row);
+    }
+    let mut figures =
+        Table::new("allan-figures", "Noise figures from the Allan deviation", &["axis", "random walk", "bias instability", "at τ (s)"]);
+    for (axis, (name, walk_unit, unit)) in
+        [("gx", "°/√s", "°/s"), ("gy", "°/√s", "°/s"), ("gz", "°/√s", "°/s"), ("ax", "g·√s", "g"), ("ay", "g·√s", "g"), ("az", "g·√s", "g")]
+            .iter()
+            .enumerate()
+    {
+        if let Some(f) = crate::allan::noise_figures(points, axis) {
+            figures.rows.push(vec![
+                name.to_string(),
+                format!("{:.3e} {walk_unit}", f.random_walk),
+                format!("{:.3e} {unit}", f.bias_instability),
+                format!("{:.2}", f.bias_instability_tau_s),
+            ]);
+        }
+    }
+    figures.note = Some(
+        "Random walk: the τ^-1/2 line through the shortest τ, read at τ = 1 s (angle random walk for the gyroscope, velocity random walk for the accelerometer). Bias instability: the curve's minimum, as read (no 0.664 factor).".to_string(),
+    );
+    [curve, figures]
+}

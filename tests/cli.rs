@@ -221,3 +221,21 @@ fn methods_picks_what_runs_and_writes() {
     assert_eq!(bad.status.code(), Some(2));
     assert!(text(&bad.stderr).contains("expected one of smoother"), "{}", text(&bad.stderr));
 }
+
+#[test]
+fn allan_writes_the_curve_and_prints_the_noise_figures() {
+    let dir = scratch("allan");
+    assert!(run(&["simulate", "--out", dir.to_str().unwrap()]).status.success());
+    let rest = dir.join("sim_rest.csv");
+    let out = dir.join("adev.csv");
+    let output = run(&["allan", rest.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    assert!(output.status.success(), "{}", text(&output.stderr));
+    assert!(text(&output.stdout).contains("bias instability"));
+    let csv = std::fs::read_to_string(&out).unwrap();
+    let mut lines = csv.lines();
+    assert_eq!(lines.next(), Some("tau_s,gx_deg_s,gy_deg_s,gz_deg_s,ax_g,ay_g,az_g"));
+    // 1000 samples: m = 1, 2, 4, … 256.
+    assert_eq!(lines.count(), 9);
+    let refused = run(&["allan", rest.to_str().unwrap(), "-o", rest.to_str().unwrap()]);
+    assert_eq!(refused.status.code(), Some(2));
+}
