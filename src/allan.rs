@@ -56,7 +56,7 @@ pub fn allan_deviation(capture: &Capture, model: &SensorModel) -> Result<Vec<All
     let timing = capture.timing();
     let tau0_s = timing.interval_median_ms / 1000.0;
     let n = capture.len();
-    if !(tau0_s > 0.0) || n < 3 {
+    if tau0_s.is_nan() || tau0_s <= 0.0 || n < 3 {
         return Err(Error::Analysis(format!(
             "{}: an Allan deviation needs at least 3 samples with a sample interval; this capture has {n}",
             capture.name
