@@ -131,6 +131,8 @@ pub enum Chart {
     TruthErrors(Method),
     /// Rest and interference captures side by side.
     Interference,
+    /// The Allan deviation of the rest capture in effect.
+    Allan,
 }
 
 impl Chart {
@@ -145,12 +147,13 @@ impl Chart {
             Chart::Comparison => "comparison".to_string(),
             Chart::TruthErrors(method) => format!("truth-{}", method.key()),
             Chart::Interference => "interference".to_string(),
+            Chart::Allan => "allan".to_string(),
         }
     }
 
     /// Whether it stacks several panels (the page gives it a tall canvas).
     pub fn tall(self) -> bool {
-        matches!(self, Chart::Sensors | Chart::Comparison | Chart::Interference)
+        matches!(self, Chart::Sensors | Chart::Comparison | Chart::Interference | Chart::Allan)
     }
 
     /// A heading for the page.
@@ -164,6 +167,7 @@ impl Chart {
             Chart::Comparison => "Comparison".to_string(),
             Chart::TruthErrors(method) => format!("{} against the truth", method.label()),
             Chart::Interference => "Interference study".to_string(),
+            Chart::Allan => "Allan deviation of the rest capture".to_string(),
         }
     }
 }
@@ -175,6 +179,7 @@ impl FromStr for Chart {
             Chart::Sensors,
             Chart::Comparison,
             Chart::Interference,
+            Chart::Allan,
             Chart::ReportMethod(ReportMethod::Triad),
             Chart::ReportMethod(ReportMethod::Trapezoid),
             Chart::ReportMethod(ReportMethod::Quaternion),
@@ -475,6 +480,13 @@ impl Workspace {
         self.cached.as_ref().ok_or_else(|| Error::Analysis("the analysis is unavailable".to_string()))
     }
 
+    /// The rest capture in effect: the calibration capture, else the latest
+    /// capture whose role is rest.
+    pub fn rest_capture(&self) -> Option<&Capture> {
+        let index = self.calibration().or_else(|| self.captures.iter().rposition(|c| c.role == Role::Rest))?;
+        self.captures.get(index).map(|c| &c.capture)
+    }
+
     /// The rest capture in effect and the two most recent interference
     /// captures (the lab's phone and clapping), in load order, for the
     /// interference study.
@@ -502,6 +514,9 @@ impl Workspace {
         if !self.interference_captures().is_empty() {
             charts.push(Chart::Interference);
         }
+        if self.rest_capture().is_some() {
+            charts.push(Chart::Allan);
+        }
         charts
     }
 
@@ -511,6 +526,11 @@ impl Workspace {
         match chart {
             Chart::Sensors => plot::draw_sensors(area, self.selected_capture()?, &model, style),
             Chart::Interference => plot::draw_interference(area, &self.interference_captures(), &model, style),
+            Chart::Allan => {
+                let capture =
+                    self.rest_capture().ok_or_else(|| Error::Analysis("no rest capture: mark one capture's role as rest".to_string()))?;
+                plot::draw_allan(area, &capture.name, &crate::allan::allan_deviation(capture, &model)?, style)
+            }
             Chart::Method(method) => plot::draw_method(area, &self.analysis()?.corrected, method, style),
             Chart::ReportMethod(method) => plot::draw_report_method(area, &self.analysis()?.report, method, style),
             Chart::Comparison => {
@@ -557,6 +577,11 @@ impl Workspace {
             result.push(tables::score_table(&name, scores));
         }
         result.push(metrics);
+        if let Some(capture) = self.rest_capture() {
+            if let Ok(points) = crate::allan::allan_deviation(capture, &model) {
+                result.extend(tables::allan_tables(&capture.name, &points));
+            }
+        }
         result.extend(interference);
         Ok(result)
     }

@@ -109,9 +109,9 @@ fn a_setting_change_reruns_the_analysis() {
 #[test]
 fn every_chart_of_both_presets_draws() {
     let mut workspace = sample();
-    // Sensors, each method (no strapdown in the report), comparison, interference.
+    // Sensors, each method (the report has three), comparison, interference, Allan.
     let methods = attitude_lab::estimators::Method::all().len();
-    for (preset, count) in [("corrected", 3 + methods), ("report", 6)] {
+    for (preset, count) in [("corrected", 4 + methods), ("report", 7)] {
         workspace.set_setting("preset", preset).unwrap();
         let charts = workspace.charts();
         assert_eq!(charts.len(), count, "{preset}: {charts:?}");
@@ -142,6 +142,8 @@ fn tables_cover_timing_report_metrics_alignment_and_interference() {
             "calibration",
             "alignment",
             "metrics",
+            "allan",
+            "allan-figures",
             "interference-channels",
             "interference-summary"
         ]
@@ -152,10 +154,14 @@ fn tables_cover_timing_report_metrics_alignment_and_interference() {
     let timing = &tables[0];
     assert_eq!(timing.rows.len(), 4);
     assert_eq!(timing.rows[3][0], "sim_motion.csv");
+    let table = |id: &str| tables.iter().find(|t| t.id == id).unwrap();
     // Three captures × nine channels.
-    assert_eq!(tables[7].rows.len(), 27);
+    assert_eq!(table("interference-channels").rows.len(), 27);
+    // The rest capture's 1000 samples: averaging times of 1 to 256 samples.
+    assert_eq!(table("allan").rows.len(), 9);
+    assert!(table("allan").title.contains("sim_rest.csv"));
     // The simulated phone turns TRIAD's heading; at rest only noise moves it.
-    let heading_spread = |row: usize| tables[8].rows[row][6].parse::<f64>().unwrap();
+    let heading_spread = |row: usize| table("interference-summary").rows[row][6].parse::<f64>().unwrap();
     assert!(heading_spread(1) > 2.0 * heading_spread(0), "{} vs {}", heading_spread(1), heading_spread(0));
 }
 

@@ -5,12 +5,14 @@
 //! captures are decimated (each bucket keeps its minimum and maximum, so
 //! spikes survive) before drawing.
 
+mod allan;
 mod comparison;
 mod interference;
 mod live;
 mod methods;
 mod sensors;
 
+pub use allan::draw_allan;
 pub use comparison::{draw_comparison, draw_report_comparison};
 pub use interference::draw_interference;
 pub use live::{draw_live_attitude, draw_live_sensors};

@@ -152,6 +152,11 @@ test('the real captures in both presets match the CLI, export their results, and
   assert.deepEqual(configured, cliRow('configured'));
   const metricsTriad = (await tableRows(page, 'metrics')).find((row) => row[0] === 'TRIAD');
   assert.deepEqual(metricsTriad, cliRow('TRIAD'));
+  // The calibration capture's Allan deviation, as `attitude-lab allan` prints it.
+  const allanText = execFileSync(cli, ['allan', join(realData, 'data_parada.txt')], { encoding: 'utf8' }).split('\n');
+  const allanRows = allanText.slice(2, allanText.findIndex((line) => line.startsWith('Noise figures'))).map((line) => line.trim().split(/\s{2,}/));
+  assert.equal(allanRows.length, 9);
+  assert.deepEqual(await tableRows(page, 'allan'), allanRows);
   await assertEveryCanvasDrawn(page, 'real, corrected');
 
   // The corrected results CSV.
@@ -174,7 +179,7 @@ test('the real captures in both presets match the CLI, export their results, and
   await page.selectOption('select[name="preset"]', 'report');
   await waitForRefresh(page, previous);
   const keys = await page.$$eval('canvas[data-chart]', (canvases) => canvases.map((c) => c.dataset.chart));
-  assert.deepEqual(keys, ['sensors', 'report-triad', 'report-trapz', 'report-quat', 'comparison', 'interference']);
+  assert.deepEqual(keys, ['sensors', 'report-triad', 'report-trapz', 'report-quat', 'comparison', 'interference', 'allan']);
   await assertEveryCanvasDrawn(page, 'real, report');
   download = page.waitForEvent('download');
   await page.click('#export-results');
