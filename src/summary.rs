@@ -26,7 +26,7 @@ pub fn corrected_summary(analysis: &CorrectedAnalysis) -> String {
     let mut text = String::from("Corrected preset\n");
     text.push_str(&tables::calibration_table(analysis).to_text(2));
     if let Some(check) = &analysis.alignment {
-        text.push_str(&tables::alignment_table(check).to_text(2));
+        text.push_str(&tables::alignment_table(check, analysis).to_text(2));
     }
     text.push_str(&tables::metrics_table(analysis).to_text(2));
     text

@@ -285,7 +285,7 @@ pub fn metrics_table(analysis: &CorrectedAnalysis) -> Table {
 }
 
 /// The alignment check: configured maps and the best found, with the verdict as note.
-pub fn alignment_table(check: &AlignmentCheck) -> Table {
+pub fn alignment_table(check: &AlignmentCheck, analysis: &CorrectedAnalysis) -> Table {
     let mut table = Table::new(
         "alignment",
         "Alignment check: TRIAD against the integrated gyroscope",
@@ -306,7 +306,13 @@ pub fn alignment_table(check: &AlignmentCheck) -> Table {
             table.rows.push(row(&format!("best #{}", i + 1), score));
         }
     }
-    table.note = Some(check.verdict());
+    let mut verdict = check.verdict();
+    // Where TRIAD could not separate the two directions, the check could not either.
+    for note in analysis.notes.iter().filter(|n| n.contains("TRIAD cannot separate")) {
+        verdict.push(' ');
+        verdict.push_str(note);
+    }
+    table.note = Some(verdict);
     table
 }
 

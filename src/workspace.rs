@@ -569,7 +569,7 @@ impl Workspace {
         result.push(tables::report_offsets_table(&analysis.report));
         result.push(tables::calibration_table(&analysis.corrected));
         if let Some(check) = &analysis.corrected.alignment {
-            result.push(tables::alignment_table(check));
+            result.push(tables::alignment_table(check, &analysis.corrected));
         }
         let metrics = tables::metrics_table(&analysis.corrected);
         let name = self.selected_truth().map(|t| t.name.clone()).unwrap_or_default();

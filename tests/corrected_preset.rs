@@ -232,6 +232,8 @@ fn samples_with_the_two_vectors_nearly_parallel_are_flagged_not_fatal() {
     let analysis = analyze(&capture, Some(&lab[0].capture), &CorrectedSettings::default()).unwrap();
     let note = analysis.notes.iter().find(|n| n.contains("TRIAD cannot separate")).expect("a note on the parallel vectors");
     assert!(note.starts_with("100 samples") && note.contains(&format!("line {}", capture.lines[400])), "{note}");
+    let verdict = attitude_lab::tables::alignment_table(analysis.alignment.as_ref().unwrap(), &analysis).note.unwrap();
+    assert!(verdict.contains("TRIAD cannot separate"), "{verdict}");
     // TRIAD holds across them.
     let triad = &analysis.method(method("triad")).attitudes;
     assert!(triad[400..500].iter().all(|q| q.angle_to(&triad[399]) < 1e-12));
