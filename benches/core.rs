@@ -4,13 +4,17 @@
 
 use std::time::Instant;
 
+use attitude_lab::allan::allan_deviation;
 use attitude_lab::analysis::{analyze, Settings};
+use attitude_lab::calibration::{rest_windows, MagnetometerCalibration, RestDetection};
 use attitude_lab::capture::{parse, ParseOptions};
+use attitude_lab::estimators::Method;
 use attitude_lab::live::{LiveSettings, LiveStream};
 use attitude_lab::plot::{draw_sensors, ChartStyle};
 use attitude_lab::sensor::SensorModel;
 use attitude_lab::serial::{FramerSettings, LineFramer};
 use attitude_lab::simulate::{simulate, Scenario, SimulatorSettings};
+use attitude_lab::truth::{score_methods, Truth};
 use plotters::prelude::*;
 
 fn median_ms(runs: usize, mut work: impl FnMut()) -> f64 {
@@ -42,6 +46,31 @@ fn main() {
     });
     println!("both presets + alignment check {analysis_ms:8.1} ms");
 
+    // Each method on its own, over the calibrated body series.
+    let analysis = analyze(&motion.capture, Some(&rest.capture), &Settings::default()).unwrap();
+    let corrected = &analysis.corrected;
+    for &method in Method::all() {
+        let ms = median_ms(3, || {
+            method.run(&corrected.body, corrected.references(), &Default::default());
+        });
+        println!("method {:<23} {ms:8.1} ms  ({:.0} ns/sample)", method.key(), ms * 1e6 / rows as f64);
+    }
+    let calibration_ms = median_ms(5, || {
+        MagnetometerCalibration::default().fit(&corrected.body.magnetometer).ok();
+        rest_windows(&corrected.body, &RestDetection::default());
+    });
+    println!("calibration (fit, rest windows) {calibration_ms:7.1} ms");
+    let truth =
+        Truth { name: "truth".into(), attitudes: motion.truth_from_start().into_iter().map(Some).collect(), movement: vec![true; rows] };
+    let score_ms = median_ms(5, || {
+        score_methods(corrected, &truth).unwrap();
+    });
+    println!("score every method vs truth    {score_ms:8.1} ms");
+    let allan_ms = median_ms(3, || {
+        allan_deviation(&motion.capture, &SensorModel::default()).unwrap();
+    });
+    println!("Allan deviation, six axes      {allan_ms:8.1} ms");
+
     let chart_ms = median_ms(5, || {
         let mut svg = String::new();
         let area = SVGBackend::with_string(&mut svg, (1200, 700)).into_drawing_area();
@@ -65,5 +94,5 @@ fn main() {
             live.feed(chunk, i as f64);
         }
     });
-    println!("live feed (TRIAD + strapdown)  {live_ms:8.1} ms  ({:.0} lines/s)", rows as f64 / live_ms * 1000.0);
+    println!("live feed (TRIAD + VQF)        {live_ms:8.1} ms  ({:.0} lines/s)", rows as f64 / live_ms * 1000.0);
 }
