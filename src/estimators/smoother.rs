@@ -274,8 +274,13 @@ impl Smoother {
                 attitude.renormalize();
             }
             if k > 0 {
-                let smoother_gain = (covariance * transition.transpose())
-                    * predicted_covariance.try_inverse().unwrap_or_else(|| predicted_covariance.pseudo_inverse(1e-30).unwrap_or_default());
+                // C = P Fᵀ P_pred⁻¹, as Cᵀ = P_pred⁻¹ (F P): both symmetric,
+                // so a Cholesky solve instead of an inverse.
+                let forward = transition * covariance;
+                let smoother_gain = match predicted_covariance.cholesky() {
+                    Some(cholesky) => cholesky.solve(&forward).transpose(),
+                    None => (covariance * transition.transpose()) * predicted_covariance.pseudo_inverse(1e-30).unwrap_or_default(),
+                };
                 steps.push(Step { gain: smoother_gain, correction: state });
             }
             covariance = updated;
