@@ -199,7 +199,10 @@ impl LiveStream {
 
     fn accept(&mut self, raw: RawSample, text: String) -> Option<Vec<String>> {
         let (accelerometer, magnetometer, rate) = body_sample(&raw, &self.settings.sensor, &self.settings.maps);
+        // An interval over an hour is a break in the stream, not time the
+        // estimators should integrate over.
         let interval_s = raw.time_value / 1000.0;
+        let interval_s = if interval_s > crate::capture::MAX_INTERVAL_S { 0.0 } else { interval_s };
         self.time_s += interval_s;
 
         let (mut triad_attitude, mut estimate) = (None, None);

@@ -344,3 +344,11 @@ fn an_absurd_interval_in_a_tiny_capture_is_a_break_too() {
     assert_eq!(capture.warnings[0].line, 3);
     assert!(capture.duration_s() < 1.1, "{}", capture.duration_s());
 }
+
+#[test]
+fn a_capture_whose_only_interval_is_absurd_has_no_usable_time() {
+    // Found by fuzzing: two rows, the second 10^90 ms after the first.
+    let text = format!("-26,-72,278,308,-8,-139,-42,39,6,5\n-25,18,556,307,-8,-139,-44,39,7,5{}\n", "5".repeat(90));
+    let message = detect(text.as_bytes()).unwrap_err().to_string();
+    assert!(message.contains("no usable time"), "{message}");
+}

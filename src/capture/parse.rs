@@ -220,6 +220,15 @@ fn sample_times(name: &str, values: &[f64], lines: &[u64], kind: TimeColumn, war
     let sorted = crate::stats::sorted(&steps);
     let median = sorted.get(sorted.len().saturating_sub(1) / 2).copied().unwrap_or(0.0);
     let limit_ms = (MAX_GAP_FACTOR * median).clamp(MIN_GAP_S * 1000.0, MAX_INTERVAL_S * 1000.0);
+    if median > limit_ms {
+        return Err(Error::Capture {
+            file: name.to_string(),
+            message: format!(
+                "no usable time: the median interval is {} ms, more than an hour between samples",
+                quote(&short_number(median))
+            ),
+        });
+    }
     let mut times = Vec::with_capacity(values.len());
     let mut elapsed_ms = if kind == TimeColumn::Timestamp { values[0] } else { 0.0 };
     for (i, &interval) in intervals.iter().enumerate() {
