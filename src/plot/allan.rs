@@ -3,7 +3,7 @@
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::{chart_error, ChartStyle, AXIS_COLORS};
+use super::{chart_error, draw_legend, ChartStyle, AXIS_COLORS};
 use crate::allan::AllanPoint;
 use crate::error::Result;
 
@@ -60,14 +60,7 @@ pub fn draw_allan<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, name: &str,
                 chart.draw_series(LineSeries::new(flat, color.mix(0.6).stroke_width(style.px(3.0)))).map_err(chart_error)?;
             }
         }
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperRight)
-            .background_style(WHITE.mix(0.85))
-            .border_style(RGBColor(180, 180, 180))
-            .label_font(style.font(11.0))
-            .draw()
-            .map_err(chart_error)?;
+        draw_legend(&mut chart, style)?;
     }
     Ok(())
 }

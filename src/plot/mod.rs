@@ -254,6 +254,14 @@ pub fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panel: &Pan
             .label(line.label.as_str())
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + legend_length, y)], color.stroke_width(width)));
     }
+    draw_legend(&mut chart, style)
+}
+
+/// The legend of every labelled series, top right, on a light box.
+pub(crate) fn draw_legend<'a, DB: DrawingBackend + 'a, CT: plotters::coord::CoordTranslate>(
+    chart: &mut ChartContext<'a, DB, CT>,
+    style: &ChartStyle,
+) -> Result<()> {
     chart
         .configure_series_labels()
         .position(SeriesLabelPosition::UpperRight)
@@ -261,8 +269,7 @@ pub fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panel: &Pan
         .border_style(RGBColor(180, 180, 180))
         .label_font(style.font(11.0))
         .draw()
-        .map_err(chart_error)?;
-    Ok(())
+        .map_err(chart_error)
 }
 
 /// Draws panels stacked top to bottom, after clearing the area to white.
