@@ -34,12 +34,14 @@ function renderMethods(form, methods, shown) {
       group.append(summary);
       for (const setting of method.settings) {
         const label = document.createElement('label');
-        label.title = `${setting.doc} (default ${setting.default}, from ${setting.min} to ${setting.max})`;
+        label.title = `${method.key}.${setting.name}: default ${setting.default}, from ${setting.min} to ${setting.max}`;
         const input = document.createElement('input');
         input.name = `${method.key}.${setting.name}`;
         input.inputMode = 'decimal';
         input.size = 8;
-        label.append(setting.name.replaceAll('_', ' '), input);
+        const text = document.createElement('span');
+        text.textContent = setting.doc;
+        label.append(text, input);
         group.append(label);
       }
       settings.append(group);
