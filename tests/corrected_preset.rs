@@ -238,3 +238,14 @@ fn samples_with_the_two_vectors_nearly_parallel_are_flagged_not_fatal() {
     let triad = &analysis.method(method("triad")).attitudes;
     assert!(triad[400..500].iter().all(|q| q.angle_to(&triad[399]) < 1e-12));
 }
+
+#[test]
+fn a_calibration_capture_sampled_differently_is_questioned_in_the_notes() {
+    let lab = simulate_lab(3, &SimulatorSettings::default());
+    let same = analyze(&lab[3].capture, Some(&lab[0].capture), &CorrectedSettings::default()).unwrap();
+    assert!(!same.notes.iter().any(|n| n.contains("different boards")), "{:?}", same.notes);
+    let mut other = lab[0].capture.clone();
+    other.time_s.iter_mut().for_each(|t| *t *= 0.6);
+    let questioned = analyze(&lab[3].capture, Some(&other), &CorrectedSettings::default()).unwrap();
+    assert!(questioned.notes.iter().any(|n| n.contains("different boards")), "{:?}", questioned.notes);
+}

@@ -284,6 +284,16 @@ fn gyroscope_bias(
 ) -> Result<(Vector3<f64>, BiasSource)> {
     if let Some(calibration) = calibration {
         let rest = BodySeries::from_capture(calibration, &settings.sensor, &settings.maps)?;
+        // Another board's rest capture would bring another board's bias.
+        let (ours, theirs) = (crate::estimators::median_interval_s(body), crate::estimators::median_interval_s(&rest));
+        if (ours / theirs - 1.0).abs() > 0.1 {
+            notes.push(format!(
+                "The calibration capture {} samples every {:.1} ms and this one every {:.1} ms: if they come from different boards or sketches, its gyroscope bias does not apply here; choose a rest capture of this board, or none.",
+                calibration.name,
+                theirs * 1000.0,
+                ours * 1000.0
+            ));
+        }
         let found = longest(&rest_windows(&rest, &settings.rest));
         if found.is_none() {
             notes.push(format!(
