@@ -8,7 +8,7 @@ use attitude_lab::allan::allan_deviation;
 use attitude_lab::analysis::{analyze, Settings};
 use attitude_lab::calibration::{rest_windows, MagnetometerCalibration, RestDetection};
 use attitude_lab::capture::{parse, ParseOptions};
-use attitude_lab::estimators::Method;
+use attitude_lab::estimators::{median_interval_s, Inputs, Method};
 use attitude_lab::live::{LiveSettings, LiveStream};
 use attitude_lab::plot::{draw_sensors, ChartStyle};
 use attitude_lab::sensor::SensorModel;
@@ -49,9 +49,16 @@ fn main() {
     // Each method on its own, over the calibrated body series.
     let analysis = analyze(&motion.capture, Some(&rest.capture), &Settings::default()).unwrap();
     let corrected = &analysis.corrected;
+    let windows = rest_windows(&corrected.body, &RestDetection::default());
+    let inputs = Inputs {
+        body: &corrected.body,
+        references: corrected.references(),
+        nominal_interval_s: median_interval_s(&corrected.body),
+        rest_windows: &windows,
+    };
     for &method in Method::all() {
         let ms = median_ms(3, || {
-            method.run(&corrected.body, corrected.references(), &Default::default());
+            method.run(&inputs, &Default::default());
         });
         println!("method {:<23} {ms:8.1} ms  ({:.0} ns/sample)", method.key(), ms * 1e6 / rows as f64);
     }

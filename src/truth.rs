@@ -18,6 +18,7 @@
 
 use nalgebra::{Quaternion, Unit, UnitQuaternion, Vector3};
 
+use crate::capture::parse::quote;
 use crate::compare::heading_inclination;
 use crate::error::{Error, Location, Result};
 use crate::estimators::Method;
@@ -86,7 +87,7 @@ pub fn parse_truth(name: &str, bytes: &[u8]) -> Result<Truth> {
     let mut quaternion = [0usize; 4];
     for (slot, wanted) in quaternion.iter_mut().zip(["qw", "qx", "qy", "qz"]) {
         *slot = find(wanted).ok_or_else(|| {
-            at(header_line, None, format!("the header needs columns qw,qx,qy,qz (and optionally movement); found `{}`", clip(header)))
+            at(header_line, None, format!("the header needs columns qw,qx,qy,qz (and optionally movement); found {}", quote(header)))
         })?;
     }
     let movement_column = find("movement");
@@ -96,7 +97,7 @@ pub fn parse_truth(name: &str, bytes: &[u8]) -> Result<Truth> {
         let number = |column: usize| -> Result<f64> {
             let cell = cells.get(column).ok_or_else(|| at(index, Some(column + 1), format!("expected {} columns", columns.len())))?;
             cell.parse::<f64>()
-                .map_err(|_| at(index, Some(column + 1), format!("`{}` in column {} is not a number", clip(cell), columns[column])))
+                .map_err(|_| at(index, Some(column + 1), format!("{} in column {} is not a number", quote(cell), columns[column])))
         };
         let q = quaternion.map(&number);
         let mut values = [0.0; 4];
@@ -123,15 +124,6 @@ pub fn parse_truth(name: &str, bytes: &[u8]) -> Result<Truth> {
         truth.movement.push(moving);
     }
     Ok(truth)
-}
-
-/// At most 40 characters of a cell or line, for messages.
-fn clip(text: &str) -> String {
-    let mut clipped: String = text.chars().take(40).collect();
-    if text.chars().count() > 40 {
-        clipped.push('…');
-    }
-    clipped
 }
 
 /// Scores `estimate` (body → its reference frame, one per row) against

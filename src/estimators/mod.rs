@@ -29,9 +29,9 @@ pub use madgwick::{Madgwick, MadgwickSettings};
 pub use settings::{MethodSettings, Setting, SettingInfo, Tunable};
 pub use smoother::{Smoother, SmootherSettings};
 pub use strapdown::{strapdown_step, Strapdown};
-pub use table::{Context, Method, MethodInfo, Run, EULER};
+pub use table::{Context, Inputs, Method, MethodInfo, Run, EULER};
 pub use trapezoid::Trapezoid;
-pub use triad::{Triad, MIN_ANGLE_DEG as TRIAD_MIN_ANGLE_DEG};
+pub use triad::{far_enough_apart, Triad, MIN_ANGLE_DEG as TRIAD_MIN_ANGLE_DEG};
 pub use vqf::{Vqf, VqfSettings};
 
 use nalgebra::{Unit, UnitQuaternion, Vector3};

@@ -26,7 +26,7 @@
 //!   vertical, not the accelerating accelerometer's) departs from the
 //!   capture's median is a disturbance and is not used, so a magnet can turn
 //!   neither tilt nor heading.
-//! - At rest (the rest windows the preset finds, looking both ways in time)
+//! - At rest (the rest windows the preset found, looking both ways in time)
 //!   the rate is zero: residual `ω − b`, `H = [0, I]`, which learns the bias.
 //!
 //! **Smoothing.** From the last sample back, the correction of sample k is
@@ -41,7 +41,6 @@ use std::ops::Range;
 use nalgebra::{Matrix3, Rotation3, SMatrix, SVector, UnitQuaternion, Vector3};
 
 use super::{strapdown_step, Estimate, Flags, References, Setting, Tunable};
-use crate::calibration::{rest_windows, RestDetection};
 use crate::sensor::BodySeries;
 
 type Matrix6 = SMatrix<f64, 6, 6>;
@@ -158,14 +157,15 @@ impl Smoother {
     }
 
     /// Runs it over the whole series: forward filter, backward smoother.
-    pub fn run(&self, body: &BodySeries) -> Estimate {
+    /// `rest_windows` are the series' rest windows, where the rate is zero.
+    pub fn run(&self, body: &BodySeries, rest_windows: &[Range<usize>]) -> Estimate {
         let n = body.len();
         if n == 0 {
             return Estimate::default();
         }
         let s = &self.settings;
         let up = self.references.up.into_inner();
-        let rest = rest_flags(body);
+        let rest = rest_flags(body.len(), rest_windows);
         let field = self.field_reference(body);
 
         let mut attitude = UnitQuaternion::identity();
@@ -343,11 +343,10 @@ fn joseph<const M: usize>(covariance: &Matrix6, gain: &SMatrix<f64, 6, M>, h: &S
 }
 
 /// Whether each sample lies in a rest window.
-fn rest_flags(body: &BodySeries) -> Vec<bool> {
-    let mut flags = vec![false; body.len()];
-    let windows: Vec<Range<usize>> = rest_windows(body, &RestDetection::default());
+fn rest_flags(n: usize, windows: &[Range<usize>]) -> Vec<bool> {
+    let mut flags = vec![false; n];
     for window in windows {
-        flags[window].iter_mut().for_each(|f| *f = true);
+        flags[window.start.min(n)..window.end.min(n)].iter_mut().for_each(|f| *f = true);
     }
     flags
 }

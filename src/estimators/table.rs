@@ -3,6 +3,7 @@
 //! a method is its own file and one row here.
 
 use std::fmt;
+use std::ops::Range;
 
 use nalgebra::UnitQuaternion;
 
@@ -13,6 +14,20 @@ use super::{
 use crate::keyed::Keyed;
 use crate::sensor::BodySeries;
 
+/// What every method runs over: the calibrated series and what the preset
+/// has already measured of it, computed once for all the methods.
+#[derive(Debug, Clone, Copy)]
+pub struct Inputs<'a> {
+    /// The calibrated body-frame series.
+    pub body: &'a BodySeries,
+    /// The reference frame measured at the start.
+    pub references: References,
+    /// The series' median sample interval, in s ([`super::median_interval_s`]).
+    pub nominal_interval_s: f64,
+    /// The series' rest windows ([`crate::calibration::rest_windows`]).
+    pub rest_windows: &'a [Range<usize>],
+}
+
 /// What a method needs to start.
 #[derive(Debug, Clone, Copy)]
 pub struct Context<'a> {
@@ -20,6 +35,8 @@ pub struct Context<'a> {
     pub references: References,
     /// The capture's median sample interval, in s.
     pub nominal_interval_s: f64,
+    /// The rest windows of the whole capture (empty when running live).
+    pub rest_windows: &'a [Range<usize>],
     /// The user's setting changes.
     pub settings: &'a MethodSettings,
     /// The method's key, to look its settings up.
@@ -81,7 +98,7 @@ static TABLE: [MethodInfo; 8] = [
         dashed: false,
         angle_names: EULER,
         settings: SmootherSettings::describe,
-        run: Run::Offline(|context, body| Smoother::new(context.settings(), context.references).run(body)),
+        run: Run::Offline(|context, body| Smoother::new(context.settings(), context.references).run(body, context.rest_windows)),
     },
     MethodInfo {
         key: "vqf",
@@ -230,7 +247,7 @@ impl Method {
 
     /// A per-sample estimator, for online methods.
     pub fn start(self, references: References, nominal_interval_s: f64, settings: &MethodSettings) -> Option<Box<dyn Estimator>> {
-        let context = Context { references, nominal_interval_s, settings, key: self.key() };
+        let context = Context { references, nominal_interval_s, rest_windows: &[], settings, key: self.key() };
         match self.0.run {
             Run::Online(start) => Some(start(&context)),
             Run::Offline(_) => None,
@@ -238,11 +255,17 @@ impl Method {
     }
 
     /// Runs it over a whole series.
-    pub fn run(self, body: &BodySeries, references: References, settings: &MethodSettings) -> Estimate {
-        let context = Context { references, nominal_interval_s: super::median_interval_s(body), settings, key: self.key() };
+    pub fn run(self, inputs: &Inputs, settings: &MethodSettings) -> Estimate {
+        let context = Context {
+            references: inputs.references,
+            nominal_interval_s: inputs.nominal_interval_s,
+            rest_windows: inputs.rest_windows,
+            settings,
+            key: self.key(),
+        };
         match self.0.run {
-            Run::Online(start) => run_online(start(&context).as_mut(), body),
-            Run::Offline(run) => run(&context, body),
+            Run::Online(start) => run_online(start(&context).as_mut(), inputs.body),
+            Run::Offline(run) => run(&context, inputs.body),
         }
     }
 }

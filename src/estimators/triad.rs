@@ -1,12 +1,18 @@
 //! TRIAD as an estimator: each sample on its own, no memory.
 
-use nalgebra::UnitQuaternion;
+use nalgebra::{UnitQuaternion, Vector3};
 
 use super::{Estimator, References, Sample};
 
 /// Below this angle between the two measured directions, in °, the second
 /// one is mostly noise: TRIAD keeps its previous attitude.
 pub const MIN_ANGLE_DEG: f64 = 10.0;
+
+/// Whether two measured directions are at least [`MIN_ANGLE_DEG`] from
+/// parallel (either way round), and neither is zero: what TRIAD needs.
+pub fn far_enough_apart(a: &Vector3<f64>, m: &Vector3<f64>) -> bool {
+    a.norm() > 0.0 && m.norm() > 0.0 && a.angle(m).sin() >= MIN_ANGLE_DEG.to_radians().sin()
+}
 
 /// TRIAD from the accelerometer (primary) and the magnetometer, as a unit
 /// quaternion (Shepperd's method, by nalgebra). Where the two vectors are
@@ -29,8 +35,7 @@ impl Estimator for Triad {
     fn update(&mut self, sample: &Sample) {
         let r = &self.references;
         let (a, m) = (&sample.accelerometer, &sample.magnetometer);
-        let apart = a.norm() > 0.0 && m.norm() > 0.0 && a.angle(m).sin() >= MIN_ANGLE_DEG.to_radians().sin();
-        if let Some(rotation) = crate::attitude::triad(a, m, &r.up, &r.field).filter(|_| apart) {
+        if let Some(rotation) = crate::attitude::triad(a, m, &r.up, &r.field).filter(|_| far_enough_apart(a, m)) {
             self.attitude = UnitQuaternion::from_rotation_matrix(&rotation);
         }
     }

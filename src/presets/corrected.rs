@@ -13,7 +13,7 @@ use crate::calibration::{mean_over, rest_windows, MagnetometerCalibration, Magne
 use crate::capture::Capture;
 use crate::compare::{compare_attitudes, AttitudeComparison};
 use crate::error::{Error, Result};
-use crate::estimators::{Flags, MethodSettings, References, TRIAD_MIN_ANGLE_DEG};
+use crate::estimators::{far_enough_apart, median_interval_s, Flags, Inputs, MethodSettings, References, TRIAD_MIN_ANGLE_DEG};
 use crate::sensor::{AxisMaps, BodySeries, SensorModel};
 
 /// Settings of the corrected preset.
@@ -192,13 +192,7 @@ pub fn analyze(capture: &Capture, calibration: Option<&Capture>, settings: &Corr
 
     // TRIAD needs two directions well apart: flag the samples where they
     // are not, and say where (TRIAD holds its last good attitude there).
-    let min_angle = TRIAD_MIN_ANGLE_DEG.to_radians();
-    let degenerate: Vec<usize> = (0..body.len())
-        .filter(|&i| {
-            let (a, m) = (&body.accelerometer[i], &body.magnetometer[i]);
-            a.norm() == 0.0 || m.norm() == 0.0 || a.angle(m).min(std::f64::consts::PI - a.angle(m)) < min_angle
-        })
-        .collect();
+    let degenerate: Vec<usize> = (0..body.len()).filter(|&i| !far_enough_apart(&body.accelerometer[i], &body.magnetometer[i])).collect();
     if let Some(&first) = degenerate.first() {
         notes.push(format!(
             "{} samples, the first on line {}, have the accelerometer within {}° of the magnetometer (or one of them zero): TRIAD cannot separate the two directions there and holds its last good attitude.",
@@ -211,11 +205,12 @@ pub fn analyze(capture: &Capture, calibration: Option<&Capture>, settings: &Corr
         References { up: reference.accelerometer, field: reference.magnetometer, up_magnitude_g: reference.accelerometer_magnitude };
 
     let margin = settings.gimbal_lock_margin_deg.to_radians();
+    let inputs = Inputs { body: &body, references, nominal_interval_s: median_interval_s(&body), rest_windows: &windows };
     let methods: Vec<MethodResult> = Method::all()
         .iter()
         .filter(|m| settings.only.is_empty() || settings.only.contains(m))
         .map(|&method| {
-            let estimate = method.run(&body, references, &settings.methods);
+            let estimate = method.run(&inputs, &settings.methods);
             let in_sequence: Vec<EulerAngles> =
                 estimate.attitudes.iter().map(|q| EulerAngles::from_quaternion(q, settings.euler_sequence)).collect();
             let gimbal_lock = in_sequence.iter().map(|e| e.near_gimbal_lock(margin)).collect();
@@ -238,10 +233,14 @@ pub fn analyze(capture: &Capture, calibration: Option<&Capture>, settings: &Corr
         })
         .collect();
     // The alignment check compares TRIAD with strapdown, run for it if not chosen.
-    let strapdown_attitudes = match methods.iter().find(|m| m.method == Method::strapdown()) {
-        Some(result) => result.attitudes.clone(),
-        None if settings.check_alignment => Method::strapdown().run(&body, references, &settings.methods).attitudes,
-        None => Vec::new(),
+    let run_for_the_check;
+    let strapdown_attitudes: &[UnitQuaternion<f64>] = match methods.iter().find(|m| m.method == Method::strapdown()) {
+        Some(result) => &result.attitudes,
+        None if settings.check_alignment => {
+            run_for_the_check = Method::strapdown().run(&inputs, &settings.methods).attitudes;
+            &run_for_the_check
+        }
+        None => &[],
     };
 
     let alignment = settings.check_alignment.then(|| {
@@ -250,7 +249,7 @@ pub fn analyze(capture: &Capture, calibration: Option<&Capture>, settings: &Corr
             &settings.sensor,
             &settings.maps,
             magnetometer.as_ref().ok().map(|fit| fit.hard_iron),
-            &strapdown_attitudes,
+            strapdown_attitudes,
             &body.gyroscope,
             reference.window.clone(),
         )
