@@ -144,7 +144,7 @@ fn the_methods_score_as_measured_on_the_fourteen_trials() {
     // Means measured on 2026-12-14 (README), with a margin of 5 % so that a
     // regression fails while rounding across platforms does not.
     for (key, measured) in
-        [("smoother", 2.155), ("vqf", 3.311), ("madgwick", 5.27), ("complementary", 10.08), ("strapdown", 9.77), ("triad", 48.9)]
+        [("smoother", 2.155), ("vqf", 3.311), ("madgwick", 5.27), ("complementary", 10.08), ("strapdown", 9.77), ("triad", 48.4)]
     {
         let mean = mean_of(&results, key);
         assert!(mean <= measured * 1.05, "{key}: mean {mean:.3}° against {measured}° measured");
