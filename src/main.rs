@@ -260,9 +260,15 @@ fn run(arguments: &[String]) -> std::result::Result<(), Failure> {
     }
 }
 
-fn read_capture(path: &str, options: ParseOptions) -> Result<Capture> {
+/// A file's bytes and the name it is known by (its file name).
+fn read_named(path: &str) -> Result<(String, Vec<u8>)> {
     let bytes = std::fs::read(path).map_err(|error| Error::Io { path: path.to_string(), message: error.to_string() })?;
     let name = Path::new(path).file_name().map_or(path.to_string(), |n| n.to_string_lossy().into_owned());
+    Ok((name, bytes))
+}
+
+fn read_capture(path: &str, options: ParseOptions) -> Result<Capture> {
+    let (name, bytes) = read_named(path)?;
     let capture = parse(&name, &bytes, options)?;
     for line in capture.warning_lines(20) {
         eprintln!("attitude-lab: warning: {line}");
@@ -401,8 +407,7 @@ fn run_evaluate(arguments: &[String]) -> std::result::Result<(), Failure> {
 }
 
 fn read_truth(path: &str) -> Result<attitude_lab::truth::Truth> {
-    let bytes = std::fs::read(path).map_err(|error| Error::Io { path: path.to_string(), message: error.to_string() })?;
-    let name = Path::new(path).file_name().map_or(path.to_string(), |n| n.to_string_lossy().into_owned());
+    let (name, bytes) = read_named(path)?;
     parse_truth(&name, &bytes)
 }
 

@@ -210,6 +210,7 @@ pub struct Workspace {
     live_method: Option<Method>,
     cached: Option<Analysis>,
     cached_scores: Option<Vec<(Method, Score)>>,
+    cached_allan: Option<Vec<crate::allan::AllanPoint>>,
     live: Option<LiveStream>,
     live_role: Option<Role>,
     recordings: usize,
@@ -441,6 +442,7 @@ impl Workspace {
     fn invalidate(&mut self) {
         self.cached = None;
         self.cached_scores = None;
+        self.cached_allan = None;
     }
 
     fn selected_truth(&self) -> Option<&Truth> {
@@ -478,6 +480,17 @@ impl Workspace {
             self.cached = Some(analysis::analyze(capture, calibration, &self.settings)?);
         }
         self.cached.as_ref().ok_or_else(|| Error::Analysis("the analysis is unavailable".to_string()))
+    }
+
+    /// The Allan deviation of the rest capture in effect, computed once per
+    /// change for its chart and its tables.
+    fn allan(&mut self) -> Result<()> {
+        if self.cached_allan.is_none() {
+            if let Some(capture) = self.rest_capture() {
+                self.cached_allan = Some(crate::allan::allan_deviation(capture, &self.settings.corrected.sensor)?);
+            }
+        }
+        Ok(())
     }
 
     /// The rest capture in effect: the calibration capture, else the latest
@@ -527,9 +540,11 @@ impl Workspace {
             Chart::Sensors => plot::draw_sensors(area, self.selected_capture()?, &model, style),
             Chart::Interference => plot::draw_interference(area, &self.interference_captures(), &model, style),
             Chart::Allan => {
-                let capture =
-                    self.rest_capture().ok_or_else(|| Error::Analysis("no rest capture: mark one capture's role as rest".to_string()))?;
-                plot::draw_allan(area, &capture.name, &crate::allan::allan_deviation(capture, &model)?, style)
+                self.allan()?;
+                let (Some(capture), Some(points)) = (self.rest_capture(), self.cached_allan.as_deref()) else {
+                    return Err(Error::Analysis("no rest capture: mark one capture's role as rest".to_string()));
+                };
+                plot::draw_allan(area, &capture.name, points, style)
             }
             Chart::Method(method) => plot::draw_method(area, &self.analysis()?.corrected, method, style),
             Chart::ReportMethod(method) => plot::draw_report_method(area, &self.analysis()?.report, method, style),
@@ -577,9 +592,9 @@ impl Workspace {
             result.push(tables::score_table(&name, scores));
         }
         result.push(metrics);
-        if let Some(capture) = self.rest_capture() {
-            if let Ok(points) = crate::allan::allan_deviation(capture, &model) {
-                result.extend(tables::allan_tables(&capture.name, &points));
+        if self.allan().is_ok() {
+            if let (Some(capture), Some(points)) = (self.rest_capture(), self.cached_allan.as_deref()) {
+                result.extend(tables::allan_tables(&capture.name, points));
             }
         }
         result.extend(interference);
