@@ -10,7 +10,7 @@ use std::ops::Range;
 
 use nalgebra::{UnitQuaternion, Vector3};
 
-use crate::attitude::triad;
+use crate::attitude::{triad_frame, triad_to};
 use crate::calibration::mean_over;
 use crate::capture::Capture;
 use crate::sensor::{AxisMap, AxisMaps, SensorModel};
@@ -32,7 +32,7 @@ pub struct AlignmentScore {
 /// The result of the alignment check.
 #[derive(Debug, Clone, PartialEq)]
 pub struct AlignmentCheck {
-    /// The configured maps' score, over every sample.
+    /// The configured maps' score, over every sample (up to 20 000 evenly spaced ones).
     pub configured: AlignmentScore,
     /// The best-scoring pairs, best first (each map up to flipping all its
     /// signs, which does not change TRIAD with measured references).
@@ -77,11 +77,20 @@ pub const MIN_PEAK_RATE_DEG_S: f64 = 20.0;
 /// At most this many evenly spaced samples are used per candidate in the search.
 const SEARCH_SAMPLES: usize = 1500;
 
+/// At most this many evenly spaced samples score the configured maps and
+/// the winners: a median and a 95th percentile over 20 000 samples are
+/// within a small fraction of a degree of those over all, and the check's
+/// cost stops growing with the capture.
+const SCORE_SAMPLES: usize = 20_000;
+
 /// A capture's accelerometer (g) and magnetometer (gauss, hard iron removed)
-/// in the sensors' own axes, with their means over the reference window.
+/// in the sensors' own axes at the samples used, with their means over the
+/// reference window.
 struct SensorVectors {
     accelerometer: Vec<Vector3<f64>>,
     magnetometer: Vec<Vector3<f64>>,
+    /// The capture's sample index of each entry.
+    indices: Vec<usize>,
     reference_accelerometer: Vector3<f64>,
     reference_magnetometer: Vector3<f64>,
 }
@@ -101,18 +110,20 @@ pub fn check_alignment(
     reference_window: Range<usize>,
 ) -> AlignmentCheck {
     let hard_iron_sensor = hard_iron_body.map(|c| maps.magnetometer.inverse().apply(&c)).unwrap_or_else(Vector3::zeros);
-    let accelerometer: Vec<Vector3<f64>> = capture.samples.iter().map(|s| s.accelerometer / sensor.accelerometer_lsb_per_g).collect();
-    let magnetometer: Vec<Vector3<f64>> =
-        capture.samples.iter().map(|s| s.magnetometer / sensor.magnetometer_lsb_per_gauss - hard_iron_sensor).collect();
+    let accelerometer_at = |i: usize| capture.samples[i].accelerometer / sensor.accelerometer_lsb_per_g;
+    let magnetometer_at = |i: usize| capture.samples[i].magnetometer / sensor.magnetometer_lsb_per_gauss - hard_iron_sensor;
+    let window = reference_window.start.min(capture.len())..reference_window.end.min(capture.len());
+    let indices: Vec<usize> = (0..capture.len()).step_by(capture.len().div_ceil(SCORE_SAMPLES).max(1)).collect();
     let vectors = SensorVectors {
-        reference_accelerometer: mean_over(&accelerometer, reference_window.clone()),
-        reference_magnetometer: mean_over(&magnetometer, reference_window),
-        accelerometer,
-        magnetometer,
+        reference_accelerometer: mean_over(&window.clone().map(accelerometer_at).collect::<Vec<_>>(), 0..window.len()),
+        reference_magnetometer: mean_over(&window.clone().map(magnetometer_at).collect::<Vec<_>>(), 0..window.len()),
+        accelerometer: indices.iter().map(|&i| accelerometer_at(i)).collect(),
+        magnetometer: indices.iter().map(|&i| magnetometer_at(i)).collect(),
+        indices,
     };
-    let all: Vec<usize> = (0..capture.len()).collect();
-    let step = capture.len().div_ceil(SEARCH_SAMPLES).max(1);
-    let subset: Vec<usize> = (0..capture.len()).step_by(step).collect();
+    // Positions into the scored samples: all of them, and an evenly spaced subset for the search.
+    let all: Vec<usize> = (0..vectors.indices.len()).collect();
+    let subset: Vec<usize> = all.iter().copied().step_by(all.len().div_ceil(SEARCH_SAMPLES).max(1)).collect();
 
     let score = |accelerometer: AxisMap, magnetometer: AxisMap, indices: &[usize]| -> AlignmentScore {
         let (median_deg, p95_deg) = disagreement(&vectors, accelerometer, magnetometer, gyroscope_attitude, indices);
@@ -153,17 +164,21 @@ fn disagreement(
 ) -> (f64, f64) {
     let reference_accelerometer = accelerometer_map.apply(&vectors.reference_accelerometer);
     let reference_magnetometer = magnetometer_map.apply(&vectors.reference_magnetometer);
+    let Some(reference) = triad_frame(&reference_accelerometer, &reference_magnetometer) else {
+        return (180.0, 180.0);
+    };
     let mut angles: Vec<f64> = indices
         .iter()
-        .map(|&i| {
-            let accelerometer = accelerometer_map.apply(&vectors.accelerometer[i]);
-            let magnetometer = magnetometer_map.apply(&vectors.magnetometer[i]);
-            match triad(&accelerometer, &magnetometer, &reference_accelerometer, &reference_magnetometer) {
-                Some(rotation) => UnitQuaternion::from_rotation_matrix(&rotation).angle_to(&gyroscope_attitude[i]).to_degrees(),
+        .map(|&k| {
+            let accelerometer = accelerometer_map.apply(&vectors.accelerometer[k]);
+            let magnetometer = magnetometer_map.apply(&vectors.magnetometer[k]);
+            match triad_to(&reference, &accelerometer, &magnetometer) {
+                Some(rotation) => {
+                    UnitQuaternion::from_rotation_matrix(&rotation).angle_to(&gyroscope_attitude[vectors.indices[k]]).to_degrees()
+                }
                 None => 180.0,
             }
         })
         .collect();
-    angles.sort_by(f64::total_cmp);
-    (stats::median_of_sorted(&angles), stats::percentile_of_sorted(&angles, 95.0))
+    (stats::median_in_place(&mut angles), stats::percentile_in_place(&mut angles, 95.0))
 }

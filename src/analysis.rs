@@ -8,14 +8,24 @@ use crate::presets::Preset;
 use crate::{results, summary};
 
 /// Settings of a whole analysis.
-#[derive(Debug, Clone, PartialEq, Default)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Settings {
     /// Which preset's per-sample results to export. Default corrected.
     pub preset: Preset,
+    /// Whether to run the report preset beside the corrected one. Default
+    /// true; the CLI leaves it out when `--methods` chooses corrected
+    /// methods and the report preset is not the one exported.
+    pub run_report: bool,
     /// The report preset's settings.
     pub report: ReportSettings,
     /// The corrected preset's settings.
     pub corrected: CorrectedSettings,
+}
+
+impl Default for Settings {
+    fn default() -> Self {
+        Settings { preset: Preset::default(), run_report: true, report: ReportSettings::default(), corrected: CorrectedSettings::default() }
+    }
 }
 
 /// Both presets' results for one capture.
@@ -23,20 +33,30 @@ pub struct Settings {
 pub struct Analysis {
     /// The settings used.
     pub settings: Settings,
-    /// The report preset's results.
-    pub report: ReportAnalysis,
+    /// The report preset's results, when it was run.
+    pub report: Option<ReportAnalysis>,
     /// The corrected preset's results.
     pub corrected: CorrectedAnalysis,
 }
 
 /// Analyses `capture` by both presets, with `calibration` as the rest
 /// capture (the report's offsets, the corrected gyroscope bias) when given.
+///
+/// Natively the two presets run at once, on two threads.
 pub fn analyze(capture: &Capture, calibration: Option<&Capture>, settings: &Settings) -> Result<Analysis> {
-    Ok(Analysis {
-        settings: settings.clone(),
-        report: report::analyze(capture, calibration, &settings.report)?,
-        corrected: corrected::analyze(capture, calibration, &settings.corrected)?,
-    })
+    let run_report = settings.run_report || settings.preset == Preset::Report;
+    let report = || run_report.then(|| report::analyze(capture, calibration, &settings.report)).transpose();
+    let corrected = || corrected::analyze(capture, calibration, &settings.corrected);
+    #[cfg(not(target_arch = "wasm32"))]
+    let (report, corrected) = std::thread::scope(|scope| {
+        let report = scope.spawn(report);
+        let corrected = corrected();
+        // A panic in the report preset is a bug; it surfaces as one here.
+        (report.join().unwrap_or_else(|panic| std::panic::resume_unwind(panic)), corrected)
+    });
+    #[cfg(target_arch = "wasm32")]
+    let (report, corrected) = (report(), corrected());
+    Ok(Analysis { settings: settings.clone(), report: report?, corrected: corrected? })
 }
 
 impl Analysis {
@@ -46,7 +66,10 @@ impl Analysis {
         captures.extend(calibration);
         let mut text = summary::capture_summary(&captures);
         text.push('\n');
-        text.push_str(&summary::report_summary(&self.report));
+        match &self.report {
+            Some(report) => text.push_str(&summary::report_summary(report)),
+            None => text.push_str("Report preset: not run (only the chosen methods of the corrected preset were).\n"),
+        }
         text.push('\n');
         text.push_str(&summary::corrected_summary(&self.corrected));
         text
@@ -55,7 +78,8 @@ impl Analysis {
     /// The per-sample results of the settings' preset, as CSV.
     pub fn results_csv(&self) -> String {
         match self.settings.preset {
-            Preset::Report => results::report_csv(&self.report),
+            // The report preset always runs when it is the one exported.
+            Preset::Report => self.report.as_ref().map(results::report_csv).unwrap_or_default(),
             Preset::Corrected => results::corrected_csv(&self.corrected),
         }
     }

@@ -43,17 +43,6 @@ pub struct AxisError {
     pub max_deg: f64,
 }
 
-impl AxisError {
-    fn from_errors(errors_deg: &[f64]) -> AxisError {
-        let n = errors_deg.len().max(1) as f64;
-        AxisError {
-            mean_absolute_deg: errors_deg.iter().map(|e| e.abs()).sum::<f64>() / n,
-            rmse_deg: (errors_deg.iter().map(|e| e * e).sum::<f64>() / n).sqrt(),
-            max_deg: errors_deg.iter().fold(0.0, |max: f64, e| max.max(e.abs())),
-        }
-    }
-}
-
 /// Statistics of a non-negative angle series, in degrees.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct AngleStats {
@@ -70,17 +59,20 @@ pub struct AngleStats {
 }
 
 impl AngleStats {
-    /// Statistics of angles given in rad.
-    pub fn from_radians(angles: &[f64]) -> AngleStats {
-        let degrees: Vec<f64> = angles.iter().map(|a| a.to_degrees()).collect();
-        let sorted = stats::sorted(&degrees);
-        let n = degrees.len().max(1) as f64;
+    /// Statistics of angles given in rad (the vector is reused for the
+    /// degrees; the quantiles are found by selection, O(n)).
+    pub fn from_radians(mut angles: Vec<f64>) -> AngleStats {
+        angles.iter_mut().for_each(|a| *a = a.to_degrees());
+        let n = angles.len().max(1) as f64;
+        let mean_deg = stats::mean(&angles);
+        let rms_deg = (angles.iter().map(|d| d * d).sum::<f64>() / n).sqrt();
+        let max_deg = if angles.is_empty() { 0.0 } else { stats::min_max(&angles).1 };
         AngleStats {
-            mean_deg: stats::mean(&degrees),
-            rms_deg: (degrees.iter().map(|d| d * d).sum::<f64>() / n).sqrt(),
-            median_deg: stats::median_of_sorted(&sorted),
-            p95_deg: stats::percentile_of_sorted(&sorted, 95.0),
-            max_deg: sorted.last().copied().unwrap_or(0.0),
+            mean_deg,
+            rms_deg,
+            median_deg: stats::median_in_place(&mut angles),
+            p95_deg: stats::percentile_in_place(&mut angles, 95.0),
+            max_deg,
         }
     }
 }
@@ -100,7 +92,7 @@ pub struct AttitudeComparison {
 
 /// The angle of the rotation between two attitudes, in rad, in [0, π].
 pub fn total_angle(estimate: &UnitQuaternion<f64>, reference: &UnitQuaternion<f64>) -> f64 {
-    estimate.angle_to(reference)
+    error_angles(estimate, reference, &Vector3::z_axis()).0
 }
 
 /// Splits the error between two body → reference attitudes into heading
@@ -109,12 +101,22 @@ pub fn total_angle(estimate: &UnitQuaternion<f64>, reference: &UnitQuaternion<f6
 /// written in the reference frame, heading = `2·atan2(|q_e·v|, |w|)` and
 /// inclination = `2·acos(√(w² + (q_e·v)²))`. Both in rad.
 pub fn heading_inclination(estimate: &UnitQuaternion<f64>, reference: &UnitQuaternion<f64>, vertical: &Unit<Vector3<f64>>) -> (f64, f64) {
-    let error = estimate * reference.inverse();
-    let w = error.scalar();
-    let along = error.vector().dot(vertical);
-    let heading = 2.0 * along.abs().atan2(w.abs());
-    let inclination = 2.0 * (w * w + along * along).sqrt().min(1.0).acos();
+    let (_, heading, inclination) = error_angles(estimate, reference, vertical);
     (heading, inclination)
+}
+
+/// The total error angle `2·atan2(|q_e.xyz|, |w|)` with its heading and
+/// inclination parts (see [`heading_inclination`]), from one error
+/// rotation; in rad.
+pub fn error_angles(estimate: &UnitQuaternion<f64>, reference: &UnitQuaternion<f64>, vertical: &Unit<Vector3<f64>>) -> (f64, f64, f64) {
+    let error = estimate * reference.inverse();
+    let w = error.scalar().abs();
+    let vector = error.vector();
+    let along = vector.dot(vertical);
+    let total = 2.0 * vector.norm().atan2(w);
+    let heading = 2.0 * along.abs().atan2(w);
+    let inclination = 2.0 * (w * w + along * along).sqrt().min(1.0).acos();
+    (total, heading, inclination)
 }
 
 /// Compares two attitude series sample by sample. Both must have the same length.
@@ -124,27 +126,62 @@ pub fn compare_attitudes(
     sequence: EulerSequence,
     vertical: &Unit<Vector3<f64>>,
 ) -> AttitudeComparison {
+    let euler = |series: &[UnitQuaternion<f64>]| series.iter().map(|q| EulerAngles::from_quaternion(q, sequence)).collect::<Vec<_>>();
+    compare_series(estimate, &euler(estimate), reference, &euler(reference), vertical)
+}
+
+/// [`compare_attitudes`] with both series' Euler angles (rad, one sequence)
+/// already computed, as the preset has them.
+pub fn compare_series(
+    estimate: &[UnitQuaternion<f64>],
+    estimate_euler: &[EulerAngles],
+    reference: &[UnitQuaternion<f64>],
+    reference_euler: &[EulerAngles],
+    vertical: &Unit<Vector3<f64>>,
+) -> AttitudeComparison {
     let n = estimate.len().min(reference.len());
-    let mut axis_errors: [Vec<f64>; 3] = [Vec::with_capacity(n), Vec::with_capacity(n), Vec::with_capacity(n)];
+    let mut axes = [AxisSums::default(); 3];
     let mut totals = Vec::with_capacity(n);
     let mut headings = Vec::with_capacity(n);
     let mut inclinations = Vec::with_capacity(n);
-    for (a, b) in estimate.iter().zip(reference) {
-        let ea = EulerAngles::from_quaternion(a, sequence).degrees();
-        let eb = EulerAngles::from_quaternion(b, sequence).degrees();
-        for axis in 0..3 {
-            axis_errors[axis].push(wrap_degrees(ea[axis] - eb[axis]));
+    for (((a, b), ea), eb) in estimate.iter().zip(reference).zip(estimate_euler).zip(reference_euler) {
+        let (ea, eb) = (ea.degrees(), eb.degrees());
+        for (axis, sums) in axes.iter_mut().enumerate() {
+            sums.add(wrap_degrees(ea[axis] - eb[axis]));
         }
-        totals.push(total_angle(a, b));
-        let (heading, inclination) = heading_inclination(a, b, vertical);
+        let (total, heading, inclination) = error_angles(a, b, vertical);
+        totals.push(total);
         headings.push(heading);
         inclinations.push(inclination);
     }
     AttitudeComparison {
-        axes: [AxisError::from_errors(&axis_errors[0]), AxisError::from_errors(&axis_errors[1]), AxisError::from_errors(&axis_errors[2])],
-        total: AngleStats::from_radians(&totals),
-        heading: AngleStats::from_radians(&headings),
-        inclination: AngleStats::from_radians(&inclinations),
+        axes: axes.map(|sums| sums.finish()),
+        total: AngleStats::from_radians(totals),
+        heading: AngleStats::from_radians(headings),
+        inclination: AngleStats::from_radians(inclinations),
+    }
+}
+
+/// Running sums of one axis' errors, in °, for [`AxisError`].
+#[derive(Debug, Clone, Copy, Default)]
+struct AxisSums {
+    count: usize,
+    absolute: f64,
+    squares: f64,
+    max: f64,
+}
+
+impl AxisSums {
+    fn add(&mut self, error_deg: f64) {
+        self.count += 1;
+        self.absolute += error_deg.abs();
+        self.squares += error_deg * error_deg;
+        self.max = self.max.max(error_deg.abs());
+    }
+
+    fn finish(self) -> AxisError {
+        let n = self.count.max(1) as f64;
+        AxisError { mean_absolute_deg: self.absolute / n, rmse_deg: (self.squares / n).sqrt(), max_deg: self.max }
     }
 }
 

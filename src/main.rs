@@ -49,7 +49,8 @@ const COMMANDS: [(&str, &str); 6] = [
                               may be repeated
       -m, --methods K,K,...   run only these methods (keys from `attitude-lab
                               methods`, e.g. triad,quat,trapz); the first of
-                              them in table order is the tables' reference
+                              them in table order is the tables' reference;
+                              the report preset then runs only with -p report
 ",
     ),
     (
@@ -348,6 +349,8 @@ fn run_analyze(arguments: &[String]) -> std::result::Result<(), Failure> {
     apply_sets(&options, &mut settings.corrected)?;
     if let Some(list) = options.get("methods") {
         settings.corrected.only = list.split(',').map(str::parse::<Method>).collect::<Result<Vec<Method>>>()?;
+        // The methods chosen are the corrected preset's; the report preset runs only when exported.
+        settings.run_report = false;
     }
 
     let mut inputs = vec![capture_path.as_str()];

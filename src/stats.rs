@@ -18,58 +18,67 @@ pub fn standard_deviation(values: &[f64]) -> f64 {
     (values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / values.len() as f64).sqrt()
 }
 
-/// Median of an already sorted slice; 0 for an empty slice.
-pub fn median_of_sorted(sorted: &[f64]) -> f64 {
-    let n = sorted.len();
-    match n {
-        0 => 0.0,
-        _ if n % 2 == 1 => sorted[n / 2],
-        _ => 0.5 * (sorted[n / 2 - 1] + sorted[n / 2]),
-    }
-}
-
 /// The `p`-th percentile (0–100) by linear interpolation between closest
-/// ranks, of an already sorted slice; 0 for an empty slice.
-pub fn percentile_of_sorted(sorted: &[f64], p: f64) -> f64 {
-    match sorted.len() {
+/// ranks; 0 for an empty slice. Reorders `values`; O(n) by selection, not a
+/// sort, so a million samples cost a few milliseconds. NaN ranks last.
+pub fn percentile_in_place(values: &mut [f64], p: f64) -> f64 {
+    match values.len() {
         0 => 0.0,
-        1 => sorted[0],
+        1 => values[0],
         n => {
             let rank = (p / 100.0).clamp(0.0, 1.0) * (n - 1) as f64;
             let below = rank.floor() as usize;
-            let above = rank.ceil() as usize;
-            sorted[below] + (sorted[above] - sorted[below]) * (rank - below as f64)
+            let (_, &mut low, above) = values.select_nth_unstable_by(below, f64::total_cmp);
+            let fraction = rank - below as f64;
+            if fraction == 0.0 {
+                return low;
+            }
+            // The next rank is the least of what selection put above.
+            let high = above.iter().copied().min_by(f64::total_cmp).unwrap_or(low);
+            low + (high - low) * fraction
         }
     }
 }
 
-/// A sorted copy (NaN sorts last).
-pub fn sorted(values: &[f64]) -> Vec<f64> {
-    let mut copy = values.to_vec();
-    copy.sort_by(f64::total_cmp);
-    copy
+/// The median (the mean of the middle two for an even count); 0 for an
+/// empty slice. Reorders `values`; O(n).
+pub fn median_in_place(values: &mut [f64]) -> f64 {
+    percentile_in_place(values, 50.0)
+}
+
+/// The median of a copy of `values`; O(n).
+pub fn median(values: &[f64]) -> f64 {
+    median_in_place(&mut values.to_vec())
+}
+
+/// The lower median: of the middle two, the smaller; 0 for an empty slice.
+/// Reorders `values`; O(n).
+pub fn lower_median_in_place(values: &mut [f64]) -> f64 {
+    if values.is_empty() {
+        return 0.0;
+    }
+    let k = (values.len() - 1) / 2;
+    *values.select_nth_unstable_by(k, f64::total_cmp).1
+}
+
+/// Smallest and largest value (NaN ignored); `(0, 0)` for an empty slice.
+pub fn min_max(values: &[f64]) -> (f64, f64) {
+    if values.is_empty() {
+        return (0.0, 0.0);
+    }
+    values.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(low, high), &v| (low.min(v), high.max(v)))
 }
 
 /// MATLAB's `mode`: the most frequent value; among equally frequent values
-/// the smallest. `None` for an empty slice.
+/// the smallest. `None` for an empty slice. O(n): values are counted by
+/// their bits (with −0 counted as 0, as MATLAB compares them equal).
 pub fn matlab_mode(values: &[f64]) -> Option<f64> {
-    let sorted = sorted(values);
-    let mut best: Option<(f64, usize)> = None;
-    let mut i = 0;
-    while i < sorted.len() {
-        let value = sorted[i];
-        let mut j = i + 1;
-        while j < sorted.len() && sorted[j] == value {
-            j += 1;
-        }
-        let count = j - i;
-        // Strictly greater: on a tie the earlier (smaller) value stays.
-        if best.is_none_or(|(_, best_count)| count > best_count) {
-            best = Some((value, count));
-        }
-        i = j;
+    let mut counts: std::collections::HashMap<u64, (f64, usize)> = std::collections::HashMap::with_capacity(values.len().min(1 << 16));
+    for &value in values {
+        let key = if value == 0.0 { 0.0f64.to_bits() } else { value.to_bits() };
+        counts.entry(key).or_insert((if value == 0.0 { 0.0 } else { value }, 0)).1 += 1;
     }
-    best.map(|(value, _)| value)
+    counts.into_values().max_by(|(a, count_a), (b, count_b)| count_a.cmp(count_b).then_with(|| b.total_cmp(a))).map(|(value, _)| value)
 }
 
 #[cfg(test)]
@@ -95,9 +104,30 @@ mod tests {
     #[test]
     fn percentiles_interpolate() {
         let data = [1.0, 2.0, 3.0, 4.0, 5.0];
-        assert_eq!(percentile_of_sorted(&data, 50.0), 3.0);
-        assert_eq!(percentile_of_sorted(&data, 95.0), 4.8);
-        assert_eq!(median_of_sorted(&[1.0, 2.0, 3.0, 4.0]), 2.5);
+        assert_eq!(percentile_in_place(&mut data.clone(), 50.0), 3.0);
+        assert_eq!(percentile_in_place(&mut [5.0, 1.0, 4.0, 2.0, 3.0], 95.0), 4.8);
+        assert_eq!(median(&[4.0, 1.0, 3.0, 2.0]), 2.5);
+        assert_eq!(lower_median_in_place(&mut [4.0, 1.0, 3.0, 2.0]), 2.0);
+        assert_eq!(min_max(&[3.0, -1.0, 7.0]), (-1.0, 7.0));
+    }
+
+    #[test]
+    fn selection_gives_the_sorted_ranks() {
+        // A fixed pseudo-random series with repeats, against a full sort.
+        let values: Vec<f64> = (0..1001u64).map(|i| ((i * 7919 + 13) % 257) as f64 * 0.5 - 40.0).collect();
+        let mut sorted = values.clone();
+        sorted.sort_by(f64::total_cmp);
+        for p in [0.0f64, 1.0, 25.0, 50.0, 95.0, 99.9, 100.0] {
+            let rank = p / 100.0 * 1000.0;
+            let (below, above) = (rank.floor() as usize, rank.ceil() as usize);
+            let expected = sorted[below] + (sorted[above] - sorted[below]) * (rank - below as f64);
+            assert_eq!(percentile_in_place(&mut values.clone(), p), expected, "p = {p}");
+        }
+        let even = &values[..1000];
+        let mut sorted = even.to_vec();
+        sorted.sort_by(f64::total_cmp);
+        assert_eq!(median(even), 0.5 * (sorted[499] + sorted[500]));
+        assert_eq!(lower_median_in_place(&mut even.to_vec()), sorted[499]);
     }
 
     #[test]

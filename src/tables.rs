@@ -339,15 +339,15 @@ pub fn interference_tables(captures: &[&Capture], model: &SensorModel, settings:
         for (k, name) in crate::capture::FIELD_NAMES[..9].iter().enumerate() {
             let (sensor, axis) = (k / 3, k % 3);
             let values: Vec<f64> = capture.samples.iter().map(|sample| scaled(sample, sensor)[axis]).collect();
-            let sorted = stats::sorted(&values);
+            let (low, high) = stats::min_max(&values);
             channels.rows.push(vec![
                 capture.name.clone(),
                 name.to_string(),
                 ["g", "mG", "°/s"][sensor].to_string(),
                 format!("{:.4}", stats::mean(&values)),
                 format!("{:.4}", stats::standard_deviation(&values)),
-                format!("{:.4}", sorted.first().copied().unwrap_or(0.0)),
-                format!("{:.4}", sorted.last().copied().unwrap_or(0.0)),
+                format!("{low:.4}"),
+                format!("{high:.4}"),
             ]);
         }
         let force: Vec<f64> = capture.samples.iter().map(|s| s.accelerometer.norm() / model.accelerometer_lsb_per_g).collect();

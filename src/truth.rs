@@ -170,11 +170,12 @@ pub fn score(estimate: &[UnitQuaternion<f64>], truth: &Truth, up: &Unit<Vector3<
         return Err(Error::Analysis(format!("{}: no row in the movement phase has both truth and estimate", truth.name)));
     }
     let rms = |values: &[f64]| (values.iter().map(|v| v * v).sum::<f64>() / values.len() as f64).sqrt();
-    let sorted = stats::sorted(&scored);
+    let rmse_deg = rms(&scored);
+    let max_deg = stats::min_max(&scored).1;
     Ok(Score {
-        rmse_deg: rms(&scored),
-        median_deg: stats::median_of_sorted(&sorted),
-        max_deg: sorted.last().copied().unwrap_or(0.0),
+        rmse_deg,
+        median_deg: stats::median_in_place(&mut scored),
+        max_deg,
         heading_rmse_deg: rms(&headings),
         inclination_rmse_deg: rms(&inclinations),
         samples: scored.len(),

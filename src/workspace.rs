@@ -61,8 +61,8 @@ crate::keyed_text!(Role, display);
 pub fn guess_role(capture: &Capture, model: &SensorModel) -> Role {
     let mut medians = [0.0; 3];
     for (axis, median) in medians.iter_mut().enumerate() {
-        let values: Vec<f64> = capture.samples.iter().map(|s| s.gyroscope[axis]).collect();
-        *median = crate::stats::median_of_sorted(&crate::stats::sorted(&values));
+        let mut values: Vec<f64> = capture.samples.iter().map(|s| s.gyroscope[axis]).collect();
+        *median = crate::stats::median_in_place(&mut values);
     }
     let peak = capture
         .samples
@@ -482,6 +482,11 @@ impl Workspace {
         self.cached.as_ref().ok_or_else(|| Error::Analysis("the analysis is unavailable".to_string()))
     }
 
+    /// The report preset's analysis of the selected capture.
+    fn report(&mut self) -> Result<&crate::presets::report::ReportAnalysis> {
+        self.analysis()?.report.as_ref().ok_or_else(|| Error::Analysis("the report preset was not run".to_string()))
+    }
+
     /// The Allan deviation of the rest capture in effect, computed once per
     /// change for its chart and its tables.
     fn allan(&mut self) -> Result<()> {
@@ -547,14 +552,12 @@ impl Workspace {
                 plot::draw_allan(area, &capture.name, points, style)
             }
             Chart::Method(method) => plot::draw_method(area, &self.analysis()?.corrected, method, style),
-            Chart::ReportMethod(method) => plot::draw_report_method(area, &self.analysis()?.report, method, style),
+            Chart::ReportMethod(method) => plot::draw_report_method(area, self.report()?, method, style),
             Chart::Comparison => {
                 let shown = self.shown_methods();
-                let preset = self.settings.preset;
-                let analysis = self.analysis()?;
-                match preset {
-                    Preset::Corrected => plot::draw_comparison(area, &analysis.corrected, &shown, style),
-                    Preset::Report => plot::draw_report_comparison(area, &analysis.report, style),
+                match self.settings.preset {
+                    Preset::Corrected => plot::draw_comparison(area, &self.analysis()?.corrected, &shown, style),
+                    Preset::Report => plot::draw_report_comparison(area, self.report()?, style),
                 }
             }
             Chart::TruthErrors(method) => {
@@ -580,8 +583,10 @@ impl Workspace {
         let mut result = vec![tables::timing_table(&all)];
         let interference = tables::interference_tables(&self.interference_captures(), &model, &corrected_settings);
         let analysis = self.analysis()?;
-        result.extend(tables::report_error_tables(&analysis.report));
-        result.push(tables::report_offsets_table(&analysis.report));
+        if let Some(report) = &analysis.report {
+            result.extend(tables::report_error_tables(report));
+            result.push(tables::report_offsets_table(report));
+        }
         result.push(tables::calibration_table(&analysis.corrected));
         if let Some(check) = &analysis.corrected.alignment {
             result.push(tables::alignment_table(check, &analysis.corrected));

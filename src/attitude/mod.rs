@@ -11,4 +11,4 @@ mod triad;
 
 pub use euler::{EulerAngles, EulerSequence};
 pub use integrate::{strapdown, trapezoid_per_axis};
-pub use triad::triad;
+pub use triad::{triad, triad_frame, triad_to};

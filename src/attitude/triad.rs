@@ -24,13 +24,19 @@ pub fn triad(
     reference_primary: &Vector3<f64>,
     reference_secondary: &Vector3<f64>,
 ) -> Option<Rotation3<f64>> {
+    triad_to(&triad_frame(reference_primary, reference_secondary)?, body_primary, body_secondary)
+}
+
+/// [`triad`] against a reference triad computed once by [`triad_frame`],
+/// as an estimator does for every sample.
+pub fn triad_to(reference: &Matrix3<f64>, body_primary: &Vector3<f64>, body_secondary: &Vector3<f64>) -> Option<Rotation3<f64>> {
     let body = triad_frame(body_primary, body_secondary)?;
-    let reference = triad_frame(reference_primary, reference_secondary)?;
     Some(Rotation3::from_matrix_unchecked(reference * body.transpose()))
 }
 
-/// The orthonormal triad `[t1 t2 t3]` as columns.
-fn triad_frame(primary: &Vector3<f64>, secondary: &Vector3<f64>) -> Option<Matrix3<f64>> {
+/// The orthonormal triad `[t1 t2 t3]` as columns; `None` when the pair is
+/// parallel or a vector is zero.
+pub fn triad_frame(primary: &Vector3<f64>, secondary: &Vector3<f64>) -> Option<Matrix3<f64>> {
     let t1 = primary.try_normalize(f64::EPSILON)?;
     let t2 = primary.cross(secondary).try_normalize(1e-12 * primary.norm() * secondary.norm())?;
     let t3 = t1.cross(&t2);

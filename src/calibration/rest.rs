@@ -28,35 +28,52 @@ impl Default for RestDetection {
     }
 }
 
-/// Running sums of a vector series, for O(1) window means and variances.
-struct RunningSums {
-    sum: Vec<Vector3<f64>>,
-    sum_of_squares: Vec<Vector3<f64>>,
+/// Sums over a sliding window of a vector series, for O(1) window means
+/// and variances without storing a running sum per sample. They are
+/// recomputed from the samples once per window length, so rounding cannot
+/// build up over a long capture; the cost stays O(n).
+struct SlidingSums<'a> {
+    values: &'a [Vector3<f64>],
+    length: usize,
+    sum: Vector3<f64>,
+    sum_of_squares: Vector3<f64>,
 }
 
-impl RunningSums {
-    fn new(values: &[Vector3<f64>]) -> Self {
-        let mut sum = vec![Vector3::zeros(); values.len() + 1];
-        let mut sum_of_squares = vec![Vector3::zeros(); values.len() + 1];
-        for (i, v) in values.iter().enumerate() {
-            sum[i + 1] = sum[i] + v;
-            sum_of_squares[i + 1] = sum_of_squares[i] + v.component_mul(v);
-        }
-        RunningSums { sum, sum_of_squares }
+impl<'a> SlidingSums<'a> {
+    fn new(values: &'a [Vector3<f64>], length: usize) -> Self {
+        let mut sums = SlidingSums { values, length, sum: Vector3::zeros(), sum_of_squares: Vector3::zeros() };
+        sums.recompute(0);
+        sums
     }
 
-    /// Largest per-axis population standard deviation over `range`.
-    fn max_std(&self, range: Range<usize>) -> f64 {
-        let n = range.len() as f64;
-        let mean = (self.sum[range.end] - self.sum[range.start]) / n;
-        let mean_square = (self.sum_of_squares[range.end] - self.sum_of_squares[range.start]) / n;
-        (mean_square - mean.component_mul(&mean)).map(|v| v.max(0.0).sqrt()).max()
+    fn recompute(&mut self, start: usize) {
+        let window = &self.values[start..start + self.length];
+        self.sum = window.iter().sum();
+        self.sum_of_squares = window.iter().map(|v| v.component_mul(v)).sum();
+    }
+
+    /// Moves the window from `start - 1` to `start`.
+    fn advance(&mut self, start: usize) {
+        if start % self.length == 0 {
+            self.recompute(start);
+        } else {
+            let (gone, new) = (&self.values[start - 1], &self.values[start + self.length - 1]);
+            self.sum += new - gone;
+            self.sum_of_squares += new.component_mul(new) - gone.component_mul(gone);
+        }
+    }
+
+    /// The largest per-axis standard deviation over the window.
+    fn max_std(&self) -> f64 {
+        let n = self.length as f64;
+        let mean = self.sum / n;
+        (self.sum_of_squares / n - mean.component_mul(&mean)).map(|v| v.max(0.0).sqrt()).max()
     }
 }
 
 /// The stretches of samples at rest, in order: every sample covered by a
 /// sliding window whose gyroscope and accelerometer spreads are under the
-/// thresholds.
+/// thresholds. One pass, O(n) time and O(1) memory beyond the result.
 pub fn rest_windows(series: &BodySeries, settings: &RestDetection) -> Vec<Range<usize>> {
     let n = series.len();
     if n < 3 {
@@ -65,40 +82,24 @@ pub fn rest_windows(series: &BodySeries, settings: &RestDetection) -> Vec<Range<
     // The rate from the median interval: a gap in the log must not shrink
     // the window for the whole capture.
     let rate = 1.0 / crate::estimators::median_interval_s(series);
-    let window = ((settings.window_s * rate).round() as usize).clamp(3, n);
-    let gyroscope = RunningSums::new(&series.gyroscope);
-    let accelerometer = RunningSums::new(&series.accelerometer);
+    let length = ((settings.window_s * rate).round() as usize).clamp(3, n);
+    let mut gyroscope = SlidingSums::new(&series.gyroscope, length);
+    let mut accelerometer = SlidingSums::new(&series.accelerometer, length);
     let gyroscope_limit = settings.gyroscope_std_max_deg_s.to_radians();
 
-    // Every sample covered by a quiet window: count the windows open at
-    // each sample (+1 where one starts, −1 after it ends), in O(n).
-    let mut opened = vec![0i64; n + 1];
-    for start in 0..=(n - window) {
-        let range = start..start + window;
-        if gyroscope.max_std(range.clone()) <= gyroscope_limit && accelerometer.max_std(range.clone()) <= settings.accelerometer_std_max_g {
-            opened[start] += 1;
-            opened[start + window] -= 1;
+    // The union of the quiet windows: a quiet window that starts inside
+    // (or right after) the current stretch extends it.
+    let mut windows: Vec<Range<usize>> = Vec::new();
+    for start in 0..=(n - length) {
+        if start > 0 {
+            gyroscope.advance(start);
+            accelerometer.advance(start);
         }
-    }
-    let mut open = 0;
-    let at_rest: Vec<bool> = opened[..n]
-        .iter()
-        .map(|delta| {
-            open += delta;
-            open > 0
-        })
-        .collect();
-
-    let mut windows = Vec::new();
-    let mut start = None;
-    for (i, &flag) in at_rest.iter().chain(std::iter::once(&false)).enumerate() {
-        match (flag, start) {
-            (true, None) => start = Some(i),
-            (false, Some(s)) => {
-                windows.push(s..i);
-                start = None;
+        if gyroscope.max_std() <= gyroscope_limit && accelerometer.max_std() <= settings.accelerometer_std_max_g {
+            match windows.last_mut() {
+                Some(last) if start <= last.end => last.end = start + length,
+                _ => windows.push(start..start + length),
             }
-            _ => {}
         }
     }
     windows

@@ -1,4 +1,5 @@
-//! Parsing capture files (bytes → [`Capture`]) with the csv crate.
+//! Parsing capture files (bytes → [`Capture`]): one record per line, read
+//! at memory speed on the common path.
 
 use nalgebra::Vector3;
 
@@ -43,86 +44,22 @@ pub fn parse(name: &str, bytes: &[u8], options: ParseOptions) -> Result<Capture>
     } else {
         bytes
     };
-    let comments = comment_lines(bytes);
     let delimiter = detect_delimiter(bytes);
     let decimal_comma = delimiter != b',';
 
-    let mut reader = csv::ReaderBuilder::new()
-        .delimiter(delimiter)
-        .has_headers(false)
-        .flexible(true)
-        // The lab format has no quoting; a stray quote must not join lines.
-        .quoting(false)
-        // Lines end at LF only (CRLF's CR is trimmed with the field): a stray
-        // CR inside a line must not split it, or line numbers would repeat.
-        .terminator(csv::Terminator::Any(b'\n'))
-        .trim(csv::Trim::All)
-        .from_reader(bytes);
-
-    // csv's own line counter skips blank lines, and a record's position is
-    // where the previous one ended, before its line end: skip line ends from
-    // there and count lines up to the record's first byte.
-    let line_starts: Vec<usize> =
-        std::iter::once(0).chain(bytes.iter().enumerate().filter(|(_, &b)| b == b'\n').map(|(i, _)| i + 1)).collect();
-    let line_at = |offset: u64| {
-        let mut start = offset as usize;
-        while start < bytes.len() && matches!(bytes[start], b'\r' | b'\n') {
-            start += 1;
-        }
-        line_starts.partition_point(|&line_start| line_start <= start) as u64
-    };
-
-    let mut samples = Vec::new();
-    let mut lines = Vec::new();
+    let Lines { mut samples, lines, comments, header } = read_lines(name, bytes, delimiter, decimal_comma)?;
     let mut warnings = Vec::new();
-    let mut header = None;
-    let mut record = csv::ByteRecord::new();
-    loop {
-        let more = reader.read_byte_record(&mut record).map_err(|error| csv_error(name, &error))?;
-        if !more {
-            break;
-        }
-        let line = record.position().map_or(0, |position| line_at(position.byte()));
-        // Comments are skipped here rather than by csv's own option, which
-        // would stop counting them in line numbers.
-        if record.iter().all(|field| field.is_empty()) || record.get(0).is_some_and(|f| f.starts_with(b"#")) {
-            continue;
-        }
-        if samples.is_empty() && header.is_none() && is_header(&record, decimal_comma) {
-            header = Some(record.iter().map(|field| String::from_utf8_lossy(field).into_owned()).collect());
-            continue;
-        }
-        if record.len() != FIELD_NAMES.len() {
-            return Err(Error::Parse {
-                location: Location { file: name.to_string(), line, column: None, field: None },
-                message: format!("expected {} fields ({}), found {}", FIELD_NAMES.len(), FIELD_NAMES.join(","), record.len()),
-            });
-        }
-        let mut values = [0.0f64; 10];
-        for (column, field) in record.iter().enumerate() {
-            let at = |message| Error::Parse {
-                location: Location { file: name.to_string(), line, column: Some(column + 1), field: Some(FIELD_NAMES[column]) },
-                message,
-            };
-            values[column] = parse_number(field, decimal_comma).map_err(at)?;
-            check_range(column, values[column], &String::from_utf8_lossy(field)).map_err(at)?;
-        }
-        let mut magnetometer = Vector3::new(values[3], values[4], values[5]);
-        if magnetometer.iter().any(|&v| v == limits::MAGNETOMETER_OVERFLOW) {
+    for i in 0..samples.len() {
+        if samples[i].magnetometer.iter().any(|&v| v == limits::MAGNETOMETER_OVERFLOW) {
             // A saturated axis is no reading: hold the last good field.
-            let held = samples.last().map(|s: &RawSample| s.magnetometer);
+            let held = i.checked_sub(1).map(|previous| samples[previous].magnetometer);
             let what =
                 if held.is_some() { "the previous sample's field is used instead" } else { "no earlier field to hold: left as read" };
-            warnings.push(Warning { line, message: format!("the HMC5883L reported an overflow (−4096 counts): {what}") });
-            magnetometer = held.unwrap_or(magnetometer);
+            warnings.push(Warning { line: lines[i], message: format!("the HMC5883L reported an overflow (−4096 counts): {what}") });
+            if let Some(held) = held {
+                samples[i].magnetometer = held;
+            }
         }
-        samples.push(RawSample {
-            accelerometer: Vector3::new(values[0], values[1], values[2]),
-            magnetometer,
-            gyroscope: Vector3::new(values[6], values[7], values[8]),
-            time_value: values[9],
-        });
-        lines.push(line);
     }
 
     if samples.is_empty() {
@@ -137,6 +74,200 @@ pub fn parse(name: &str, bytes: &[u8], options: ParseOptions) -> Result<Capture>
     let time_s = sample_times(name, &time_values, &lines, time_column, &mut warnings)?;
 
     Ok(Capture { name: name.to_string(), samples, time_s, time_column, lines, header, comments, warnings })
+}
+
+/// The records of a file, in file order.
+struct Lines {
+    samples: Vec<RawSample>,
+    lines: Vec<u64>,
+    comments: Vec<String>,
+    header: Option<Vec<String>>,
+}
+
+/// Files larger than this are read in two halves at once where threads exist.
+const PARALLEL_BYTES: usize = 1 << 22;
+
+/// Reads every line of `bytes`: on two threads for a large file (natively),
+/// the second half starting at a line end and counting lines on from the
+/// first; the first error in file order wins.
+fn read_lines(name: &str, bytes: &[u8], delimiter: u8, decimal_comma: bool) -> Result<Lines> {
+    #[cfg(not(target_arch = "wasm32"))]
+    if bytes.len() > PARALLEL_BYTES {
+        if let Some(middle) = memchr::memchr(b'\n', &bytes[bytes.len() / 2..]).map(|at| bytes.len() / 2 + at + 1) {
+            let (front, back) = bytes.split_at(middle);
+            let back_first_line = memchr::memchr_iter(b'\n', front).count() as u64 + 1;
+            let (front, back) = std::thread::scope(|scope| {
+                let back = scope.spawn(|| read_chunk(name, back, back_first_line, false, delimiter, decimal_comma));
+                let front = read_chunk(name, front, 1, true, delimiter, decimal_comma);
+                // A panic in the reader is a bug; it surfaces as one here.
+                (front, back.join().unwrap_or_else(|panic| std::panic::resume_unwind(panic)))
+            });
+            let mut front = front?;
+            // A header may only come before the first sample: if the first
+            // half had none, read the whole file in order instead.
+            if !front.samples.is_empty() {
+                let back = back?;
+                front.samples.extend_from_slice(&back.samples);
+                front.lines.extend_from_slice(&back.lines);
+                front.comments.extend(back.comments);
+                return Ok(front);
+            }
+        }
+    }
+    read_chunk(name, bytes, 1, true, delimiter, decimal_comma)
+}
+
+/// Reads the lines of `bytes`, the first of them line `first_line` of the
+/// file. One record per line, no quoting (the lab format has none, and a
+/// stray quote must not join lines). Lines end at LF; a CR before it, or
+/// stray inside a field's padding, is trimmed with the field, so line
+/// numbers count LFs only. Most lines take the fast path; any line it does
+/// not accept is read field by field, which gives the same values or names
+/// the field at fault. A header is looked for only when `header_allowed`.
+fn read_chunk(name: &str, bytes: &[u8], first_line: u64, header_allowed: bool, delimiter: u8, decimal_comma: bool) -> Result<Lines> {
+    let capacity = memchr::memchr_iter(b'\n', bytes).count() + 1;
+    let mut samples: Vec<RawSample> = Vec::with_capacity(capacity);
+    let mut lines: Vec<u64> = Vec::with_capacity(capacity);
+    let mut comments = Vec::new();
+    let mut header = None;
+    let mut start = 0;
+    let mut line = first_line - 1;
+    while start < bytes.len() {
+        line += 1;
+        let values = match fast_record(bytes, start, delimiter, decimal_comma) {
+            Some((values, next)) => {
+                start = next;
+                values
+            }
+            None => {
+                let end = memchr::memchr(b'\n', &bytes[start..]).map_or(bytes.len(), |at| start + at);
+                let text = &bytes[start..end];
+                start = end + 1;
+                let fields: Vec<&[u8]> = text.split(|&b| b == delimiter).map(<[u8]>::trim_ascii).collect();
+                if fields.iter().all(|field| field.is_empty()) {
+                    continue;
+                }
+                if let Some(comment) = fields[0].strip_prefix(b"#") {
+                    // The comment is the whole line after its `#`, separators and all.
+                    let whole = text.trim_ascii_start().strip_prefix(b"#").unwrap_or(comment);
+                    comments.push(String::from_utf8_lossy(whole).trim_end_matches('\r').to_string());
+                    continue;
+                }
+                if header_allowed
+                    && samples.is_empty()
+                    && header.is_none()
+                    && fields.iter().all(|field| parse_number(field, decimal_comma).is_err())
+                {
+                    header = Some(fields.iter().map(|field| String::from_utf8_lossy(field).into_owned()).collect());
+                    continue;
+                }
+                slow_record(name, line, &fields, decimal_comma)?
+            }
+        };
+        samples.push(RawSample {
+            accelerometer: Vector3::new(values[0], values[1], values[2]),
+            magnetometer: Vector3::new(values[3], values[4], values[5]),
+            gyroscope: Vector3::new(values[6], values[7], values[8]),
+            time_value: values[9],
+        });
+        lines.push(line);
+    }
+    Ok(Lines { samples, lines, comments, header })
+}
+
+/// The ten values of the line starting at `start`, and where the next line
+/// starts, when the fast path accepts it: ten plain decimal numbers
+/// (optional sign, at most 15 digits, at most one decimal point, a decimal
+/// comma when the separator is not `,`), optionally padded with spaces,
+/// ending in LF, CRLF or the end of the file, every one a count its chip can
+/// output. `None` for anything else, which the field-by-field reading then
+/// handles.
+///
+/// The value is exact: a mantissa under 2⁵³ divided by a power of ten up
+/// to 10¹⁵, both exact in `f64`, is one correctly rounded division, which is
+/// what the standard parser returns for the same text.
+fn fast_record(bytes: &[u8], start: usize, delimiter: u8, decimal_comma: bool) -> Option<([f64; 10], usize)> {
+    const POWERS: [f64; 16] = [1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15];
+    let decimal = if decimal_comma { b',' } else { b'.' };
+    let mut values = [0.0f64; 10];
+    let mut i = start;
+    let at = |i: usize| bytes.get(i).copied().unwrap_or(b'\n');
+    for (column, value) in values.iter_mut().enumerate() {
+        while at(i) == b' ' {
+            i += 1;
+        }
+        let sign = at(i);
+        let negative = sign == b'-';
+        i += usize::from(negative || sign == b'+');
+        let whole_start = i;
+        let mut mantissa = 0u64;
+        while at(i).is_ascii_digit() {
+            mantissa = mantissa * 10 + u64::from(at(i) - b'0');
+            i += 1;
+        }
+        let whole_digits = i - whole_start;
+        let mut decimals = 0;
+        if at(i) == b'.' || at(i) == decimal {
+            i += 1;
+            let fraction_start = i;
+            while at(i).is_ascii_digit() {
+                mantissa = mantissa * 10 + u64::from(at(i) - b'0');
+                i += 1;
+            }
+            decimals = i - fraction_start;
+        }
+        if whole_digits + decimals == 0 || whole_digits + decimals > 15 {
+            return None;
+        }
+        let magnitude = if decimals == 0 { mantissa as f64 } else { mantissa as f64 / POWERS[decimals] };
+        *value = if negative { -magnitude } else { magnitude };
+        while at(i) == b' ' {
+            i += 1;
+        }
+        let next = at(i);
+        if column < 9 {
+            if next != delimiter {
+                return None;
+            }
+            i += 1;
+        } else {
+            if next == b'\r' {
+                i += 1;
+            }
+            if at(i) != b'\n' {
+                return None;
+            }
+            i += 1;
+        }
+    }
+    let within = |range: std::ops::Range<usize>, low: f64, high: f64| values[range].iter().all(|&v| (low..=high).contains(&v));
+    let magnetometer_ok = values[3..6]
+        .iter()
+        .all(|&v| (limits::MAGNETOMETER_MIN..=limits::MAGNETOMETER_MAX).contains(&v) || v == limits::MAGNETOMETER_OVERFLOW);
+    (within(0..3, -limits::ACCELEROMETER, limits::ACCELEROMETER)
+        && magnetometer_ok
+        && within(6..9, limits::GYROSCOPE_MIN, limits::GYROSCOPE_MAX))
+    .then_some((values, i))
+}
+
+/// Reads a data line field by field, naming the field at fault.
+fn slow_record(name: &str, line: u64, fields: &[&[u8]], decimal_comma: bool) -> Result<[f64; 10]> {
+    if fields.len() != FIELD_NAMES.len() {
+        return Err(Error::Parse {
+            location: Location { file: name.to_string(), line, column: None, field: None },
+            message: format!("expected {} fields ({}), found {}", FIELD_NAMES.len(), FIELD_NAMES.join(","), fields.len()),
+        });
+    }
+    let mut values = [0.0f64; 10];
+    for (column, field) in fields.iter().enumerate() {
+        let at = |message| Error::Parse {
+            location: Location { file: name.to_string(), line, column: Some(column + 1), field: Some(FIELD_NAMES[column]) },
+            message,
+        };
+        values[column] = parse_number(field, decimal_comma).map_err(at)?;
+        check_range(column, values[column], &String::from_utf8_lossy(field)).map_err(at)?;
+    }
+    Ok(values)
 }
 
 /// Refuses text that is not ASCII or UTF-8, saying what it is.
@@ -208,7 +339,7 @@ fn sample_times(name: &str, values: &[f64], lines: &[u64], kind: TimeColumn, war
             intervals.extend(values.windows(2).map(|w| w[1] - w[0]));
         }
     }
-    let steps: Vec<f64> = intervals.iter().skip(1).copied().filter(|d| *d > 0.0).collect();
+    let mut steps: Vec<f64> = intervals.iter().skip(1).copied().filter(|d| *d > 0.0).collect();
     if steps.is_empty() && values.len() > 1 {
         return Err(Error::Capture {
             file: name.to_string(),
@@ -217,8 +348,7 @@ fn sample_times(name: &str, values: &[f64], lines: &[u64], kind: TimeColumn, war
     }
     // The lower median: of two steps, the smaller, so one absurd value
     // cannot set the scale it is judged by.
-    let sorted = crate::stats::sorted(&steps);
-    let median = sorted.get(sorted.len().saturating_sub(1) / 2).copied().unwrap_or(0.0);
+    let median = crate::stats::lower_median_in_place(&mut steps);
     let limit_ms = (MAX_GAP_FACTOR * median).clamp(MIN_GAP_S * 1000.0, MAX_INTERVAL_S * 1000.0);
     if median > limit_ms {
         return Err(Error::Capture {
@@ -257,14 +387,6 @@ fn sample_times(name: &str, values: &[f64], lines: &[u64], kind: TimeColumn, war
     Ok(times)
 }
 
-fn comment_lines(bytes: &[u8]) -> Vec<String> {
-    bytes
-        .split(|&b| b == b'\n')
-        .filter_map(|line| line.trim_ascii_start().strip_prefix(b"#"))
-        .map(|comment| String::from_utf8_lossy(comment).trim_end_matches('\r').to_string())
-        .collect()
-}
-
 /// `;` or tab when the first data line has one, else `,`.
 fn detect_delimiter(bytes: &[u8]) -> u8 {
     let first_data_line =
@@ -276,11 +398,6 @@ fn detect_delimiter(bytes: &[u8]) -> u8 {
     } else {
         b','
     }
-}
-
-/// A header row has no field that reads as a number.
-fn is_header(record: &csv::ByteRecord, decimal_comma: bool) -> bool {
-    record.iter().all(|field| parse_number(field, decimal_comma).is_err())
 }
 
 pub(crate) fn parse_number(field: &[u8], decimal_comma: bool) -> std::result::Result<f64, String> {
@@ -317,13 +434,5 @@ pub(crate) fn quote(text: &str) -> String {
         format!("`{text}`")
     } else {
         format!("`{}…` ({count} characters)", text.chars().take(40).collect::<String>())
-    }
-}
-
-fn csv_error(name: &str, error: &csv::Error) -> Error {
-    let line = error.position().map_or(0, |position| position.line());
-    Error::Parse {
-        location: Location { file: name.to_string(), line, column: None, field: None },
-        message: format!("could not read the line: {error}"),
     }
 }

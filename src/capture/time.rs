@@ -134,9 +134,8 @@ impl TimingDiagnostics {
                 gaps: Vec::new(),
             };
         }
-        let mut sorted = intervals.clone();
-        sorted.sort_by(f64::total_cmp);
-        let median = crate::stats::median_of_sorted(&sorted);
+        let median = crate::stats::median(&intervals);
+        let (interval_min_ms, interval_max_ms) = crate::stats::min_max(&intervals);
         let gaps = intervals
             .iter()
             .enumerate()
@@ -147,9 +146,9 @@ impl TimingDiagnostics {
             samples: time_s.len(),
             duration_s,
             mean_rate_hz: if duration_s > 0.0 { intervals.len() as f64 / duration_s } else { 0.0 },
-            interval_min_ms: sorted[0],
+            interval_min_ms,
             interval_median_ms: median,
-            interval_max_ms: sorted[sorted.len() - 1],
+            interval_max_ms,
             gaps,
         }
     }

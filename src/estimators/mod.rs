@@ -121,9 +121,10 @@ pub trait Estimator {
 pub struct Estimate {
     /// Attitude body → reference at every sample.
     pub attitudes: Vec<UnitQuaternion<f64>>,
-    /// Flags at every sample.
+    /// Flags at every sample; empty when the method never raised one.
     pub flags: Vec<Flags>,
-    /// Gyroscope-bias estimate at every sample, in rad/s.
+    /// Gyroscope-bias estimate at every sample, in rad/s; empty when the
+    /// method estimates none.
     pub bias: Vec<Vector3<f64>>,
     /// Per-axis angles (rad), for methods that report them (see [`Estimator::angles`]).
     pub angles: Option<Vec<Vector3<f64>>>,
@@ -142,17 +143,31 @@ pub fn samples(body: &BodySeries) -> impl Iterator<Item = Sample> + '_ {
 /// Runs a per-sample estimator over a whole series: the batch form.
 pub fn run_online(estimator: &mut dyn Estimator, body: &BodySeries) -> Estimate {
     let n = body.len();
-    let mut estimate =
-        Estimate { attitudes: Vec::with_capacity(n), flags: Vec::with_capacity(n), bias: Vec::with_capacity(n), angles: None };
+    let mut estimate = Estimate { attitudes: Vec::with_capacity(n), flags: Vec::new(), bias: Vec::new(), angles: None };
     let mut angles = Vec::new();
-    for sample in samples(body) {
+    for (i, sample) in samples(body).enumerate() {
         estimator.update(&sample);
         estimate.attitudes.push(estimator.attitude());
-        estimate.flags.push(estimator.flags());
-        estimate.bias.push(estimator.bias());
+        // Flags and bias are kept from the first sample that has any, so a
+        // method without them costs no memory for them.
+        let (flags, bias) = (estimator.flags(), estimator.bias());
+        if !estimate.flags.is_empty() || flags != Flags::default() {
+            estimate.flags.resize(i, Flags::default());
+            estimate.flags.push(flags);
+        }
+        if !estimate.bias.is_empty() || bias != Vector3::zeros() {
+            estimate.bias.resize(i, Vector3::zeros());
+            estimate.bias.push(bias);
+        }
         if let Some(a) = estimator.angles() {
             angles.push(a);
         }
+    }
+    if !estimate.flags.is_empty() {
+        estimate.flags.resize(n, Flags::default());
+    }
+    if !estimate.bias.is_empty() {
+        estimate.bias.resize(n, Vector3::zeros());
     }
     if angles.len() == n && n > 0 {
         estimate.angles = Some(angles);
@@ -163,9 +178,9 @@ pub fn run_online(estimator: &mut dyn Estimator, body: &BodySeries) -> Estimate 
 /// The median sample interval of a series, in s (0.01 when it has none):
 /// the nominal rate for filters designed at a fixed sample time.
 pub fn median_interval_s(body: &BodySeries) -> f64 {
-    let intervals: Vec<f64> = body.time_s.windows(2).map(|w| w[1] - w[0]).filter(|d| d.is_finite() && *d > 0.0).collect();
+    let mut intervals: Vec<f64> = body.time_s.windows(2).map(|w| w[1] - w[0]).filter(|d| d.is_finite() && *d > 0.0).collect();
     if intervals.is_empty() {
         return 0.01;
     }
-    crate::stats::median_of_sorted(&crate::stats::sorted(&intervals))
+    crate::stats::median_in_place(&mut intervals)
 }

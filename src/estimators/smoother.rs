@@ -311,8 +311,7 @@ impl Smoother {
                 dips.push(dip);
             }
         }
-        let median = |values: &[f64]| crate::stats::median_of_sorted(&crate::stats::sorted(values));
-        FieldReference { norm: median(&norms), dip_rad: median(&dips) }
+        FieldReference { norm: crate::stats::median_in_place(&mut norms), dip_rad: crate::stats::median_in_place(&mut dips) }
     }
 }
 

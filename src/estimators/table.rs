@@ -78,6 +78,9 @@ pub struct MethodInfo {
     pub settings: fn() -> Vec<SettingInfo>,
     /// How it runs.
     pub run: Run,
+    /// Another method whose attitudes it equals exactly (the same estimator,
+    /// shown another way): the preset copies that result when both run.
+    pub same_as: Option<&'static str>,
 }
 
 fn no_settings() -> Vec<SettingInfo> {
@@ -99,6 +102,7 @@ static TABLE: [MethodInfo; 8] = [
         angle_names: EULER,
         settings: SmootherSettings::describe,
         run: Run::Offline(|context, body| Smoother::new(context.settings(), context.references).run(body, context.rest_windows)),
+        same_as: None,
     },
     MethodInfo {
         key: "vqf",
@@ -110,6 +114,7 @@ static TABLE: [MethodInfo; 8] = [
         angle_names: EULER,
         settings: VqfSettings::describe,
         run: Run::Online(|context| Box::new(Vqf::new(context.settings(), context.references, context.nominal_interval_s))),
+        same_as: None,
     },
     MethodInfo {
         key: "madgwick",
@@ -120,6 +125,7 @@ static TABLE: [MethodInfo; 8] = [
         angle_names: EULER,
         settings: MadgwickSettings::describe,
         run: Run::Online(|context| Box::new(Madgwick::new(context.settings(), context.references))),
+        same_as: None,
     },
     MethodInfo {
         key: "complementary",
@@ -132,6 +138,7 @@ static TABLE: [MethodInfo; 8] = [
         run: Run::Online(|context| {
             Box::new(Complementary::new(context.settings::<ComplementarySettings>(), context.references, UnitQuaternion::identity()))
         }),
+        same_as: None,
     },
     MethodInfo {
         key: "strapdown",
@@ -142,6 +149,7 @@ static TABLE: [MethodInfo; 8] = [
         angle_names: EULER,
         settings: no_settings,
         run: Run::Online(|_| Box::new(Strapdown::new(UnitQuaternion::identity()))),
+        same_as: None,
     },
     MethodInfo {
         key: "triad",
@@ -152,6 +160,7 @@ static TABLE: [MethodInfo; 8] = [
         angle_names: EULER,
         settings: no_settings,
         run: Run::Online(|context| Box::new(Triad::new(context.references))),
+        same_as: None,
     },
     MethodInfo {
         key: "quat",
@@ -162,6 +171,7 @@ static TABLE: [MethodInfo; 8] = [
         angle_names: EULER,
         settings: no_settings,
         run: Run::Online(|context| Box::new(Triad::new(context.references))),
+        same_as: Some("triad"),
     },
     MethodInfo {
         key: "trapz",
@@ -172,6 +182,7 @@ static TABLE: [MethodInfo; 8] = [
         angle_names: ["∫ωx (roll)", "∫ωy (pitch)", "∫ωz (yaw)"],
         settings: no_settings,
         run: Run::Online(|_| Box::new(Trapezoid::default())),
+        same_as: None,
     },
 ];
 

@@ -11,7 +11,7 @@ use crate::alignment::{check_alignment, AlignmentCheck};
 use crate::attitude::{EulerAngles, EulerSequence};
 use crate::calibration::{mean_over, rest_windows, MagnetometerCalibration, MagnetometerFit, RestDetection};
 use crate::capture::Capture;
-use crate::compare::{compare_attitudes, AttitudeComparison};
+use crate::compare::{compare_series, AttitudeComparison};
 use crate::error::{Error, Result};
 use crate::estimators::{far_enough_apart, median_interval_s, Flags, Inputs, MethodSettings, References, TRIAD_MIN_ANGLE_DEG};
 use crate::sensor::{AxisMaps, BodySeries, SensorModel};
@@ -110,9 +110,10 @@ pub struct MethodResult {
     pub euler: Vec<EulerAngles>,
     /// Whether each sample is near gimbal lock.
     pub gimbal_lock: Vec<bool>,
-    /// What the method noticed at each sample.
+    /// What the method noticed at each sample; empty when it never raised a flag.
     pub flags: Vec<Flags>,
-    /// Its gyroscope-bias estimate at each sample, in rad/s (on top of the preset's).
+    /// Its gyroscope-bias estimate at each sample, in rad/s (on top of the
+    /// preset's); empty when it estimates none.
     pub bias: Vec<Vector3<f64>>,
 }
 
@@ -206,32 +207,57 @@ pub fn analyze(capture: &Capture, calibration: Option<&Capture>, settings: &Corr
 
     let margin = settings.gimbal_lock_margin_deg.to_radians();
     let inputs = Inputs { body: &body, references, nominal_interval_s: median_interval_s(&body), rest_windows: &windows };
-    let methods: Vec<MethodResult> = Method::all()
-        .iter()
-        .filter(|m| settings.only.is_empty() || settings.only.contains(m))
-        .map(|&method| {
-            let estimate = method.run(&inputs, &settings.methods);
-            let in_sequence: Vec<EulerAngles> =
-                estimate.attitudes.iter().map(|q| EulerAngles::from_quaternion(q, settings.euler_sequence)).collect();
-            let gimbal_lock = in_sequence.iter().map(|e| e.near_gimbal_lock(margin)).collect();
-            let euler = match &estimate.angles {
-                Some(angles) => angles.iter().map(|a| EulerAngles { roll: a.x, pitch: a.y, yaw: a.z }).collect(),
-                None => in_sequence,
-            };
-            MethodResult { method, attitudes: estimate.attitudes, euler, gimbal_lock, flags: estimate.flags, bias: estimate.bias }
-        })
-        .collect();
-
-    let Some(reference_result) = methods.first() else {
+    let chosen: Vec<Method> = Method::all().iter().copied().filter(|m| settings.only.is_empty() || settings.only.contains(m)).collect();
+    if chosen.is_empty() {
         return Err(Error::setting("methods", "choose at least one method"));
-    };
-    let comparisons = methods
-        .iter()
-        .filter(|m| m.method != reference_result.method)
-        .map(|m| {
-            (m.method, compare_attitudes(&m.attitudes, &reference_result.attitudes, settings.euler_sequence, &reference.accelerometer))
-        })
-        .collect();
+    }
+    // Each method's Euler angles in the settings' sequence are computed once:
+    // for its result and for its comparison with the reference (the first),
+    // whose angles are kept until every other method is compared.
+    let mut methods: Vec<MethodResult> = Vec::with_capacity(chosen.len());
+    let mut comparisons: Vec<(Method, AttitudeComparison)> = Vec::with_capacity(chosen.len().saturating_sub(1));
+    let mut reference_euler: Vec<EulerAngles> = Vec::new();
+    for method in chosen {
+        // A method equal to one already run (the quaternion view of TRIAD) copies its result.
+        let twin = method.info().same_as.and_then(|key| methods.iter().position(|m| m.method.key() == key));
+        if let Some(twin) = twin {
+            let copy = MethodResult { method, ..methods[twin].clone() };
+            let comparison = match comparisons.iter().find(|(m, _)| *m == methods[twin].method) {
+                Some((_, comparison)) => comparison.clone(),
+                None => {
+                    compare_series(&copy.attitudes, &reference_euler, &methods[0].attitudes, &reference_euler, &reference.accelerometer)
+                }
+            };
+            comparisons.push((method, comparison));
+            methods.push(copy);
+            continue;
+        }
+        let estimate = method.run(&inputs, &settings.methods);
+        let in_sequence: Vec<EulerAngles> =
+            estimate.attitudes.iter().map(|q| EulerAngles::from_quaternion(q, settings.euler_sequence)).collect();
+        let gimbal_lock = in_sequence.iter().map(|e| e.near_gimbal_lock(margin)).collect();
+        match methods.first() {
+            None => reference_euler = in_sequence.clone(),
+            Some(first) => {
+                let comparison =
+                    compare_series(&estimate.attitudes, &in_sequence, &first.attitudes, &reference_euler, &reference.accelerometer);
+                comparisons.push((method, comparison));
+            }
+        }
+        let euler = match &estimate.angles {
+            Some(angles) => angles.iter().map(|a| EulerAngles { roll: a.x, pitch: a.y, yaw: a.z }).collect(),
+            None => in_sequence,
+        };
+        methods.push(MethodResult {
+            method,
+            attitudes: estimate.attitudes,
+            euler,
+            gimbal_lock,
+            flags: estimate.flags,
+            bias: estimate.bias,
+        });
+    }
+    drop(reference_euler);
     // The alignment check compares TRIAD with strapdown, run for it if not chosen.
     let run_for_the_check;
     let strapdown_attitudes: &[UnitQuaternion<f64>] = match methods.iter().find(|m| m.method == Method::strapdown()) {
