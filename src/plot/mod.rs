@@ -67,10 +67,13 @@ pub struct Line {
 
 impl Line {
     /// A solid line from times and values; non-finite values (no data
-    /// there) are left out.
+    /// there) are left out. A long series is reduced as it is read, to the
+    /// minimum and maximum of each of [`LINE_POINTS`]` / 2` buckets, so a
+    /// chart of a million samples never holds them all: its cost follows the
+    /// screen, not the capture.
     pub fn new(label: impl Into<String>, color: RGBColor, time_s: &[f64], values: impl IntoIterator<Item = f64>) -> Line {
-        let points = time_s.iter().copied().zip(values).filter(|(t, v)| t.is_finite() && v.is_finite()).collect();
-        Line { label: label.into(), color, dashed: false, points }
+        let points = time_s.iter().copied().zip(values).filter(|(t, v)| t.is_finite() && v.is_finite());
+        Line { label: label.into(), color, dashed: false, points: decimate_stream(points, time_s.len(), LINE_POINTS) }
     }
 
     /// The same line, dashed.
@@ -122,6 +125,46 @@ impl Panel {
             Some((low, high)) => Some((low.min(v), high.max(v))),
         })
     }
+}
+
+/// The most points a [`Line`] keeps: two per pixel column of a canvas 2000
+/// device pixels wide.
+pub const LINE_POINTS: usize = 4000;
+
+/// [`decimate`] over an iterator of about `count` points, without collecting
+/// them first.
+pub fn decimate_stream(points: impl Iterator<Item = (f64, f64)>, count: usize, max_points: usize) -> Vec<(f64, f64)> {
+    if count <= max_points.max(2) {
+        return points.collect();
+    }
+    let buckets = (max_points / 2).max(1);
+    let size = count.div_ceil(buckets);
+    let mut kept = Vec::with_capacity(2 * buckets);
+    // Per bucket: (index, point) of its lowest and highest value.
+    let mut low: Option<(usize, (f64, f64))> = None;
+    let mut high: Option<(usize, (f64, f64))> = None;
+    let mut flush = |low: &mut Option<(usize, (f64, f64))>, high: &mut Option<(usize, (f64, f64))>| {
+        if let (Some(l), Some(h)) = (low.take(), high.take()) {
+            let (first, second) = if l.0 <= h.0 { (l, h) } else { (h, l) };
+            kept.push(first.1);
+            if second.0 != first.0 {
+                kept.push(second.1);
+            }
+        }
+    };
+    for (i, point) in points.enumerate() {
+        if i % size == 0 {
+            flush(&mut low, &mut high);
+        }
+        if low.is_none_or(|(_, p)| point.1 < p.1) {
+            low = Some((i, point));
+        }
+        if high.is_none_or(|(_, p)| point.1 > p.1) {
+            high = Some((i, point));
+        }
+    }
+    flush(&mut low, &mut high);
+    kept
 }
 
 /// Keeps at most about `max_points` points: the minimum and maximum of each
@@ -296,6 +339,8 @@ mod tests {
         assert!(kept.contains(&(4321.0, 99.0)));
         assert!(kept.windows(2).all(|w| w[0].0 < w[1].0));
         assert_eq!(decimate(&points[..100], 200).len(), 100);
+        // Reading the points as they come keeps the same ones.
+        assert_eq!(decimate_stream(points.iter().copied(), points.len(), 200), kept);
     }
 
     #[test]
