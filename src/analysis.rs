@@ -44,18 +44,33 @@ pub struct Analysis {
 ///
 /// Natively the two presets run at once, on two threads.
 pub fn analyze(capture: &Capture, calibration: Option<&Capture>, settings: &Settings) -> Result<Analysis> {
+    analyze_with_progress(capture, calibration, settings, &mut |_, _| {})
+}
+
+/// [`analyze`], telling `progress` what it computes next and the fraction
+/// done (0 to 1); see [`corrected::analyze_with_progress`].
+pub fn analyze_with_progress(
+    capture: &Capture,
+    calibration: Option<&Capture>,
+    settings: &Settings,
+    progress: &mut dyn FnMut(&str, f64),
+) -> Result<Analysis> {
     let run_report = settings.run_report || settings.preset == Preset::Report;
     let report = || run_report.then(|| report::analyze(capture, calibration, &settings.report)).transpose();
-    let corrected = || corrected::analyze(capture, calibration, &settings.corrected);
+    let corrected =
+        |progress: &mut dyn FnMut(&str, f64)| corrected::analyze_with_progress(capture, calibration, &settings.corrected, progress);
     #[cfg(not(target_arch = "wasm32"))]
     let (report, corrected) = std::thread::scope(|scope| {
         let report = scope.spawn(report);
-        let corrected = corrected();
+        let corrected = corrected(progress);
         // A panic in the report preset is a bug; it surfaces as one here.
         (report.join().unwrap_or_else(|panic| std::panic::resume_unwind(panic)), corrected)
     });
     #[cfg(target_arch = "wasm32")]
-    let (report, corrected) = (report(), corrected());
+    let (report, corrected) = {
+        progress("report preset", 0.0);
+        (report(), corrected(&mut |stage, fraction| progress(stage, fraction)))
+    };
     Ok(Analysis { settings: settings.clone(), report: report?, corrected: corrected? })
 }
 

@@ -474,10 +474,16 @@ impl Workspace {
 
     /// The analysis of the selected capture, computed once per change.
     pub fn analysis(&mut self) -> Result<&Analysis> {
+        self.analysis_with_progress(&mut |_, _| {})
+    }
+
+    /// [`Workspace::analysis`], telling `progress` what it computes when it
+    /// has to (see [`analysis::analyze_with_progress`]).
+    pub fn analysis_with_progress(&mut self, progress: &mut dyn FnMut(&str, f64)) -> Result<&Analysis> {
         if self.cached.is_none() {
             let capture = self.selected_capture()?;
             let calibration = self.calibration().and_then(|i| self.captures.get(i)).map(|c| &c.capture);
-            self.cached = Some(analysis::analyze(capture, calibration, &self.settings)?);
+            self.cached = Some(analysis::analyze_with_progress(capture, calibration, &self.settings, progress)?);
         }
         self.cached.as_ref().ok_or_else(|| Error::Analysis("the analysis is unavailable".to_string()))
     }

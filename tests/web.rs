@@ -4,7 +4,7 @@
 use attitude_lab::web::Session;
 use wasm_bindgen::{JsCast, JsValue};
 use wasm_bindgen_test::*;
-use web_sys::{CanvasRenderingContext2d, HtmlCanvasElement};
+use web_sys::{OffscreenCanvas, OffscreenCanvasRenderingContext2d};
 
 wasm_bindgen_test_configure!(run_in_browser);
 
@@ -28,17 +28,14 @@ fn sample() -> Session {
     session
 }
 
-fn canvas(width: u32, height: u32) -> HtmlCanvasElement {
-    let document = web_sys::window().unwrap().document().unwrap();
-    let canvas: HtmlCanvasElement = document.create_element("canvas").unwrap().dyn_into().unwrap();
-    canvas.set_width(width);
-    canvas.set_height(height);
-    canvas
+/// An offscreen canvas, as the page's worker draws on.
+fn canvas(width: u32, height: u32) -> OffscreenCanvas {
+    OffscreenCanvas::new(width, height).unwrap()
 }
 
 /// RGBA pixels of the canvas.
-fn pixels(canvas: &HtmlCanvasElement) -> Vec<u8> {
-    let context: CanvasRenderingContext2d = canvas.get_context("2d").unwrap().unwrap().dyn_into().unwrap();
+fn pixels(canvas: &OffscreenCanvas) -> Vec<u8> {
+    let context: OffscreenCanvasRenderingContext2d = canvas.get_context("2d").unwrap().unwrap().dyn_into().unwrap();
     context.get_image_data(0.0, 0.0, canvas.width() as f64, canvas.height() as f64).unwrap().data().0
 }
 
@@ -84,7 +81,7 @@ fn a_bad_file_is_refused_and_the_others_stay() {
     let mut session = Session::new();
     assert_eq!(session.add_capture("bench.csv", LAB_LINES.as_bytes()).ok(), Some(0));
     let bad = format!("{LAB_LINES}1,2,3,4,5,6,7,8,nine,33\n");
-    let error = session.add_capture("broken.csv", bad.as_bytes()).err().expect("refused");
+    let error = session.add_capture("broken.csv", bad.as_bytes()).expect_err("refused");
     assert_eq!(message(error), "broken.csv: line 4, column 9 (gz): expected a number, found `nine`");
     assert_eq!(session.capture_count(), 1);
     assert!(session.select(5).is_err());
@@ -165,7 +162,7 @@ fn a_truth_file_attaches_to_its_capture_and_adds_its_table_and_charts() {
     assert!(tables.iter().any(|t| text(&t, "id") == "truth"));
     let keys: Vec<String> = session.charts().iter().map(|c| text(&c, "key")).collect();
     assert!(keys.contains(&"truth-smoother".to_string()), "{keys:?}");
-    session.draw_chart("truth-smoother", canvas(600, 300), 1.0).unwrap();
+    session.draw_chart("truth-smoother", &canvas(600, 300), 1.0).unwrap();
     // A truth file of the wrong length is refused, naming both files.
     let short = message(session.attach_truth(0, "short.truth.csv", b"qw,qx,qy,qz\n1,0,0,0\n").err().unwrap());
     assert!(short.contains("short.truth.csv") && short.contains("sim_rest.csv"), "{short}");
@@ -207,7 +204,7 @@ fn every_chart_draws_axes_and_data_on_a_canvas() {
         for chart in charts.iter() {
             let key = text(&chart, "key");
             let canvas = canvas(900, 540);
-            session.draw_chart(&key, canvas.clone(), 1.0).unwrap();
+            session.draw_chart(&key, &canvas, 1.0).unwrap();
             let pixels = pixels(&canvas);
             let total = pixels.len() / 4;
             let white = count_near(&pixels, (255, 255, 255), 0);
@@ -224,14 +221,14 @@ fn every_chart_draws_axes_and_data_on_a_canvas() {
         }
     }
     let canvas = canvas(100, 100);
-    assert!(session.draw_chart("pie", canvas.clone(), 1.0).is_err());
-    assert!(session.draw_chart("sensors", canvas, 0.0).is_err());
+    assert!(session.draw_chart("pie", &canvas, 1.0).is_err());
+    assert!(session.draw_chart("sensors", &canvas, 0.0).is_err());
 }
 
 #[wasm_bindgen_test]
 fn charts_without_captures_say_what_is_missing() {
     let mut session = Session::new();
-    let error = session.draw_chart("method-triad", canvas(200, 100), 1.0).err().unwrap();
+    let error = session.draw_chart("method-triad", &canvas(200, 100), 1.0).err().unwrap();
     assert!(message(error).contains("no capture loaded"));
     assert!(session.tables().is_err());
 }
@@ -270,13 +267,13 @@ fn live_streaming_recording_and_drawing() {
 
     for key in ["live-sensors", "live-attitude"] {
         let canvas = canvas(800, 600);
-        session.live_draw(key, canvas.clone(), 1.0).unwrap();
+        session.live_draw(key, &canvas, 1.0).unwrap();
         let pixels = pixels(&canvas);
         assert!(count_near(&pixels, (0, 0, 0), 40) > 500, "{key}: no axes");
         let data: usize = [(214, 39, 40), (44, 160, 44), (31, 119, 180), (40, 40, 40)].iter().map(|&c| count_near(&pixels, c, 30)).sum();
         assert!(data > 300, "{key}: {data} data pixels");
     }
-    assert!(session.live_draw("live-pie", canvas(10, 10), 1.0).is_err());
+    assert!(session.live_draw("live-pie", &canvas(10, 10), 1.0).is_err());
     session.live_rezero().unwrap();
     assert_eq!(get(&session.live_status(0.0), "settled"), JsValue::FALSE);
 

@@ -1,33 +1,41 @@
-// Page wiring: load the wasm module, hold the one Session, redraw on change.
+// Page wiring: start the analysis worker, redraw on change. The main thread
+// only renders what the worker answers, so a huge capture never freezes it.
 
-import init, { Session } from './pkg/attitude_lab.js';
 import { renderCaptures, showFileError } from './captures.js';
-import { drawOnCanvas, layoutCharts } from './charts.js';
+import { layoutCharts } from './charts.js';
 import { saveText } from './download.js';
 import { setupFileDrop } from './files.js';
 import { setupLive } from './live.js';
+import { drawInto, startSession } from './session.js';
 import { renderLiveMethods, renderSettings, watchSettings } from './settings.js';
 import { renderTables } from './tables.js';
 
 const $ = (id) => document.getElementById(id);
 const status = $('status');
-let session;
+const progress = $('progress');
 let generation = 0;
+let captures = [];
 
 function setStatus(text, kind = '') {
   status.textContent = text;
   status.className = kind;
 }
 
-/** Lets the browser paint and handle input between long steps. */
-const yieldToBrowser = () => new Promise((resolve) => setTimeout(resolve, 0));
+/** Shows what the worker is computing, and how far it is. */
+function showProgress(stage, fraction) {
+  progress.hidden = false;
+  progress.value = Math.min(1, Math.max(0, fraction));
+  setStatus(`Analysing: ${stage}…`, 'busy');
+}
+
+const session = startSession({ onProgress: ({ stage, fraction }) => showProgress(stage, fraction) });
 
 function errorText(error) {
   return error instanceof Error ? error.message : String(error);
 }
 
 function fileStem() {
-  const analysed = session.captures().find((c) => c.analysed);
+  const analysed = captures.find((c) => c.analysed);
   return analysed ? analysed.name.replace(/\.[^.]*$/, '') : 'attitude-lab';
 }
 
@@ -37,52 +45,74 @@ async function refresh() {
   // The latest refresh started; `ready` below is the latest one finished.
   document.body.dataset.started = String(mine);
   const stale = () => mine !== generation;
-  setStatus('Analysing…', 'busy');
-  const captures = session.captures();
-  const methods = session.methods();
-  renderSettings($('settings'), session.settings(), methods, captures, session.calibrationChoice);
-  renderLiveMethods($('live-method'), methods, session.settings().liveMethod);
+  showProgress('reading the captures', 0);
+  const [list, methods, settings, calibrationChoice] = await Promise.all([
+    session.captures(),
+    session.methods(),
+    session.settings(),
+    session.calibrationChoice(),
+  ]);
+  if (stale()) return;
+  captures = list;
+  renderSettings($('settings'), settings, methods, captures, calibrationChoice);
+  renderLiveMethods($('live-method'), methods, settings.liveMethod);
   renderCaptures($('capture-list').tBodies[0], captures, captureActions);
   if (captures.length === 0) {
     $('charts').replaceChildren();
     $('charts').dataset.keys = '';
     $('tables').replaceChildren();
+    progress.hidden = true;
     setStatus('No capture loaded: drop capture files, or load the simulated sample.');
     return;
   }
 
-  await yieldToBrowser();
+  const charts = await session.charts();
   if (stale()) return;
+  const canvases = layoutCharts($('charts'), charts, fileStem());
+  const title = new Map(charts.map((c) => [c.key, c.title]));
+  const draw = async (key) => {
+    try {
+      await drawInto(session, canvases.get(key), key);
+      return true;
+    } catch (error) {
+      setStatus(`The ${key} chart failed: ${errorText(error)}`, 'error');
+      return false;
+    }
+  };
+  // The raw sensors need no analysis: they are shown first.
+  if (canvases.has('sensors') && !(await draw('sensors'))) return;
+  if (stale()) return;
+
   let tables;
   try {
-    tables = session.tables();
+    await session.analyse();
+    if (stale()) return;
+    tables = await session.tables();
   } catch (error) {
+    if (stale()) return;
     renderCaptures($('capture-list').tBodies[0], captures, captureActions, errorText(error));
+    progress.hidden = true;
     setStatus(`The analysis failed: ${errorText(error)}`, 'error');
     return;
   }
+  if (stale()) return;
   renderTables($('tables'), tables);
 
-  const canvases = layoutCharts($('charts'), session.charts(), fileStem());
-  for (const [key, canvas] of canvases) {
-    await yieldToBrowser();
+  const rest = [...canvases.keys()].filter((key) => key !== 'sensors');
+  for (const [i, key] of rest.entries()) {
+    showProgress(`drawing ${title.get(key)}`, i / rest.length);
+    if (!(await draw(key))) return;
     if (stale()) return;
-    try {
-      drawOnCanvas(canvas, (target, ratio) => session.drawChart(key, target, ratio));
-    } catch (error) {
-      setStatus(`The ${key} chart failed: ${errorText(error)}`, 'error');
-      return;
-    }
   }
+  progress.hidden = true;
   const analysed = captures.find((c) => c.analysed);
-  const preset = session.settings().preset;
-  setStatus(`Analysed ${analysed.name} (${preset} preset); ${captures.length} captures loaded.`);
+  setStatus(`Analysed ${analysed.name} (${settings.preset} preset); ${captures.length} captures loaded.`);
   document.body.dataset.ready = String(mine);
 }
 
-function act(change) {
+async function act(change) {
   try {
-    change();
+    await change();
   } catch (error) {
     setStatus(errorText(error), 'error');
   }
@@ -93,12 +123,18 @@ const captureActions = {
   select: (index) => act(() => session.select(index)),
   setRole: (index, role) => act(() => session.setRole(index, role)),
   remove: (index) => act(() => session.removeCapture(index)),
-  download: (index) => saveText(session.captureName(index), session.captureCsv(index)),
+  download: async (index) => {
+    try {
+      saveText(await session.captureName(index), await session.captureCsv(index));
+    } catch (error) {
+      setStatus(errorText(error), 'error');
+    }
+  },
   removeTruth: (index) => act(() => session.removeTruth(index)),
   attachTruth: async (index, file) => {
     const bytes = new Uint8Array(await file.arrayBuffer());
     try {
-      session.attachTruth(index, file.name, bytes);
+      await session.attachTruth(index, file.name, bytes);
     } catch (error) {
       showFileError($('file-errors'), errorText(error));
     }
@@ -106,10 +142,11 @@ const captureActions = {
   },
 };
 
-function addFiles(files) {
+async function addFiles(files) {
   for (const { name, bytes } of files) {
+    showProgress(`reading ${name}`, 0);
     try {
-      session.addFile(name, bytes);
+      await session.addFile(name, bytes);
     } catch (error) {
       // The other captures stay loaded; the error stays until dismissed.
       showFileError($('file-errors'), errorText(error));
@@ -122,27 +159,27 @@ function wire() {
   setupFileDrop({ zone: $('drop-zone'), button: $('choose-files'), input: $('file-input'), onFiles: addFiles });
   $('load-sample').addEventListener('click', () => act(() => session.loadSample(1)));
   $('live-method').addEventListener('change', (event) => act(() => session.setSetting('live-method', event.target.value)));
-  watchSettings($('settings'), (name, value) => {
+  watchSettings($('settings'), async (name, value) => {
     $('settings-error').textContent = '';
     try {
-      if (name === 'calibration') session.setCalibration(value);
-      else session.setSetting(name, value);
+      if (name === 'calibration') await session.setCalibration(value);
+      else await session.setSetting(name, value);
     } catch (error) {
       $('settings-error').textContent = errorText(error);
     }
     refresh();
   });
-  $('export-results').addEventListener('click', () => {
+  $('export-results').addEventListener('click', async () => {
     try {
-      const { name, text } = session.resultsCsv();
+      const { name, text } = await session.resultsCsv();
       saveText(name, text);
     } catch (error) {
       setStatus(errorText(error), 'error');
     }
   });
-  $('export-summary').addEventListener('click', () => {
+  $('export-summary').addEventListener('click', async () => {
     try {
-      saveText(`${fileStem()}_summary.txt`, session.summary(), 'text/plain');
+      saveText(`${fileStem()}_summary.txt`, await session.summary(), 'text/plain');
     } catch (error) {
       setStatus(errorText(error), 'error');
     }
@@ -175,10 +212,8 @@ function wire() {
 }
 
 async function main() {
-  await init();
-  session = new Session();
   wire();
-  session.loadSample(1);
+  await session.loadSample(1);
   await refresh();
 }
 

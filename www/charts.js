@@ -1,5 +1,5 @@
-// Chart figures: one canvas per chart, sized for devicePixelRatio, drawn by
-// Rust, with a PNG button each.
+// Chart figures: one canvas per chart (drawn by the worker, see session.js),
+// with a PNG button each.
 
 import { button } from './dom.js';
 import { saveCanvas } from './download.js';
@@ -31,14 +31,4 @@ export function layoutCharts(container, charts, fileStem) {
   }
   container.dataset.stem = fileStem;
   return new Map([...container.querySelectorAll('canvas')].map((canvas) => [canvas.dataset.chart, canvas]));
-}
-
-/** Sizes `canvas` to its CSS box in device pixels and asks `draw` to fill it. */
-export function drawOnCanvas(canvas, draw) {
-  const ratio = window.devicePixelRatio || 1;
-  const width = Math.max(1, Math.round(canvas.clientWidth * ratio));
-  const height = Math.max(1, Math.round(canvas.clientHeight * ratio));
-  if (canvas.width !== width) canvas.width = width;
-  if (canvas.height !== height) canvas.height = height;
-  draw(canvas, ratio);
 }

@@ -1,17 +1,22 @@
 // The live panel: connect, counters, recording, and the live plots redrawn
 // on every animation frame that has new data.
 
-import { drawOnCanvas } from './charts.js';
 import { openPort, serialAvailable, unavailableReason } from './serial.js';
+import { drawInto } from './session.js';
 
 /**
- * Wires the live panel. `session` is the wasm Session; `onCapture(index)`
- * runs after a recording was added to the captures.
+ * Wires the live panel. `session` is the worker's Session (every call a
+ * promise); `onCapture(index)` runs after a recording was added to the
+ * captures.
  */
 export function setupLive({ session, elements, onCapture }) {
   const { connect, disconnect, rezero, baud, support, message, counters, recordCount, recordRole, recordStart, recordStop, section, sensorsCanvas, attitudeCanvas } = elements;
   let connection = null;
   let dirty = false;
+  // One drawing and one status request in flight at a time: frames that
+  // come while the worker is busy are skipped, not queued.
+  let drawing = false;
+  let asking = false;
   let framesDrawn = 0;
   let framesPerSecond = 0;
   let frameWindowStart = performance.now();
@@ -38,16 +43,17 @@ export function setupLive({ session, elements, onCapture }) {
   };
   setConnected(false);
 
-  const added = (index, why) => {
+  const added = async (index, why) => {
     if (index === undefined || index === null) return false;
-    say(`${why}: recorded ${session.captureName(index)} (${session.captures()[index].rows} samples) and added it to the captures.`);
+    const [name, captures] = await Promise.all([session.captureName(index), session.captures()]);
+    say(`${why}: recorded ${name} (${captures[index].rows} samples) and added it to the captures.`);
     onCapture(index);
     return true;
   };
 
   let segmentsSeen = 1;
-  const renderCounters = () => {
-    const status = session.liveStatus(performance.now());
+  const renderCounters = async () => {
+    const status = await session.liveStatus(performance.now());
     if (!status) return;
     if (status.segments > segmentsSeen) {
       segmentsSeen = status.segments;
@@ -75,44 +81,47 @@ export function setupLive({ session, elements, onCapture }) {
 
   const frame = (now) => {
     if (!connection) return;
-    if (dirty) {
+    if (dirty && !drawing) {
       dirty = false;
-      try {
-        drawOnCanvas(sensorsCanvas, (canvas, ratio) => session.liveDraw('live-sensors', canvas, ratio));
-        drawOnCanvas(attitudeCanvas, (canvas, ratio) => session.liveDraw('live-attitude', canvas, ratio));
-        framesDrawn += 1;
-      } catch (error) {
-        say(`The live plots failed: ${error.message ?? error}`, true);
-      }
+      drawing = true;
+      Promise.all([
+        drawInto(session, sensorsCanvas, 'live-sensors', 'liveDraw'),
+        drawInto(session, attitudeCanvas, 'live-attitude', 'liveDraw'),
+      ]).then(
+        () => { framesDrawn += 1; },
+        (error) => say(`The live plots failed: ${error.message ?? error}`, true),
+      ).finally(() => { drawing = false; });
     }
     if (now - frameWindowStart >= 1000) {
       framesPerSecond = (framesDrawn * 1000) / (now - frameWindowStart);
       framesDrawn = 0;
       frameWindowStart = now;
     }
-    renderCounters();
+    if (!asking) {
+      asking = true;
+      renderCounters().finally(() => { asking = false; });
+    }
     requestAnimationFrame(frame);
   };
 
   const onData = (bytes) => {
-    try {
-      added(session.liveFeed(bytes, performance.now()), 'Done');
-    } catch (error) {
-      say(error.message ?? String(error), true);
-    }
+    session.liveFeed(bytes, performance.now()).then(
+      (index) => added(index, 'Done'),
+      (error) => say(error.message ?? String(error), true),
+    );
     dirty = true;
   };
 
-  const onEnd = (error) => {
+  const onEnd = async (error) => {
     connection = null;
     setConnected(false);
-    const kept = session.liveDisconnect();
-    renderCounters();
+    const kept = await session.liveDisconnect();
+    await renderCounters();
     if (error) {
       const what = `The board was disconnected (${error.message ?? error})`;
-      if (!added(kept, what)) say(`${what}. Everything recorded before is kept in the captures.`, true);
+      if (!(await added(kept, what))) say(`${what}. Everything recorded before is kept in the captures.`, true);
       else message.classList.add('error');
-    } else if (!added(kept, 'Disconnected')) {
+    } else if (!(await added(kept, 'Disconnected'))) {
       say('Disconnected.');
     }
   };
@@ -121,7 +130,7 @@ export function setupLive({ session, elements, onCapture }) {
     say('Choose the board\'s port…');
     try {
       segmentsSeen = 1;
-      session.liveStart();
+      await session.liveStart();
       connection = await openPort({ baudRate: Number(baud.value), onData, onEnd });
     } catch (error) {
       connection = null;
@@ -139,19 +148,19 @@ export function setupLive({ session, elements, onCapture }) {
 
   disconnect.addEventListener('click', () => connection?.close());
 
-  rezero.addEventListener('click', () => {
+  rezero.addEventListener('click', async () => {
     try {
-      session.liveRezero();
+      await session.liveRezero();
       say('Hold the board still: the live attitude restarts from the next second of samples.');
     } catch (error) {
       say(error.message ?? String(error), true);
     }
   });
 
-  recordStart.addEventListener('click', () => {
+  recordStart.addEventListener('click', async () => {
     const count = Math.max(0, Math.floor(Number(recordCount.value) || 0));
     try {
-      session.liveRecord(count, recordRole.value);
+      await session.liveRecord(count, recordRole.value);
       say(count > 0 ? `Recording ${count} samples…` : 'Recording until Stop…');
       recordStop.disabled = false;
     } catch (error) {
@@ -159,7 +168,11 @@ export function setupLive({ session, elements, onCapture }) {
     }
   });
 
-  recordStop.addEventListener('click', () => {
-    if (!added(session.liveStopRecording(), 'Stopped')) say('Stopped before any sample arrived: nothing recorded.');
+  recordStop.addEventListener('click', async () => {
+    try {
+      if (!(await added(await session.liveStopRecording(), 'Stopped'))) say('Stopped before any sample arrived: nothing recorded.');
+    } catch (error) {
+      say(error.message ?? String(error), true);
+    }
   });
 }

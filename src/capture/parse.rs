@@ -85,6 +85,7 @@ struct Lines {
 }
 
 /// Files larger than this are read in two halves at once where threads exist.
+#[cfg(not(target_arch = "wasm32"))]
 const PARALLEL_BYTES: usize = 1 << 22;
 
 /// Reads every line of `bytes`: on two threads for a large file (natively),

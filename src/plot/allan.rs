@@ -3,7 +3,7 @@
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::{chart_error, draw_legend, ChartStyle, AXIS_COLORS};
+use super::{chart_error, draw_legend, ChartStyle, LegendEntry, AXIS_COLORS};
 use crate::allan::AllanPoint;
 use crate::error::Result;
 
@@ -40,15 +40,11 @@ pub fn draw_allan<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, name: &str,
             .draw()
             .map_err(chart_error)?;
         let width = style.px(1.5);
-        for (k, axis) in ["x", "y", "z"].iter().enumerate() {
+        for k in 0..3 {
             let color = AXIS_COLORS[k];
             let line: Vec<(f64, f64)> =
                 points.iter().map(|p| (p.tau_s, p.deviation[offset + k])).filter(|(_, v)| v.is_finite() && *v > 0.0).collect();
-            chart
-                .draw_series(LineSeries::new(line.clone(), color.stroke_width(width)))
-                .map_err(chart_error)?
-                .label(*axis)
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], color.stroke_width(2)));
+            chart.draw_series(LineSeries::new(line.clone(), color.stroke_width(width))).map_err(chart_error)?;
             chart.draw_series(line.iter().map(|&p| Circle::new(p, style.px(2.5), color.filled()))).map_err(chart_error)?;
             if let Some(f) = crate::allan::noise_figures(points, offset + k) {
                 // Slope −1/2 through the shortest τ; slope 0 at the minimum.
@@ -60,7 +56,12 @@ pub fn draw_allan<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, name: &str,
                 chart.draw_series(LineSeries::new(flat, color.mix(0.6).stroke_width(style.px(3.0)))).map_err(chart_error)?;
             }
         }
-        draw_legend(&mut chart, style)?;
+        let legend: Vec<LegendEntry> = ["x", "y", "z"]
+            .iter()
+            .zip(AXIS_COLORS)
+            .map(|(axis, color)| LegendEntry { label: axis, color: color.to_rgba(), filled: false })
+            .collect();
+        draw_legend(&chart.plotting_area().strip_coord_spec(), &legend, style)?;
     }
     Ok(())
 }

@@ -268,51 +268,74 @@ pub fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panel: &Pan
         .draw()
         .map_err(chart_error)?;
 
+    let mut legend = Vec::new();
     for shading in &panel.shading {
         let shade = shading.color.mix(0.22);
-        for (i, &(start, end)) in shading.spans.iter().enumerate() {
-            let series = chart
-                .draw_series(std::iter::once(Rectangle::new([(start, y_range.start), (end, y_range.end)], shade.filled())))
-                .map_err(chart_error)?;
-            if i == 0 {
-                let legend_size = style.px(10.0) as i32;
-                series.label(shading.label.as_str()).legend(move |(x, y)| {
-                    Rectangle::new([(x, y - legend_size / 2), (x + 2 * legend_size, y + legend_size / 2)], shade.filled())
-                });
-            }
+        chart
+            .draw_series(
+                shading.spans.iter().map(|&(start, end)| Rectangle::new([(start, y_range.start), (end, y_range.end)], shade.filled())),
+            )
+            .map_err(chart_error)?;
+        if !shading.spans.is_empty() {
+            legend.push(LegendEntry { label: &shading.label, color: shade, filled: true });
         }
     }
 
     let width = style.px(1.5);
-    let legend_length = style.px(18.0) as i32;
     for (line, points) in lines {
-        let color = line.color;
-        let stroke = color.stroke_width(width);
-        let series = if line.dashed {
-            chart.draw_series(DashedLineSeries::new(points, style.px(6.0), style.px(4.0), stroke)).map_err(chart_error)?
+        let stroke = line.color.stroke_width(width);
+        if line.dashed {
+            chart.draw_series(DashedLineSeries::new(points, style.px(6.0), style.px(4.0), stroke)).map_err(chart_error)?;
         } else {
-            chart.draw_series(LineSeries::new(points, stroke)).map_err(chart_error)?
-        };
-        series
-            .label(line.label.as_str())
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + legend_length, y)], color.stroke_width(width)));
+            chart.draw_series(LineSeries::new(points, stroke)).map_err(chart_error)?;
+        }
+        legend.push(LegendEntry { label: &line.label, color: line.color.to_rgba(), filled: false });
     }
-    draw_legend(&mut chart, style)
+    draw_legend(&chart.plotting_area().strip_coord_spec(), &legend, style)
 }
 
-/// The legend of every labelled series, top right, on a light box.
-pub(crate) fn draw_legend<'a, DB: DrawingBackend + 'a, CT: plotters::coord::CoordTranslate>(
-    chart: &mut ChartContext<'a, DB, CT>,
-    style: &ChartStyle,
-) -> Result<()> {
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperRight)
-        .background_style(WHITE.mix(0.85))
-        .border_style(RGBColor(180, 180, 180))
-        .label_font(style.font(11.0))
-        .draw()
-        .map_err(chart_error)
+/// One row of a legend: a short line, or a filled box, and its text.
+pub(crate) struct LegendEntry<'a> {
+    pub label: &'a str,
+    pub color: RGBAColor,
+    /// A box (a shaded span) rather than a line.
+    pub filled: bool,
+}
+
+/// The legend, top right of `area` (a chart's plotting area), on a light
+/// box. Text is measured by the backend itself, so this draws the same in a
+/// worker's offscreen canvas (which has no document to measure text with)
+/// as in SVG.
+pub(crate) fn draw_legend<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, entries: &[LegendEntry], style: &ChartStyle) -> Result<()> {
+    if entries.is_empty() {
+        return Ok(());
+    }
+    let font = style
+        .font(11.0)
+        .into_font()
+        .color(&BLACK)
+        .pos(plotters::style::text_anchor::Pos::new(plotters::style::text_anchor::HPos::Left, plotters::style::text_anchor::VPos::Center));
+    let text_width = entries.iter().map(|e| area.estimate_text_size(e.label, &font).map_or(0, |size| size.0)).max().unwrap_or(0) as i32;
+    let (pad, row, sample, gap) = (style.px(6.0) as i32, style.px(15.0) as i32, style.px(18.0) as i32, style.px(5.0) as i32);
+    let (area_width, _) = area.dim_in_pixel();
+    let box_width = 2 * pad + sample + gap + text_width;
+    let left = area_width as i32 - box_width - style.px(8.0) as i32;
+    let top = style.px(8.0) as i32;
+    let bottom = top + 2 * pad + row * entries.len() as i32 - (row - style.px(11.0) as i32);
+    area.draw(&Rectangle::new([(left, top), (left + box_width, bottom)], WHITE.mix(0.85).filled())).map_err(chart_error)?;
+    area.draw(&Rectangle::new([(left, top), (left + box_width, bottom)], RGBColor(180, 180, 180).stroke_width(1))).map_err(chart_error)?;
+    for (i, entry) in entries.iter().enumerate() {
+        let y = top + pad + style.px(5.5) as i32 + row * i as i32;
+        let x = left + pad;
+        if entry.filled {
+            let half = style.px(5.0) as i32;
+            area.draw(&Rectangle::new([(x, y - half), (x + sample, y + half)], entry.color.filled())).map_err(chart_error)?;
+        } else {
+            area.draw(&PathElement::new(vec![(x, y), (x + sample, y)], entry.color.stroke_width(style.px(1.5)))).map_err(chart_error)?;
+        }
+        area.draw(&Text::new(entry.label, (x + sample + gap, y), font.clone())).map_err(chart_error)?;
+    }
+    Ok(())
 }
 
 /// Draws panels stacked top to bottom, after clearing the area to white.

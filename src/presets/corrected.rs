@@ -177,6 +177,18 @@ impl CorrectedAnalysis {
 /// `calibration` (a rest capture) when given, else from a rest window of the
 /// capture itself.
 pub fn analyze(capture: &Capture, calibration: Option<&Capture>, settings: &CorrectedSettings) -> Result<CorrectedAnalysis> {
+    analyze_with_progress(capture, calibration, settings, &mut |_, _| {})
+}
+
+/// [`analyze`], telling `progress` what it computes next and what fraction
+/// of the work is done (0 to 1), so that a page can show it.
+pub fn analyze_with_progress(
+    capture: &Capture,
+    calibration: Option<&Capture>,
+    settings: &CorrectedSettings,
+    progress: &mut dyn FnMut(&str, f64),
+) -> Result<CorrectedAnalysis> {
+    progress("calibration", 0.0);
     let mut notes = Vec::new();
     let mut body = BodySeries::from_capture(capture, &settings.sensor, &settings.maps)?;
     let windows = rest_windows(&body, &settings.rest);
@@ -217,7 +229,9 @@ pub fn analyze(capture: &Capture, calibration: Option<&Capture>, settings: &Corr
     let mut methods: Vec<MethodResult> = Vec::with_capacity(chosen.len());
     let mut comparisons: Vec<(Method, AttitudeComparison)> = Vec::with_capacity(chosen.len().saturating_sub(1));
     let mut reference_euler: Vec<EulerAngles> = Vec::new();
-    for method in chosen {
+    let count = chosen.len() as f64;
+    for (done, method) in chosen.into_iter().enumerate() {
+        progress(method.label(), 0.1 + 0.8 * done as f64 / count);
         // A method equal to one already run (the quaternion view of TRIAD) copies its result.
         let twin = method.info().same_as.and_then(|key| methods.iter().position(|m| m.method.key() == key));
         if let Some(twin) = twin {
@@ -269,6 +283,7 @@ pub fn analyze(capture: &Capture, calibration: Option<&Capture>, settings: &Corr
         None => &[],
     };
 
+    progress("alignment check", 0.9);
     let alignment = settings.check_alignment.then(|| {
         check_alignment(
             capture,

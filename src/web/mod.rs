@@ -6,11 +6,11 @@
 //! plain data.
 
 mod convert;
+mod offscreen;
 
 use plotters::prelude::IntoDrawingArea;
-use plotters_canvas::CanvasBackend;
 use wasm_bindgen::prelude::*;
-use web_sys::HtmlCanvasElement;
+use web_sys::OffscreenCanvas;
 
 use crate::capture::{parse, to_lab_format, ParseOptions};
 use crate::estimators::Method;
@@ -23,14 +23,14 @@ fn js_error(error: crate::Error) -> JsError {
     JsError::new(&error.to_string())
 }
 
-type Area = plotters::prelude::DrawingArea<CanvasBackend, plotters::coord::Shift>;
+type Area = plotters::prelude::DrawingArea<offscreen::OffscreenBackend, plotters::coord::Shift>;
 
 /// Draws on `canvas` at `scale` device pixels per CSS pixel.
-fn draw_on(canvas: HtmlCanvasElement, scale: f64, draw: impl FnOnce(&Area, &ChartStyle) -> crate::Result<()>) -> Result<(), JsError> {
+fn draw_on(canvas: &OffscreenCanvas, scale: f64, draw: impl FnOnce(&Area, &ChartStyle) -> crate::Result<()>) -> Result<(), JsError> {
     if !(scale.is_finite() && scale > 0.0) {
         return Err(JsError::new(&format!("scale must be a positive number, found {scale}")));
     }
-    let backend = CanvasBackend::with_canvas_object(canvas).ok_or_else(|| JsError::new("the canvas has no 2D context"))?;
+    let backend = offscreen::OffscreenBackend::new(canvas).ok_or_else(|| JsError::new("the canvas has no 2D context"))?;
     let area = backend.into_drawing_area();
     draw(&area, &ChartStyle { scale, ..ChartStyle::default() }).map_err(js_error)?;
     area.present().map_err(|e| JsError::new(&e.to_string()))
@@ -326,17 +326,34 @@ impl Session {
         )
     }
 
-    /// Draws chart `key` on `canvas`, at its pixel size; `scale` is the
-    /// page's `devicePixelRatio`, so text and lines keep their CSS size.
+    /// Draws chart `key` on an offscreen `canvas` (the worker's), at its
+    /// pixel size; `scale` is the page's `devicePixelRatio`, so text and
+    /// lines keep their CSS size.
     ///
     /// ```js
+    /// const canvas = new OffscreenCanvas(width, height);
     /// session.drawChart('comparison', canvas, devicePixelRatio);
     /// ```
     #[wasm_bindgen(js_name = drawChart)]
-    pub fn draw_chart(&mut self, key: &str, canvas: HtmlCanvasElement, scale: f64) -> Result<(), JsError> {
+    pub fn draw_chart(&mut self, key: &str, canvas: &OffscreenCanvas, scale: f64) -> Result<(), JsError> {
         let chart: Chart = key.parse().map_err(js_error)?;
         let workspace = &mut self.workspace;
         draw_on(canvas, scale, |area, style| workspace.draw(chart, area, style))
+    }
+
+    /// Runs the analysis of the selected capture, if a change needs it,
+    /// calling `progress(stage, fraction)` before each step (fraction from 0
+    /// to 1), so that the page can say what is being computed.
+    ///
+    /// ```js
+    /// session.analyse((stage, fraction) => postMessage({ progress: { stage, fraction } }));
+    /// ```
+    pub fn analyse(&mut self, progress: &js_sys::Function) -> Result<(), JsError> {
+        let mut report = |stage: &str, fraction: f64| {
+            // The page's progress display failing must not stop the analysis.
+            let _ = progress.call2(&JsValue::NULL, &JsValue::from_str(stage), &JsValue::from_f64(fraction));
+        };
+        self.workspace.analysis_with_progress(&mut report).map(|_| ()).map_err(js_error)
     }
 
     /// Every table as `[{id, title, columns, rows, note}]`, cells as text.
@@ -473,10 +490,10 @@ impl Session {
     /// Draws a live chart, `live-sensors` or `live-attitude`, on `canvas`.
     ///
     /// ```js
-    /// session.liveDraw('live-attitude', canvas, devicePixelRatio);
+    /// session.liveDraw('live-attitude', new OffscreenCanvas(width, height), devicePixelRatio);
     /// ```
     #[wasm_bindgen(js_name = liveDraw)]
-    pub fn live_draw(&self, key: &str, canvas: HtmlCanvasElement, scale: f64) -> Result<(), JsError> {
+    pub fn live_draw(&self, key: &str, canvas: &OffscreenCanvas, scale: f64) -> Result<(), JsError> {
         let live = self.workspace.live().ok_or_else(|| JsError::new("no board connected"))?;
         let draw: fn(&Area, &crate::live::LiveStream, &ChartStyle) -> crate::Result<()> = match key {
             "live-sensors" => crate::plot::draw_live_sensors,
