@@ -18,7 +18,12 @@ pub struct RelativeError {
 
 /// The report's relative-error study of `estimate` against `reference`.
 pub fn relative_error(estimate: &[f64], reference: &[f64]) -> RelativeError {
-    let errors: Vec<f64> = estimate.iter().zip(reference).map(|(x, b)| if *b == 0.0 { 0.0 } else { (x - b).abs() / b.abs() }).collect();
+    relative_error_of(estimate.iter().copied().zip(reference.iter().copied()))
+}
+
+/// [`relative_error`] over `(estimate, reference)` pairs as they come.
+pub fn relative_error_of(pairs: impl Iterator<Item = (f64, f64)>) -> RelativeError {
+    let errors: Vec<f64> = pairs.map(|(x, b)| if b == 0.0 { 0.0 } else { (x - b).abs() / b.abs() }).collect();
     RelativeError { mean: stats::mean(&errors), mode: stats::matlab_mode(&errors).unwrap_or(0.0) }
 }
 

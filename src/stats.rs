@@ -70,15 +70,27 @@ pub fn min_max(values: &[f64]) -> (f64, f64) {
 }
 
 /// MATLAB's `mode`: the most frequent value; among equally frequent values
-/// the smallest. `None` for an empty slice. O(n): values are counted by
-/// their bits (with −0 counted as 0, as MATLAB compares them equal).
+/// the smallest. `None` for an empty slice. O(n): a radix sort of a copy
+/// (−0 and 0 end up side by side and count as one value, as in MATLAB),
+/// then one pass over the runs.
 pub fn matlab_mode(values: &[f64]) -> Option<f64> {
-    let mut counts: std::collections::HashMap<u64, (f64, usize)> = std::collections::HashMap::with_capacity(values.len().min(1 << 16));
-    for &value in values {
-        let key = if value == 0.0 { 0.0f64.to_bits() } else { value.to_bits() };
-        counts.entry(key).or_insert((if value == 0.0 { 0.0 } else { value }, 0)).1 += 1;
+    let mut sorted = values.to_vec();
+    radsort::sort(&mut sorted);
+    let mut best: Option<(f64, usize)> = None;
+    let mut i = 0;
+    while i < sorted.len() {
+        let value = sorted[i];
+        let mut j = i + 1;
+        while j < sorted.len() && sorted[j] == value {
+            j += 1;
+        }
+        // Strictly greater: on a tie the earlier (smaller) value stays.
+        if best.is_none_or(|(_, count)| j - i > count) {
+            best = Some((if value == 0.0 { 0.0 } else { value }, j - i));
+        }
+        i = j;
     }
-    counts.into_values().max_by(|(a, count_a), (b, count_b)| count_a.cmp(count_b).then_with(|| b.total_cmp(a))).map(|(value, _)| value)
+    best.map(|(value, _)| value)
 }
 
 #[cfg(test)]
@@ -94,6 +106,8 @@ mod tests {
     fn mode_breaks_ties_towards_the_smallest() {
         assert_eq!(matlab_mode(&[5.0, 2.0, 9.0, 4.0]), Some(2.0));
         assert_eq!(matlab_mode(&[7.0, 7.0, -1.0, -1.0, 3.0]), Some(-1.0));
+        // −0 and 0 are one value, as MATLAB compares them.
+        assert_eq!(matlab_mode(&[1.0, -0.0, 1.0, 0.0, 2.0]), Some(0.0));
     }
 
     #[test]

@@ -5,7 +5,7 @@
 use nalgebra::{Matrix3, Vector3};
 
 use crate::capture::Capture;
-use crate::compare::{relative_error, RelativeError};
+use crate::compare::{relative_error_of, RelativeError};
 use crate::error::{Error, Location, Result};
 use crate::sensor::{AxisMaps, SensorModel};
 
@@ -24,39 +24,35 @@ impl Default for ReportSettings {
     }
 }
 
-/// One capture's samples scaled as the report does, in the sensors' own axes.
-struct Scaled {
-    accelerometer: Vec<Vector3<f64>>,
-    magnetometer: Vec<Vector3<f64>>,
-    gyroscope: Vec<Vector3<f64>>,
-}
-
-impl Scaled {
-    fn from_capture(capture: &Capture, sensor: &SensorModel) -> Result<Scaled> {
-        sensor.validate()?;
-        let mut scaled = Scaled {
-            accelerometer: Vec::with_capacity(capture.len()),
-            magnetometer: Vec::with_capacity(capture.len()),
-            gyroscope: Vec::with_capacity(capture.len()),
-        };
-        for (sample, &line) in capture.samples.iter().zip(&capture.lines) {
-            let magnitude = sample.magnetometer.norm();
-            if magnitude == 0.0 {
-                return Err(Error::Parse {
-                    location: Location { file: capture.name.clone(), line, column: Some(4), field: Some("mx") },
-                    message: "the magnetometer reads (0, 0, 0), which cannot be normalised".to_string(),
-                });
-            }
-            scaled.accelerometer.push(sample.accelerometer / sensor.accelerometer_lsb_per_g);
-            scaled.magnetometer.push(sample.magnetometer / magnitude);
-            scaled.gyroscope.push(sample.gyroscope / sensor.gyroscope_lsb_per_deg_s);
-        }
-        Ok(scaled)
+/// One sample scaled as the report does: the accelerometer in g, the
+/// magnetometer normalised to unit length, the gyroscope in °/s; an error
+/// naming the line where the magnetometer reads zero.
+fn scaled(capture: &Capture, i: usize, sensor: &SensorModel) -> Result<[Vector3<f64>; 3]> {
+    let sample = &capture.samples[i];
+    let magnitude = sample.magnetometer.norm();
+    if magnitude == 0.0 {
+        return Err(Error::Parse {
+            location: Location { file: capture.name.clone(), line: capture.lines[i], column: Some(4), field: Some("mx") },
+            message: "the magnetometer reads (0, 0, 0), which cannot be normalised".to_string(),
+        });
     }
+    Ok([
+        sample.accelerometer / sensor.accelerometer_lsb_per_g,
+        sample.magnetometer / magnitude,
+        sample.gyroscope / sensor.gyroscope_lsb_per_deg_s,
+    ])
 }
 
-fn mean(values: &[Vector3<f64>]) -> Vector3<f64> {
-    values.iter().sum::<Vector3<f64>>() / values.len() as f64
+/// The means of every scaled sample of `capture` (each sensor), checking each.
+fn scaled_means(capture: &Capture, sensor: &SensorModel) -> Result<[Vector3<f64>; 3]> {
+    let mut sums = [Vector3::zeros(); 3];
+    for i in 0..capture.len() {
+        let values = scaled(capture, i, sensor)?;
+        for (sum, value) in sums.iter_mut().zip(values) {
+            *sum += value;
+        }
+    }
+    Ok(sums.map(|sum| sum / capture.len() as f64))
 }
 
 /// The report's results for one sample.
@@ -126,25 +122,27 @@ pub const REPORT_COLUMNS: [&str; 11] = [
 /// Runs the report's steps 1–8 on `capture`, with the offsets taken from
 /// `calibration` (or from `capture` itself when `None`, as the report does).
 pub fn analyze(capture: &Capture, calibration: Option<&Capture>, settings: &ReportSettings) -> Result<ReportAnalysis> {
-    let scaled = Scaled::from_capture(capture, &settings.sensor)?;
+    settings.sensor.validate()?;
+    // Every sample of the capture is checked first, then the calibration's.
+    let own_means = scaled_means(capture, &settings.sensor)?;
     let calibration = calibration.unwrap_or(capture);
-    let offsets = {
-        let reference = if std::ptr::eq(calibration, capture) { None } else { Some(Scaled::from_capture(calibration, &settings.sensor)?) };
-        let reference = reference.as_ref().unwrap_or(&scaled);
-        ReportOffsets {
-            accelerometer: Vector3::new(0.0, 0.0, 1.0) - mean(&reference.accelerometer),
-            magnetometer: Vector3::new(1.0, 0.0, 0.0) - mean(&reference.magnetometer),
-            gyroscope: -mean(&reference.gyroscope),
-        }
+    let [accelerometer, magnetometer, gyroscope] =
+        if std::ptr::eq(calibration, capture) { own_means } else { scaled_means(calibration, &settings.sensor)? };
+    let offsets = ReportOffsets {
+        accelerometer: Vector3::new(0.0, 0.0, 1.0) - accelerometer,
+        magnetometer: Vector3::new(1.0, 0.0, 0.0) - magnetometer,
+        gyroscope: -gyroscope,
     };
 
     let maps = &settings.maps;
     let mut samples = Vec::with_capacity(capture.len());
     let mut trapezoid = [0.0f64; 3];
+    let mut previous = Vector3::zeros();
     for i in 0..capture.len() {
-        let accelerometer = maps.accelerometer.apply(&(scaled.accelerometer[i] + offsets.accelerometer));
-        let magnetometer = maps.magnetometer.apply(&(scaled.magnetometer[i] + offsets.magnetometer));
-        let gyroscope = maps.gyroscope.apply(&(scaled.gyroscope[i] + offsets.gyroscope));
+        let [accelerometer, magnetometer, gyroscope] = scaled(capture, i, &settings.sensor)?;
+        let accelerometer = maps.accelerometer.apply(&(accelerometer + offsets.accelerometer));
+        let magnetometer = maps.magnetometer.apply(&(magnetometer + offsets.magnetometer));
+        let gyroscope = maps.gyroscope.apply(&(gyroscope + offsets.gyroscope));
 
         let rotation = report_triad(&accelerometer, &magnetometer).ok_or_else(|| {
             Error::Analysis(format!(
@@ -154,13 +152,13 @@ pub fn analyze(capture: &Capture, calibration: Option<&Capture>, settings: &Repo
         })?;
 
         if i > 0 {
-            let previous = maps.gyroscope.apply(&(scaled.gyroscope[i - 1] + offsets.gyroscope));
             let interval = capture.time_s[i] - capture.time_s[i - 1];
             // theta from y, phi from x, psi from z, as the report names them.
             for (slot, axis) in [(0, 1), (1, 0), (2, 2)] {
                 trapezoid[slot] += 0.5 * (gyroscope[axis] + previous[axis]) * interval;
             }
         }
+        previous = gyroscope;
 
         samples.push(ReportSample {
             time_s: capture.time_s[i],
@@ -170,11 +168,9 @@ pub fn analyze(capture: &Capture, calibration: Option<&Capture>, settings: &Repo
         });
     }
 
-    let column = |f: &dyn Fn(&ReportSample) -> f64| samples.iter().map(f).collect::<Vec<f64>>();
-    let trapezoid_columns = [column(&|s| s.trapezoid_deg[0]), column(&|s| s.trapezoid_deg[1]), column(&|s| s.trapezoid_deg[2])];
     let errors = ReportErrors {
-        triad: [0, 1, 2].map(|k| relative_error(&column(&|s| s.triad_deg[k]), &trapezoid_columns[k])),
-        quaternion: [0, 1, 2].map(|k| relative_error(&column(&|s| s.quaternion[k].to_degrees()), &trapezoid_columns[k])),
+        triad: [0, 1, 2].map(|k| relative_error_of(samples.iter().map(|s| (s.triad_deg[k], s.trapezoid_deg[k])))),
+        quaternion: [0, 1, 2].map(|k| relative_error_of(samples.iter().map(|s| (s.quaternion[k].to_degrees(), s.trapezoid_deg[k])))),
     };
 
     Ok(ReportAnalysis { capture_name: capture.name.clone(), calibration_name: calibration.name.clone(), offsets, samples, errors })

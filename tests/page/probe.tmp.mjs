@@ -1,0 +1,24 @@
+import { startHarness } from './harness.mjs';
+const file = process.argv[2];
+const h = await startHarness();
+const page = await h.browser.newPage({ viewport: { width: 1280, height: 800 } });
+page.on('pageerror', (e) => console.log('pageerror', e.message));
+await page.goto(h.base);
+await page.waitForSelector('body[data-ready]');
+await page.evaluate(() => {
+  window.__longest = 0; window.__tasks = [];
+  new PerformanceObserver((list) => { for (const e of list.getEntries()) { window.__longest = Math.max(window.__longest, e.duration); window.__tasks.push(Math.round(e.duration)); } }).observe({ type: 'longtask' });
+});
+const before = await page.evaluate(() => Number(document.body.dataset.ready));
+const t0 = Date.now();
+await page.setInputFiles('#file-input', file);
+let firstStatus = [];
+let last = '';
+const poll = setInterval(async () => { try { const s = await page.textContent('#status'); if (s !== last) { last = s; firstStatus.push(`${Date.now() - t0} ${s}`); } } catch {} }, 20);
+await page.waitForFunction((b) => Number(document.body.dataset.ready) > b && document.body.dataset.ready === document.body.dataset.started, before, { timeout: 300000 });
+clearInterval(poll);
+console.log('drop → ready', Date.now() - t0, 'ms');
+console.log(firstStatus.join('\n'));
+console.log('longest', await page.evaluate(() => window.__longest), await page.evaluate(() => window.__tasks.join(',')));
+console.log(await page.textContent('#status'));
+await h.close();
