@@ -40,8 +40,7 @@ pub fn draw_allan<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, name: &str,
             .draw()
             .map_err(chart_error)?;
         let width = style.px(1.5);
-        for k in 0..3 {
-            let color = AXIS_COLORS[k];
+        for (k, color) in AXIS_COLORS.into_iter().enumerate() {
             let line: Vec<(f64, f64)> =
                 points.iter().map(|p| (p.tau_s, p.deviation[offset + k])).filter(|(_, v)| v.is_finite() && *v > 0.0).collect();
             chart.draw_series(LineSeries::new(line.clone(), color.stroke_width(width))).map_err(chart_error)?;
