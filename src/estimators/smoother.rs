@@ -144,6 +144,30 @@ struct Step {
     correction: Vector6,
 }
 
+/// The forward filter's state before a sample.
+#[derive(Debug, Clone, Copy)]
+struct Filter {
+    attitude: UnitQuaternion<f64>,
+    bias: Vector3<f64>,
+    covariance: Matrix6,
+}
+
+/// What every step of one run reads.
+#[derive(Clone, Copy)]
+struct Pass<'a> {
+    body: &'a BodySeries,
+    rest: &'a [bool],
+    field: &'a FieldReference,
+    up: Vector3<f64>,
+}
+
+/// Captures up to this many samples keep every smoother gain from the
+/// forward pass (about 110 MB at most).
+const STORED_STEPS: usize = 1 << 18;
+
+/// Longer ones recompute the gains this many samples at a time.
+const SEGMENT: usize = 4096;
+
 /// The undisturbed field, as the capture's medians describe it.
 struct FieldReference {
     norm: f64,
@@ -159,6 +183,14 @@ impl Smoother {
     /// Runs it over the whole series: forward filter, backward smoother.
     /// `rest_windows` are the series' rest windows, where the rate is zero.
     pub fn run(&self, body: &BodySeries, rest_windows: &[Range<usize>]) -> Estimate {
+        let segment = if body.len() <= STORED_STEPS { body.len() } else { SEGMENT };
+        self.run_in_segments(body, rest_windows, segment)
+    }
+
+    /// [`Smoother::run`] recomputing the smoother gains `segment` samples at
+    /// a time on the way back (all kept from the forward pass when
+    /// `segment` is the series' length).
+    fn run_in_segments(&self, body: &BodySeries, rest_windows: &[Range<usize>], segment: usize) -> Estimate {
         let n = body.len();
         if n == 0 {
             return Estimate::default();
@@ -168,136 +200,172 @@ impl Smoother {
         let rest = rest_flags(body.len(), rest_windows);
         let field = self.field_reference(body);
 
-        let mut attitude = UnitQuaternion::identity();
-        let mut bias = Vector3::zeros();
-        let mut covariance = Matrix6::zeros();
-        covariance.fixed_view_mut::<3, 3>(0, 0).fill_diagonal(s.initial_attitude_sigma_rad.powi(2));
-        covariance.fixed_view_mut::<3, 3>(3, 3).fill_diagonal(s.initial_bias_sigma.powi(2));
+        let mut filter = Filter { attitude: UnitQuaternion::identity(), bias: Vector3::zeros(), covariance: Matrix6::zeros() };
+        filter.covariance.fixed_view_mut::<3, 3>(0, 0).fill_diagonal(s.initial_attitude_sigma_rad.powi(2));
+        filter.covariance.fixed_view_mut::<3, 3>(3, 3).fill_diagonal(s.initial_bias_sigma.powi(2));
+        let pass = Pass { body, rest: &rest, field: &field, up };
 
+        // Forward: the filter, keeping its state at the start of each
+        // segment. A short capture is one segment whose smoother gains are
+        // kept as they come; a long one keeps none and recomputes them a
+        // segment at a time on the way back (the same arithmetic, so the
+        // same numbers), so memory stays bounded: a gain is 288 bytes.
+        let segment = segment.clamp(1, n);
         let mut attitudes = Vec::with_capacity(n);
         let mut biases = Vec::with_capacity(n);
         let mut flags = Vec::with_capacity(n);
-        let mut steps: Vec<Step> = Vec::with_capacity(n.saturating_sub(1));
-
-        for (k, &at_rest) in rest.iter().enumerate() {
-            let mut flag = Flags { rest: at_rest, ..Flags::default() };
-            let mut predicted_covariance = covariance;
-            let mut transition = Matrix6::identity();
-            if k > 0 {
-                let interval = body.time_s[k] - body.time_s[k - 1];
-                let interval = if interval.is_finite() && interval > 0.0 { interval } else { 0.0 };
-                let previous_rate = body.gyroscope[k - 1] - bias;
-                let rate = body.gyroscope[k] - bias;
-                attitude = strapdown_step(&attitude, &previous_rate, &rate, interval);
-                let mean_rate = 0.5 * (previous_rate + rate);
-                let turn = Rotation3::from_scaled_axis(-mean_rate * interval);
-                transition.fixed_view_mut::<3, 3>(0, 0).copy_from(turn.matrix());
-                transition.fixed_view_mut::<3, 3>(0, 3).copy_from(&(-Matrix3::identity() * interval));
-                let mut noise = Matrix6::zeros();
-                noise.fixed_view_mut::<3, 3>(0, 0).fill_diagonal(s.gyroscope_noise.powi(2) * interval);
-                noise.fixed_view_mut::<3, 3>(3, 3).fill_diagonal(s.bias_random_walk.powi(2) * interval);
-                predicted_covariance = transition * covariance * transition.transpose() + noise;
+        let mut checkpoints = Vec::with_capacity(n.div_ceil(segment));
+        let mut steps: Vec<Step> = Vec::with_capacity(segment);
+        for k in 0..n {
+            if k % segment == 0 {
+                checkpoints.push(filter);
             }
-
-            let mut state = Vector6::zeros();
-            let mut updated = predicted_covariance;
-
-            // Accelerometer: tilt.
-            let force = body.accelerometer[k];
-            let magnitude = force.norm();
-            if magnitude > 0.0 && magnitude.is_finite() {
-                let measured = force / magnitude;
-                let predicted = attitude.inverse() * up;
-                let departure = (magnitude / self.references.up_magnitude_g - 1.0).abs();
-                let rate = body.gyroscope[k].norm();
-                let sigma = if at_rest {
-                    s.accelerometer_noise_rad
-                } else {
-                    s.accelerometer_noise_rad + s.acceleration_noise_rad_per_g * departure + s.rotation_noise_rad_per_rad_s * rate
-                };
-                let mut h = SMatrix::<f64, 3, 6>::zeros();
-                h.fixed_view_mut::<3, 3>(0, 0).copy_from(&predicted.cross_matrix());
-                let residual = measured - predicted;
-                // The residual along `predicted` is second order: keep the
-                // innovation covariance invertible with the full noise.
-                let innovation = h * updated * h.transpose() + Matrix3::identity() * sigma.powi(2);
-                if let Some(inverse) = innovation.try_inverse() {
-                    let distance = (residual.transpose() * inverse * residual)[0];
-                    if distance <= s.accelerometer_gate || at_rest {
-                        let gain = updated * h.transpose() * inverse;
-                        state += gain * residual;
-                        updated = joseph(&updated, &gain, &h, &(Matrix3::identity() * sigma.powi(2)));
-                    } else {
-                        flag.accelerometer_rejected = true;
-                    }
-                }
-            }
-
-            // Magnetometer, when the field is undisturbed.
-            let m = body.magnetometer[k];
-            let corrected = apply(&attitude, &state);
-            // The dip against the estimated vertical: the accelerometer's
-            // own would read every acceleration as a disturbance.
-            let disturbed = !field.undisturbed(&m, &(corrected.inverse() * up), s);
-            flag.magnetic_disturbance = disturbed;
-            if !disturbed {
-                let measured = m.normalize();
-                let predicted = corrected.inverse() * self.references.field.into_inner();
-                let mut h = SMatrix::<f64, 3, 6>::zeros();
-                h.fixed_view_mut::<3, 3>(0, 0).copy_from(&predicted.cross_matrix());
-                // The residual about the state corrected so far.
-                let residual = measured - predicted;
-                let noise = Matrix3::identity() * s.magnetometer_noise_rad.powi(2);
-                if let Some(inverse) = (h * updated * h.transpose() + noise).try_inverse() {
-                    let gain = updated * h.transpose() * inverse;
-                    state += gain * residual;
-                    updated = joseph(&updated, &gain, &h, &noise);
-                }
-            }
-
-            // At rest the true rate is zero: the gyroscope reads the bias.
-            if at_rest {
-                let mut h = SMatrix::<f64, 3, 6>::zeros();
-                h.fixed_view_mut::<3, 3>(0, 3).copy_from(&Matrix3::identity());
-                let noise = Matrix3::identity() * s.rest_rate_noise.powi(2);
-                let residual = body.gyroscope[k] - bias - h * state;
-                if let Some(inverse) = (h * updated * h.transpose() + noise).try_inverse() {
-                    let gain = updated * h.transpose() * inverse;
-                    state += gain * residual;
-                    updated = joseph(&updated, &gain, &h, &noise);
-                }
-            }
-
-            attitude = apply(&attitude, &state);
-            bias += state.fixed_rows::<3>(3);
-            if k % 64 == 0 {
-                attitude.renormalize();
-            }
-            if k > 0 {
-                // C = P Fᵀ P_pred⁻¹, as Cᵀ = P_pred⁻¹ (F P): both symmetric,
-                // so a Cholesky solve instead of an inverse.
-                let forward = transition * covariance;
-                let smoother_gain = match predicted_covariance.cholesky() {
-                    Some(cholesky) => cholesky.solve(&forward).transpose(),
-                    None => (covariance * transition.transpose()) * predicted_covariance.pseudo_inverse(1e-30).unwrap_or_default(),
-                };
-                steps.push(Step { gain: smoother_gain, correction: state });
-            }
-            covariance = updated;
-            attitudes.push(attitude);
-            biases.push(bias);
+            let (flag, step) = self.step(&pass, k, &mut filter, segment == n);
+            steps.extend(step);
+            attitudes.push(filter.attitude);
+            biases.push(filter.bias);
             flags.push(flag);
         }
 
-        // Backward: corrections from the future, one sample at a time.
+        // Backward: corrections from the future, one sample at a time; the
+        // step of sample j corrects sample j − 1.
         let mut error = Vector6::zeros();
-        for k in (0..n.saturating_sub(1)).rev() {
-            let step = &steps[k];
-            error = step.gain * (error + step.correction);
-            attitudes[k] = apply(&attitudes[k], &error);
-            biases[k] += error.fixed_rows::<3>(3);
+        for (index, checkpoint) in checkpoints.iter().enumerate().rev() {
+            let start = index * segment;
+            let end = (start + segment).min(n);
+            if segment != n {
+                steps.clear();
+                let mut filter = *checkpoint;
+                for k in start..end {
+                    steps.extend(self.step(&pass, k, &mut filter, true).1);
+                }
+            }
+            // `steps` holds samples max(start, 1)..end, in order.
+            for (offset, step) in steps.iter().enumerate().rev() {
+                let sample = start.max(1) + offset - 1;
+                error = step.gain * (error + step.correction);
+                attitudes[sample] = apply(&attitudes[sample], &error);
+                biases[sample] += error.fixed_rows::<3>(3);
+            }
         }
         Estimate { attitudes, flags, bias: biases, angles: None }
+    }
+
+    /// One sample of the forward filter: predicts `filter` to sample `k`
+    /// and updates it with that sample's measurements. Returns the sample's
+    /// flags and, when `with_gain` and `k > 0`, what the backward pass needs.
+    fn step(&self, pass: &Pass, k: usize, filter: &mut Filter, with_gain: bool) -> (Flags, Option<Step>) {
+        let s = &self.settings;
+        let Pass { body, rest, field, up } = *pass;
+        let at_rest = rest[k];
+        let (mut attitude, mut bias, covariance) = (filter.attitude, filter.bias, filter.covariance);
+        let mut flag = Flags { rest: at_rest, ..Flags::default() };
+        let mut predicted_covariance = covariance;
+        let mut transition = Matrix6::identity();
+        if k > 0 {
+            let interval = body.time_s[k] - body.time_s[k - 1];
+            let interval = if interval.is_finite() && interval > 0.0 { interval } else { 0.0 };
+            let previous_rate = body.gyroscope[k - 1] - bias;
+            let rate = body.gyroscope[k] - bias;
+            attitude = strapdown_step(&attitude, &previous_rate, &rate, interval);
+            let mean_rate = 0.5 * (previous_rate + rate);
+            let turn = Rotation3::from_scaled_axis(-mean_rate * interval);
+            transition.fixed_view_mut::<3, 3>(0, 0).copy_from(turn.matrix());
+            transition.fixed_view_mut::<3, 3>(0, 3).copy_from(&(-Matrix3::identity() * interval));
+            let mut noise = Matrix6::zeros();
+            noise.fixed_view_mut::<3, 3>(0, 0).fill_diagonal(s.gyroscope_noise.powi(2) * interval);
+            noise.fixed_view_mut::<3, 3>(3, 3).fill_diagonal(s.bias_random_walk.powi(2) * interval);
+            predicted_covariance = transition * covariance * transition.transpose() + noise;
+        }
+
+        let mut state = Vector6::zeros();
+        let mut updated = predicted_covariance;
+
+        // Accelerometer: tilt.
+        let force = body.accelerometer[k];
+        let magnitude = force.norm();
+        if magnitude > 0.0 && magnitude.is_finite() {
+            let measured = force / magnitude;
+            let predicted = attitude.inverse() * up;
+            let departure = (magnitude / self.references.up_magnitude_g - 1.0).abs();
+            let rate = body.gyroscope[k].norm();
+            let sigma = if at_rest {
+                s.accelerometer_noise_rad
+            } else {
+                s.accelerometer_noise_rad + s.acceleration_noise_rad_per_g * departure + s.rotation_noise_rad_per_rad_s * rate
+            };
+            let mut h = SMatrix::<f64, 3, 6>::zeros();
+            h.fixed_view_mut::<3, 3>(0, 0).copy_from(&predicted.cross_matrix());
+            let residual = measured - predicted;
+            // The residual along `predicted` is second order: keep the
+            // innovation covariance invertible with the full noise.
+            let innovation = h * updated * h.transpose() + Matrix3::identity() * sigma.powi(2);
+            if let Some(inverse) = innovation.try_inverse() {
+                let distance = (residual.transpose() * inverse * residual)[0];
+                if distance <= s.accelerometer_gate || at_rest {
+                    let gain = updated * h.transpose() * inverse;
+                    state += gain * residual;
+                    updated = joseph(&updated, &gain, &h, &(Matrix3::identity() * sigma.powi(2)));
+                } else {
+                    flag.accelerometer_rejected = true;
+                }
+            }
+        }
+
+        // Magnetometer, when the field is undisturbed.
+        let m = body.magnetometer[k];
+        let corrected = apply(&attitude, &state);
+        // The dip against the estimated vertical: the accelerometer's
+        // own would read every acceleration as a disturbance.
+        let disturbed = !field.undisturbed(&m, &(corrected.inverse() * up), s);
+        flag.magnetic_disturbance = disturbed;
+        if !disturbed {
+            let measured = m.normalize();
+            let predicted = corrected.inverse() * self.references.field.into_inner();
+            let mut h = SMatrix::<f64, 3, 6>::zeros();
+            h.fixed_view_mut::<3, 3>(0, 0).copy_from(&predicted.cross_matrix());
+            // The residual about the state corrected so far.
+            let residual = measured - predicted;
+            let noise = Matrix3::identity() * s.magnetometer_noise_rad.powi(2);
+            if let Some(inverse) = (h * updated * h.transpose() + noise).try_inverse() {
+                let gain = updated * h.transpose() * inverse;
+                state += gain * residual;
+                updated = joseph(&updated, &gain, &h, &noise);
+            }
+        }
+
+        // At rest the true rate is zero: the gyroscope reads the bias.
+        if at_rest {
+            let mut h = SMatrix::<f64, 3, 6>::zeros();
+            h.fixed_view_mut::<3, 3>(0, 3).copy_from(&Matrix3::identity());
+            let noise = Matrix3::identity() * s.rest_rate_noise.powi(2);
+            let residual = body.gyroscope[k] - bias - h * state;
+            if let Some(inverse) = (h * updated * h.transpose() + noise).try_inverse() {
+                let gain = updated * h.transpose() * inverse;
+                state += gain * residual;
+                updated = joseph(&updated, &gain, &h, &noise);
+            }
+        }
+
+        attitude = apply(&attitude, &state);
+        bias += state.fixed_rows::<3>(3);
+        if k % 64 == 0 {
+            attitude.renormalize();
+        }
+        let step = (k > 0 && with_gain).then(|| {
+            // C = P Fᵀ P_pred⁻¹, as Cᵀ = P_pred⁻¹ (F P): both symmetric,
+            // so a Cholesky solve instead of an inverse.
+            let forward = transition * covariance;
+            let smoother_gain = match predicted_covariance.cholesky() {
+                Some(cholesky) => cholesky.solve(&forward).transpose(),
+                None => (covariance * transition.transpose()) * predicted_covariance.pseudo_inverse(1e-30).unwrap_or_default(),
+            };
+            Step { gain: smoother_gain, correction: state }
+        });
+        filter.covariance = updated;
+        filter.attitude = attitude;
+        filter.bias = bias;
+        (flag, step)
     }
 
     /// The undisturbed field's norm and dip: medians over the capture (an
@@ -348,4 +416,26 @@ fn rest_flags(n: usize, windows: &[Range<usize>]) -> Vec<bool> {
         flags[window.start.min(n)..window.end.min(n)].iter_mut().for_each(|f| *f = true);
     }
     flags
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::presets::corrected::{analyze, CorrectedSettings};
+    use crate::simulate::{simulate, Scenario, SimulatorSettings};
+
+    #[test]
+    fn recomputing_the_gains_by_segments_gives_the_same_numbers() {
+        let motion = simulate(Scenario::Motion, 3, &SimulatorSettings { samples: 3000, ..Default::default() });
+        let analysis = analyze(&motion.capture, None, &CorrectedSettings { check_alignment: false, ..Default::default() }).unwrap();
+        let windows = crate::calibration::rest_windows(&analysis.body, &Default::default());
+        let smoother = Smoother::new(SmootherSettings::default(), analysis.references());
+        let whole = smoother.run_in_segments(&analysis.body, &windows, usize::MAX);
+        for segment in [1, 7, 256, 1000, 2999] {
+            let parts = smoother.run_in_segments(&analysis.body, &windows, segment);
+            assert_eq!(parts.attitudes, whole.attitudes, "segment {segment}");
+            assert_eq!(parts.bias, whole.bias, "segment {segment}");
+            assert_eq!(parts.flags, whole.flags, "segment {segment}");
+        }
+    }
 }
