@@ -96,10 +96,12 @@ fn read_lines(name: &str, bytes: &[u8], delimiter: u8, decimal_comma: bool) -> R
     if bytes.len() > PARALLEL_BYTES {
         if let Some(middle) = memchr::memchr(b'\n', &bytes[bytes.len() / 2..]).map(|at| bytes.len() / 2 + at + 1) {
             let (front, back) = bytes.split_at(middle);
-            let back_first_line = memchr::memchr_iter(b'\n', front).count() as u64 + 1;
+            let front_lines = memchr::memchr_iter(b'\n', front).count();
+            let back_lines = memchr::memchr_iter(b'\n', back).count() + 1;
             let (front, back) = std::thread::scope(|scope| {
-                let back = scope.spawn(|| read_chunk(name, back, back_first_line, false, delimiter, decimal_comma));
-                let front = read_chunk(name, front, 1, true, delimiter, decimal_comma);
+                let back = scope.spawn(|| read_chunk(name, back, front_lines as u64 + 1, false, delimiter, decimal_comma, back_lines));
+                // Room for both halves, so joining them copies the second once.
+                let front = read_chunk(name, front, 1, true, delimiter, decimal_comma, front_lines + back_lines);
                 // A panic in the reader is a bug; it surfaces as one here.
                 (front, back.join().unwrap_or_else(|panic| std::panic::resume_unwind(panic)))
             });
@@ -115,7 +117,7 @@ fn read_lines(name: &str, bytes: &[u8], delimiter: u8, decimal_comma: bool) -> R
             }
         }
     }
-    read_chunk(name, bytes, 1, true, delimiter, decimal_comma)
+    read_chunk(name, bytes, 1, true, delimiter, decimal_comma, memchr::memchr_iter(b'\n', bytes).count() + 1)
 }
 
 /// Reads the lines of `bytes`, the first of them line `first_line` of the
@@ -125,8 +127,16 @@ fn read_lines(name: &str, bytes: &[u8], delimiter: u8, decimal_comma: bool) -> R
 /// numbers count LFs only. Most lines take the fast path; any line it does
 /// not accept is read field by field, which gives the same values or names
 /// the field at fault. A header is looked for only when `header_allowed`.
-fn read_chunk(name: &str, bytes: &[u8], first_line: u64, header_allowed: bool, delimiter: u8, decimal_comma: bool) -> Result<Lines> {
-    let capacity = memchr::memchr_iter(b'\n', bytes).count() + 1;
+/// `capacity` samples are reserved at once.
+fn read_chunk(
+    name: &str,
+    bytes: &[u8],
+    first_line: u64,
+    header_allowed: bool,
+    delimiter: u8,
+    decimal_comma: bool,
+    capacity: usize,
+) -> Result<Lines> {
     let mut samples: Vec<RawSample> = Vec::with_capacity(capacity);
     let mut lines: Vec<u64> = Vec::with_capacity(capacity);
     let mut comments = Vec::new();

@@ -99,17 +99,21 @@ pub struct ReferenceVectors {
     pub at_rest: bool,
 }
 
+/// A per-sample series shared, not copied, between results that are the
+/// same (the quaternion view of TRIAD is TRIAD's attitudes).
+pub type Shared<T> = std::sync::Arc<Vec<T>>;
+
 /// One method's attitude series.
 #[derive(Debug, Clone, PartialEq)]
 pub struct MethodResult {
     /// Which method.
     pub method: Method,
     /// Attitude body → reference at every sample.
-    pub attitudes: Vec<UnitQuaternion<f64>>,
+    pub attitudes: Shared<UnitQuaternion<f64>>,
     /// Euler angles in the settings' sequence (for the trapezoid: its per-axis angles).
-    pub euler: Vec<EulerAngles>,
+    pub euler: Shared<EulerAngles>,
     /// Whether each sample is near gimbal lock.
-    pub gimbal_lock: Vec<bool>,
+    pub gimbal_lock: Shared<bool>,
     /// What the method noticed at each sample; empty when it never raised a flag.
     pub flags: Vec<Flags>,
     /// Its gyroscope-bias estimate at each sample, in rad/s (on top of the
@@ -228,7 +232,7 @@ pub fn analyze_with_progress(
     // whose angles are kept until every other method is compared.
     let mut methods: Vec<MethodResult> = Vec::with_capacity(chosen.len());
     let mut comparisons: Vec<(Method, AttitudeComparison)> = Vec::with_capacity(chosen.len().saturating_sub(1));
-    let mut reference_euler: Vec<EulerAngles> = Vec::new();
+    let mut reference_euler: Shared<EulerAngles> = Shared::default();
     let count = chosen.len() as f64;
     for (done, method) in chosen.into_iter().enumerate() {
         progress(method.label(), 0.1 + 0.8 * done as f64 / count);
@@ -250,8 +254,9 @@ pub fn analyze_with_progress(
         let in_sequence: Vec<EulerAngles> =
             estimate.attitudes.iter().map(|q| EulerAngles::from_quaternion(q, settings.euler_sequence)).collect();
         let gimbal_lock = in_sequence.iter().map(|e| e.near_gimbal_lock(margin)).collect();
+        let in_sequence = Shared::new(in_sequence);
         match methods.first() {
-            None => reference_euler = in_sequence.clone(),
+            None => reference_euler = Shared::clone(&in_sequence),
             Some(first) => {
                 let comparison =
                     compare_series(&estimate.attitudes, &in_sequence, &first.attitudes, &reference_euler, &reference.accelerometer);
@@ -259,14 +264,14 @@ pub fn analyze_with_progress(
             }
         }
         let euler = match &estimate.angles {
-            Some(angles) => angles.iter().map(|a| EulerAngles { roll: a.x, pitch: a.y, yaw: a.z }).collect(),
+            Some(angles) => Shared::new(angles.iter().map(|a| EulerAngles { roll: a.x, pitch: a.y, yaw: a.z }).collect()),
             None => in_sequence,
         };
         methods.push(MethodResult {
             method,
-            attitudes: estimate.attitudes,
+            attitudes: Shared::new(estimate.attitudes),
             euler,
-            gimbal_lock,
+            gimbal_lock: Shared::new(gimbal_lock),
             flags: estimate.flags,
             bias: estimate.bias,
         });
