@@ -73,6 +73,8 @@ async function refresh() {
   const draw = async (key) => {
     try {
       await drawInto(session, canvases.get(key), key);
+      // Which refresh drew it last: the benchmark times the first chart by it.
+      canvases.get(key).dataset.drawn = String(mine);
       return true;
     } catch (error) {
       setStatus(`The ${key} chart failed: ${errorText(error)}`, 'error');
@@ -107,6 +109,7 @@ async function refresh() {
   progress.hidden = true;
   const analysed = captures.find((c) => c.analysed);
   setStatus(`Analysed ${analysed.name} (${settings.preset} preset); ${captures.length} captures loaded.`);
+  document.body.dataset.memory = String(await session.memoryBytes());
   document.body.dataset.ready = String(mine);
 }
 

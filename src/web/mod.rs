@@ -341,6 +341,18 @@ impl Session {
         draw_on(canvas, scale, |area, style| workspace.draw(chart, area, style))
     }
 
+    /// The wasm module's linear memory, in bytes: what the captures and
+    /// their analysis hold at most so far (it grows and never shrinks; freed
+    /// memory is reused).
+    ///
+    /// ```js
+    /// const bytes = session.memoryBytes();
+    /// ```
+    #[wasm_bindgen(js_name = memoryBytes)]
+    pub fn memory_bytes(&self) -> f64 {
+        (core::arch::wasm32::memory_size(0) * 65536) as f64
+    }
+
     /// Runs the analysis of the selected capture, if a change needs it,
     /// calling `progress(stage, fraction)` before each step (fraction from 0
     /// to 1), so that the page can say what is being computed.

@@ -1,0 +1,146 @@
+// The scale benchmark: the CLI and the page on generated captures of 1e4,
+// 1e5 and 1e6 rows, each next to the pandas + numpy anchor and the authors'
+// VQF run in the same minute, and the ratios. Not a test: it prints figures.
+//
+//   cargo build --release && bash .ci/build-web
+//   node benches/scale.mjs [--python PYTHON] [--sizes 10000,100000,1000000]
+//
+// PYTHON must have numpy and pandas (and vqf for the VQF column):
+// `python3 -m venv venv && venv/bin/pip install numpy pandas vqf`.
+// The generator and the anchor are read from ../shared/bench.
+
+import { execFileSync, spawnSync } from 'node:child_process';
+import { existsSync, mkdirSync, statSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join, resolve } from 'node:path';
+import { root, startHarness } from '../tests/page/harness.mjs';
+
+const option = (name, fallback) => {
+  const at = process.argv.indexOf(name);
+  return at > 0 ? process.argv[at + 1] : fallback;
+};
+const python = option('--python', process.env.PYTHON ?? 'python3');
+const sizes = option('--sizes', '10000,100000,1000000').split(',').map(Number);
+const shared = resolve(root, '../shared/bench');
+const cli = join(root, 'target/release/attitude-lab');
+const work = join(tmpdir(), 'attitude-lab-scale');
+for (const [path, what] of [[shared, '../shared/bench'], [cli, 'the release CLI (cargo build --release)']]) {
+  if (!existsSync(path)) {
+    console.error(`missing ${what}: ${path}`);
+    process.exit(1);
+  }
+}
+mkdirSync(work, { recursive: true });
+
+const median = (values) => [...values].sort((a, b) => a - b)[Math.floor(values.length / 2)];
+const seconds = (start) => Number(process.hrtime.bigint() - start) / 1e9;
+
+/** Wall seconds (median of `runs`) and peak resident MB (from GNU time when present). */
+function timeCommand(command, args, runs = 3) {
+  const gnuTime = existsSync('/usr/bin/time');
+  const walls = [];
+  let peakMb = null;
+  for (let i = 0; i < runs; i++) {
+    const start = process.hrtime.bigint();
+    const run = gnuTime
+      ? spawnSync('/usr/bin/time', ['-f', '%M', command, ...args], { encoding: 'utf8', maxBuffer: 1 << 26 })
+      : spawnSync(command, args, { encoding: 'utf8', maxBuffer: 1 << 26 });
+    walls.push(seconds(start));
+    if (run.status !== 0) throw new Error(`${command} ${args.join(' ')} failed: ${run.stderr}`);
+    if (gnuTime) peakMb = Math.max(peakMb ?? 0, Number(run.stderr.trim().split('\n').at(-1)) / 1024);
+  }
+  return { wall: median(walls), peakMb };
+}
+
+/** The anchor's own figure: its median total over three runs, in s. */
+function anchor(file) {
+  const out = execFileSync(python, [join(shared, 'numpy_anchor.py'), file], { encoding: 'utf8' });
+  return Number(/total ([\d.]+) s/.exec(out)[1]);
+}
+
+/** The authors' VQF batch over the same rows (its update time only), in s, or null without vqf. */
+function vqfBatch(file) {
+  const script = `
+import sys, time, numpy as np, pandas as pd
+from vqf import VQF
+raw = pd.read_csv(sys.argv[1], header=None, engine="c").to_numpy(dtype=np.float64)
+gyr = np.ascontiguousarray(raw[:, 6:9] / 14.375 * np.pi / 180)
+acc = np.ascontiguousarray(raw[:, 0:3] / 256 * 9.81)
+mag = np.ascontiguousarray(raw[:, 3:6] / 1090)
+times = []
+for _ in range(3):
+    start = time.perf_counter()
+    VQF(0.01).updateBatch(gyr, acc, mag)
+    times.append(time.perf_counter() - start)
+print(sorted(times)[1])
+`;
+  const run = spawnSync(python, ['-c', script, file], { encoding: 'utf8' });
+  return run.status === 0 ? Number(run.stdout.trim()) : null;
+}
+
+/** Drop → first chart, drop → every chart, longest main-thread task, wasm memory, redraw after a display change. */
+async function page(browser, base, file) {
+  const tab = await browser.newPage({ viewport: { width: 1280, height: 800 } });
+  await tab.goto(base);
+  await tab.waitForSelector('body[data-ready]');
+  await tab.evaluate(() => {
+    window.__longest = 0;
+    new PerformanceObserver((list) => {
+      for (const entry of list.getEntries()) window.__longest = Math.max(window.__longest, entry.duration);
+    }).observe({ type: 'longtask' });
+  });
+  const ready = () => tab.evaluate(() => Number(document.body.dataset.ready));
+  const waitReady = (before) => tab.waitForFunction((b) => {
+    const { ready: done, started } = document.body.dataset;
+    return Number(done) > b && done === started;
+  }, before, { timeout: 600000, polling: 10 });
+  const before = await ready();
+  const start = process.hrtime.bigint();
+  await tab.setInputFiles('#file-input', file);
+  await tab.waitForFunction((b) => Number(document.querySelector('canvas[data-chart="sensors"]')?.dataset.drawn) > b, before, { timeout: 600000, polling: 10 });
+  const firstChart = seconds(start);
+  await waitReady(before);
+  const analysed = seconds(start);
+  const longestMs = await tab.evaluate(() => window.__longest);
+  const memoryMb = Number(await tab.evaluate(() => document.body.dataset.memory)) / 2 ** 20;
+  // A display-only change: every chart again, nothing recomputed.
+  const again = await ready();
+  const redrawStart = process.hrtime.bigint();
+  await tab.click('input[name="show-trapz"]');
+  await waitReady(again);
+  const redraw = seconds(redrawStart);
+  await tab.close();
+  return { firstChart, analysed, longestMs, memoryMb, redraw };
+}
+
+const harness = await startHarness();
+const rows = [];
+try {
+  for (const n of sizes) {
+    const file = join(work, `scale_${n}.csv`);
+    if (!existsSync(file)) execFileSync(python, [join(shared, 'gen_data.py'), String(n), file, '--no-header'], { stdio: 'ignore' });
+    const mb = statSync(file).size / 2 ** 20;
+    // Side by side, in the same minute: the machines are shared and noisy.
+    const anchorS = anchor(file);
+    const vqfS = vqfBatch(file);
+    const lean = timeCommand(cli, ['analyze', file, '--methods', 'triad,quat,trapz']);
+    const full = timeCommand(cli, ['analyze', file], 1);
+    const shown = await page(harness.browser, harness.base, file);
+    rows.push({ n, mb, anchorS, vqfS, lean, full, shown });
+    console.log(`${n} rows (${mb.toFixed(1)} MB): anchor ${anchorS.toFixed(3)} s, VQF batch ${vqfS?.toFixed(3) ?? '–'} s; ` +
+      `CLI --methods triad,quat,trapz ${lean.wall.toFixed(3)} s (${(anchorS / lean.wall).toFixed(1)}× the anchor's speed, ${lean.peakMb?.toFixed(0) ?? '?'} MB); ` +
+      `CLI every method ${full.wall.toFixed(2)} s (${full.peakMb?.toFixed(0) ?? '?'} MB); ` +
+      `page: first chart ${shown.firstChart.toFixed(2)} s, all ${shown.analysed.toFixed(2)} s ` +
+      `(${((anchorS + (vqfS ?? 0)) / shown.analysed).toFixed(2)}× anchor + VQF), longest main-thread task ${shown.longestMs.toFixed(0)} ms, ` +
+      `wasm memory ${shown.memoryMb.toFixed(0)} MB, redraw after a display change ${(shown.redraw * 1000).toFixed(0)} ms`);
+  }
+} finally {
+  await harness.close();
+}
+
+console.log('\n| rows | anchor (s) | VQF batch (s) | CLI, 3 methods (s) | ratio | CLI peak (MB) | CLI, all methods (s) | peak (MB) | page first chart (s) | page all (s) | longest task (ms) | wasm (MB) | redraw (ms) |');
+console.log('|---|---|---|---|---|---|---|---|---|---|---|---|---|');
+for (const r of rows) {
+  console.log(`| ${r.n} | ${r.anchorS.toFixed(3)} | ${r.vqfS?.toFixed(3) ?? '–'} | ${r.lean.wall.toFixed(3)} | ${(r.anchorS / r.lean.wall).toFixed(1)}× | ${r.lean.peakMb?.toFixed(0) ?? '–'} | ` +
+    `${r.full.wall.toFixed(2)} | ${r.full.peakMb?.toFixed(0) ?? '–'} | ${r.shown.firstChart.toFixed(2)} | ${r.shown.analysed.toFixed(2)} | ${r.shown.longestMs.toFixed(0)} | ${r.shown.memoryMb.toFixed(0)} | ${(r.shown.redraw * 1000).toFixed(0)} |`);
+}
