@@ -8,7 +8,7 @@
 
 use std::ops::Range;
 
-use nalgebra::{UnitQuaternion, Vector3};
+use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 
 use crate::attitude::{triad_frame, triad_to};
 use crate::calibration::mean_over;
@@ -75,7 +75,7 @@ impl AlignmentCheck {
 pub const MIN_PEAK_RATE_DEG_S: f64 = 20.0;
 
 /// At most this many evenly spaced samples are used per candidate in the search.
-const SEARCH_SAMPLES: usize = 1500;
+const SEARCH_SAMPLES: usize = 600;
 
 /// At most this many evenly spaced samples score the configured maps and
 /// the winners: a median and a 95th percentile over 20 000 samples are
@@ -91,6 +91,8 @@ struct SensorVectors {
     magnetometer: Vec<Vector3<f64>>,
     /// The capture's sample index of each entry.
     indices: Vec<usize>,
+    /// The gyroscope attitude there, as a rotation matrix.
+    gyroscope: Vec<Matrix3<f64>>,
     reference_accelerometer: Vector3<f64>,
     reference_magnetometer: Vector3<f64>,
 }
@@ -119,6 +121,7 @@ pub fn check_alignment(
         reference_magnetometer: mean_over(&window.clone().map(magnetometer_at).collect::<Vec<_>>(), 0..window.len()),
         accelerometer: indices.iter().map(|&i| accelerometer_at(i)).collect(),
         magnetometer: indices.iter().map(|&i| magnetometer_at(i)).collect(),
+        gyroscope: indices.iter().map(|&i| gyroscope_attitude[i].to_rotation_matrix().into_inner()).collect(),
         indices,
     };
     // Positions into the scored samples: all of them, and an evenly spaced subset for the search.
@@ -126,7 +129,7 @@ pub fn check_alignment(
     let subset: Vec<usize> = all.iter().copied().step_by(all.len().div_ceil(SEARCH_SAMPLES).max(1)).collect();
 
     let score = |accelerometer: AxisMap, magnetometer: AxisMap, indices: &[usize]| -> AlignmentScore {
-        let (median_deg, p95_deg) = disagreement(&vectors, accelerometer, magnetometer, gyroscope_attitude, indices);
+        let (median_deg, p95_deg) = disagreement(&vectors, accelerometer, magnetometer, indices);
         AlignmentScore { accelerometer, magnetometer, median_deg, p95_deg }
     };
 
@@ -154,14 +157,10 @@ pub fn check_alignment(
 
 /// Median and 95th percentile (°) of the angle between TRIAD with these maps
 /// and the gyroscope attitude, over `indices`. The maps are linear, so the
-/// reference means are mapped once rather than every sample.
-fn disagreement(
-    vectors: &SensorVectors,
-    accelerometer_map: AxisMap,
-    magnetometer_map: AxisMap,
-    gyroscope_attitude: &[UnitQuaternion<f64>],
-    indices: &[usize],
-) -> (f64, f64) {
+/// reference means are mapped once rather than every sample. The angle
+/// between rotations `R` and `G` is `acos((tr(RᵀG) − 1)/2)`, and the trace
+/// is the sum of their elementwise product: no quaternions per sample.
+fn disagreement(vectors: &SensorVectors, accelerometer_map: AxisMap, magnetometer_map: AxisMap, indices: &[usize]) -> (f64, f64) {
     let reference_accelerometer = accelerometer_map.apply(&vectors.reference_accelerometer);
     let reference_magnetometer = magnetometer_map.apply(&vectors.reference_magnetometer);
     let Some(reference) = triad_frame(&reference_accelerometer, &reference_magnetometer) else {
@@ -174,7 +173,8 @@ fn disagreement(
             let magnetometer = magnetometer_map.apply(&vectors.magnetometer[k]);
             match triad_to(&reference, &accelerometer, &magnetometer) {
                 Some(rotation) => {
-                    UnitQuaternion::from_rotation_matrix(&rotation).angle_to(&gyroscope_attitude[vectors.indices[k]]).to_degrees()
+                    let trace = rotation.matrix().component_mul(&vectors.gyroscope[k]).sum();
+                    (0.5 * (trace - 1.0)).clamp(-1.0, 1.0).acos().to_degrees()
                 }
                 None => 180.0,
             }
