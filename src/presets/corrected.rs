@@ -227,45 +227,36 @@ pub fn analyze_with_progress(
     if chosen.is_empty() {
         return Err(Error::setting("methods", "choose at least one method"));
     }
-    // Each method's Euler angles in the settings' sequence are computed once:
-    // for its result and for its comparison with the reference (the first),
-    // whose angles are kept until every other method is compared.
-    let mut methods: Vec<MethodResult> = Vec::with_capacity(chosen.len());
-    let mut comparisons: Vec<(Method, AttitudeComparison)> = Vec::with_capacity(chosen.len().saturating_sub(1));
-    let mut reference_euler: Shared<EulerAngles> = Shared::default();
-    let count = chosen.len() as f64;
-    for (done, method) in chosen.into_iter().enumerate() {
-        progress(method.label(), 0.1 + 0.8 * done as f64 / count);
-        // A method equal to one already run (the quaternion view of TRIAD) copies its result.
-        let twin = method.info().same_as.and_then(|key| methods.iter().position(|m| m.method.key() == key));
-        if let Some(twin) = twin {
-            let copy = MethodResult { method, ..methods[twin].clone() };
-            let comparison = match comparisons.iter().find(|(m, _)| *m == methods[twin].method) {
-                Some((_, comparison)) => comparison.clone(),
-                None => {
-                    compare_series(&copy.attitudes, &reference_euler, &methods[0].attitudes, &reference_euler, &reference.accelerometer)
-                }
-            };
-            comparisons.push((method, comparison));
-            methods.push(copy);
-            continue;
-        }
+    // A method equal to one chosen before it (the quaternion view of TRIAD)
+    // shares that one's result instead of running again.
+    let twin =
+        |method: Method| method.info().same_as.and_then(|key| chosen.iter().copied().take_while(|m| *m != method).find(|m| m.key() == key));
+    let to_run: Vec<Method> = chosen.iter().copied().filter(|&m| twin(m).is_none()).collect();
+    // Each method's Euler angles in the settings' sequence are computed once,
+    // for its result and for its comparison with the reference (the first).
+    let solve = |&method: &Method| {
         let estimate = method.run(&inputs, &settings.methods);
         let in_sequence: Vec<EulerAngles> =
             estimate.attitudes.iter().map(|q| EulerAngles::from_quaternion(q, settings.euler_sequence)).collect();
-        let gimbal_lock = in_sequence.iter().map(|e| e.near_gimbal_lock(margin)).collect();
-        let in_sequence = Shared::new(in_sequence);
-        match methods.first() {
-            None => reference_euler = Shared::clone(&in_sequence),
-            Some(first) => {
-                let comparison =
-                    compare_series(&estimate.attitudes, &in_sequence, &first.attitudes, &reference_euler, &reference.accelerometer);
-                comparisons.push((method, comparison));
-            }
+        let gimbal_lock: Vec<bool> = in_sequence.iter().map(|e| e.near_gimbal_lock(margin)).collect();
+        (estimate, Shared::new(in_sequence), gimbal_lock)
+    };
+    let solved = each(&to_run, solve, &mut |done, method: &Method| progress(method.label(), 0.1 + 0.7 * done as f64 / to_run.len() as f64));
+
+    let mut methods: Vec<MethodResult> = Vec::with_capacity(chosen.len());
+    let mut in_sequence_of: Vec<Shared<EulerAngles>> = Vec::with_capacity(chosen.len());
+    let mut solved = solved.into_iter();
+    for &method in &chosen {
+        if let Some(twin) = twin(method) {
+            let position = methods.iter().position(|m| m.method == twin).unwrap_or(0);
+            methods.push(MethodResult { method, ..methods[position].clone() });
+            in_sequence_of.push(Shared::clone(&in_sequence_of[position]));
+            continue;
         }
-        let euler = match &estimate.angles {
-            Some(angles) => Shared::new(angles.iter().map(|a| EulerAngles { roll: a.x, pitch: a.y, yaw: a.z }).collect()),
-            None => in_sequence,
+        let Some((estimate, in_sequence, gimbal_lock)) = solved.next() else { break };
+        let euler = match estimate.angles {
+            Some(angles) => Shared::new(angles.into_iter().map(|a| EulerAngles { roll: a.x, pitch: a.y, yaw: a.z }).collect()),
+            None => Shared::clone(&in_sequence),
         };
         methods.push(MethodResult {
             method,
@@ -275,8 +266,37 @@ pub fn analyze_with_progress(
             flags: estimate.flags,
             bias: estimate.bias,
         });
+        in_sequence_of.push(in_sequence);
     }
-    drop(reference_euler);
+
+    // Every other method against the reference; a twin of one compared
+    // already copies its comparison.
+    progress("comparisons", 0.8);
+    let first = &methods[0];
+    let compared: Vec<usize> = (1..methods.len()).filter(|&i| twin(methods[i].method).is_none_or(|t| t == first.method)).collect();
+    let compare = |i: usize| {
+        compare_series(&methods[i].attitudes, &in_sequence_of[i], &first.attitudes, &in_sequence_of[0], &reference.accelerometer)
+    };
+    let results = each(&compared, |&i| compare(i), &mut |_, _| {});
+    let mut by_index: Vec<Option<AttitudeComparison>> = vec![None; methods.len()];
+    for (i, comparison) in compared.into_iter().zip(results) {
+        by_index[i] = Some(comparison);
+    }
+    let mut comparisons: Vec<(Method, AttitudeComparison)> = Vec::with_capacity(methods.len().saturating_sub(1));
+    for i in 1..methods.len() {
+        let comparison = match by_index[i].clone() {
+            Some(comparison) => comparison,
+            None => {
+                let twin = twin(methods[i].method).and_then(|t| methods.iter().position(|m| m.method == t));
+                match twin.and_then(|t| by_index[t].clone()) {
+                    Some(comparison) => comparison,
+                    None => compare(i),
+                }
+            }
+        };
+        comparisons.push((methods[i].method, comparison));
+    }
+    drop(in_sequence_of);
     // The alignment check compares TRIAD with strapdown, run for it if not chosen.
     let run_for_the_check;
     let strapdown_attitudes: &[UnitQuaternion<f64>] = match methods.iter().find(|m| m.method == Method::strapdown()) {
@@ -314,6 +334,35 @@ pub fn analyze_with_progress(
         alignment,
         notes,
     })
+}
+
+/// `work` on every item, in order of the items: natively each on a thread
+/// of its own (the machine's cores share them), in wasm one after the other,
+/// telling `progress` before each.
+fn each<T: Sync, R: Send>(items: &[T], work: impl Fn(&T) -> R + Sync, progress: &mut dyn FnMut(usize, &T)) -> Vec<R> {
+    #[cfg(not(target_arch = "wasm32"))]
+    {
+        if let Some(first) = items.first() {
+            progress(0, first);
+        }
+        std::thread::scope(|scope| {
+            let work = &work;
+            let running: Vec<_> = items.iter().map(|item| scope.spawn(move || work(item))).collect();
+            // A panic in a method is a bug; it surfaces as one here.
+            running.into_iter().map(|thread| thread.join().unwrap_or_else(|panic| std::panic::resume_unwind(panic))).collect()
+        })
+    }
+    #[cfg(target_arch = "wasm32")]
+    {
+        items
+            .iter()
+            .enumerate()
+            .map(|(done, item)| {
+                progress(done, item);
+                work(item)
+            })
+            .collect()
+    }
 }
 
 fn longest(windows: &[Range<usize>]) -> Option<Range<usize>> {
