@@ -352,3 +352,49 @@ fn a_capture_whose_only_interval_is_absurd_has_no_usable_time() {
     let message = detect(text.as_bytes()).unwrap_err().to_string();
     assert!(message.contains("no usable time"), "{message}");
 }
+
+#[test]
+fn the_fast_reader_gives_the_standard_parsers_values_and_long_numbers_still_read() {
+    // Fields of every shape the fast path takes (signs, decimals, decimal
+    // places up to the 15-digit limit) and some it leaves to the field-by-field
+    // reading (16+ digits, exponents), each against `str::parse::<f64>`.
+    let mut state = 0x2545_f491_4f6c_dd1du64;
+    let mut next = || {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        state
+    };
+    let mut lines = Vec::new();
+    let mut expected = Vec::new();
+    for row in 0..2000 {
+        let mut fields = Vec::new();
+        for column in 0..10 {
+            let limit = match column {
+                0..=2 => 4000,
+                3..=5 => 2000,
+                6..=8 => 30000,
+                _ => 99_999,
+            };
+            let whole = (next() % limit) as i64 * if column < 9 && next() % 2 == 0 { -1 } else { 1 };
+            let text = match (row + column) % 5 {
+                0 => whole.to_string(),
+                1 => format!("{whole}.{}", next() % 1000),
+                2 => format!("{}.{:0>9}", whole, next() % 1_000_000_000),
+                3 if column == 9 => format!("{:0>18}", whole),
+                3 => format!("{}e0", whole),
+                _ => format!(" {whole}.5 "),
+            };
+            fields.push(text);
+        }
+        expected.push(fields.iter().map(|f| f.trim().parse::<f64>().unwrap()).collect::<Vec<f64>>());
+        lines.push(fields.join(","));
+    }
+    let capture = parse("shapes.csv", lines.join("\n").as_bytes(), ParseOptions { time_column: Some(TimeColumn::Interval) }).unwrap();
+    assert_eq!(capture.len(), 2000);
+    for (sample, values) in capture.samples.iter().zip(&expected) {
+        let read: Vec<f64> =
+            sample.accelerometer.iter().chain(&sample.magnetometer).chain(&sample.gyroscope).copied().chain([sample.time_value]).collect();
+        assert_eq!(&read, values);
+    }
+}

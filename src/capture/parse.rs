@@ -210,24 +210,31 @@ fn fast_record(bytes: &[u8], start: usize, delimiter: u8, decimal_comma: bool) -
         let sign = at(i);
         let negative = sign == b'-';
         i += usize::from(negative || sign == b'+');
-        let whole_start = i;
-        let mut mantissa = 0u64;
+        // At most 15 digits in all: more could overflow the mantissa and
+        // would not be exact in f64; the field-by-field reading takes them.
+        let (mut mantissa, mut digits) = (0u64, 0usize);
         while at(i).is_ascii_digit() {
             mantissa = mantissa * 10 + u64::from(at(i) - b'0');
+            digits += 1;
             i += 1;
+            if digits > 15 {
+                return None;
+            }
         }
-        let whole_digits = i - whole_start;
         let mut decimals = 0;
         if at(i) == b'.' || at(i) == decimal {
             i += 1;
-            let fraction_start = i;
             while at(i).is_ascii_digit() {
                 mantissa = mantissa * 10 + u64::from(at(i) - b'0');
+                digits += 1;
+                decimals += 1;
                 i += 1;
+                if digits > 15 {
+                    return None;
+                }
             }
-            decimals = i - fraction_start;
         }
-        if whole_digits + decimals == 0 || whole_digits + decimals > 15 {
+        if digits == 0 {
             return None;
         }
         let magnitude = if decimals == 0 { mantissa as f64 } else { mantissa as f64 / POWERS[decimals] };
