@@ -27,11 +27,43 @@ pub struct Table {
     pub rows: Vec<Vec<String>>,
     /// A sentence under the table, when it needs one.
     pub note: Option<String>,
+    /// The key of the page section it belongs to (see [`SECTIONS`]).
+    pub section: &'static str,
+}
+
+/// The sections of the results, in page order, as `(key, title)`: each
+/// chart and table belongs to one, and the page links to each.
+pub const SECTIONS: [(&str, &str); 7] = [
+    ("sensors", "Sensors"),
+    ("methods", "Methods"),
+    ("comparison", "Comparison"),
+    ("interference", "Interference"),
+    ("calibration", "Calibration and alignment"),
+    ("allan", "Allan deviation"),
+    ("tables", "Capture timing"),
+];
+
+/// The section of the table `id`.
+fn section_of(id: &str) -> &'static str {
+    match id {
+        "metrics" | "truth" | "report-triad" | "report-quaternion" => "comparison",
+        "calibration" | "report-offsets" | "alignment" => "calibration",
+        "interference-channels" | "interference-summary" => "interference",
+        "allan" | "allan-figures" => "allan",
+        _ => "tables",
+    }
 }
 
 impl Table {
     fn new(id: &'static str, title: impl Into<String>, columns: &[&str]) -> Table {
-        Table { id, title: title.into(), columns: columns.iter().map(|c| c.to_string()).collect(), rows: Vec::new(), note: None }
+        Table {
+            id,
+            title: title.into(),
+            columns: columns.iter().map(|c| c.to_string()).collect(),
+            rows: Vec::new(),
+            note: None,
+            section: section_of(id),
+        }
     }
 
     /// The table as aligned plain text, indented by `indent` spaces.
@@ -321,8 +353,8 @@ pub fn alignment_table(check: &AlignmentCheck, analysis: &CorrectedAnalysis) -> 
 pub fn interference_tables(captures: &[&Capture], model: &SensorModel, settings: &CorrectedSettings) -> [Table; 2] {
     let mut channels = Table::new(
         "interference-channels",
-        "Interference study: each channel (scaled, in the chip's own axes)",
-        &["capture", "channel", "unit", "mean", "std", "min", "max"],
+        "Interference study: each channel's mean ± standard deviation (scaled, in the chip's own axes)",
+        &["capture", "ax (g)", "ay (g)", "az (g)", "mx (mG)", "my (mG)", "mz (mG)", "gx (°/s)", "gy (°/s)", "gz (°/s)"],
     );
     let mut summary = Table::new(
         "interference-summary",
@@ -336,20 +368,13 @@ pub fn interference_tables(captures: &[&Capture], model: &SensorModel, settings:
             1 => sample.magnetometer * 1000.0 / model.magnetometer_lsb_per_gauss,
             _ => sample.gyroscope / model.gyroscope_lsb_per_deg_s,
         };
-        for (k, name) in crate::capture::FIELD_NAMES[..9].iter().enumerate() {
+        let mut row = vec![capture.name.clone()];
+        for k in 0..9 {
             let (sensor, axis) = (k / 3, k % 3);
             let values: Vec<f64> = capture.samples.iter().map(|sample| scaled(sample, sensor)[axis]).collect();
-            let (low, high) = stats::min_max(&values);
-            channels.rows.push(vec![
-                capture.name.clone(),
-                name.to_string(),
-                ["g", "mG", "°/s"][sensor].to_string(),
-                format!("{:.4}", stats::mean(&values)),
-                format!("{:.4}", stats::standard_deviation(&values)),
-                format!("{low:.4}"),
-                format!("{high:.4}"),
-            ]);
+            row.push(format!("{:.4} ± {:.4}", stats::mean(&values), stats::standard_deviation(&values)));
         }
+        channels.rows.push(row);
         let force: Vec<f64> = capture.samples.iter().map(|s| s.accelerometer.norm() / model.accelerometer_lsb_per_g).collect();
         let field: Vec<f64> = capture.samples.iter().map(|s| 1000.0 * s.magnetometer.norm() / model.magnetometer_lsb_per_gauss).collect();
         // One capture without a heading must not hide the others' statistics.
@@ -384,7 +409,10 @@ pub fn interference_tables(captures: &[&Capture], model: &SensorModel, settings:
 
 /// TRIAD's heading change (°) at each sample from the capture's own start.
 fn heading_change(capture: &Capture, model: &SensorModel, settings: &CorrectedSettings) -> Result<Vec<f64>> {
-    let analysis = corrected::analyze(capture, None, &CorrectedSettings { check_alignment: false, sensor: *model, ..settings.clone() })?;
+    // TRIAD alone: the other methods would cost seconds here and give nothing.
+    let only = vec![Method::triad()];
+    let analysis =
+        corrected::analyze(capture, None, &CorrectedSettings { check_alignment: false, sensor: *model, only, ..settings.clone() })?;
     let vertical = analysis.reference.accelerometer;
     Ok(analysis
         .method(Method::triad())

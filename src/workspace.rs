@@ -156,6 +156,17 @@ impl Chart {
         matches!(self, Chart::Sensors | Chart::Comparison | Chart::Interference | Chart::Allan)
     }
 
+    /// The key of the page section it belongs to (see [`crate::tables::SECTIONS`]).
+    pub fn section(self) -> &'static str {
+        match self {
+            Chart::Sensors => "sensors",
+            Chart::Method(_) | Chart::ReportMethod(_) => "methods",
+            Chart::Comparison | Chart::TruthErrors(_) => "comparison",
+            Chart::Interference => "interference",
+            Chart::Allan => "allan",
+        }
+    }
+
     /// A heading for the page.
     pub fn title(self) -> String {
         match self {

@@ -155,8 +155,15 @@ fn tables_cover_timing_report_metrics_alignment_and_interference() {
     assert_eq!(timing.rows.len(), 4);
     assert_eq!(timing.rows[3][0], "sim_motion.csv");
     let table = |id: &str| tables.iter().find(|t| t.id == id).unwrap();
-    // Three captures × nine channels.
-    assert_eq!(table("interference-channels").rows.len(), 27);
+    // Three captures by nine channels, each cell the mean ± std of its scaled channel.
+    let channels = table("interference-channels");
+    assert_eq!((channels.rows.len(), channels.columns.len()), (3, 10));
+    let rest = &workspace.captures()[0].capture;
+    let az: Vec<f64> = rest.samples.iter().map(|s| s.accelerometer.z / 256.0).collect();
+    let mean = az.iter().sum::<f64>() / az.len() as f64;
+    let std = (az.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / az.len() as f64).sqrt();
+    assert_eq!(channels.rows[0][0], rest.name);
+    assert_eq!(channels.rows[0][3], format!("{mean:.4} ± {std:.4}"));
     // The rest capture's 1000 samples: averaging times of 1 to 256 samples.
     assert_eq!(table("allan").rows.len(), 9);
     assert!(table("allan").title.contains("sim_rest.csv"));

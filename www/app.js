@@ -6,6 +6,7 @@ import { layoutCharts } from './charts.js';
 import { saveText } from './download.js';
 import { setupFileDrop } from './files.js';
 import { setupLive } from './live.js';
+import { layoutSections } from './sections.js';
 import { drawInto, startSession } from './session.js';
 import { renderLiveMethods, renderSettings, watchSettings } from './settings.js';
 import { renderTables } from './tables.js';
@@ -58,17 +59,23 @@ async function refresh() {
   renderLiveMethods($('live-method'), methods, settings.liveMethod);
   renderCaptures($('capture-list').tBodies[0], captures, captureActions);
   if (captures.length === 0) {
-    $('charts').replaceChildren();
-    $('charts').dataset.keys = '';
-    $('tables').replaceChildren();
+    $('results').replaceChildren();
+    $('results').dataset.keys = '';
+    $('sections').replaceChildren();
     progress.hidden = true;
     setStatus('No capture loaded: drop capture files, or load the simulated sample.');
     return;
   }
 
-  const charts = await session.charts();
+  const [sections, charts] = await Promise.all([session.sections(), session.charts()]);
   if (stale()) return;
-  const canvases = layoutCharts($('charts'), charts, fileStem());
+  // Sections with a chart show now; those with only tables when the tables come.
+  let places = layoutSections($('results'), $('sections'), sections, new Set(charts.map((c) => c.section)));
+  const canvases = new Map();
+  for (const { key } of sections) {
+    const inSection = charts.filter((c) => c.section === key);
+    for (const [chart, canvas] of layoutCharts(places.charts.get(key), inSection, fileStem())) canvases.set(chart, canvas);
+  }
   const title = new Map(charts.map((c) => [c.key, c.title]));
   const draw = async (key) => {
     try {
@@ -98,7 +105,8 @@ async function refresh() {
     return;
   }
   if (stale()) return;
-  renderTables($('tables'), tables);
+  places = layoutSections($('results'), $('sections'), sections, new Set([...charts, ...tables].map((item) => item.section)));
+  for (const { key } of sections) renderTables(places.tables.get(key), tables.filter((t) => t.section === key));
 
   const rest = [...canvases.keys()].filter((key) => key !== 'sensors');
   for (const [i, key] of rest.entries()) {

@@ -28,5 +28,6 @@ pub fn table(table: &Table) -> JsValue {
         ("columns", strings(&table.columns)),
         ("rows", array(table.rows.iter().map(|row| strings(row))).into()),
         ("note", table.note.as_deref().map_or(JsValue::NULL, JsValue::from_str)),
+        ("section", table.section.into()),
     ])
 }

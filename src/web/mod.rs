@@ -311,19 +311,31 @@ impl Session {
         self.workspace.set_setting(name, value).map_err(js_error)
     }
 
-    /// The charts of the current preset as `[{key, title, tall}]` (`tall`:
-    /// several stacked panels).
+    /// The charts of the current preset as `[{key, title, tall, section}]`
+    /// (`tall`: several stacked panels; `section`: see `sections()`).
     ///
     /// ```js
     /// for (const { key, title } of session.charts()) addCanvas(key, title);
     /// ```
     pub fn charts(&self) -> js_sys::Array {
-        array(
-            self.workspace
-                .charts()
-                .into_iter()
-                .map(|chart| object(&[("key", chart.key().into()), ("title", chart.title().into()), ("tall", chart.tall().into())])),
-        )
+        array(self.workspace.charts().into_iter().map(|chart| {
+            object(&[
+                ("key", chart.key().into()),
+                ("title", chart.title().into()),
+                ("tall", chart.tall().into()),
+                ("section", chart.section().into()),
+            ])
+        }))
+    }
+
+    /// The sections of the results, in page order, as `[{key, title}]`;
+    /// every chart and table names its own.
+    ///
+    /// ```js
+    /// for (const { key, title } of session.sections()) addSection(key, title);
+    /// ```
+    pub fn sections(&self) -> js_sys::Array {
+        array(crate::tables::SECTIONS.iter().map(|&(key, title)| object(&[("key", key.into()), ("title", title.into())])))
     }
 
     /// Draws chart `key` on an offscreen `canvas` (the worker's), at its
@@ -368,7 +380,7 @@ impl Session {
         self.workspace.analysis_with_progress(&mut report).map(|_| ()).map_err(js_error)
     }
 
-    /// Every table as `[{id, title, columns, rows, note}]`, cells as text.
+    /// Every table as `[{id, title, columns, rows, note, section}]`, cells as text.
     ///
     /// ```js
     /// for (const table of session.tables()) render(table);

@@ -1,0 +1,81 @@
+// The results' layout at the two common screen sizes: sections reached in
+// one click, no table wider than the page (a wide one scrolls inside its own
+// box with its first column kept in view), the interference statistics as a
+// capture × channel matrix, and a screenshot of each size.
+
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import { mkdirSync } from 'node:fs';
+import { join } from 'node:path';
+import { output, startHarness, tableRows } from './harness.mjs';
+
+let harness;
+
+before(async () => {
+  harness = await startHarness();
+  mkdirSync(output, { recursive: true });
+});
+
+after(async () => {
+  await harness?.close();
+});
+
+for (const [width, height] of [[1280, 800], [1920, 1080]]) {
+  test(`at ${width}×${height} every section is one click away and no table overflows the page`, async () => {
+    const page = await harness.browser.newPage({ viewport: { width, height } });
+    const errors = [];
+    page.on('pageerror', (error) => errors.push(error.message));
+    await page.goto(harness.base);
+    await page.waitForSelector('body[data-ready]');
+
+    // The page itself never scrolls sideways.
+    const [scrollWidth, clientWidth] = await page.evaluate(() => [document.scrollingElement.scrollWidth, document.documentElement.clientWidth]);
+    assert.ok(scrollWidth <= clientWidth, `the page is ${scrollWidth} px wide in a ${clientWidth} px window`);
+
+    const boxes = await page.$$eval('.tables .scroll', (scrolls) => scrolls.map((box) => {
+      const table = box.querySelector('table');
+      const rect = box.getBoundingClientRect();
+      return { id: table.dataset.table, right: rect.right, wide: box.scrollWidth > box.clientWidth + 1 };
+    }));
+    assert.ok(boxes.length >= 10, `${boxes.length} tables`);
+    for (const box of boxes) assert.ok(box.right <= clientWidth + 0.5, `${box.id} ends at ${box.right} px`);
+
+    // Every table's first column is pinned to its box's left edge…
+    const positions = await page.$$eval('.tables table tr > :first-child', (cells) => [...new Set(cells.map((c) => getComputedStyle(c).position))]);
+    assert.deepEqual(positions, ['sticky']);
+    // …so a table wider than its box keeps it in view when scrolled to its end.
+    for (const { id } of boxes.filter((b) => b.wide)) {
+      const kept = await page.$eval(`table[data-table="${id}"]`, (table) => {
+        const box = table.parentElement;
+        box.scrollLeft = box.scrollWidth;
+        const first = table.tBodies[0].rows[0].cells[0].getBoundingClientRect();
+        const last = table.tBodies[0].rows[0].cells[table.tBodies[0].rows[0].cells.length - 1].getBoundingClientRect();
+        const frame = box.getBoundingClientRect();
+        return { first: first.left - frame.left, lastVisible: last.right <= frame.right + 1, scrolled: box.scrollLeft > 0 };
+      });
+      assert.ok(kept.scrolled && kept.lastVisible, `${id} scrolls to its last column`);
+      assert.ok(Math.abs(kept.first) < 1, `${id}: the first column moved ${kept.first} px out of its box`);
+    }
+
+    // One click reaches each section.
+    const sections = await page.$$eval('#sections a:not([hidden])', (links) => links.map((a) => a.dataset.section));
+    assert.deepEqual(sections, ['sensors', 'methods', 'comparison', 'interference', 'calibration', 'allan', 'tables']);
+    for (const key of ['allan', 'interference', 'sensors']) {
+      await page.click(`#sections a[data-section="${key}"]`);
+      await page.waitForFunction((k) => {
+        const top = document.getElementById(`section-${k}`).getBoundingClientRect().top;
+        return top >= 0 && top < window.innerHeight / 2;
+      }, key);
+    }
+
+    // The interference statistics: one row per capture, one column per channel.
+    const matrix = await tableRows(page, 'interference-channels');
+    assert.deepEqual(matrix.map((row) => row[0]), ['sim_rest.csv', 'sim_phone.csv', 'sim_clap.csv']);
+    assert.ok(matrix.every((row) => row.length === 10 && row.slice(1).every((cell) => /^-?\d+\.\d{4} ± \d+\.\d{4}$/.test(cell))), JSON.stringify(matrix[0]));
+
+    await page.click('#sections a[data-section="comparison"]');
+    await page.screenshot({ path: join(output, `layout-${width}x${height}.png`) });
+    assert.deepEqual(errors, []);
+    await page.close();
+  });
+}
