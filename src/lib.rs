@@ -39,6 +39,7 @@ pub mod keyed;
 pub mod live;
 pub mod plot;
 pub mod presets;
+pub mod report;
 pub mod results;
 pub mod sensor;
 pub mod serial;

@@ -55,6 +55,11 @@ fn section_of(id: &str) -> &'static str {
 }
 
 impl Table {
+    /// A table with its rows, of the section its id names.
+    pub(crate) fn from_rows(id: &'static str, title: impl Into<String>, columns: &[&str], rows: Vec<Vec<String>>) -> Table {
+        Table { rows, ..Table::new(id, title, columns) }
+    }
+
     fn new(id: &'static str, title: impl Into<String>, columns: &[&str]) -> Table {
         Table {
             id,

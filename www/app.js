@@ -3,7 +3,7 @@
 
 import { renderCaptures, showFileError } from './captures.js';
 import { layoutCharts } from './charts.js';
-import { saveText } from './download.js';
+import { canvasDataUrl, saveText } from './download.js';
 import { setupFileDrop } from './files.js';
 import { setupLive } from './live.js';
 import { layoutSections } from './sections.js';
@@ -186,6 +186,16 @@ function wire() {
       saveText(name, text);
     } catch (error) {
       setStatus(errorText(error), 'error');
+    }
+  });
+  $('export-report').addEventListener('click', async () => {
+    try {
+      const canvases = [...document.querySelectorAll('#results section:not([hidden]) canvas[data-chart]')];
+      const sources = await Promise.all(canvases.map(canvasDataUrl));
+      const html = await session.reportHtml(canvases.map((c) => c.dataset.chart), sources);
+      saveText(`${fileStem()}_report.html`, html, 'text/html');
+    } catch (error) {
+      setStatus(`The report failed: ${errorText(error)}`, 'error');
     }
   });
   $('export-summary').addEventListener('click', async () => {

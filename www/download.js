@@ -17,6 +17,22 @@ export function saveText(name, text, type = 'text/csv') {
   saveBlob(name, new Blob([text], { type: `${type};charset=utf-8` }));
 }
 
+/** The canvas as a PNG data URL, encoded off the main thread. */
+export function canvasDataUrl(canvas) {
+  return new Promise((resolve, reject) => {
+    canvas.toBlob((blob) => {
+      if (!blob) {
+        reject(new Error('the chart could not be encoded'));
+        return;
+      }
+      const reader = new FileReader();
+      reader.onload = () => resolve(reader.result);
+      reader.onerror = () => reject(reader.error);
+      reader.readAsDataURL(blob);
+    }, 'image/png');
+  });
+}
+
 /** Offers the canvas as a PNG named `name`. */
 export function saveCanvas(name, canvas) {
   canvas.toBlob((blob) => {

@@ -67,6 +67,8 @@ pub struct MethodInfo {
     pub label: &'static str,
     /// One sentence on what it does.
     pub description: &'static str,
+    /// Its equations in a line of plain text, for the lab report.
+    pub formula: &'static str,
     /// Colour in comparison charts, RGB.
     pub color: (u8, u8, u8),
     /// Drawn dashed in comparisons (it may lie on top of another method).
@@ -97,6 +99,7 @@ static TABLE: [MethodInfo; 8] = [
         key: "smoother",
         label: "Smoother (offline)",
         description: "error-state Kalman filter with gyroscope-bias states, run forward, then smoothed backward over the whole capture",
+        formula: "error state δx = (δθ, δb): predict q ← q ⊗ exp(½(ω − b)Δt), P ← F P Fᵀ + Q; update with a/|a| against q⁻¹·up (noise growing with ||a| − 1 g| and |ω|, outliers gated), with m/|m| against q⁻¹·field where |m| and the dip stay near their medians, and with ω − b = 0 at rest; then backwards δx_k ← C_k (δx_k+1 + K_k+1 ν_k+1), C_k = P_k Fᵀ P_pred,k+1⁻¹ (Rauch–Tung–Striebel)",
         color: (214, 39, 40),
         dashed: false,
         angle_names: EULER,
@@ -109,6 +112,7 @@ static TABLE: [MethodInfo; 8] = [
         label: "VQF",
         description:
             "the authors' VQF: inclination and heading corrections with rest detection, bias estimation and magnetic-disturbance rejection",
+        formula: "strapdown integration in an almost-inertial frame; inclination from the low-pass filtered accelerometer in that frame (time constant τ_acc); heading from the magnetometer's horizontal direction (τ_mag) with disturbance rejection; gyroscope bias from rest phases and motion",
         color: (23, 190, 207),
         dashed: false,
         angle_names: EULER,
@@ -120,6 +124,7 @@ static TABLE: [MethodInfo; 8] = [
         key: "madgwick",
         label: "Madgwick",
         description: "Madgwick's gradient-descent filter, MARG form",
+        formula: "q ← q ⊗ exp(½ (ω − 2β v/|v|) Δt), v = Σ p × s over gravity (p = q⁻¹ z) and the field (p = q⁻¹ b, b = (√(h_x² + h_y²), 0, h_z), h = q m), s the measured unit vectors",
         color: (188, 189, 34),
         dashed: false,
         angle_names: EULER,
@@ -131,6 +136,7 @@ static TABLE: [MethodInfo; 8] = [
         key: "complementary",
         label: "Complementary filter",
         description: "Mahony's explicit complementary filter on SO(3), heading-only magnetometer, accelerometer rejection",
+        formula: "q ← q ⊗ exp(½ (ω − b) Δt) ⊗ exp(k e Δt), b ← b − k_b e Δt, e = s × (q⁻¹ up) + w ((m_h × p_h) · u) u, u = q⁻¹ up, m_h and p_h the horizontal parts of the measured and predicted field, s = a/|a| only where ||a| − 1 g| is within the rejection margin",
         color: (148, 103, 189),
         dashed: false,
         angle_names: EULER,
@@ -144,6 +150,7 @@ static TABLE: [MethodInfo; 8] = [
         key: "strapdown",
         label: "Strapdown",
         description: "strapdown quaternion integration of the gyroscope with the trapezoid-average rate",
+        formula: "q_k+1 = q_k ⊗ exp(½ ω̄ Δt), ω̄ = ½ (ω_k + ω_k+1), from q_0 = identity",
         color: (40, 40, 40),
         dashed: false,
         angle_names: EULER,
@@ -155,6 +162,7 @@ static TABLE: [MethodInfo; 8] = [
         key: "triad",
         label: "TRIAD",
         description: "TRIAD from the accelerometer and the magnetometer, each sample on its own",
+        formula: "t₁ = a/|a|, t₂ = (a × m)/|a × m|, t₃ = t₁ × t₂ (body); r₁, r₂, r₃ the same from the reference vectors; R = [r₁ r₂ r₃][t₁ t₂ t₃]ᵀ",
         color: (31, 119, 180),
         dashed: false,
         angle_names: EULER,
@@ -166,6 +174,7 @@ static TABLE: [MethodInfo; 8] = [
         key: "quat",
         label: "Quaternion (from TRIAD)",
         description: "the TRIAD matrix as a unit quaternion (Shepperd's method)",
+        formula: "Shepperd: of 1 + tr R, 1 + 2R₁₁ − tr R, 1 + 2R₂₂ − tr R, 1 + 2R₃₃ − tr R take the largest, its component = ½√(that), the others from the sums and differences of R's off-diagonal pairs over 4× it",
         color: (44, 160, 44),
         dashed: true,
         angle_names: EULER,
@@ -177,6 +186,7 @@ static TABLE: [MethodInfo; 8] = [
         key: "trapz",
         label: "Trapezoid (per axis)",
         description: "the report's per-axis trapezoid integration: a small-angle approximation",
+        formula: "θ_i,k = θ_i,k−1 + ½ (ω_i,k + ω_i,k−1) Δt_k for each axis i, read as roll, pitch and yaw (small angles only)",
         color: (255, 127, 14),
         dashed: false,
         angle_names: ["∫ωx (roll)", "∫ωy (pitch)", "∫ωz (yaw)"],

@@ -390,6 +390,20 @@ impl Session {
         Ok(array(tables.iter().map(convert::table)))
     }
 
+    /// The lab report as one self-contained HTML file: captures, settings,
+    /// the methods with their formulas, and every section's charts and
+    /// tables. `keys[i]`'s chart is embedded from `sources[i]`, a PNG data
+    /// URL of the page's own canvas.
+    ///
+    /// ```js
+    /// const html = session.reportHtml(['sensors'], [canvasAsDataUrl]);
+    /// ```
+    #[wasm_bindgen(js_name = reportHtml)]
+    pub fn report_html(&mut self, keys: Vec<String>, sources: Vec<String>) -> Result<String, JsError> {
+        let images: Vec<(String, String)> = keys.into_iter().zip(sources).collect();
+        crate::report::lab_report_html(&mut self.workspace, &images).map_err(js_error)
+    }
+
     /// The analysed capture's per-sample results for the current preset as
     /// `{name, text}` (CSV, units in the header).
     ///

@@ -1,11 +1,11 @@
 // The results' layout at the two common screen sizes: sections reached in
 // one click, no table wider than the page (a wide one scrolls inside its own
 // box with its first column kept in view), the interference statistics as a
-// capture × channel matrix, and a screenshot of each size.
+// capture × channel matrix, a screenshot of each size, and the lab report.
 
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
-import { mkdirSync } from 'node:fs';
+import { mkdirSync, readFileSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { output, startHarness, tableRows } from './harness.mjs';
 
@@ -79,3 +79,39 @@ for (const [width, height] of [[1280, 800], [1920, 1080]]) {
     await page.close();
   });
 }
+
+test('the lab report is one file with every chart and table, nothing fetched, and it prints on A4', async () => {
+  const page = await harness.browser.newPage({ viewport: { width: 1280, height: 800 }, acceptDownloads: true });
+  await page.goto(harness.base);
+  await page.waitForSelector('body[data-ready]');
+  const tableIds = await page.$$eval('#results table[data-table]', (tables) => tables.map((t) => t.dataset.table));
+  const chartKeys = await page.$$eval('#results canvas[data-chart]', (canvases) => canvases.map((c) => c.dataset.chart));
+  const verdict = await page.textContent('table[data-table="alignment"] + .note');
+  const download = page.waitForEvent('download');
+  await page.click('#export-report');
+  const file = await download;
+  assert.equal(file.suggestedFilename(), 'sim_motion_report.html');
+  const html = readFileSync(await file.path(), 'utf8');
+  writeFileSync(join(output, 'lab-report.html'), html);
+  for (const id of [...tableIds, 'captures', 'settings', 'methods']) assert.ok(html.includes(`<table data-table="${id}">`), id);
+  // Every chart as the page drew it, embedded.
+  assert.equal((html.match(/<img [^>]*src="data:image\/png;base64,/g) ?? []).length, chartKeys.length);
+  for (const key of chartKeys) assert.ok(html.includes(`<figure data-chart="${key}">`), key);
+  assert.ok(!/(src|href)="(https?:|\/\/)/.test(html), 'the report refers to nothing outside itself');
+  assert.ok(html.includes(verdict.replace(/&/g, '&amp;')), 'the alignment verdict');
+
+  // Opened on its own, it asks for nothing, and prints to A4 pages.
+  const report = await harness.browser.newPage();
+  const fetched = [];
+  report.on('request', (request) => { if (!request.url().startsWith('data:')) fetched.push(request.url()); });
+  await report.setContent(html, { waitUntil: 'load' });
+  assert.deepEqual(fetched, []);
+  const pdf = await report.pdf({ format: 'A4' });
+  writeFileSync(join(output, 'lab-report.pdf'), pdf);
+  const pages = (pdf.toString('latin1').match(/\/Type\s*\/Page[^s]/g) ?? []).length;
+  assert.ok(pages >= 3, `${pages} A4 pages`);
+  const overflow = await report.evaluate(() => document.scrollingElement.scrollWidth <= document.documentElement.clientWidth);
+  assert.ok(overflow, 'no table wider than the report');
+  await report.close();
+  await page.close();
+});
