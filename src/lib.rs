@@ -41,6 +41,7 @@ pub mod plot;
 pub mod presets;
 pub mod report;
 pub mod results;
+pub mod saved;
 pub mod sensor;
 pub mod serial;
 pub mod simulate;

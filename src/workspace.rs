@@ -112,6 +112,8 @@ pub struct LoadedCapture {
 pub enum Added {
     /// A capture, at this index.
     Capture(usize),
+    /// A saved workspace, which replaced everything.
+    Workspace,
     /// A truth file, attached to the capture at this index.
     Truth(usize),
 }
@@ -389,6 +391,39 @@ impl Workspace {
         Ok(())
     }
 
+    /// Every setting as `(name, value)` pairs that [`Workspace::set_setting`]
+    /// takes back, in an order that restores them: both presets' axis maps
+    /// (each under its preset), the scales, the Euler sequence, the method
+    /// settings changed, the methods hidden, the live method, and last the
+    /// preset in effect. A saved workspace and the page's address keep these.
+    pub fn setting_pairs(&self) -> Vec<(String, String)> {
+        let s = &self.settings;
+        let mut pairs = Vec::new();
+        let mut push = |name: &str, value: String| pairs.push((name.to_string(), value));
+        for (preset, maps) in [(Preset::Report, &s.report.maps), (Preset::Corrected, &s.corrected.maps)] {
+            push("preset", preset.name().to_string());
+            push("accelerometer-map", maps.accelerometer.to_string());
+            push("magnetometer-map", maps.magnetometer.to_string());
+            push("gyroscope-map", maps.gyroscope.to_string());
+        }
+        let sensor = &s.corrected.sensor;
+        push("accelerometer-scale", sensor.accelerometer_lsb_per_g.to_string());
+        push("magnetometer-scale", sensor.magnetometer_lsb_per_gauss.to_string());
+        push("gyroscope-scale", sensor.gyroscope_lsb_per_deg_s.to_string());
+        push("euler", s.corrected.euler_sequence.name().to_string());
+        for (method, name, value) in s.corrected.methods.changes() {
+            push(&format!("{method}.{name}"), value.to_string());
+        }
+        for method in &self.hidden_methods {
+            push(&format!("show-{}", method.key()), "false".to_string());
+        }
+        if let Some(method) = self.live_method {
+            push("live-method", method.key().to_string());
+        }
+        push("preset", s.preset.name().to_string());
+        pairs
+    }
+
     /// The online method live capture runs beside TRIAD.
     pub fn live_method(&self) -> Method {
         self.live_method.unwrap_or_else(crate::live::default_live_method)
@@ -404,6 +439,11 @@ impl Workspace {
     /// or `X.txt`), else to the analysed capture; anything else is parsed as
     /// a capture.
     pub fn add_file(&mut self, name: &str, bytes: &[u8], options: crate::capture::ParseOptions) -> Result<Added> {
+        if crate::saved::looks_like_workspace(bytes) {
+            // Read whole before anything is replaced: a bad file changes nothing.
+            *self = crate::saved::load(name, bytes)?;
+            return Ok(Added::Workspace);
+        }
         if !crate::truth::looks_like_truth(bytes) {
             let capture = crate::capture::parse(name, bytes, options)?;
             return Ok(Added::Capture(self.add(capture)));

@@ -199,3 +199,45 @@ fn results_are_named_after_the_capture_and_preset() {
     assert!(csv.starts_with("t_s,triad_theta_deg"));
     assert!(Workspace::new().results_csv().is_err());
 }
+
+#[test]
+fn a_saved_workspace_loads_back_to_the_same_tables_and_settings() {
+    use attitude_lab::saved::{load, save};
+    let mut workspace = Workspace::new();
+    let lab = simulate_lab(1, &SimulatorSettings::default());
+    let truth = lab[3].truth_csv();
+    for simulated in lab {
+        workspace.add(simulated.capture);
+    }
+    workspace.attach_truth(3, "sim_motion.truth.csv", truth.as_bytes()).unwrap();
+    for (name, value) in [("euler", "1-2-3"), ("smoother.gyroscope_noise", "0.004"), ("show-trapz", "false"), ("live-method", "madgwick")] {
+        workspace.set_setting(name, value).unwrap();
+    }
+    workspace.set_role(2, Role::Motion).unwrap();
+    workspace.set_calibration(CalibrationChoice::Capture(0)).unwrap();
+    let saved = save(&workspace);
+
+    let mut loaded = load("lab.attitudelab", saved.as_bytes()).unwrap();
+    assert_eq!(loaded.tables().unwrap(), workspace.tables().unwrap());
+    assert_eq!(loaded.setting_pairs(), workspace.setting_pairs());
+    assert_eq!(loaded.selected(), workspace.selected());
+    let roles = |w: &Workspace| w.captures().iter().map(|c| (c.capture.name.clone(), c.role, c.truth.is_some())).collect::<Vec<_>>();
+    assert_eq!(roles(&loaded), roles(&workspace));
+    // Saved again and loaded again, nothing drifts: the captures are written
+    // exactly as read (the truth's quaternions are normalised on reading,
+    // so their last digit may differ, not the scores).
+    let again = save(&loaded);
+    let captures_part = |text: &str| text[..text.find("\ntruth ").unwrap_or(text.len())].to_string();
+    assert_eq!(captures_part(&again), captures_part(&saved));
+    let mut twice = load("lab.attitudelab", again.as_bytes()).unwrap();
+    assert_eq!(twice.tables().unwrap(), workspace.tables().unwrap());
+
+    // A damaged file is refused whole, naming the line.
+    let cut = &saved.as_bytes()[..saved.len() / 2];
+    let error = load("cut.attitudelab", cut).unwrap_err().to_string();
+    assert!(error.starts_with("cut.attitudelab: line "), "{error}");
+    let odd = format!("{saved}frobnicate 1\n");
+    let error = load("odd.attitudelab", odd.as_bytes()).unwrap_err().to_string();
+    assert!(error.contains("unknown record `frobnicate 1`"), "{error}");
+    assert!(load("other.csv", b"1,2,3").is_err());
+}

@@ -117,6 +117,8 @@ async function refresh() {
   progress.hidden = true;
   const analysed = captures.find((c) => c.analysed);
   setStatus(`Analysed ${analysed.name} (${settings.preset} preset); ${captures.length} captures loaded.`);
+  // The settings live in the address too, so a link reopens this view.
+  history.replaceState(null, '', `#${new URLSearchParams(await session.settingPairs())}`);
   document.body.dataset.memory = String(await session.memoryBytes());
   document.body.dataset.ready = String(mine);
 }
@@ -198,6 +200,20 @@ function wire() {
       setStatus(`The report failed: ${errorText(error)}`, 'error');
     }
   });
+  $('save-workspace').addEventListener('click', async () => {
+    try {
+      saveText(`${fileStem()}.attitudelab`, await session.saveWorkspace(), 'text/plain');
+    } catch (error) {
+      setStatus(errorText(error), 'error');
+    }
+  });
+  $('open-workspace').addEventListener('click', () => $('workspace-input').click());
+  $('workspace-input').addEventListener('change', async () => {
+    const input = $('workspace-input');
+    const files = await Promise.all([...input.files].map(async (file) => ({ name: file.name, bytes: new Uint8Array(await file.arrayBuffer()) })));
+    input.value = '';
+    addFiles(files);
+  });
   $('export-summary').addEventListener('click', async () => {
     try {
       saveText(`${fileStem()}_summary.txt`, await session.summary(), 'text/plain');
@@ -232,9 +248,22 @@ function wire() {
   });
 }
 
+/** The settings a link carries after `#` (as `settingPairs` writes them), applied in order. */
+async function applyAddress() {
+  for (const [name, value] of new URLSearchParams(window.location.hash.slice(1))) {
+    if (value === '') continue;
+    try {
+      await session.setSetting(name, value);
+    } catch (error) {
+      $('settings-error').textContent = `The link's ${name}: ${errorText(error)}`;
+    }
+  }
+}
+
 async function main() {
   wire();
   await session.loadSample(1);
+  await applyAddress();
   await refresh();
 }
 

@@ -31,6 +31,11 @@ export function layoutSections(container, nav, sections, used) {
       link.href = `#${section.id}`;
       link.textContent = title;
       link.dataset.section = key;
+      // Scroll without touching the address: it holds the settings.
+      link.addEventListener('click', (event) => {
+        event.preventDefault();
+        section.scrollIntoView({ block: 'start' });
+      });
       nav.append(link);
     }
     container.dataset.keys = wanted;

@@ -91,7 +91,8 @@ impl Session {
     /// Adds a file as the core decides: a truth file (header with
     /// `qw,qx,qy,qz`) is attached to the capture it is named after, or to
     /// the analysed one; anything else is parsed as a capture. Returns
-    /// `{kind: "capture" | "truth", index}`.
+    /// `{kind: "capture" | "truth" | "workspace", index}` (a saved workspace
+    /// replaces everything; a bad one changes nothing).
     ///
     /// ```js
     /// const { kind, index } = session.addFile(file.name, bytes);
@@ -101,6 +102,7 @@ impl Session {
         let (kind, index) = match self.workspace.add_file(name, bytes, ParseOptions::default()).map_err(js_error)? {
             Added::Capture(index) => ("capture", index),
             Added::Truth(index) => ("truth", index),
+            Added::Workspace => ("workspace", 0),
         };
         Ok(object(&[("kind", kind.into()), ("index", index.into())]))
     }
@@ -388,6 +390,29 @@ impl Session {
     pub fn tables(&mut self) -> Result<js_sys::Array, JsError> {
         let tables = self.workspace.tables().map_err(js_error)?;
         Ok(array(tables.iter().map(convert::table)))
+    }
+
+    /// The whole workspace (captures, roles, truth files, calibration, the
+    /// capture analysed, every setting) as one text file; `addFile` loads it
+    /// back.
+    ///
+    /// ```js
+    /// saveText('lab.attitudelab', session.saveWorkspace());
+    /// ```
+    #[wasm_bindgen(js_name = saveWorkspace)]
+    pub fn save_workspace(&self) -> String {
+        crate::saved::save(&self.workspace)
+    }
+
+    /// Every setting as `[[name, value]]`, in the order `setSetting` takes
+    /// them back (for the page's address).
+    ///
+    /// ```js
+    /// location.hash = new URLSearchParams(session.settingPairs()).toString();
+    /// ```
+    #[wasm_bindgen(js_name = settingPairs)]
+    pub fn setting_pairs(&self) -> js_sys::Array {
+        array(self.workspace.setting_pairs().into_iter().map(|(name, value)| array([JsValue::from(name), JsValue::from(value)]).into()))
     }
 
     /// The lab report as one self-contained HTML file: captures, settings,

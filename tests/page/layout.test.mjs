@@ -1,13 +1,14 @@
 // The results' layout at the two common screen sizes: sections reached in
 // one click, no table wider than the page (a wide one scrolls inside its own
 // box with its first column kept in view), the interference statistics as a
-// capture × channel matrix, a screenshot of each size, and the lab report.
+// capture × channel matrix, a screenshot of each size, the lab report, and a
+// saved workspace and a link that reopen the same view.
 
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import { mkdirSync, readFileSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
-import { output, startHarness, tableRows } from './harness.mjs';
+import { output, readyCount, startHarness, tableRows, waitForRefresh } from './harness.mjs';
 
 let harness;
 
@@ -114,4 +115,56 @@ test('the lab report is one file with every chart and table, nothing fetched, an
   assert.ok(overflow, 'no table wider than the report');
   await report.close();
   await page.close();
+});
+
+/** Every table of the page, by id, as rows of text. */
+const allTables = (page) => page.$$eval('#results table[data-table]', (tables) => Object.fromEntries(tables.map((t) => [
+  t.dataset.table, [...t.rows].map((row) => [...row.cells].map((cell) => cell.textContent)),
+])));
+
+test('a saved workspace and a link each reopen the same view', async () => {
+  const page = await harness.browser.newPage({ viewport: { width: 1280, height: 800 }, acceptDownloads: true });
+  await page.goto(harness.base);
+  await page.waitForSelector('body[data-ready]');
+  // Change what a user would: the Euler sequence, a method hidden, a role.
+  let ready = await readyCount(page);
+  await page.selectOption('select[name="euler"]', '1-2-3');
+  await waitForRefresh(page, ready);
+  ready = await readyCount(page);
+  await page.click('input[name="show-trapz"]');
+  await waitForRefresh(page, ready);
+  const linkedTables = await allTables(page);
+  const address = page.url();
+  assert.match(address, /#.*euler=1-2-3/);
+  assert.match(address, /show-trapz=false/);
+  ready = await readyCount(page);
+  await page.selectOption('#capture-list tbody tr:nth-child(3) select', 'rest');
+  await waitForRefresh(page, ready);
+  const tables = await allTables(page);
+  assert.notDeepEqual(tables, linkedTables, 'the role change made a difference');
+
+  const download = page.waitForEvent('download');
+  await page.click('#save-workspace');
+  const file = await download;
+  assert.equal(file.suggestedFilename(), 'sim_motion.attitudelab');
+  const saved = await file.path();
+
+  // The link: the sample with the same settings (a role is not a setting).
+  const linked = await harness.browser.newPage({ viewport: { width: 1280, height: 800 } });
+  await linked.goto(address);
+  await linked.waitForSelector('body[data-ready]');
+  assert.equal(await linked.inputValue('select[name="euler"]'), '1-2-3');
+  assert.equal(await linked.isChecked('input[name="show-trapz"]'), false);
+  assert.deepEqual(await allTables(linked), linkedTables);
+
+  // The saved file, opened in a fresh page: everything as it was.
+  const fresh = await harness.browser.newPage({ viewport: { width: 1280, height: 800 } });
+  await fresh.goto(harness.base);
+  await fresh.waitForSelector('body[data-ready]');
+  ready = await readyCount(fresh);
+  await fresh.setInputFiles('#workspace-input', saved);
+  await waitForRefresh(fresh, ready);
+  assert.deepEqual(await allTables(fresh), tables);
+  assert.equal(await fresh.inputValue('select[name="euler"]'), '1-2-3');
+  for (const p of [page, linked, fresh]) await p.close();
 });
