@@ -15,6 +15,9 @@ const $ = (id) => document.getElementById(id);
 const status = $('status');
 const progress = $('progress');
 let generation = 0;
+let live = { connected: () => false };
+/** Past this much wasm memory, removing a capture moves the workspace to a fresh worker. */
+const RESTART_ABOVE_BYTES = 64 * 2 ** 20;
 let captures = [];
 
 function setStatus(text, kind = '') {
@@ -135,7 +138,12 @@ async function act(change) {
 const captureActions = {
   select: (index) => act(() => session.select(index)),
   setRole: (index, role) => act(() => session.setRole(index, role)),
-  remove: (index) => act(() => session.removeCapture(index)),
+  remove: (index) => act(async () => {
+    await session.removeCapture(index);
+    // Give a big capture's memory back (not while the board streams: the
+    // live state stays in the worker).
+    if (!live.connected() && (await session.memoryBytes()) > RESTART_ABOVE_BYTES) await session.restart();
+  }),
   download: async (index) => {
     try {
       saveText(await session.captureName(index), await session.captureCsv(index));
@@ -221,7 +229,7 @@ function wire() {
       setStatus(errorText(error), 'error');
     }
   });
-  setupLive({
+  live = setupLive({
     session,
     elements: {
       connect: $('connect'),

@@ -7,7 +7,7 @@ import { drawInto } from './session.js';
 /**
  * Wires the live panel. `session` is the worker's Session (every call a
  * promise); `onCapture(index)` runs after a recording was added to the
- * captures.
+ * captures. Returns `{connected()}`: whether a board is streaming.
  */
 export function setupLive({ session, elements, onCapture }) {
   const { connect, disconnect, rezero, baud, support, message, counters, recordCount, recordRole, recordStart, recordStop, section, sensorsCanvas, attitudeCanvas } = elements;
@@ -175,4 +175,6 @@ export function setupLive({ session, elements, onCapture }) {
       say(error.message ?? String(error), true);
     }
   });
+
+  return { connected: () => connection !== null };
 }

@@ -3,34 +3,56 @@
 
 /**
  * Starts the worker. `onProgress({stage, fraction})` hears what a long call
- * is computing. The result is a proxy: `await session.captures()`.
+ * is computing. The result is a proxy: `await session.captures()`; and
+ * `session.restart()`, which moves the whole workspace into a fresh worker.
  */
 export function startSession({ onProgress = () => {} } = {}) {
-  const worker = new Worker(new URL('./worker.js', import.meta.url), { type: 'module' });
   const pending = new Map();
   let next = 0;
-  worker.addEventListener('message', ({ data }) => {
-    if (data.progress) {
-      onProgress(data.progress);
-      return;
-    }
-    const call = pending.get(data.id);
-    pending.delete(data.id);
-    if (data.error !== undefined) call?.reject(new Error(data.error));
-    else call?.resolve(data.result);
-  });
-  worker.addEventListener('error', (event) => {
-    const error = new Error(`The analysis worker failed: ${event.message ?? 'unknown error'}`);
-    for (const call of pending.values()) call.reject(error);
-    pending.clear();
-  });
+  let worker = null;
+  const spawn = () => {
+    const fresh = new Worker(new URL('./worker.js', import.meta.url), { type: 'module' });
+    fresh.addEventListener('message', ({ data }) => {
+      if (data.progress) {
+        onProgress(data.progress);
+        return;
+      }
+      const call = pending.get(data.id);
+      pending.delete(data.id);
+      if (data.error !== undefined) call?.reject(new Error(data.error));
+      else call?.resolve(data.result);
+    });
+    fresh.addEventListener('error', (event) => {
+      const error = new Error(`The analysis worker failed: ${event.message ?? 'unknown error'}`);
+      for (const call of pending.values()) call.reject(error);
+      pending.clear();
+    });
+    return fresh;
+  };
+  worker = spawn();
   const call = (name, args) => new Promise((resolve, reject) => {
     const id = ++next;
     pending.set(id, { resolve, reject });
     const transfer = args.filter((a) => a instanceof Uint8Array && a.byteLength === a.buffer.byteLength).map((a) => a.buffer);
     worker.postMessage({ id, name, args }, transfer);
   });
-  return new Proxy({}, { get: (_, name) => (name === 'then' ? undefined : (...args) => call(name, args)) });
+  // A wasm module's memory only grows: after a big capture is removed, the
+  // workspace moves (as a saved workspace) into a new worker, and the old
+  // one's memory goes back to the browser.
+  const restart = async () => {
+    const saved = new TextEncoder().encode(await call('saveWorkspace', []));
+    const old = worker;
+    worker = spawn();
+    old.terminate();
+    await call('addFile', ['workspace.attitudelab', saved]);
+  };
+  return new Proxy({}, {
+    get: (_, name) => {
+      if (name === 'then') return undefined;
+      if (name === 'restart') return restart;
+      return (...args) => call(name, args);
+    },
+  });
 }
 
 /**

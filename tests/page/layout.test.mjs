@@ -168,3 +168,28 @@ test('a saved workspace and a link each reopen the same view', async () => {
   assert.equal(await fresh.inputValue('select[name="euler"]'), '1-2-3');
   for (const p of [page, linked, fresh]) await p.close();
 });
+
+test('removing a big capture gives its memory back', async () => {
+  const page = await harness.browser.newPage({ viewport: { width: 1280, height: 800 } });
+  await page.goto(harness.base);
+  await page.waitForSelector('body[data-ready]');
+  const memory = () => page.evaluate(() => Number(document.body.dataset.memory));
+  const before = await memory();
+  const lines = Array.from({ length: 300000 }, (_, i) => `${i % 7 - 3},-2,266,29,161,342,${(i % 11) - 5},9,16,10`).join('\n');
+  let ready = await readyCount(page);
+  await page.setInputFiles('#file-input', { name: 'big_motion.csv', mimeType: 'text/csv', buffer: Buffer.from(lines) });
+  await waitForRefresh(page, ready);
+  const loaded = await memory();
+  assert.ok(loaded > before + 50 * 2 ** 20, `${before} → ${loaded} bytes with 300 000 more rows`);
+  const tables = await allTables(page);
+  ready = await readyCount(page);
+  await page.click('button[aria-label="remove big_motion.csv"]');
+  await waitForRefresh(page, ready);
+  const after = await memory();
+  const mb = (bytes) => `${Math.round(bytes / 2 ** 20)} MB`;
+  console.log(`# wasm memory: sample ${mb(before)}, with 300 000 more rows ${mb(loaded)}, after removing them ${mb(after)}`);
+  assert.ok(after < loaded / 2, `${loaded} → ${after} bytes after the removal`);
+  assert.equal(await page.locator('#capture-list tbody tr').count(), 4);
+  assert.ok(Object.keys(await allTables(page)).length > 0 && Object.keys(tables).length > 0);
+  await page.close();
+});
