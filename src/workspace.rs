@@ -227,12 +227,36 @@ pub struct Workspace {
     live: Option<LiveStream>,
     live_role: Option<Role>,
     recordings: usize,
+    /// Changes with everything a chart shows, but for the methods shown.
+    revision: u64,
+}
+
+/// Revisions are unique across every workspace of the process, so one that
+/// replaces another (a saved workspace loaded) never repeats a stamp.
+static REVISIONS: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+
+fn next_revision() -> u64 {
+    REVISIONS.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1
 }
 
 impl Workspace {
     /// An empty workspace with default settings.
     pub fn new() -> Self {
-        Workspace::default()
+        Workspace { revision: next_revision(), ..Workspace::default() }
+    }
+
+    /// A stamp of what chart `chart` shows: it changes whenever the chart
+    /// would draw differently at the same size, so a page can skip redrawing
+    /// a chart whose stamp it already shows (a display-only change such as
+    /// the methods shown redraws only the charts that show them).
+    pub fn chart_stamp(&self, chart: Chart) -> String {
+        match chart {
+            Chart::Comparison | Chart::TruthErrors(_) => {
+                let shown: Vec<&str> = self.shown_methods().iter().map(|m| m.key()).collect();
+                format!("{}:{}", self.revision, shown.join(","))
+            }
+            _ => self.revision.to_string(),
+        }
     }
 
     /// Adds a capture with a guessed role; returns its index. A motion
@@ -491,6 +515,7 @@ impl Workspace {
 
     /// Forgets the cached analysis and scores after a change.
     fn invalidate(&mut self) {
+        self.revision = next_revision();
         self.cached = None;
         self.cached_scores = None;
         self.cached_allan = None;

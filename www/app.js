@@ -7,7 +7,7 @@ import { canvasDataUrl, saveText } from './download.js';
 import { setupFileDrop } from './files.js';
 import { setupLive } from './live.js';
 import { layoutSections } from './sections.js';
-import { drawInto, startSession } from './session.js';
+import { canvasSize, drawInto, startSession } from './session.js';
 import { renderLiveMethods, renderSettings, watchSettings } from './settings.js';
 import { renderTables } from './tables.js';
 
@@ -81,10 +81,17 @@ async function refresh() {
   }
   const title = new Map(charts.map((c) => [c.key, c.title]));
   const draw = async (key) => {
+    const canvas = canvases.get(key);
     try {
-      await drawInto(session, canvases.get(key), key);
+      // A chart already showing what it would draw at this size stays as it is.
+      const { width, height } = canvasSize(canvas);
+      const stamp = `${await session.chartStamp(key)}@${width}x${height}`;
+      if (canvas.dataset.stamp !== stamp || canvas.width !== width || canvas.height !== height) {
+        await drawInto(session, canvas, key);
+        canvas.dataset.stamp = stamp;
+      }
       // Which refresh drew it last: the benchmark times the first chart by it.
-      canvases.get(key).dataset.drawn = String(mine);
+      canvas.dataset.drawn = String(mine);
       return true;
     } catch (error) {
       setStatus(`The ${key} chart failed: ${errorText(error)}`, 'error');
@@ -142,7 +149,11 @@ const captureActions = {
     await session.removeCapture(index);
     // Give a big capture's memory back (not while the board streams: the
     // live state stays in the worker).
-    if (!live.connected() && (await session.memoryBytes()) > RESTART_ABOVE_BYTES) await session.restart();
+    if (!live.connected() && (await session.memoryBytes()) > RESTART_ABOVE_BYTES) {
+      await session.restart();
+      // The fresh worker counts its stamps anew.
+      document.querySelectorAll('canvas[data-stamp]').forEach((canvas) => delete canvas.dataset.stamp);
+    }
   }),
   download: async (index) => {
     try {

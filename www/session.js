@@ -55,14 +55,18 @@ export function startSession({ onProgress = () => {} } = {}) {
   });
 }
 
+/** The canvas's CSS box in device pixels, and the device pixel ratio. */
+export function canvasSize(canvas) {
+  const ratio = window.devicePixelRatio || 1;
+  return { width: Math.max(1, Math.round(canvas.clientWidth * ratio)), height: Math.max(1, Math.round(canvas.clientHeight * ratio)), ratio };
+}
+
 /**
  * Has the worker draw chart `key` (with `method`, `drawChart` or
  * `liveDraw`) at `canvas`'s CSS size in device pixels, and shows it there.
  */
 export async function drawInto(session, canvas, key, method = 'drawChart') {
-  const ratio = window.devicePixelRatio || 1;
-  const width = Math.max(1, Math.round(canvas.clientWidth * ratio));
-  const height = Math.max(1, Math.round(canvas.clientHeight * ratio));
+  const { width, height, ratio } = canvasSize(canvas);
   const bitmap = await session[method](key, width, height, ratio);
   if (canvas.width !== width) canvas.width = width;
   if (canvas.height !== height) canvas.height = height;

@@ -330,6 +330,19 @@ impl Session {
         }))
     }
 
+    /// What chart `key` shows, as a stamp that changes whenever it would
+    /// draw differently at the same size (see the core's
+    /// `Workspace::chart_stamp`).
+    ///
+    /// ```js
+    /// if (canvas.dataset.stamp !== session.chartStamp(key)) redraw(key);
+    /// ```
+    #[wasm_bindgen(js_name = chartStamp)]
+    pub fn chart_stamp(&self, key: &str) -> Result<String, JsError> {
+        let chart: Chart = key.parse().map_err(js_error)?;
+        Ok(self.workspace.chart_stamp(chart))
+    }
+
     /// The sections of the results, in page order, as `[{key, title}]`;
     /// every chart and table names its own.
     ///

@@ -193,3 +193,24 @@ test('removing a big capture gives its memory back', async () => {
   assert.ok(Object.keys(await allTables(page)).length > 0 && Object.keys(tables).length > 0);
   await page.close();
 });
+
+test('a display-only change redraws only the charts that show it', async () => {
+  const page = await harness.browser.newPage({ viewport: { width: 1280, height: 800 } });
+  await page.goto(harness.base);
+  await page.waitForSelector('body[data-ready]');
+  const stamps = () => page.$$eval('#results canvas[data-chart]', (canvases) => Object.fromEntries(canvases.map((c) => [c.dataset.chart, c.dataset.stamp])));
+  const before = await stamps();
+  let ready = await readyCount(page);
+  await page.click('input[name="show-vqf"]');
+  await waitForRefresh(page, ready);
+  const after = await stamps();
+  const redrawn = Object.keys(before).filter((key) => before[key] !== after[key]);
+  assert.deepEqual(redrawn, ['comparison']);
+  // A change of what the methods compute redraws every one of their charts.
+  ready = await readyCount(page);
+  await page.selectOption('select[name="euler"]', '1-2-3');
+  await waitForRefresh(page, ready);
+  const recomputed = await stamps();
+  assert.ok(Object.keys(after).filter((key) => key.startsWith('method-')).every((key) => recomputed[key] !== after[key]));
+  await page.close();
+});
