@@ -37,8 +37,7 @@ pub fn draw_comparison<DB: DrawingBackend>(
             lines: shown
                 .iter()
                 .map(|&method| {
-                    let line =
-                        Line::new(method.label(), method_color(method), t, analysis.method(method).euler.iter().map(|e| e.degrees()[k]));
+                    let line = Line::from_points(method.label(), method_color(method), analysis.method(method).outline[k].clone());
                     // A method that may lie on another (the quaternion is
                     // TRIAD's matrix converted) is dashed so both show.
                     if method.info().dashed {

@@ -33,7 +33,7 @@ pub fn draw_method<DB: DrawingBackend>(
     let panel = Panel {
         title,
         y_label: "angle (°)".to_string(),
-        lines: (0..3).map(|k| Line::new(names[k], AXIS_COLORS[k], t, result.euler.iter().map(|e| e.degrees()[k]))).collect(),
+        lines: (0..3).map(|k| Line::from_points(names[k], AXIS_COLORS[k], result.outline[k].clone())).collect(),
         shading: method_shading(t, result),
         y_range: None,
     };

@@ -76,6 +76,11 @@ impl Line {
         Line { label: label.into(), color, dashed: false, points: decimate_stream(points, time_s.len(), LINE_POINTS) }
     }
 
+    /// A solid line through points already reduced (see [`decimate_stream`]).
+    pub fn from_points(label: impl Into<String>, color: RGBColor, points: Vec<(f64, f64)>) -> Line {
+        Line { label: label.into(), color, dashed: false, points }
+    }
+
     /// The same line, dashed.
     pub fn dashed(mut self) -> Line {
         self.dashed = true;
