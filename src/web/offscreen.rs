@@ -37,6 +37,18 @@ impl OffscreenBackend {
         Some(OffscreenBackend { context, size: (canvas.width(), canvas.height()) })
     }
 
+    /// Begins a path through `points`; whether there was any.
+    fn trace(&self, points: impl IntoIterator<Item = BackendCoord>) -> bool {
+        self.context.begin_path();
+        let mut points = points.into_iter();
+        let Some(first) = points.next() else { return false };
+        self.context.move_to(f64::from(first.0), f64::from(first.1));
+        for point in points {
+            self.context.line_to(f64::from(point.0), f64::from(point.1));
+        }
+        true
+    }
+
     fn stroke_with(&self, style: &impl BackendStyle) {
         self.context.set_stroke_style_str(&css_color(style.color()));
         self.context.set_line_width(f64::from(style.stroke_width()));
@@ -130,14 +142,7 @@ impl DrawingBackend for OffscreenBackend {
             return Ok(());
         }
         self.stroke_with(style);
-        self.context.begin_path();
-        let mut points = path.into_iter();
-        if let Some(first) = points.next() {
-            self.context.move_to(f64::from(first.0), f64::from(first.1));
-            for point in points {
-                self.context.line_to(f64::from(point.0), f64::from(point.1));
-            }
-        }
+        self.trace(path);
         self.context.stroke();
         Ok(())
     }
@@ -151,13 +156,7 @@ impl DrawingBackend for OffscreenBackend {
             return Ok(());
         }
         self.context.set_fill_style_str(&css_color(style.color()));
-        self.context.begin_path();
-        let mut points = vertices.into_iter();
-        if let Some(first) = points.next() {
-            self.context.move_to(f64::from(first.0), f64::from(first.1));
-            for point in points {
-                self.context.line_to(f64::from(point.0), f64::from(point.1));
-            }
+        if self.trace(vertices) {
             self.context.close_path();
             self.context.fill();
         }
