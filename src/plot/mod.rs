@@ -144,31 +144,41 @@ pub fn decimate_stream(points: impl Iterator<Item = (f64, f64)>, count: usize, m
     }
     let buckets = (max_points / 2).max(1);
     let size = count.div_ceil(buckets);
-    let mut kept = Vec::with_capacity(2 * buckets);
-    // Per bucket: (index, point) of its lowest and highest value.
-    let mut low: Option<(usize, (f64, f64))> = None;
-    let mut high: Option<(usize, (f64, f64))> = None;
-    let mut flush = |low: &mut Option<(usize, (f64, f64))>, high: &mut Option<(usize, (f64, f64))>| {
-        if let (Some(l), Some(h)) = (low.take(), high.take()) {
-            let (first, second) = if l.0 <= h.0 { (l, h) } else { (h, l) };
-            kept.push(first.1);
-            if second.0 != first.0 {
-                kept.push(second.1);
-            }
+    let mut kept = Vec::with_capacity(2 * buckets + 2);
+    // Per bucket: (index, point) of its lowest and highest value, and how
+    // many points it still takes (a countdown: no division per point).
+    let mut push = |low: (usize, (f64, f64)), high: (usize, (f64, f64))| {
+        let (first, second) = if low.0 <= high.0 { (low, high) } else { (high, low) };
+        kept.push(first.1);
+        if second.0 != first.0 {
+            kept.push(second.1);
         }
     };
+    let mut bucket: Option<((usize, (f64, f64)), (usize, (f64, f64)))> = None;
+    let mut left = 0;
     for (i, point) in points.enumerate() {
-        if i % size == 0 {
-            flush(&mut low, &mut high);
+        match &mut bucket {
+            Some((low, high)) if left > 0 => {
+                if point.1 < low.1 .1 {
+                    *low = (i, point);
+                }
+                if point.1 > high.1 .1 {
+                    *high = (i, point);
+                }
+            }
+            _ => {
+                if let Some((low, high)) = bucket {
+                    push(low, high);
+                }
+                bucket = Some(((i, point), (i, point)));
+                left = size;
+            }
         }
-        if low.is_none_or(|(_, p)| point.1 < p.1) {
-            low = Some((i, point));
-        }
-        if high.is_none_or(|(_, p)| point.1 > p.1) {
-            high = Some((i, point));
-        }
+        left -= 1;
     }
-    flush(&mut low, &mut high);
+    if let Some((low, high)) = bucket {
+        push(low, high);
+    }
     kept
 }
 
