@@ -147,14 +147,16 @@ pub fn decimate_stream(points: impl Iterator<Item = (f64, f64)>, count: usize, m
     let mut kept = Vec::with_capacity(2 * buckets + 2);
     // Per bucket: (index, point) of its lowest and highest value, and how
     // many points it still takes (a countdown: no division per point).
-    let mut push = |low: (usize, (f64, f64)), high: (usize, (f64, f64))| {
+    // A point with its index in the series.
+    type Indexed = (usize, (f64, f64));
+    let mut push = |low: Indexed, high: Indexed| {
         let (first, second) = if low.0 <= high.0 { (low, high) } else { (high, low) };
         kept.push(first.1);
         if second.0 != first.0 {
             kept.push(second.1);
         }
     };
-    let mut bucket: Option<((usize, (f64, f64)), (usize, (f64, f64)))> = None;
+    let mut bucket: Option<(Indexed, Indexed)> = None;
     let mut left = 0;
     for (i, point) in points.enumerate() {
         match &mut bucket {
