@@ -59,9 +59,12 @@ crate::keyed_text!(Role, display);
 /// [`MIN_PEAK_RATE_DEG_S`] about its median; else interference when its name
 /// says phone or clapping (`cel`, `phone`, `palm`, `clap`); else rest.
 pub fn guess_role(capture: &Capture, model: &SensorModel) -> Role {
+    // The rate at rest is the median of at most 100 000 evenly spaced
+    // samples: enough for a guess, and a large capture loads sooner.
+    let step = capture.len().div_ceil(100_000).max(1);
     let mut medians = [0.0; 3];
     for (axis, median) in medians.iter_mut().enumerate() {
-        let mut values: Vec<f64> = capture.samples.iter().map(|s| s.gyroscope[axis]).collect();
+        let mut values: Vec<f64> = capture.samples.iter().step_by(step).map(|s| s.gyroscope[axis]).collect();
         *median = crate::stats::median_in_place(&mut values);
     }
     let peak = capture
