@@ -22,6 +22,16 @@ pub struct Settings {
     pub corrected: CorrectedSettings,
 }
 
+impl Settings {
+    /// The axis maps of the preset in effect.
+    pub fn maps(&self) -> crate::sensor::AxisMaps {
+        match self.preset {
+            Preset::Corrected => self.corrected.maps,
+            Preset::Report => self.report.maps,
+        }
+    }
+}
+
 impl Default for Settings {
     fn default() -> Self {
         Settings { preset: Preset::default(), run_report: true, report: ReportSettings::default(), corrected: CorrectedSettings::default() }

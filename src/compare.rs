@@ -71,7 +71,7 @@ impl AngleStats {
         let n = angles.len().max(1) as f64;
         let mean_deg = stats::mean(&angles);
         let rms_deg = (angles.iter().map(|d| d * d).sum::<f64>() / n).sqrt();
-        let max_deg = if angles.is_empty() { 0.0 } else { stats::min_max(&angles).1 };
+        let max_deg = stats::min_max(&angles).1;
         AngleStats {
             mean_deg,
             rms_deg,

@@ -6,7 +6,6 @@
 use std::fmt::Write;
 
 use crate::estimators::Method;
-use crate::presets::Preset;
 use crate::tables::{Table, SECTIONS};
 use crate::workspace::{CalibrationChoice, Workspace};
 use crate::Result;
@@ -55,10 +54,7 @@ fn push_table(html: &mut String, table: &Table) {
 /// The settings in effect, as a table.
 fn settings_table(workspace: &Workspace) -> Table {
     let settings = workspace.settings();
-    let maps = match settings.preset {
-        Preset::Corrected => settings.corrected.maps,
-        Preset::Report => settings.report.maps,
-    };
+    let maps = settings.maps();
     let sensor = settings.corrected.sensor;
     let calibration = match workspace.calibration_choice() {
         CalibrationChoice::Auto => "auto: the latest rest capture".to_string(),

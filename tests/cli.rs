@@ -21,6 +21,13 @@ fn scratch(name: &str) -> PathBuf {
     dir
 }
 
+/// A scratch folder holding the simulator's four captures.
+fn simulated(name: &str) -> PathBuf {
+    let dir = scratch(name);
+    assert!(run(&["simulate", "--out", dir.to_str().unwrap()]).status.success());
+    dir
+}
+
 #[test]
 fn simulate_writes_the_four_captures_and_their_truth() {
     let dir = scratch("simulate");
@@ -40,8 +47,7 @@ fn simulate_writes_the_four_captures_and_their_truth() {
 
 #[test]
 fn analyze_prints_both_presets_and_writes_the_chosen_results() {
-    let dir = scratch("analyze");
-    assert!(run(&["simulate", "--out", dir.to_str().unwrap()]).status.success());
+    let dir = simulated("analyze");
     let motion = dir.join("sim_motion.csv");
     let rest = dir.join("sim_rest.csv");
     let report_out = dir.join("report.csv");
@@ -170,8 +176,7 @@ fn every_subcommand_takes_help_and_the_usual_short_options() {
 
 #[test]
 fn an_output_never_overwrites_an_input_and_a_failed_write_leaves_nothing() {
-    let dir = scratch("overwrite");
-    assert!(run(&["simulate", "--out", dir.to_str().unwrap()]).status.success());
+    let dir = simulated("overwrite");
     let motion = dir.join("sim_motion.csv");
     let rest = dir.join("sim_rest.csv");
     let (motion_before, rest_before) = (std::fs::read(&motion).unwrap(), std::fs::read(&rest).unwrap());
@@ -206,8 +211,7 @@ fn an_output_never_overwrites_an_input_and_a_failed_write_leaves_nothing() {
 
 #[test]
 fn methods_picks_what_runs_and_writes() {
-    let dir = scratch("methods");
-    assert!(run(&["simulate", "--out", dir.to_str().unwrap()]).status.success());
+    let dir = simulated("methods");
     let motion = dir.join("sim_motion.csv");
     let out = dir.join("some.csv");
     let output = run(&["analyze", motion.to_str().unwrap(), "--methods", "trapz,triad,quat", "-o", out.to_str().unwrap()]);
@@ -224,8 +228,7 @@ fn methods_picks_what_runs_and_writes() {
 
 #[test]
 fn allan_writes_the_curve_and_prints_the_noise_figures() {
-    let dir = scratch("allan");
-    assert!(run(&["simulate", "--out", dir.to_str().unwrap()]).status.success());
+    let dir = simulated("allan");
     let rest = dir.join("sim_rest.csv");
     let out = dir.join("adev.csv");
     let output = run(&["allan", rest.to_str().unwrap(), "--out", out.to_str().unwrap()]);

@@ -4,7 +4,7 @@
 import { renderCaptures, showFileError } from './captures.js';
 import { layoutCharts } from './charts.js';
 import { canvasDataUrl, saveText } from './download.js';
-import { setupFileDrop } from './files.js';
+import { readFiles, setupFileDrop } from './files.js';
 import { setupLive } from './live.js';
 import { layoutSections } from './sections.js';
 import { canvasSize, drawInto, startSession } from './session.js';
@@ -229,7 +229,7 @@ function wire() {
   $('open-workspace').addEventListener('click', () => $('workspace-input').click());
   $('workspace-input').addEventListener('change', async () => {
     const input = $('workspace-input');
-    const files = await Promise.all([...input.files].map(async (file) => ({ name: file.name, bytes: new Uint8Array(await file.arrayBuffer()) })));
+    const files = await readFiles(input.files);
     input.value = '';
     addFiles(files);
   });

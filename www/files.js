@@ -1,16 +1,17 @@
 // The drop zone and the file picker: files in, bytes out.
 
+/** The files of a picker or a drop as `[{name, bytes}]`. */
+export function readFiles(fileList) {
+  return Promise.all([...fileList].map(async (file) => ({ name: file.name, bytes: new Uint8Array(await file.arrayBuffer()) })));
+}
+
 /**
  * Calls `onFiles([{name, bytes}])` with the contents of files dropped on
  * `zone` or chosen with `button` (which opens `input`).
  */
 export function setupFileDrop({ zone, button, input, onFiles }) {
   const read = async (fileList) => {
-    const files = [...fileList];
-    const loaded = await Promise.all(files.map(async (file) => ({
-      name: file.name,
-      bytes: new Uint8Array(await file.arrayBuffer()),
-    })));
+    const loaded = await readFiles(fileList);
     if (loaded.length > 0) onFiles(loaded);
   };
 

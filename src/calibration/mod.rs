@@ -7,5 +7,5 @@ mod rest;
 mod sphere;
 
 pub use magnetometer::{fit_ellipsoid, FitModel, MagnetometerCalibration, MagnetometerFit};
-pub use rest::{mean_over, rest_windows, RestDetection};
+pub use rest::{mean_over, rest_windows, rest_windows_at, RestDetection};
 pub use sphere::{fit_sphere, SphereFit};

@@ -75,13 +75,18 @@ impl<'a> SlidingSums<'a> {
 /// sliding window whose gyroscope and accelerometer spreads are under the
 /// thresholds. One pass, O(n) time and O(1) memory beyond the result.
 pub fn rest_windows(series: &BodySeries, settings: &RestDetection) -> Vec<Range<usize>> {
+    rest_windows_at(series, settings, crate::estimators::median_interval_s(series))
+}
+
+/// [`rest_windows`] with the series' median sample interval (s) already
+/// known. The window's length comes from it, not from the duration: a gap in
+/// the log must not shrink the window for the whole capture.
+pub fn rest_windows_at(series: &BodySeries, settings: &RestDetection, interval_s: f64) -> Vec<Range<usize>> {
     let n = series.len();
     if n < 3 {
         return Vec::new();
     }
-    // The rate from the median interval: a gap in the log must not shrink
-    // the window for the whole capture.
-    let rate = 1.0 / crate::estimators::median_interval_s(series);
+    let rate = 1.0 / interval_s;
     let length = ((settings.window_s * rate).round() as usize).clamp(3, n);
     let mut gyroscope = SlidingSums::new(&series.gyroscope, length);
     let mut accelerometer = SlidingSums::new(&series.accelerometer, length);

@@ -9,7 +9,7 @@ use nalgebra::{Unit, UnitQuaternion, Vector3};
 
 use crate::alignment::{check_alignment, AlignmentCheck};
 use crate::attitude::{EulerAngles, EulerSequence};
-use crate::calibration::{mean_over, rest_windows, MagnetometerCalibration, MagnetometerFit, RestDetection};
+use crate::calibration::{mean_over, rest_windows_at, MagnetometerCalibration, MagnetometerFit, RestDetection};
 use crate::capture::Capture;
 use crate::compare::{compare_series, AttitudeComparison};
 use crate::error::{Error, Result};
@@ -199,9 +199,12 @@ pub fn analyze_with_progress(
     progress("calibration", 0.0);
     let mut notes = Vec::new();
     let mut body = BodySeries::from_capture(capture, &settings.sensor, &settings.maps)?;
-    let windows = rest_windows(&body, &settings.rest);
+    // The median sample interval, once: for the rest windows, the
+    // calibration capture's check and the filters' nominal rate.
+    let interval_s = median_interval_s(&body);
+    let windows = rest_windows_at(&body, &settings.rest, interval_s);
 
-    let (gyroscope_bias, bias_source) = gyroscope_bias(&body, &windows, calibration, settings, &mut notes)?;
+    let (gyroscope_bias, bias_source) = gyroscope_bias(&body, interval_s, &windows, calibration, settings, &mut notes)?;
     body.gyroscope.iter_mut().for_each(|w| *w -= gyroscope_bias);
 
     let magnetometer = settings.magnetometer.fit(&body.magnetometer);
@@ -226,7 +229,7 @@ pub fn analyze_with_progress(
         References { up: reference.accelerometer, field: reference.magnetometer, up_magnitude_g: reference.accelerometer_magnitude };
 
     let margin = settings.gimbal_lock_margin_deg.to_radians();
-    let inputs = Inputs { body: &body, references, nominal_interval_s: median_interval_s(&body), rest_windows: &windows };
+    let inputs = Inputs { body: &body, references, nominal_interval_s: interval_s, rest_windows: &windows };
     let chosen: Vec<Method> = Method::all().iter().copied().filter(|m| settings.only.is_empty() || settings.only.contains(m)).collect();
     if chosen.is_empty() {
         return Err(Error::setting("methods", "choose at least one method"));
@@ -279,34 +282,30 @@ pub fn analyze_with_progress(
         in_sequence_of.push(in_sequence);
     }
 
-    // Every other method against the reference; a twin of one compared
-    // already copies its comparison.
+    // Every other method against the reference. A twin of a method compared
+    // (not of the reference itself) has that one's comparison: `source[i]`
+    // is the method whose comparison method i shows.
     progress("comparisons", 0.8);
     let first = &methods[0];
-    let compared: Vec<usize> = (1..methods.len()).filter(|&i| twin(methods[i].method).is_none_or(|t| t == first.method)).collect();
-    let compare = |i: usize| {
-        compare_series(&methods[i].attitudes, &in_sequence_of[i], &first.attitudes, &in_sequence_of[0], &reference.accelerometer)
-    };
-    let results = each(&compared, |&i| compare(i), &mut |_, _| {});
-    let mut by_index: Vec<Option<AttitudeComparison>> = vec![None; methods.len()];
-    for (i, comparison) in compared.into_iter().zip(results) {
-        by_index[i] = Some(comparison);
-    }
-    let mut comparisons: Vec<(Method, AttitudeComparison)> = Vec::with_capacity(methods.len().saturating_sub(1));
-    for i in 1..methods.len() {
-        let comparison = match by_index[i].clone() {
-            Some(comparison) => comparison,
-            None => {
-                let twin = twin(methods[i].method).and_then(|t| methods.iter().position(|m| m.method == t));
-                match twin.and_then(|t| by_index[t].clone()) {
-                    Some(comparison) => comparison,
-                    None => compare(i),
-                }
-            }
-        };
-        comparisons.push((methods[i].method, comparison));
-    }
+    let source: Vec<usize> = (0..methods.len())
+        .map(|i| {
+            let twin = twin(methods[i].method).filter(|&t| t != first.method);
+            twin.and_then(|t| methods.iter().position(|m| m.method == t)).unwrap_or(i)
+        })
+        .collect();
+    let compared: Vec<usize> = (1..methods.len()).filter(|&i| source[i] == i).collect();
+    let results = each(
+        &compared,
+        |&i| compare_series(&methods[i].attitudes, &in_sequence_of[i], &first.attitudes, &in_sequence_of[0], &reference.accelerometer),
+        &mut |_, _| {},
+    );
     drop(in_sequence_of);
+    let comparisons: Vec<(Method, AttitudeComparison)> = (1..methods.len())
+        .map(|i| {
+            let at = compared.iter().position(|&c| c == source[i]).unwrap_or(0);
+            (methods[i].method, results[at].clone())
+        })
+        .collect();
     // The alignment check compares TRIAD with strapdown, run for it if not chosen.
     let run_for_the_check;
     let strapdown_attitudes: &[UnitQuaternion<f64>] = match methods.iter().find(|m| m.method == Method::strapdown()) {
@@ -381,6 +380,7 @@ fn longest(windows: &[Range<usize>]) -> Option<Range<usize>> {
 
 fn gyroscope_bias(
     body: &BodySeries,
+    interval_s: f64,
     windows: &[Range<usize>],
     calibration: Option<&Capture>,
     settings: &CorrectedSettings,
@@ -389,7 +389,7 @@ fn gyroscope_bias(
     if let Some(calibration) = calibration {
         let rest = BodySeries::from_capture(calibration, &settings.sensor, &settings.maps)?;
         // Another board's rest capture would bring another board's bias.
-        let (ours, theirs) = (crate::estimators::median_interval_s(body), crate::estimators::median_interval_s(&rest));
+        let (ours, theirs) = (interval_s, median_interval_s(&rest));
         if (ours / theirs - 1.0).abs() > 0.1 {
             notes.push(format!(
                 "The calibration capture {} samples every {:.1} ms and this one every {:.1} ms: if they come from different boards or sketches, its gyroscope bias does not apply here; choose a rest capture of this board, or none.",
@@ -398,7 +398,7 @@ fn gyroscope_bias(
                 ours * 1000.0
             ));
         }
-        let found = longest(&rest_windows(&rest, &settings.rest));
+        let found = longest(&rest_windows_at(&rest, &settings.rest, theirs));
         if found.is_none() {
             notes.push(format!(
                 "{} has no stretch at rest by the rest-detection thresholds; its whole mean was taken as the gyroscope bias.",

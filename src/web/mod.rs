@@ -283,10 +283,7 @@ impl Session {
     /// ```
     pub fn settings(&self) -> JsValue {
         let settings = self.workspace.settings();
-        let maps = match settings.preset {
-            crate::presets::Preset::Corrected => settings.corrected.maps,
-            crate::presets::Preset::Report => settings.report.maps,
-        };
+        let maps = settings.maps();
         let sensor = settings.corrected.sensor;
         object(&[
             ("preset", settings.preset.name().into()),
