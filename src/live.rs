@@ -141,6 +141,12 @@ pub struct LiveStream {
 }
 
 impl LiveStream {
+    /// The reference directions measured while settling, in the reference
+    /// frame: the specific force ("up") and the magnetic field; `None` until settled.
+    pub fn reference_directions(&self) -> Option<(Vector3<f64>, Vector3<f64>)> {
+        self.reference.map(|r| (r.up.into_inner(), r.field.into_inner()))
+    }
+
     /// A stream that has received nothing yet.
     pub fn new(settings: LiveSettings) -> Self {
         LiveStream {

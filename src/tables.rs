@@ -33,8 +33,9 @@ pub struct Table {
 
 /// The sections of the results, in page order, as `(key, title)`: each
 /// chart and table belongs to one, and the page links to each.
-pub const SECTIONS: [(&str, &str); 7] = [
+pub const SECTIONS: [(&str, &str); 8] = [
     ("sensors", "Sensors"),
+    ("board", "3D view"),
     ("methods", "Methods"),
     ("comparison", "Comparison"),
     ("interference", "Interference"),

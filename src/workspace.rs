@@ -14,7 +14,7 @@ use crate::capture::Capture;
 use crate::error::{Error, Result};
 use crate::keyed::Keyed;
 use crate::live::{LiveSettings, LiveStream};
-use crate::plot::{self, ChartStyle, ReportMethod};
+use crate::plot::{self, ChartStyle, Panel, PanelFrame, Reading, ReportMethod, TimeRange};
 use crate::presets::corrected::Method;
 use crate::presets::Preset;
 use crate::sensor::{AxisMap, SensorModel};
@@ -134,6 +134,8 @@ pub enum Chart {
     Comparison,
     /// One method's error against the analysed capture's truth.
     TruthErrors(Method),
+    /// The board in 3D at the cursor's time, by one or two methods.
+    Board,
     /// Rest and interference captures side by side.
     Interference,
     /// The Allan deviation of the rest capture in effect.
@@ -151,6 +153,7 @@ impl Chart {
             Chart::ReportMethod(ReportMethod::Quaternion) => "report-quat".to_string(),
             Chart::Comparison => "comparison".to_string(),
             Chart::TruthErrors(method) => format!("truth-{}", method.key()),
+            Chart::Board => "board".to_string(),
             Chart::Interference => "interference".to_string(),
             Chart::Allan => "allan".to_string(),
         }
@@ -161,12 +164,19 @@ impl Chart {
         matches!(self, Chart::Sensors | Chart::Comparison | Chart::Interference | Chart::Allan)
     }
 
+    /// Whether its x axis is the analysed capture's time: such charts share
+    /// one time range ([`Workspace::view`]) and a cursor.
+    pub fn is_time(self) -> bool {
+        matches!(self, Chart::Sensors | Chart::Method(_) | Chart::ReportMethod(_) | Chart::Comparison | Chart::TruthErrors(_))
+    }
+
     /// The key of the page section it belongs to (see [`crate::tables::SECTIONS`]).
     pub fn section(self) -> &'static str {
         match self {
             Chart::Sensors => "sensors",
             Chart::Method(_) | Chart::ReportMethod(_) => "methods",
             Chart::Comparison | Chart::TruthErrors(_) => "comparison",
+            Chart::Board => "board",
             Chart::Interference => "interference",
             Chart::Allan => "allan",
         }
@@ -182,6 +192,7 @@ impl Chart {
             Chart::ReportMethod(ReportMethod::Quaternion) => "Quaternion (report)".to_string(),
             Chart::Comparison => "Comparison".to_string(),
             Chart::TruthErrors(method) => format!("{} against the truth", method.label()),
+            Chart::Board => "The board at the cursor".to_string(),
             Chart::Interference => "Interference study".to_string(),
             Chart::Allan => "Allan deviation of the rest capture".to_string(),
         }
@@ -194,6 +205,7 @@ impl FromStr for Chart {
         let all = [
             Chart::Sensors,
             Chart::Comparison,
+            Chart::Board,
             Chart::Interference,
             Chart::Allan,
             Chart::ReportMethod(ReportMethod::Triad),
@@ -205,6 +217,25 @@ impl FromStr for Chart {
         .chain(Method::all().iter().copied().map(Chart::TruthErrors));
         all.into_iter().find(|c| c.key() == text).ok_or_else(|| Error::setting("chart", format!("no chart `{text}`")))
     }
+}
+
+/// Reads a time range `start..end` in s (both finite, `start < end`), or
+/// `all` (or nothing) for the whole capture.
+fn parse_time_range(text: &str) -> Result<Option<TimeRange>> {
+    let text = text.trim();
+    if text.is_empty() || text == "all" {
+        return Ok(None);
+    }
+    let refuse = |why: &str| Error::setting("view", format!("{why}, in `{text}`: give `start..end` in s, or `all`"));
+    let (start, end) = text.split_once("..").ok_or_else(|| refuse("no `..` between the start and the end"))?;
+    let number = |part: &str| part.trim().parse::<f64>().ok().filter(|v| v.is_finite());
+    let (Some(start), Some(end)) = (number(start), number(end)) else {
+        return Err(refuse("the start and the end must be numbers"));
+    };
+    if end <= start {
+        return Err(refuse("the end must come after the start"));
+    }
+    Ok(Some((start, end)))
 }
 
 /// The axis maps of the settings' current preset.
@@ -230,8 +261,16 @@ pub struct Workspace {
     live: Option<LiveStream>,
     live_role: Option<Role>,
     recordings: usize,
-    /// Changes with everything a chart shows, but for the methods shown.
+    /// Changes with everything a chart shows, but for the methods shown
+    /// and the time range.
     revision: u64,
+    /// The time span the time charts show (`None`: the whole capture).
+    view: Option<TimeRange>,
+    /// The cursor's time, in s, where the board view shows the attitude
+    /// (`None`: the capture's start).
+    cursor: Option<f64>,
+    /// The methods the board view shows (empty: the best estimate and TRIAD).
+    board_methods: Vec<Method>,
 }
 
 /// Revisions are unique across every workspace of the process, so one that
@@ -253,13 +292,61 @@ impl Workspace {
     /// a chart whose stamp it already shows (a display-only change such as
     /// the methods shown redraws only the charts that show them).
     pub fn chart_stamp(&self, chart: Chart) -> String {
+        let view = match (chart.is_time(), self.view) {
+            (true, Some((start, end))) => format!("@{start}..{end}"),
+            _ => String::new(),
+        };
+        if chart == Chart::Board {
+            let methods: Vec<&str> = self.board_methods().iter().map(|m| m.key()).collect();
+            return format!("{}:{}@{:?}", self.revision, methods.join(","), self.cursor);
+        }
         match chart {
             Chart::Comparison | Chart::TruthErrors(_) => {
                 let shown: Vec<&str> = self.shown_methods().iter().map(|m| m.key()).collect();
-                format!("{}:{}", self.revision, shown.join(","))
+                format!("{}:{}{view}", self.revision, shown.join(","))
             }
-            _ => self.revision.to_string(),
+            _ => format!("{}{view}", self.revision),
         }
+    }
+
+    /// The time span the time charts show, in s (`None`: the whole capture).
+    pub fn view(&self) -> Option<TimeRange> {
+        self.view
+    }
+
+    /// The analysed capture's first and last time, in s.
+    pub fn time_span(&self) -> Option<TimeRange> {
+        let time = &self.selected_capture().ok()?.time_s;
+        let (low, high) = crate::stats::min_max(time);
+        (high > low).then_some((low, high))
+    }
+
+    /// The cursor's time, in s (`None`: not placed).
+    pub fn cursor(&self) -> Option<f64> {
+        self.cursor
+    }
+
+    /// The methods the board view shows: those chosen, else the best
+    /// estimate and TRIAD.
+    pub fn board_methods(&self) -> Vec<Method> {
+        if !self.board_methods.is_empty() {
+            return self.board_methods.clone();
+        }
+        let mut methods = vec![Method::best()];
+        if Method::triad() != Method::best() {
+            methods.push(Method::triad());
+        }
+        methods
+    }
+
+    /// Chooses the analysed capture by index, forgetting the time range
+    /// and the cursor when it is another capture (they were of that one).
+    fn choose(&mut self, index: Option<usize>) {
+        if index != self.selected {
+            self.view = None;
+            self.cursor = None;
+        }
+        self.selected = index;
     }
 
     /// Adds a capture with a guessed role; returns its index. A motion
@@ -269,7 +356,7 @@ impl Workspace {
         self.captures.push(LoadedCapture { capture, role, truth: None });
         let index = self.captures.len() - 1;
         if self.selected.is_none() || role == Role::Motion {
-            self.selected = Some(index);
+            self.choose(Some(index));
         }
         self.invalidate();
         index
@@ -293,12 +380,14 @@ impl Workspace {
         self.check(index)?;
         self.captures.remove(index);
         let shift = |i: usize| if i > index { i - 1 } else { i };
-        self.selected = match self.selected {
+        match self.selected {
             Some(s) if s == index => {
-                self.captures.iter().position(|c| c.role == Role::Motion).or(if self.captures.is_empty() { None } else { Some(0) })
+                self.view = None;
+                self.selected =
+                    self.captures.iter().position(|c| c.role == Role::Motion).or(if self.captures.is_empty() { None } else { Some(0) });
             }
-            other => other.map(shift),
-        };
+            other => self.selected = other.map(shift),
+        }
         self.calibration = match self.calibration {
             CalibrationChoice::Capture(c) if c == index => CalibrationChoice::Auto,
             CalibrationChoice::Capture(c) => CalibrationChoice::Capture(shift(c)),
@@ -319,7 +408,7 @@ impl Workspace {
     /// Chooses the analysed capture.
     pub fn select(&mut self, index: usize) -> Result<()> {
         self.check(index)?;
-        self.selected = Some(index);
+        self.choose(Some(index));
         self.invalidate();
         Ok(())
     }
@@ -366,7 +455,9 @@ impl Workspace {
     /// `accelerometer-scale` (LSB/g), `magnetometer-scale` (LSB/gauss),
     /// `gyroscope-scale` (LSB per °/s), `euler` (3-2-1 | 1-2-3),
     /// `show-<method>` (true | false), `live-method` (an online method's
-    /// key), and `<method>.<setting>` (a number, see
+    /// key), `view` (the time charts' span, `start..end` in s, or `all`),
+    /// `cursor` (a time in s, or `none`), `board` (one or two method keys,
+    /// comma-separated, for the board view), and `<method>.<setting>` (a number, see
     /// [`MethodSettings::set_by_name`]). Nothing changes when the value is refused.
     pub fn set_setting(&mut self, name: &str, value: &str) -> Result<()> {
         let mut settings = self.settings.clone();
@@ -393,6 +484,31 @@ impl Workspace {
                 if let Some(live) = self.live.as_mut() {
                     live.set_method(method);
                 }
+                return Ok(());
+            }
+            "view" => {
+                self.view = parse_time_range(value)?;
+                return Ok(());
+            }
+            "cursor" => {
+                self.cursor = match value.trim() {
+                    "" | "none" => None,
+                    text => Some(text.parse::<f64>().ok().filter(|t| t.is_finite()).ok_or_else(|| {
+                        Error::setting(name, format!("expected a time in s or `none`, found `{value}`"))
+                    })?),
+                };
+                return Ok(());
+            }
+            "board" => {
+                let methods = value
+                    .split(',')
+                    .map(|key| key.trim().parse::<Method>())
+                    .collect::<Result<Vec<Method>>>()
+                    .map_err(|e| Error::setting(name, e.to_string()))?;
+                if methods.is_empty() || methods.len() > 2 {
+                    return Err(Error::setting(name, "the board view shows one or two methods"));
+                }
+                self.board_methods = methods;
                 return Ok(());
             }
             _ if name.contains('.') => settings.corrected.methods.set_by_name(name, value)?,
@@ -448,6 +564,17 @@ impl Workspace {
             push("live-method", method.key().to_string());
         }
         push("preset", s.preset.name().to_string());
+        // After the preset: a change of preset keeps the range, but the
+        // range names a span of the capture analysed, so it comes last.
+        if let Some((start, end)) = self.view {
+            push("view", format!("{start}..{end}"));
+        }
+        if let Some(cursor) = self.cursor {
+            push("cursor", cursor.to_string());
+        }
+        if !self.board_methods.is_empty() {
+            push("board", self.board_methods.iter().map(|m| m.key()).collect::<Vec<_>>().join(","));
+        }
         pairs
     }
 
@@ -611,6 +738,10 @@ impl Workspace {
             }
         }
         charts.push(Chart::Comparison);
+        // The report's quaternions are not rotations: no board view of them.
+        if self.settings.preset == Preset::Corrected {
+            charts.push(Chart::Board);
+        }
         if self.settings.preset == Preset::Corrected && self.selected_truth().is_some() {
             charts.extend(self.shown_methods().into_iter().map(Chart::TruthErrors));
         }
@@ -623,26 +754,44 @@ impl Workspace {
         charts
     }
 
-    /// Draws a chart of the selected capture on any plotters area.
-    pub fn draw<DB: DrawingBackend>(&mut self, chart: Chart, area: &DrawingArea<DB, Shift>, style: &ChartStyle) -> Result<()> {
+    /// Draws a chart of the selected capture on any plotters area; a time
+    /// chart over the workspace's time range ([`Workspace::view`]). Returns
+    /// where its panels lie and the times they span.
+    pub fn draw<DB: DrawingBackend>(&mut self, chart: Chart, area: &DrawingArea<DB, Shift>, style: &ChartStyle) -> Result<Vec<PanelFrame>> {
         let model = self.settings.corrected.sensor;
         match chart {
-            Chart::Sensors => plot::draw_sensors(area, self.selected_capture()?, &model, style),
             Chart::Interference => plot::draw_interference(area, &self.interference_captures(), &model, style),
             Chart::Allan => {
                 self.allan()?;
                 let (Some(capture), Some(points)) = (self.rest_capture(), self.cached_allan.as_deref()) else {
                     return Err(Error::Analysis("no rest capture: mark one capture's role as rest".to_string()));
                 };
-                plot::draw_allan(area, &capture.name, points, style)
+                plot::draw_allan(area, &capture.name, points, style).map(|()| Vec::new())
             }
-            Chart::Method(method) => plot::draw_method(area, &self.analysis()?.corrected, method, style),
-            Chart::ReportMethod(method) => plot::draw_report_method(area, self.report()?, method, style),
+            Chart::Board => {
+                let (poses, camera) = self.board_poses()?;
+                plot::draw_board(area, &poses, &camera, style).map(|()| Vec::new())
+            }
+            _ => {
+                let panels = self.panels(chart, self.view)?;
+                plot::draw_stacked(area, &panels, style)
+            }
+        }
+    }
+
+    /// The panels of time chart `chart` over `range` (`None`: the whole
+    /// capture), each line at full detail within the range.
+    pub fn panels(&mut self, chart: Chart, range: Option<TimeRange>) -> Result<Vec<Panel>> {
+        let model = self.settings.corrected.sensor;
+        Ok(match chart {
+            Chart::Sensors => plot::sensor_panels(self.selected_capture()?, &model, range).to_vec(),
+            Chart::Method(method) => vec![plot::method_panel(&self.analysis()?.corrected, method, range)],
+            Chart::ReportMethod(method) => vec![plot::report_method_panel(self.report()?, method, range)],
             Chart::Comparison => {
                 let shown = self.shown_methods();
                 match self.settings.preset {
-                    Preset::Corrected => plot::draw_comparison(area, &self.analysis()?.corrected, &shown, style),
-                    Preset::Report => plot::draw_report_comparison(area, self.report()?, style),
+                    Preset::Corrected => plot::comparison_panels(&self.analysis()?.corrected, &shown, range),
+                    Preset::Report => plot::report_comparison_panels(self.report()?, range),
                 }
             }
             Chart::TruthErrors(method) => {
@@ -654,9 +803,52 @@ impl Workspace {
                 };
                 let (_, score) =
                     scores.iter().find(|(m, _)| *m == method).ok_or_else(|| Error::Analysis(format!("no score for {}", method.label())))?;
-                plot::draw_truth_errors(area, &analysis.corrected, method, score, style)
+                vec![plot::truth_error_panel(&analysis.corrected, method, score, range)]
             }
+            Chart::Board | Chart::Interference | Chart::Allan => {
+                return Err(Error::Analysis(format!("the {} chart is not a chart over the analysed capture's time", chart.title())))
+            }
+        })
+    }
+
+    /// The board view's poses at the cursor (the capture's start when it
+    /// has none), and the camera of the analysis' reference frame.
+    fn board_poses(&mut self) -> Result<(Vec<plot::BoardPose>, plot::BoardCamera)> {
+        let methods = self.board_methods();
+        let cursor = self.cursor;
+        let corrected = &self.analysis()?.corrected;
+        let t = &corrected.body.time_s;
+        let time_s = cursor.or_else(|| t.first().copied()).unwrap_or(0.0);
+        let near = plot::indices_in(t.len(), |i| t[i], Some((time_s, time_s)));
+        let index = near.min_by(|&a, &b| (t[a] - time_s).abs().total_cmp(&(t[b] - time_s).abs()));
+        let camera = plot::BoardCamera::new(corrected.reference.accelerometer.into_inner(), corrected.reference.magnetometer.into_inner());
+        let Some(index) = index else { return Ok((Vec::new(), camera)) };
+        let poses = methods
+            .iter()
+            .filter_map(|&method| {
+                let result = corrected.try_method(method)?;
+                let attitude = *result.attitudes.get(index)?;
+                let angles = result.euler.get(index)?.degrees();
+                let names = method.info().angle_names;
+                let detail = format!(
+                    "t = {:.2} s: {} {:.1}°, {} {:.1}°, {} {:.1}°",
+                    t[index], names[0], angles[0], names[1], angles[1], names[2], angles[2]
+                );
+                Some(plot::BoardPose { label: method.label().to_string(), attitude, detail })
+            })
+            .collect();
+        Ok((poses, camera))
+    }
+
+    /// What time chart `chart` plots at `time_s`: each series' value at the
+    /// sample nearest that time, read from the full data (not from what the
+    /// screen shows), with its unit.
+    pub fn readout(&mut self, chart: Chart, time_s: f64) -> Result<Vec<Reading>> {
+        if !time_s.is_finite() {
+            return Err(Error::setting("time", "the readout's time must be a number"));
         }
+        let panels = self.panels(chart, Some((time_s, time_s)))?;
+        Ok(plot::readings(&panels, time_s))
     }
 
     /// Every table: timing of all captures, the report's tables, the

@@ -11,7 +11,7 @@ use attitude_lab::sensor::SensorModel;
 use attitude_lab::simulate::{simulate_lab, SimulatedCapture, SimulatorSettings};
 use plotters::prelude::*;
 
-fn svg(draw: impl FnOnce(&DrawingArea<SVGBackend, plotters::coord::Shift>)) -> String {
+fn svg<T>(draw: impl FnOnce(&DrawingArea<SVGBackend, plotters::coord::Shift>) -> T) -> String {
     let mut text = String::new();
     {
         let area = SVGBackend::with_string(&mut text, (1000, 700)).into_drawing_area();

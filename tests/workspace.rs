@@ -109,9 +109,10 @@ fn a_setting_change_reruns_the_analysis() {
 #[test]
 fn every_chart_of_both_presets_draws() {
     let mut workspace = sample();
-    // Sensors, each method (the report has three), comparison, interference, Allan.
+    // Sensors, each method (the report has three), comparison, the board
+    // (corrected only), interference, Allan.
     let methods = attitude_lab::estimators::Method::all().len();
-    for (preset, count) in [("corrected", 4 + methods), ("report", 7)] {
+    for (preset, count) in [("corrected", 5 + methods), ("report", 7)] {
         workspace.set_setting("preset", preset).unwrap();
         let charts = workspace.charts();
         assert_eq!(charts.len(), count, "{preset}: {charts:?}");
@@ -240,4 +241,181 @@ fn a_saved_workspace_loads_back_to_the_same_tables_and_settings() {
     let error = load("odd.attitudelab", odd.as_bytes()).unwrap_err().to_string();
     assert!(error.contains("unknown record `frobnicate 1`"), "{error}");
     assert!(load("other.csv", b"1,2,3").is_err());
+}
+
+/// The index of the first sample at or after `time_s`.
+fn first_at(time: &[f64], time_s: f64) -> usize {
+    time.iter().position(|&t| t >= time_s).unwrap()
+}
+
+#[test]
+fn a_zoomed_time_chart_draws_every_sample_of_its_range_and_the_range_is_shared() {
+    use attitude_lab::estimators::Method;
+    let mut workspace = sample();
+    let (start, end) = workspace.time_span().unwrap();
+    assert!(start < 1.0 && end > 20.0, "{start}..{end}");
+    let stamps = |w: &Workspace| w.charts().into_iter().map(|c| (c, w.chart_stamp(c))).collect::<Vec<_>>();
+    let before = stamps(&workspace);
+    workspace.set_setting("view", "10..12").unwrap();
+    assert_eq!(workspace.view(), Some((10.0, 12.0)));
+    // Time charts change their stamp; the others do not.
+    for ((chart, old), (_, new)) in before.iter().zip(stamps(&workspace)) {
+        assert_eq!(old != &new, chart.is_time(), "{}", chart.key());
+    }
+
+    // Every sample in the range, one more on each side, at full detail.
+    let capture = workspace.captures()[3].capture.clone();
+    let t = &capture.time_s;
+    let (first, last) = (first_at(t, 10.0) - 1, first_at(t, 12.0));
+    let panels = workspace.panels(Chart::Sensors, workspace.view()).unwrap();
+    let lsb = workspace.settings().corrected.sensor.accelerometer_lsb_per_g;
+    let expected: Vec<(f64, f64)> = (first..=last).map(|i| (t[i], capture.samples[i].accelerometer[0] / lsb)).collect();
+    assert_eq!(panels[0].lines[0].points, expected);
+    assert_eq!(panels[0].x_range, Some((10.0, 12.0)));
+
+    // A method's angles come from its full series, not the outline.
+    let panels = workspace.panels(Chart::Comparison, workspace.view()).unwrap();
+    let analysis = workspace.analysis().unwrap().corrected.clone();
+    let triad = analysis.method(Method::triad());
+    let line = panels[2].lines.iter().find(|l| l.label == Method::triad().label()).unwrap();
+    let yaw: Vec<(f64, f64)> = (first..=last).map(|i| (analysis.body.time_s[i], triad.euler[i].degrees()[2])).collect();
+    assert_eq!(line.points, yaw);
+    assert!(line.points.len() > triad.outline[2].iter().filter(|p| p.0 >= 10.0 && p.0 <= 12.0).count());
+
+    // Drawn, each panel spans exactly the range, its lines cut at the frame.
+    let mut svg = String::new();
+    let frames = {
+        let area = SVGBackend::with_string(&mut svg, (900, 600)).into_drawing_area();
+        workspace.draw(Chart::Sensors, &area, &ChartStyle::default()).unwrap()
+    };
+    assert_eq!(frames.len(), 3);
+    for (i, frame) in frames.iter().enumerate() {
+        assert_eq!((frame.start_s, frame.end_s), (10.0, 12.0));
+        assert!(frame.left > 40 && frame.right < 900 && frame.left < frame.right, "{frame:?}");
+        assert!(frame.top >= 200 * i as i32 && frame.bottom <= 200 * (i as i32 + 1), "{frame:?}");
+    }
+    let xs: Vec<f64> = svg
+        .split("<polyline")
+        .skip(1)
+        .filter(|e| e.contains("stroke=\"#D62728\""))
+        .flat_map(|e| e.split("points=\"").nth(1).unwrap().split('"').next().unwrap().split(' ').filter(|p| !p.is_empty()).map(|p| p.split(',').next().unwrap().parse::<f64>().unwrap()).collect::<Vec<_>>())
+        .collect();
+    assert!(!xs.is_empty());
+    let (left, right) = (frames[0].left as f64, frames[0].right as f64);
+    assert!(xs.iter().all(|&x| x >= left - 1.0 && x <= right + 1.0), "a line runs past its frame");
+
+    // The whole capture again.
+    workspace.set_setting("view", "all").unwrap();
+    assert_eq!(workspace.view(), None);
+    assert_eq!(stamps(&workspace), before);
+}
+
+#[test]
+fn the_readout_gives_each_series_at_the_nearest_sample_with_its_unit() {
+    use attitude_lab::estimators::Method;
+    let mut workspace = sample();
+    let capture = workspace.captures()[3].capture.clone();
+    let k = first_at(&capture.time_s, 7.0);
+    let time_s = capture.time_s[k] + 0.2 * (capture.time_s[k + 1] - capture.time_s[k]);
+    let readings = workspace.readout(Chart::Sensors, time_s).unwrap();
+    assert_eq!(readings.len(), 9);
+    let model = workspace.settings().corrected.sensor;
+    for (i, reading) in readings.iter().enumerate() {
+        let (sensor, axis) = (i / 3, i % 3);
+        let (quantity, unit, value) = match sensor {
+            0 => ("accelerometer", "g", capture.samples[k].accelerometer[axis] / model.accelerometer_lsb_per_g),
+            1 => ("magnetometer", "gauss", capture.samples[k].magnetometer[axis] / model.magnetometer_lsb_per_gauss),
+            _ => ("gyroscope", "°/s", capture.samples[k].gyroscope[axis] / model.gyroscope_lsb_per_deg_s),
+        };
+        assert_eq!((reading.quantity.as_str(), reading.series.as_str(), reading.unit.as_str()), (quantity, ["x", "y", "z"][axis], unit));
+        assert_eq!((reading.time_s, reading.value), (capture.time_s[k], value));
+    }
+
+    // The comparison reads each method's Euler angles at that sample.
+    let readings = workspace.readout(Chart::Comparison, time_s).unwrap();
+    let analysis = workspace.analysis().unwrap().corrected.clone();
+    assert_eq!(readings.len(), 3 * Method::all().len());
+    for reading in &readings {
+        let method = Method::all().iter().copied().find(|m| m.label() == reading.series).unwrap();
+        let axis = ["roll", "pitch", "yaw"].iter().position(|a| *a == reading.quantity).unwrap();
+        assert_eq!(reading.value, analysis.method(method).euler[k].degrees()[axis], "{reading:?}");
+        assert_eq!(reading.unit, "°");
+    }
+    // Before the start and after the end: the first and the last sample.
+    let first = workspace.readout(Chart::Sensors, -5.0).unwrap();
+    assert_eq!(first[0].time_s, capture.time_s[0]);
+    let last = workspace.readout(Chart::Sensors, 1e6).unwrap();
+    assert_eq!(last[0].time_s, *capture.time_s.last().unwrap());
+    assert!(workspace.readout(Chart::Allan, 1.0).is_err());
+    assert!(workspace.readout(Chart::Sensors, f64::NAN).is_err());
+}
+
+#[test]
+fn the_range_cursor_and_board_methods_survive_settings_and_saving_but_not_another_capture() {
+    use attitude_lab::saved::{load, save};
+    let mut workspace = sample();
+    for (name, value) in [("view", "3.5..9.25"), ("cursor", "4.5"), ("board", "madgwick,triad")] {
+        workspace.set_setting(name, value).unwrap();
+    }
+    workspace.set_setting("euler", "1-2-3").unwrap();
+    workspace.set_setting("preset", "report").unwrap();
+    workspace.set_setting("preset", "corrected").unwrap();
+    assert_eq!((workspace.view(), workspace.cursor()), (Some((3.5, 9.25)), Some(4.5)));
+    let loaded = load("lab.attitudelab", save(&workspace).as_bytes()).unwrap();
+    assert_eq!((loaded.view(), loaded.cursor()), (Some((3.5, 9.25)), Some(4.5)));
+    assert_eq!(loaded.board_methods().iter().map(|m| m.key()).collect::<Vec<_>>(), ["madgwick", "triad"]);
+    assert_eq!(loaded.setting_pairs(), workspace.setting_pairs());
+
+    // Refused values name the setting and change nothing.
+    for (name, value, why) in [
+        ("view", "9..3", "the end must come after the start"),
+        ("view", "3", "no `..`"),
+        ("view", "a..b", "must be numbers"),
+        ("cursor", "soon", "expected a time"),
+        ("board", "triad,madgwick,vqf", "one or two methods"),
+        ("board", "pie", "pie"),
+    ] {
+        let error = workspace.set_setting(name, value).unwrap_err().to_string();
+        assert!(error.contains(name) && error.contains(why), "{name}={value}: {error}");
+    }
+    assert_eq!((workspace.view(), workspace.cursor()), (Some((3.5, 9.25)), Some(4.5)));
+
+    // Another capture analysed: the range and the cursor were of the old one.
+    workspace.select(0).unwrap();
+    assert_eq!((workspace.view(), workspace.cursor()), (None, None));
+}
+
+#[test]
+fn the_board_view_shows_the_chosen_methods_at_the_cursor() {
+    use attitude_lab::estimators::Method;
+    let mut workspace = sample();
+    let draw = |workspace: &mut Workspace| {
+        let mut svg = String::new();
+        {
+            let area = SVGBackend::with_string(&mut svg, (900, 400)).into_drawing_area();
+            workspace.draw(Chart::Board, &area, &ChartStyle::default()).unwrap();
+        }
+        // The SVG backend writes each text on a line of its own.
+        svg.replace('\n', "")
+    };
+    workspace.set_setting("cursor", "8.0").unwrap();
+    let svg = draw(&mut workspace);
+    let analysis = workspace.analysis().unwrap().corrected.clone();
+    let t = &analysis.body.time_s;
+    let k = (0..t.len()).min_by(|&a, &b| (t[a] - 8.0).abs().total_cmp(&(t[b] - 8.0).abs())).unwrap();
+    for method in [Method::best(), Method::triad()] {
+        let [roll, ..] = analysis.method(method).euler[k].degrees();
+        assert!(svg.contains(&format!(">{}</text>", method.label())), "{}", method.label());
+        assert!(svg.contains(&format!("t = {:.2} s: roll {roll:.1}°", t[k])), "{svg}");
+    }
+    // The reference axes and the body axes, and the board's faces.
+    for label in ["x₀", "y₀", "z₀", ">x<", ">y<", ">z<"] {
+        assert!(svg.contains(label), "{label}");
+    }
+    assert!(svg.matches("<polygon").count() >= 8);
+    workspace.set_setting("board", "madgwick").unwrap();
+    let one = draw(&mut workspace);
+    let madgwick: Method = "madgwick".parse().unwrap();
+    assert!(one.contains(&format!(">{}</text>", madgwick.label())));
+    assert!(!one.contains(&format!(">{}</text>", Method::triad().label())));
 }

@@ -3,8 +3,8 @@
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::methods::report_gimbal_spans;
-use super::{draw_stacked, spans, ChartStyle, Line, Panel, Shading};
+use super::methods::{angle_line, report_gimbal_spans};
+use super::{draw_stacked, indices_in, spans, ChartStyle, Line, Panel, PanelFrame, Shading, TimeRange};
 use crate::error::Result;
 use crate::presets::corrected::{CorrectedAnalysis, Method};
 use crate::presets::report::ReportAnalysis;
@@ -25,19 +25,26 @@ pub fn draw_comparison<DB: DrawingBackend>(
     analysis: &CorrectedAnalysis,
     shown: &[Method],
     style: &ChartStyle,
-) -> Result<()> {
+) -> Result<Vec<PanelFrame>> {
+    draw_stacked(area, &comparison_panels(analysis, shown, style.time_range), style)
+}
+
+/// The comparison's three panels (roll, pitch, yaw of each method in `shown`) over `range`.
+pub fn comparison_panels(analysis: &CorrectedAnalysis, shown: &[Method], range: Option<TimeRange>) -> Vec<Panel> {
     let t = &analysis.body.time_s;
     let locked = spans(t, &analysis.method(analysis.reference_method()).gimbal_lock);
-    let panels: Vec<Panel> = ["roll", "pitch", "yaw"]
+    ["roll", "pitch", "yaw"]
         .iter()
         .enumerate()
         .map(|(k, axis)| Panel {
             title: format!("{} — {axis}, every method", analysis.capture_name),
+            quantity: axis.to_string(),
             y_label: format!("{axis} (°)"),
+            unit: "°".to_string(),
             lines: shown
                 .iter()
                 .map(|&method| {
-                    let line = Line::from_points(method.label(), method_color(method), analysis.method(method).outline[k].clone());
+                    let line = angle_line(analysis, method, k, method.label(), method_color(method), range);
                     // A method that may lie on another (the quaternion is
                     // TRIAD's matrix converted) is dashed so both show.
                     if method.info().dashed {
@@ -49,9 +56,9 @@ pub fn draw_comparison<DB: DrawingBackend>(
                 .collect(),
             shading: vec![Shading::gimbal_lock(locked.clone())],
             y_range: None,
+            x_range: range,
         })
-        .collect();
-    draw_stacked(area, &panels, style)
+        .collect()
 }
 
 /// Draws the report's comparison: theta, phi and psi of TRIAD, trapezoid and
@@ -60,28 +67,32 @@ pub fn draw_report_comparison<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     analysis: &ReportAnalysis,
     style: &ChartStyle,
-) -> Result<()> {
-    let t: Vec<f64> = analysis.samples.iter().map(|s| s.time_s).collect();
+) -> Result<Vec<PanelFrame>> {
+    draw_stacked(area, &report_comparison_panels(analysis, style.time_range), style)
+}
+
+/// The report comparison's three panels over `range`.
+pub fn report_comparison_panels(analysis: &ReportAnalysis, range: Option<TimeRange>) -> Vec<Panel> {
+    let samples = &analysis.samples;
+    let indices = indices_in(samples.len(), |i| samples[i].time_s, range);
+    let time = |i: usize| samples[i].time_s;
     let locked = report_gimbal_spans(analysis, 10.0);
-    let panels: Vec<Panel> = ["theta", "phi", "psi"]
+    ["theta", "phi", "psi"]
         .iter()
         .enumerate()
         .map(|(k, angle)| Panel {
             title: format!("{} — {angle}: TRIAD, trapezoid, rad2deg(q{}) (report)", analysis.capture_name, k + 1),
+            quantity: angle.to_string(),
             y_label: format!("{angle} (°)"),
+            unit: "°".to_string(),
             lines: vec![
-                Line::new("TRIAD", REPORT_COLORS[0], &t, analysis.samples.iter().map(|s| s.triad_deg[k])),
-                Line::new("trapezoid", REPORT_COLORS[1], &t, analysis.samples.iter().map(|s| s.trapezoid_deg[k])),
-                Line::new(
-                    format!("rad2deg(q{})", k + 1),
-                    REPORT_COLORS[2],
-                    &t,
-                    analysis.samples.iter().map(|s| s.quaternion[k].to_degrees()),
-                ),
+                Line::over("TRIAD", REPORT_COLORS[0], indices.clone(), time, |i| samples[i].triad_deg[k]),
+                Line::over("trapezoid", REPORT_COLORS[1], indices.clone(), time, |i| samples[i].trapezoid_deg[k]),
+                Line::over(format!("rad2deg(q{})", k + 1), REPORT_COLORS[2], indices.clone(), time, |i| samples[i].quaternion[k].to_degrees()),
             ],
             shading: vec![Shading::gimbal_lock(locked.clone())],
             y_range: None,
+            x_range: range,
         })
-        .collect();
-    draw_stacked(area, &panels, style)
+        .collect()
 }

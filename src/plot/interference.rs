@@ -4,7 +4,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::sensors::sensor_panels;
-use super::{chart_error, draw_panel, ChartStyle};
+use super::{chart_error, draw_panel, ChartStyle, PanelFrame};
 use crate::capture::Capture;
 use crate::error::Result;
 use crate::sensor::SensorModel;
@@ -16,23 +16,25 @@ pub fn draw_interference<DB: DrawingBackend>(
     captures: &[&Capture],
     model: &SensorModel,
     style: &ChartStyle,
-) -> Result<()> {
+) -> Result<Vec<PanelFrame>> {
     area.fill(&WHITE).map_err(chart_error)?;
     if captures.is_empty() {
-        return Ok(());
+        return Ok(Vec::new());
     }
-    let mut columns: Vec<[super::Panel; 3]> = captures.iter().map(|c| sensor_panels(c, model)).collect();
+    let mut columns: Vec<[super::Panel; 3]> = captures.iter().map(|c| sensor_panels(c, model, None)).collect();
     for row in 0..3 {
         let shared = columns.iter().filter_map(|panels| panels[row].value_bounds()).reduce(|a, b| (a.0.min(b.0), a.1.max(b.1)));
         for panels in &mut columns {
             panels[row].y_range = shared;
         }
     }
+    // Each capture has its own time axis: the cells are not one time span.
     let cells = area.split_evenly((3, captures.len()));
+    let mut frames = Vec::new();
     for row in 0..3 {
         for (column, panels) in columns.iter().enumerate() {
-            draw_panel(&cells[row * captures.len() + column], &panels[row], style)?;
+            frames.push(draw_panel(&cells[row * captures.len() + column], &panels[row], style)?);
         }
     }
-    Ok(())
+    Ok(frames)
 }

@@ -4,7 +4,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::comparison::method_color;
-use super::{draw_stacked, spans, ChartStyle, Line, Panel, Shading, AXIS_COLORS};
+use super::{draw_stacked, indices_in, spans, ChartStyle, Line, Panel, PanelFrame, Shading, TimeRange, AXIS_COLORS};
 use crate::error::Result;
 use crate::estimators::Flags;
 use crate::estimators::EULER;
@@ -19,7 +19,28 @@ pub fn draw_method<DB: DrawingBackend>(
     analysis: &CorrectedAnalysis,
     method: Method,
     style: &ChartStyle,
-) -> Result<()> {
+) -> Result<Vec<PanelFrame>> {
+    draw_stacked(area, &[method_panel(analysis, method, style.time_range)], style)
+}
+
+/// One method's angle `axis` (0 roll, 1 pitch, 2 yaw) in ° over `range`:
+/// the outline reduced once at analysis for the whole capture, else every
+/// sample in the range (reduced to the screen).
+pub(super) fn angle_line(analysis: &CorrectedAnalysis, method: Method, axis: usize, label: &str, color: RGBColor, range: Option<TimeRange>) -> Line {
+    let result = analysis.method(method);
+    match range {
+        None => Line::from_points(label, color, result.outline[axis].clone()),
+        Some(_) => {
+            let t = &analysis.body.time_s;
+            let euler = &result.euler;
+            let indices = indices_in(t.len().min(euler.len()), |i| t[i], range);
+            Line::over(label, color, indices, |i| t[i], |i| euler[i].degrees()[axis])
+        }
+    }
+}
+
+/// The panel of one corrected-preset method over `range`.
+pub fn method_panel(analysis: &CorrectedAnalysis, method: Method, range: Option<TimeRange>) -> Panel {
     let result = analysis.method(method);
     let t = &analysis.body.time_s;
     let info = method.info();
@@ -30,14 +51,16 @@ pub fn draw_method<DB: DrawingBackend>(
     } else {
         format!("{} — {} ({})", analysis.capture_name, method.label(), info.description)
     };
-    let panel = Panel {
+    Panel {
         title,
+        quantity: String::new(),
         y_label: "angle (°)".to_string(),
-        lines: (0..3).map(|k| Line::from_points(names[k], AXIS_COLORS[k], result.outline[k].clone())).collect(),
+        unit: "°".to_string(),
+        lines: (0..3).map(|k| angle_line(analysis, method, k, names[k], AXIS_COLORS[k], range)).collect(),
         shading: method_shading(t, result),
         y_range: None,
-    };
-    draw_stacked(area, &[panel], style)
+        x_range: range,
+    }
 }
 
 /// Gimbal lock and the method's own flags as shaded spans.
@@ -66,21 +89,30 @@ pub fn draw_truth_errors<DB: DrawingBackend>(
     method: Method,
     score: &Score,
     style: &ChartStyle,
-) -> Result<()> {
+) -> Result<Vec<PanelFrame>> {
+    draw_stacked(area, &[truth_error_panel(analysis, method, score, style.time_range)], style)
+}
+
+/// The panel of a method's error against a truth file over `range`.
+pub fn truth_error_panel(analysis: &CorrectedAnalysis, method: Method, score: &Score, range: Option<TimeRange>) -> Panel {
     let t = &analysis.body.time_s;
     let mut shading = method_shading(t, analysis.method(method));
     shading.retain(|s| s.label != "near gimbal lock");
-    let panel = Panel {
+    let count = t.len().min(score.errors_deg.len()).min(score.heading_deg.len());
+    let indices = indices_in(count, |i| t[i], range);
+    Panel {
         title: format!("{} — {} against the truth: RMSE {:.2}°", analysis.capture_name, method.label(), score.rmse_deg),
+        quantity: "error".to_string(),
         y_label: "error (°)".to_string(),
+        unit: "°".to_string(),
         lines: vec![
-            Line::new("total", method_color(method), t, score.errors_deg.iter().copied()),
-            Line::new("heading part", RGBColor(90, 90, 90), t, score.heading_deg.iter().copied()).dashed(),
+            Line::over("total", method_color(method), indices.clone(), |i| t[i], |i| score.errors_deg[i]),
+            Line::over("heading part", RGBColor(90, 90, 90), indices, |i| t[i], |i| score.heading_deg[i]).dashed(),
         ],
         shading,
         y_range: None,
-    };
-    draw_stacked(area, &[panel], style)
+        x_range: range,
+    }
 }
 
 /// The report preset's three methods.
@@ -95,7 +127,7 @@ pub enum ReportMethod {
 }
 
 /// Where the report's middle angle (phi = asin R31) is within `margin_deg` of ±90°.
-pub(super) fn report_gimbal_spans(analysis: &ReportAnalysis, margin_deg: f64) -> Vec<(f64, f64)> {
+pub(super) fn report_gimbal_spans(analysis: &ReportAnalysis, margin_deg: f64) -> Vec<TimeRange> {
     let t: Vec<f64> = analysis.samples.iter().map(|s| s.time_s).collect();
     let flags: Vec<bool> = analysis.samples.iter().map(|s| s.triad_deg[1].abs() >= 90.0 - margin_deg).collect();
     spans(&t, &flags)
@@ -108,10 +140,17 @@ pub fn draw_report_method<DB: DrawingBackend>(
     analysis: &ReportAnalysis,
     method: ReportMethod,
     style: &ChartStyle,
-) -> Result<()> {
-    let t: Vec<f64> = analysis.samples.iter().map(|s| s.time_s).collect();
+) -> Result<Vec<PanelFrame>> {
+    draw_stacked(area, &[report_method_panel(analysis, method, style.time_range)], style)
+}
+
+/// The panel of one of the report's methods over `range`.
+pub fn report_method_panel(analysis: &ReportAnalysis, method: ReportMethod, range: Option<TimeRange>) -> Panel {
+    let samples = &analysis.samples;
+    let indices = indices_in(samples.len(), |i| samples[i].time_s, range);
+    let time = |i: usize| samples[i].time_s;
     let angle_names = ["theta", "phi", "psi"];
-    let panel = match method {
+    match method {
         ReportMethod::Triad | ReportMethod::Trapezoid => {
             let (label, pick): (&str, fn(&crate::presets::report::ReportSample) -> [f64; 3]) = match method {
                 ReportMethod::Triad => ("TRIAD (report: BT·NTᵀ, asin angles)", |s| s.triad_deg),
@@ -119,30 +158,35 @@ pub fn draw_report_method<DB: DrawingBackend>(
             };
             Panel {
                 title: format!("{} — {label}", analysis.capture_name),
+                quantity: String::new(),
                 y_label: "angle (°)".to_string(),
-                lines: (0..3).map(|k| Line::new(angle_names[k], AXIS_COLORS[k], &t, analysis.samples.iter().map(|s| pick(s)[k]))).collect(),
+                unit: "°".to_string(),
+                lines: (0..3).map(|k| Line::over(angle_names[k], AXIS_COLORS[k], indices.clone(), time, |i| pick(&samples[i])[k])).collect(),
                 shading: vec![Shading::gimbal_lock(if method == ReportMethod::Triad {
                     report_gimbal_spans(analysis, 10.0)
                 } else {
                     Vec::new()
                 })],
                 y_range: None,
+                x_range: range,
             }
         }
         ReportMethod::Quaternion => Panel {
             title: format!("{} — quaternion (report's formula; not unit length)", analysis.capture_name),
+            quantity: "quaternion".to_string(),
             y_label: "component".to_string(),
+            unit: String::new(),
             lines: ["q1", "q2", "q3", "q4"]
                 .iter()
                 .enumerate()
                 .map(|(k, name)| {
                     let color = if k < 3 { AXIS_COLORS[k] } else { RGBColor(90, 90, 90) };
-                    Line::new(*name, color, &t, analysis.samples.iter().map(|s| s.quaternion[k]))
+                    Line::over(*name, color, indices.clone(), time, |i| samples[i].quaternion[k])
                 })
                 .collect(),
             shading: Vec::new(),
             y_range: None,
+            x_range: range,
         },
-    };
-    draw_stacked(area, &[panel], style)
+    }
 }

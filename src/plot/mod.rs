@@ -6,6 +6,7 @@
 //! spikes survive) before drawing.
 
 mod allan;
+mod board;
 mod comparison;
 mod interference;
 mod live;
@@ -13,11 +14,12 @@ mod methods;
 mod sensors;
 
 pub use allan::draw_allan;
-pub use comparison::{draw_comparison, draw_report_comparison};
+pub use board::{draw_board, BoardCamera, BoardPose};
+pub use comparison::{comparison_panels, draw_comparison, draw_report_comparison, report_comparison_panels};
 pub use interference::draw_interference;
-pub use live::{draw_live_attitude, draw_live_sensors};
-pub use methods::{draw_method, draw_report_method, draw_truth_errors, ReportMethod};
-pub use sensors::draw_sensors;
+pub use live::{draw_live_attitude, draw_live_board, draw_live_sensors};
+pub use methods::{draw_method, draw_report_method, draw_truth_errors, method_panel, report_method_panel, truth_error_panel, ReportMethod};
+pub use sensors::{draw_sensors, sensor_panels};
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -31,12 +33,62 @@ pub struct ChartStyle {
     pub scale: f64,
     /// At most this many points per line after decimation. Default 2000.
     pub max_points: usize,
+    /// The time span `(start, end)` in s that time charts show, at full
+    /// detail; `None` (the default) shows the whole capture.
+    pub time_range: Option<TimeRange>,
 }
 
 impl Default for ChartStyle {
     fn default() -> Self {
-        ChartStyle { scale: 1.0, max_points: 2000 }
+        ChartStyle { scale: 1.0, max_points: 2000, time_range: None }
     }
+}
+
+/// A span of time `(start, end)`, in s, with `start < end`.
+pub type TimeRange = (f64, f64);
+
+/// Where one panel of a drawn chart lies and what it spans, so that a page
+/// can map a pointer to a time and place a cursor: the plotting area in
+/// device pixels of the whole drawing (x to the right, y down) and the time
+/// range its x axis covers, in s.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PanelFrame {
+    /// Left edge of the plotting area, in device pixels.
+    pub left: i32,
+    /// Right edge, in device pixels.
+    pub right: i32,
+    /// Top edge, in device pixels.
+    pub top: i32,
+    /// Bottom edge, in device pixels.
+    pub bottom: i32,
+    /// Time at the left edge, in s.
+    pub start_s: f64,
+    /// Time at the right edge, in s.
+    pub end_s: f64,
+}
+
+/// The indices of the samples a chart of `range` draws: those inside it and
+/// one more on each side (so lines run to the edges), by binary search on
+/// `time` (`time(i)` of sample `i` of `count`). Times that step back (a
+/// glitch) only blur the edges by a sample. `None` is every sample.
+pub fn indices_in(count: usize, time: impl Fn(usize) -> f64, range: Option<TimeRange>) -> std::ops::Range<usize> {
+    let Some((start, end)) = range else { return 0..count };
+    // First index whose time is at least `bound` (assuming times rise).
+    let first_at = |bound: f64| {
+        let (mut low, mut high) = (0, count);
+        while low < high {
+            let middle = low + (high - low) / 2;
+            if time(middle) < bound {
+                low = middle + 1;
+            } else {
+                high = middle;
+            }
+        }
+        low
+    };
+    let first = first_at(start).saturating_sub(1);
+    let last = (first_at(end) + 1).min(count);
+    first..last.max(first)
 }
 
 impl ChartStyle {
@@ -76,6 +128,22 @@ impl Line {
         Line { label: label.into(), color, dashed: false, points: decimate_stream(points, time_s.len(), LINE_POINTS) }
     }
 
+    /// A solid line of samples `range` (see [`indices_in`]): the time and
+    /// value of sample `i` are `time(i)` and `value(i)`. Reduced as
+    /// [`Line::new`] reduces, so a zoomed chart shows every sample once the
+    /// span holds fewer than [`LINE_POINTS`].
+    pub fn over(
+        label: impl Into<String>,
+        color: RGBColor,
+        range: std::ops::Range<usize>,
+        time: impl Fn(usize) -> f64,
+        value: impl Fn(usize) -> f64,
+    ) -> Line {
+        let count = range.len();
+        let points = range.map(|i| (time(i), value(i))).filter(|(t, v)| t.is_finite() && v.is_finite());
+        Line { label: label.into(), color, dashed: false, points: decimate_stream(points, count, LINE_POINTS) }
+    }
+
     /// A solid line through points already reduced (see [`decimate_stream`]).
     pub fn from_points(label: impl Into<String>, color: RGBColor, points: Vec<(f64, f64)>) -> Line {
         Line { label: label.into(), color, dashed: false, points }
@@ -111,14 +179,81 @@ impl Shading {
 pub struct Panel {
     /// Title above the chart.
     pub title: String,
+    /// What the panel shows, in a word or two (`accelerometer`, `roll`), for
+    /// a readout of its values; empty when the lines' labels say it.
+    pub quantity: String,
     /// The y axis' description, with its unit.
     pub y_label: String,
+    /// The unit of the values (`g`, `°`, `°/s`), for a readout.
+    pub unit: String,
     /// The lines.
     pub lines: Vec<Line>,
     /// Shaded time spans: near gimbal lock, a method's flags.
     pub shading: Vec<Shading>,
     /// A fixed y range, to share scales between panels; `None` fits the data.
     pub y_range: Option<(f64, f64)>,
+    /// The time span of the x axis; `None` fits the data.
+    pub x_range: Option<TimeRange>,
+}
+
+/// One series' value at a time, for a chart's readout.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Reading {
+    /// The panel's quantity (see [`Panel::quantity`]).
+    pub quantity: String,
+    /// The series' label.
+    pub series: String,
+    /// The time of the sample read, in s: the one nearest the time asked.
+    pub time_s: f64,
+    /// Its value, in `unit`.
+    pub value: f64,
+    /// The unit.
+    pub unit: String,
+}
+
+/// Each line's sample nearest `time_s` in `panels` (built for a span
+/// around `time_s`, so their lines hold the samples there, not a reduction).
+pub fn readings(panels: &[Panel], time_s: f64) -> Vec<Reading> {
+    let mut result = Vec::new();
+    for panel in panels {
+        for line in &panel.lines {
+            let nearest = line.points.iter().min_by(|a, b| (a.0 - time_s).abs().total_cmp(&(b.0 - time_s).abs()));
+            if let Some(&(t, value)) = nearest {
+                result.push(Reading { quantity: panel.quantity.clone(), series: line.label.clone(), time_s: t, value, unit: panel.unit.clone() });
+            }
+        }
+    }
+    result
+}
+
+/// The part of `points` (in time order) inside `start..=end`, with the
+/// lines to the samples just outside cut at the edges: a zoomed line runs
+/// to the frame and not past it.
+fn clip_points(points: &[(f64, f64)], (start, end): TimeRange) -> Vec<(f64, f64)> {
+    let mut kept = Vec::with_capacity(points.len());
+    let cut = |a: (f64, f64), b: (f64, f64), t: f64| (t, a.1 + (b.1 - a.1) * (t - a.0) / (b.0 - a.0));
+    for (i, &p) in points.iter().enumerate() {
+        if p.0 >= start && p.0 <= end {
+            if let Some(&before) = i.checked_sub(1).and_then(|j| points.get(j)) {
+                if before.0 < start && kept.is_empty() {
+                    kept.push(cut(before, p, start));
+                }
+            }
+            kept.push(p);
+        } else if p.0 > end {
+            if let Some(&last) = i.checked_sub(1).and_then(|j| points.get(j)) {
+                if last.0 >= start && last.0 <= end {
+                    kept.push(cut(last, p, end));
+                } else if last.0 < start {
+                    // Both neighbours outside: the span lies between two samples.
+                    kept.push(cut(last, p, start));
+                    kept.push(cut(last, p, end));
+                }
+            }
+            break;
+        }
+    }
+    kept
 }
 
 impl Panel {
@@ -249,8 +384,18 @@ fn padded_range(low: f64, high: f64) -> std::ops::Range<f64> {
 
 /// Draws one panel on `area`: title, axes with units, legend, lines, and
 /// shaded spans.
-pub fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panel: &Panel, style: &ChartStyle) -> Result<()> {
-    let lines: Vec<(&Line, Vec<(f64, f64)>)> = panel.lines.iter().map(|line| (line, decimate(&line.points, style.max_points))).collect();
+pub fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panel: &Panel, style: &ChartStyle) -> Result<PanelFrame> {
+    let lines: Vec<(&Line, Vec<(f64, f64)>)> = panel
+        .lines
+        .iter()
+        .map(|line| {
+            let points = match panel.x_range {
+                Some(range) => clip_points(&line.points, range),
+                None => line.points.clone(),
+            };
+            (line, decimate(&points, style.max_points))
+        })
+        .collect();
     let (mut t0, mut t1, mut y0, mut y1) = (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY);
     for (_, points) in &lines {
         for &(t, y) in points {
@@ -262,7 +407,11 @@ pub fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panel: &Pan
             }
         }
     }
-    let x_range = if t0.is_finite() && t1 > t0 { t0..t1 } else { 0.0..1.0 };
+    let x_range = match panel.x_range {
+        Some((start, end)) if end > start => start..end,
+        _ if t0.is_finite() && t1 > t0 => t0..t1,
+        _ => 0.0..1.0,
+    };
     let (y0, y1) = panel.y_range.unwrap_or((y0, y1));
     let y_range = padded_range(y0, y1);
 
@@ -271,8 +420,10 @@ pub fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panel: &Pan
         .margin(style.px(6.0))
         .x_label_area_size(style.px(34.0))
         .y_label_area_size(style.px(58.0))
-        .build_cartesian_2d(x_range, y_range.clone())
+        .build_cartesian_2d(x_range.clone(), y_range.clone())
         .map_err(chart_error)?;
+    let (columns, rows) = chart.plotting_area().get_pixel_range();
+    let frame = PanelFrame { left: columns.start, right: columns.end, top: rows.start, bottom: rows.end, start_s: x_range.start, end_s: x_range.end };
     chart
         .configure_mesh()
         .x_desc("time (s)")
@@ -289,9 +440,9 @@ pub fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panel: &Pan
     for shading in &panel.shading {
         let shade = shading.color.mix(0.22);
         chart
-            .draw_series(
-                shading.spans.iter().map(|&(start, end)| Rectangle::new([(start, y_range.start), (end, y_range.end)], shade.filled())),
-            )
+            .draw_series(shading.spans.iter().filter(|&&(start, end)| end >= x_range.start && start <= x_range.end).map(|&(start, end)| {
+                Rectangle::new([(start.max(x_range.start), y_range.start), (end.min(x_range.end), y_range.end)], shade.filled())
+            }))
             .map_err(chart_error)?;
         if !shading.spans.is_empty() {
             legend.push(LegendEntry { label: &shading.label, color: shade, filled: true });
@@ -308,7 +459,8 @@ pub fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panel: &Pan
         }
         legend.push(LegendEntry { label: &line.label, color: line.color.to_rgba(), filled: false });
     }
-    draw_legend(&chart.plotting_area().strip_coord_spec(), &legend, style)
+    draw_legend(&chart.plotting_area().strip_coord_spec(), &legend, style)?;
+    Ok(frame)
 }
 
 /// One row of a legend: a short line, or a filled box, and its text.
@@ -355,16 +507,14 @@ pub(crate) fn draw_legend<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, ent
     Ok(())
 }
 
-/// Draws panels stacked top to bottom, after clearing the area to white.
-pub fn draw_stacked<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panels: &[Panel], style: &ChartStyle) -> Result<()> {
+/// Draws panels stacked top to bottom, after clearing the area to white;
+/// returns where each panel's plotting area lies.
+pub fn draw_stacked<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panels: &[Panel], style: &ChartStyle) -> Result<Vec<PanelFrame>> {
     area.fill(&WHITE).map_err(chart_error)?;
     if panels.is_empty() {
-        return Ok(());
+        return Ok(Vec::new());
     }
-    for (part, panel) in area.split_evenly((panels.len(), 1)).iter().zip(panels) {
-        draw_panel(part, panel, style)?;
-    }
-    Ok(())
+    area.split_evenly((panels.len(), 1)).iter().zip(panels).map(|(part, panel)| draw_panel(part, panel, style)).collect()
 }
 
 #[cfg(test)]

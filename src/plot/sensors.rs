@@ -3,43 +3,56 @@
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::{draw_stacked, ChartStyle, Line, Panel, AXIS_COLORS};
+use super::{draw_stacked, indices_in, ChartStyle, Line, Panel, PanelFrame, TimeRange, AXIS_COLORS};
 use crate::capture::{Capture, RawSample};
 use crate::error::Result;
 use crate::sensor::SensorModel;
 
-/// The three panels of a capture: accelerometer (g), magnetometer (gauss),
-/// gyroscope (°/s), each in the chip's own axes, scaled but not calibrated.
-pub fn sensor_panels(capture: &Capture, model: &SensorModel) -> [Panel; 3] {
-    raw_sensor_panels(&capture.name, &capture.time_s, &capture.samples, model)
+/// The three panels of a capture over `range` (`None`: all of it):
+/// accelerometer (g), magnetometer (gauss), gyroscope (°/s), each in the
+/// chip's own axes, scaled but not calibrated.
+pub fn sensor_panels(capture: &Capture, model: &SensorModel, range: Option<TimeRange>) -> [Panel; 3] {
+    raw_sensor_panels(&capture.name, &capture.time_s, &capture.samples, model, range)
 }
 
-/// The three raw-sensor panels of `samples` at `time_s`, titled `label — sensor`.
-pub(super) fn raw_sensor_panels(label: &str, time_s: &[f64], samples: &[RawSample], model: &SensorModel) -> [Panel; 3] {
-    let panel = |title: &str, unit: &str, pick: &dyn Fn(&RawSample, usize) -> f64| Panel {
-        title: format!("{label} — {title}"),
-        y_label: unit.to_string(),
+/// The three raw-sensor panels of `samples` at `time_s` over `range`, titled `label — sensor`.
+pub(super) fn raw_sensor_panels(
+    label: &str,
+    time_s: &[f64],
+    samples: &[RawSample],
+    model: &SensorModel,
+    range: Option<TimeRange>,
+) -> [Panel; 3] {
+    let count = time_s.len().min(samples.len());
+    let indices = indices_in(count, |i| time_s[i], range);
+    let panel = |quantity: &str, quantity_label: &str, unit: &str, pick: &dyn Fn(&RawSample, usize) -> f64| Panel {
+        title: format!("{label} — {quantity}"),
+        quantity: quantity.to_string(),
+        y_label: format!("{quantity_label} ({unit})"),
+        unit: unit.to_string(),
         lines: ["x", "y", "z"]
             .iter()
             .enumerate()
-            .map(|(axis, name)| Line::new(*name, AXIS_COLORS[axis], time_s, samples.iter().map(|s| pick(s, axis))))
+            .map(|(axis, name)| Line::over(*name, AXIS_COLORS[axis], indices.clone(), |i| time_s[i], |i| pick(&samples[i], axis)))
             .collect(),
         shading: Vec::new(),
         y_range: None,
+        x_range: range,
     };
     [
-        panel("accelerometer", "specific force (g)", &|s, a| s.accelerometer[a] / model.accelerometer_lsb_per_g),
-        panel("magnetometer", "field (gauss)", &|s, a| s.magnetometer[a] / model.magnetometer_lsb_per_gauss),
-        panel("gyroscope", "rate (°/s)", &|s, a| s.gyroscope[a] / model.gyroscope_lsb_per_deg_s),
+        panel("accelerometer", "specific force", "g", &|s, a| s.accelerometer[a] / model.accelerometer_lsb_per_g),
+        panel("magnetometer", "field", "gauss", &|s, a| s.magnetometer[a] / model.magnetometer_lsb_per_gauss),
+        panel("gyroscope", "rate", "°/s", &|s, a| s.gyroscope[a] / model.gyroscope_lsb_per_deg_s),
     ]
 }
 
-/// Draws the accelerometer, magnetometer and gyroscope of `capture`, stacked.
+/// Draws the accelerometer, magnetometer and gyroscope of `capture`,
+/// stacked, over the style's time range.
 pub fn draw_sensors<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     capture: &Capture,
     model: &SensorModel,
     style: &ChartStyle,
-) -> Result<()> {
-    draw_stacked(area, &sensor_panels(capture, model), style)
+) -> Result<Vec<PanelFrame>> {
+    draw_stacked(area, &sensor_panels(capture, model, style.time_range), style)
 }

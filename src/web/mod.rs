@@ -26,14 +26,15 @@ fn js_error(error: crate::Error) -> JsError {
 type Area = plotters::prelude::DrawingArea<offscreen::OffscreenBackend, plotters::coord::Shift>;
 
 /// Draws on `canvas` at `scale` device pixels per CSS pixel.
-fn draw_on(canvas: &OffscreenCanvas, scale: f64, draw: impl FnOnce(&Area, &ChartStyle) -> crate::Result<()>) -> Result<(), JsError> {
+fn draw_on<T>(canvas: &OffscreenCanvas, scale: f64, draw: impl FnOnce(&Area, &ChartStyle) -> crate::Result<T>) -> Result<T, JsError> {
     if !(scale.is_finite() && scale > 0.0) {
         return Err(JsError::new(&format!("scale must be a positive number, found {scale}")));
     }
     let backend = offscreen::OffscreenBackend::new(canvas).ok_or_else(|| JsError::new("the canvas has no 2D context"))?;
     let area = backend.into_drawing_area();
-    draw(&area, &ChartStyle { scale, ..ChartStyle::default() }).map_err(js_error)?;
-    area.present().map_err(|e| JsError::new(&e.to_string()))
+    let drawn = draw(&area, &ChartStyle { scale, ..ChartStyle::default() }).map_err(js_error)?;
+    area.present().map_err(|e| JsError::new(&e.to_string()))?;
+    Ok(drawn)
 }
 
 /// The captures loaded in the page, their roles, the settings and the analysis.
@@ -310,8 +311,10 @@ impl Session {
         self.workspace.set_setting(name, value).map_err(js_error)
     }
 
-    /// The charts of the current preset as `[{key, title, tall, section}]`
-    /// (`tall`: several stacked panels; `section`: see `sections()`).
+    /// The charts of the current preset as `[{key, title, tall, section,
+    /// time}]` (`tall`: several stacked panels; `section`: see `sections()`;
+    /// `time`: its x axis is the analysed capture's time, shared with the
+    /// other time charts).
     ///
     /// ```js
     /// for (const { key, title } of session.charts()) addCanvas(key, title);
@@ -323,8 +326,45 @@ impl Session {
                 ("title", chart.title().into()),
                 ("tall", chart.tall().into()),
                 ("section", chart.section().into()),
+                ("time", chart.is_time().into()),
             ])
         }))
+    }
+
+    /// The analysed capture's time span `[start, end]` in s, or `null`.
+    ///
+    /// ```js
+    /// const [start, end] = session.timeSpan();
+    /// ```
+    #[wasm_bindgen(js_name = timeSpan)]
+    pub fn time_span(&self) -> JsValue {
+        self.workspace.time_span().map_or(JsValue::NULL, |(start, end)| array([start.into(), end.into()]).into())
+    }
+
+    /// The time charts' span `[start, end]` in s, or `null` for the whole
+    /// capture (set it with `setSetting('view', 'start..end')`).
+    pub fn view(&self) -> JsValue {
+        self.workspace.view().map_or(JsValue::NULL, |(start, end)| array([start.into(), end.into()]).into())
+    }
+
+    /// Each series of time chart `key` at `time` s, from the full data:
+    /// `[{quantity, series, time, value, unit}]` (the sample nearest `time`).
+    ///
+    /// ```js
+    /// for (const r of session.readout('sensors', 12.5)) show(`${r.quantity} ${r.series}: ${r.value} ${r.unit}`);
+    /// ```
+    pub fn readout(&mut self, key: &str, time: f64) -> Result<js_sys::Array, JsError> {
+        let chart: Chart = key.parse().map_err(js_error)?;
+        let readings = self.workspace.readout(chart, time).map_err(js_error)?;
+        Ok(array(readings.iter().map(|r| {
+            object(&[
+                ("quantity", r.quantity.as_str().into()),
+                ("series", r.series.as_str().into()),
+                ("time", r.time_s.into()),
+                ("value", r.value.into()),
+                ("unit", r.unit.as_str().into()),
+            ])
+        })))
     }
 
     /// What chart `key` shows, as a stamp that changes whenever it would
@@ -352,17 +392,29 @@ impl Session {
 
     /// Draws chart `key` on an offscreen `canvas` (the worker's), at its
     /// pixel size; `scale` is the page's `devicePixelRatio`, so text and
-    /// lines keep their CSS size.
+    /// lines keep their CSS size. Returns where its panels lie, in device
+    /// pixels, and the times their x axes span:
+    /// `[{left, right, top, bottom, start, end}]`.
     ///
     /// ```js
     /// const canvas = new OffscreenCanvas(width, height);
-    /// session.drawChart('comparison', canvas, devicePixelRatio);
+    /// const frames = session.drawChart('comparison', canvas, devicePixelRatio);
     /// ```
     #[wasm_bindgen(js_name = drawChart)]
-    pub fn draw_chart(&mut self, key: &str, canvas: &OffscreenCanvas, scale: f64) -> Result<(), JsError> {
+    pub fn draw_chart(&mut self, key: &str, canvas: &OffscreenCanvas, scale: f64) -> Result<js_sys::Array, JsError> {
         let chart: Chart = key.parse().map_err(js_error)?;
         let workspace = &mut self.workspace;
-        draw_on(canvas, scale, |area, style| workspace.draw(chart, area, style))
+        let frames = draw_on(canvas, scale, |area, style| workspace.draw(chart, area, style))?;
+        Ok(array(frames.iter().map(|f| {
+            object(&[
+                ("left", f.left.into()),
+                ("right", f.right.into()),
+                ("top", f.top.into()),
+                ("bottom", f.bottom.into()),
+                ("start", f.start_s.into()),
+                ("end", f.end_s.into()),
+            ])
+        })))
     }
 
     /// The wasm module's linear memory, in bytes: what the captures and
@@ -560,7 +612,7 @@ impl Session {
         self.workspace.live_disconnect().map_err(js_error)
     }
 
-    /// Draws a live chart, `live-sensors` or `live-attitude`, on `canvas`.
+    /// Draws a live chart, `live-sensors`, `live-attitude` or `live-board`, on `canvas`.
     ///
     /// ```js
     /// session.liveDraw('live-attitude', new OffscreenCanvas(width, height), devicePixelRatio);
@@ -571,6 +623,7 @@ impl Session {
         let draw: fn(&Area, &crate::live::LiveStream, &ChartStyle) -> crate::Result<()> = match key {
             "live-sensors" => crate::plot::draw_live_sensors,
             "live-attitude" => crate::plot::draw_live_attitude,
+            "live-board" => crate::plot::draw_live_board,
             other => return Err(JsError::new(&format!("no live chart `{other}`"))),
         };
         draw_on(canvas, scale, |area, style| draw(area, live, style))
