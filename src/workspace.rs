@@ -770,7 +770,8 @@ impl Workspace {
             }
             Chart::Board => {
                 let (poses, camera) = self.board_poses()?;
-                plot::draw_board(area, &poses, &camera, style).map(|()| Vec::new())
+                let mount = plot::board_mount(&self.settings.corrected.maps.accelerometer);
+                plot::draw_board(area, &poses, &camera, &mount, style).map(|()| Vec::new())
             }
             _ => {
                 let panels = self.panels(chart, self.view)?;

@@ -6,6 +6,8 @@ import { layoutCharts } from './charts.js';
 import { canvasDataUrl, saveText } from './download.js';
 import { readFiles, setupFileDrop } from './files.js';
 import { setupLive } from './live.js';
+import { setupNavigation } from './navigate.js';
+import { setupPlayer } from './player.js';
 import { layoutSections } from './sections.js';
 import { canvasSize, drawInto, startSession } from './session.js';
 import { renderLiveMethods, renderSettings, watchSettings } from './settings.js';
@@ -33,6 +35,91 @@ function showProgress(stage, fraction) {
 }
 
 const session = startSession({ onProgress: ({ stage, fraction }) => showProgress(stage, fraction) });
+
+/** The charts on the page: `key → {canvas, time, cursor}` (see Session.charts). */
+let shownCharts = new Map();
+
+/**
+ * Draws chart `key` unless its canvas already shows what it would draw at
+ * this size; keeps where its panels lie for the navigation. `mine` is the
+ * refresh drawing it (or the latest). Answers false when it failed.
+ */
+async function drawChart(key, mine = generation) {
+  const chart = shownCharts.get(key);
+  if (!chart) return true;
+  const { canvas } = chart;
+  try {
+    const { width, height } = canvasSize(canvas);
+    const stamp = `${await session.chartStamp(key)}@${width}x${height}`;
+    if (canvas.dataset.stamp !== stamp || canvas.width !== width || canvas.height !== height) {
+      canvas.frames = await drawInto(session, canvas, key);
+      canvas.dataset.stamp = stamp;
+      if (chart.time) navigation.place();
+    }
+    // Which refresh drew it last: the benchmark times the first chart by it.
+    canvas.dataset.drawn = String(mine);
+    return true;
+  } catch (error) {
+    setStatus(`The ${key} chart failed: ${errorText(error)}`, 'error');
+    return false;
+  }
+}
+
+/** Runs `job` now, or once more after the run in flight: calls that come meanwhile merge into one. */
+function coalesced(job) {
+  let running = false;
+  let again = false;
+  const run = async () => {
+    if (running) {
+      again = true;
+      return;
+    }
+    running = true;
+    try {
+      await job();
+    } finally {
+      running = false;
+      if (again) {
+        again = false;
+        run();
+      }
+    }
+  };
+  return run;
+}
+
+/** The settings (range and cursor included) in the address, so a link reopens this view. */
+async function rememberAddress() {
+  history.replaceState(null, '', `#${new URLSearchParams(await session.settingPairs())}`);
+}
+
+// After a zoom or pan: the time charts, for the new range.
+const redrawTimeCharts = coalesced(async () => {
+  for (const [key, chart] of shownCharts) {
+    if (chart.time) await drawChart(key);
+  }
+  document.body.dataset.view = JSON.stringify(navigation.range());
+  await rememberAddress();
+});
+
+// After the cursor moved: the charts drawn at the cursor (the board).
+let cursorTime = null;
+const redrawCursorCharts = coalesced(async () => {
+  await session.setSetting('cursor', cursorTime === null ? 'none' : String(cursorTime));
+  for (const [key, chart] of shownCharts) {
+    if (chart.cursor) await drawChart(key);
+  }
+});
+
+const navigation = setupNavigation({
+  session,
+  onRange: redrawTimeCharts,
+  onCursor: (t) => {
+    cursorTime = t;
+    redrawCursorCharts();
+  },
+});
+let player = null;
 
 function errorText(error) {
   return error instanceof Error ? error.message : String(error);
@@ -79,25 +166,30 @@ async function refresh() {
     const inSection = charts.filter((c) => c.section === key);
     for (const [chart, canvas] of layoutCharts(places.charts.get(key), inSection, fileStem())) canvases.set(chart, canvas);
   }
+  shownCharts = new Map(charts.map((c) => [c.key, { canvas: canvases.get(c.key), time: c.time, cursor: c.cursor }]));
   const title = new Map(charts.map((c) => [c.key, c.title]));
-  const draw = async (key) => {
-    const canvas = canvases.get(key);
-    try {
-      // A chart already showing what it would draw at this size stays as it is.
-      const { width, height } = canvasSize(canvas);
-      const stamp = `${await session.chartStamp(key)}@${width}x${height}`;
-      if (canvas.dataset.stamp !== stamp || canvas.width !== width || canvas.height !== height) {
-        await drawInto(session, canvas, key);
-        canvas.dataset.stamp = stamp;
-      }
-      // Which refresh drew it last: the benchmark times the first chart by it.
-      canvas.dataset.drawn = String(mine);
-      return true;
-    } catch (error) {
-      setStatus(`The ${key} chart failed: ${errorText(error)}`, 'error');
-      return false;
+  const [span, view] = await Promise.all([session.timeSpan(), session.view()]);
+  if (stale()) return;
+  navigation.setSpan(span, view, settings.cursor);
+  navigation.attach(charts.filter((c) => c.time).map((c) => ({ key: c.key, canvas: canvases.get(c.key) })));
+  document.body.dataset.view = JSON.stringify(navigation.range());
+  for (const chart of charts.filter((c) => c.cursor)) {
+    const canvas = canvases.get(chart.key);
+    canvas.classList.add('board');
+    const caption = canvas.closest('figure').querySelector('figcaption');
+    if (!caption.querySelector('.player')) {
+      player = setupPlayer({
+        caption,
+        navigation,
+        methods,
+        chosen: settings.board,
+        onChoose: (keys) => act(() => session.setSetting('board', keys.join(','))),
+      });
+    } else {
+      player?.show(settings.board);
     }
-  };
+  }
+  const draw = (key) => drawChart(key, mine);
   // The raw sensors need no analysis: they are shown first.
   if (canvases.has('sensors') && !(await draw('sensors'))) return;
   if (stale()) return;
@@ -128,7 +220,7 @@ async function refresh() {
   const analysed = captures.find((c) => c.analysed);
   setStatus(`Analysed ${analysed.name} (${settings.preset} preset); ${captures.length} captures loaded.`);
   // The settings live in the address too, so a link reopens this view.
-  history.replaceState(null, '', `#${new URLSearchParams(await session.settingPairs())}`);
+  await rememberAddress();
   document.body.dataset.memory = String(await session.memoryBytes());
   document.body.dataset.ready = String(mine);
 }
@@ -257,6 +349,7 @@ function wire() {
       section: $('live-section'),
       sensorsCanvas: $('live-sensors'),
       attitudeCanvas: $('live-attitude'),
+      boardCanvas: $('live-board'),
     },
     onCapture: () => refresh(),
   });

@@ -1,5 +1,5 @@
-// The live panel: connect, counters, recording, and the live plots redrawn
-// on every animation frame that has new data.
+// The live panel: connect, counters, recording, and the live plots and the
+// board in 3D, redrawn on every animation frame that has new data.
 
 import { openPort, serialAvailable, unavailableReason } from './serial.js';
 import { drawInto } from './session.js';
@@ -10,7 +10,7 @@ import { drawInto } from './session.js';
  * captures. Returns `{connected()}`: whether a board is streaming.
  */
 export function setupLive({ session, elements, onCapture }) {
-  const { connect, disconnect, rezero, baud, support, message, counters, recordCount, recordRole, recordStart, recordStop, section, sensorsCanvas, attitudeCanvas } = elements;
+  const { connect, disconnect, rezero, baud, support, message, counters, recordCount, recordRole, recordStart, recordStop, section, sensorsCanvas, attitudeCanvas, boardCanvas } = elements;
   let connection = null;
   let dirty = false;
   // One drawing and one status request in flight at a time: frames that
@@ -87,6 +87,7 @@ export function setupLive({ session, elements, onCapture }) {
       Promise.all([
         drawInto(session, sensorsCanvas, 'live-sensors', 'liveDraw'),
         drawInto(session, attitudeCanvas, 'live-attitude', 'liveDraw'),
+        drawInto(session, boardCanvas, 'live-board', 'liveDraw'),
       ]).then(
         () => { framesDrawn += 1; },
         (error) => say(`The live plots failed: ${error.message ?? error}`, true),

@@ -64,14 +64,17 @@ export function canvasSize(canvas) {
 /**
  * Has the worker draw chart `key` (with `method`, `drawChart` or
  * `liveDraw`) at `canvas`'s CSS size in device pixels, and shows it there.
+ * Answers where its panels lie: `[{left, right, top, bottom, start, end}]`
+ * in device pixels and s.
  */
 export async function drawInto(session, canvas, key, method = 'drawChart') {
   const { width, height, ratio } = canvasSize(canvas);
-  const bitmap = await session[method](key, width, height, ratio);
+  const { bitmap, frames } = await session[method](key, width, height, ratio);
   if (canvas.width !== width) canvas.width = width;
   if (canvas.height !== height) canvas.height = height;
   const context = canvas.getContext('2d');
   context.clearRect(0, 0, width, height);
   context.drawImage(bitmap, 0, 0);
   bitmap.close();
+  return frames;
 }

@@ -14,11 +14,14 @@ const ready = init().then(
 
 const message = (error) => (error instanceof Error ? error.message : String(error));
 
-/** A chart drawn at `width`×`height` device pixels, as an ImageBitmap. */
+/**
+ * A chart drawn at `width`×`height` device pixels: `{bitmap, frames}`, its
+ * ImageBitmap and where its panels lie (see Session.drawChart).
+ */
 function bitmap(draw, width, height, ratio) {
   const canvas = new OffscreenCanvas(Math.max(1, width), Math.max(1, height));
-  draw(canvas, ratio);
-  return canvas.transferToImageBitmap();
+  const frames = draw(canvas, ratio) ?? [];
+  return { bitmap: canvas.transferToImageBitmap(), frames };
 }
 
 // Calls that need the worker's side: canvases and progress messages.
@@ -39,7 +42,7 @@ self.onmessage = async ({ data: { id, name, args } }) => {
       const member = session[name];
       result = typeof member === 'function' ? member.apply(session, args) : member;
     }
-    postMessage({ id, result }, result instanceof ImageBitmap ? [result] : []);
+    postMessage({ id, result }, result?.bitmap instanceof ImageBitmap ? [result.bitmap] : []);
   } catch (error) {
     postMessage({ id, error: message(error) });
   }

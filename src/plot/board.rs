@@ -1,16 +1,19 @@
 //! The board in 3D at one instant: the Arduino UNO with the Sensor Stick on
 //! it, turned by an attitude, with its body axes and the reference frame's.
 //!
-//! The model is schematic, in mm, in the body frame (the gyroscope's axes):
-//! the UNO's board (68.6 × 53.3 mm) lies in the x-y plane with its long side
-//! along x and its USB socket and power jack on the −x edge; the stick
-//! (35 × 9.7 mm, long side along x) stands 10 mm above it on its headers,
-//! chips up (+z). The view is orthographic, from above the reference frame's
+//! The model is schematic, in mm, in a board frame: the UNO's board
+//! (68.6 × 53.3 mm) lies in the x-y plane with its long side along x and its
+//! USB socket and power jack on the −x edge; the stick (35 × 9.7 mm, long
+//! side along x) stands 10 mm above it on its headers, chips up (+z). The
+//! accelerometer chip lies flat on the stick, face up, so the board frame is
+//! the accelerometer chip's x and z axes as the axis map puts them in the body
+//! frame (the gyroscope's axes; with the default map the chips face the
+//! body's −z). The view is orthographic, from above the reference frame's
 //! south-east: "up" is the reference direction of the specific force at rest
 //! and "north" the horizontal part of the magnetic field, so the board is
 //! seen as it stood on the bench at the start.
 
-use nalgebra::{Unit, UnitQuaternion, Vector3};
+use nalgebra::{Matrix3, Rotation3, Unit, UnitQuaternion, Vector3};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
@@ -27,6 +30,15 @@ pub struct BoardPose {
     pub attitude: UnitQuaternion<f64>,
     /// A line under the label (the time and angles), or empty.
     pub detail: String,
+}
+
+/// The board frame (see the module's doc) in the body frame, from the
+/// accelerometer's axis map: its chip's x and z axes as the map puts them,
+/// completed to a rotation (a map that mirrors keeps z, the side the chips face).
+pub fn board_mount(accelerometer: &crate::sensor::AxisMap) -> Rotation3<f64> {
+    let x = accelerometer.apply(&Vector3::x());
+    let z = accelerometer.apply(&Vector3::z());
+    Rotation3::from_matrix_unchecked(Matrix3::from_columns(&[x, z.cross(&x), z]))
 }
 
 /// Where the viewer stands, in the reference frame.
@@ -113,8 +125,10 @@ fn faces(block: &Block) -> [([Vector3<f64>; 4], Vector3<f64>); 6] {
     ]
 }
 
-/// Length of the axis arrows, in mm.
-const AXIS_MM: f64 = 52.0;
+/// Length of the body axes' arrows, in mm; the reference axes are longer,
+/// so their labels stay apart while the two frames agree.
+const AXIS_MM: f64 = 46.0;
+const REFERENCE_AXIS_MM: f64 = 58.0;
 
 /// Draws each pose side by side (one or two, say the best estimate and
 /// TRIAD), each with the reference frame's axes (grey, `x₀ y₀ z₀`) and the
@@ -123,6 +137,7 @@ pub fn draw_board<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     poses: &[BoardPose],
     camera: &BoardCamera,
+    mount: &Rotation3<f64>,
     style: &ChartStyle,
 ) -> Result<()> {
     area.fill(&WHITE).map_err(chart_error)?;
@@ -130,12 +145,18 @@ pub fn draw_board<DB: DrawingBackend>(
         return Ok(());
     }
     for (part, pose) in area.split_evenly((1, poses.len())).iter().zip(poses) {
-        draw_pose(part, pose, camera, style)?;
+        draw_pose(part, pose, camera, mount, style)?;
     }
     Ok(())
 }
 
-fn draw_pose<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, pose: &BoardPose, camera: &BoardCamera, style: &ChartStyle) -> Result<()> {
+fn draw_pose<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    pose: &BoardPose,
+    camera: &BoardCamera,
+    mount: &Rotation3<f64>,
+    style: &ChartStyle,
+) -> Result<()> {
     let (width, height) = area.dim_in_pixel();
     let title = style.font(14.0).into_font().color(&BLACK).pos(Pos::new(HPos::Center, VPos::Top));
     area.draw(&Text::new(pose.label.as_str(), (width as i32 / 2, style.px(6.0) as i32), title)).map_err(chart_error)?;
@@ -146,37 +167,39 @@ fn draw_pose<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, pose: &BoardPose
     let (centre_x, centre_y) = (width as f64 / 2.0, top + (height as f64 - top) / 2.0);
     // The axes' reach fits the space left, with room for their labels.
     let reach = ((width as f64).min(height as f64 - top) / 2.0 - style.px(16.0) as f64).max(1.0);
-    let scale = reach / (AXIS_MM * 1.08);
+    let scale = reach / (REFERENCE_AXIS_MM * 1.08);
     let screen = |point: &Vector3<f64>| {
         let (x, y, _) = camera.project(point);
         ((centre_x + x * scale).round() as i32, (centre_y - y * scale).round() as i32)
     };
     let label_font = |color: RGBColor| style.font(12.0).into_font().color(&color).pos(Pos::new(HPos::Center, VPos::Center));
-    let axis = |area: &DrawingArea<DB, Shift>, direction: Vector3<f64>, color: RGBColor, width: u32, label: &str| -> Result<()> {
-        let tip = direction * AXIS_MM;
+    let axis = |area: &DrawingArea<DB, Shift>, direction: Vector3<f64>, length: f64, color: RGBColor, width: u32, label: &str| -> Result<()> {
+        let tip = direction * length;
         area.draw(&PathElement::new(vec![screen(&Vector3::zeros()), screen(&tip)], color.stroke_width(width))).map_err(chart_error)?;
-        area.draw(&Text::new(label.to_string(), screen(&(direction * AXIS_MM * 1.12)), label_font(color))).map_err(chart_error)?;
+        area.draw(&Text::new(label.to_string(), screen(&(direction * (length + 6.0))), label_font(color))).map_err(chart_error)?;
         Ok(())
     };
 
     // The reference frame's axes, behind the board.
     let grey = RGBColor(150, 150, 150);
     for (k, label) in ["x₀", "y₀", "z₀"].iter().enumerate() {
-        axis(area, Vector3::ith(k, 1.0), grey, style.px(1.0), label)?;
+        axis(area, Vector3::ith(k, 1.0), REFERENCE_AXIS_MM, grey, style.px(1.0), label)?;
     }
 
     // The faces turned towards the viewer, far ones first.
     let light = (camera.toward_viewer * 0.6 + camera.up * 0.8).normalize();
+    // Board frame → reference frame.
+    let placed = pose.attitude * UnitQuaternion::from_rotation_matrix(mount);
     // (depth, corners on the screen, colour)
     type Face = (f64, Vec<(i32, i32)>, RGBColor);
     let mut visible: Vec<Face> = Vec::new();
     for block in model() {
         for (corners, normal) in faces(&block) {
-            let normal = pose.attitude * normal;
+            let normal = placed * normal;
             if normal.dot(&camera.toward_viewer) <= 1e-9 {
                 continue;
             }
-            let world: Vec<Vector3<f64>> = corners.iter().map(|c| pose.attitude * c).collect();
+            let world: Vec<Vector3<f64>> = corners.iter().map(|c| placed * c).collect();
             let depth = world.iter().map(|p| camera.project(p).2).sum::<f64>() / 4.0;
             let shade = 0.55 + 0.45 * normal.dot(&light).max(0.0);
             let lit = |c: u8| (f64::from(c) * shade).round().clamp(0.0, 255.0) as u8;
@@ -194,7 +217,7 @@ fn draw_pose<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, pose: &BoardPose
 
     // The board's own axes, on top.
     for (k, label) in ["x", "y", "z"].iter().enumerate() {
-        axis(area, pose.attitude * Vector3::ith(k, 1.0), AXIS_COLORS[k], style.px(2.5), label)?;
+        axis(area, pose.attitude * Vector3::ith(k, 1.0), AXIS_MM, AXIS_COLORS[k], style.px(2.5), label)?;
     }
     Ok(())
 }
@@ -220,6 +243,20 @@ mod tests {
         let target = camera.project(&Vector3::y());
         assert_relative_eq!(turned.0, target.0, epsilon = 1e-12);
         assert_relative_eq!(turned.1, target.1, epsilon = 1e-12);
+    }
+
+    #[test]
+    fn the_chips_face_the_accelerometer_chips_z() {
+        let map: crate::sensor::AxisMap = "x,-y,-z".parse().unwrap();
+        let mount = board_mount(&map);
+        assert_relative_eq!(mount * Vector3::z(), -Vector3::z());
+        assert_relative_eq!(mount * Vector3::x(), Vector3::x());
+        assert_relative_eq!(mount.matrix().determinant(), 1.0);
+        // A mirroring map still gives a rotation, chips on the map's z side.
+        let mirrored: crate::sensor::AxisMap = "x,y,-z".parse().unwrap();
+        let mount = board_mount(&mirrored);
+        assert_relative_eq!(mount * Vector3::z(), -Vector3::z());
+        assert_relative_eq!(mount.matrix().determinant(), 1.0);
     }
 
     #[test]

@@ -5,7 +5,7 @@ use plotters::prelude::*;
 
 use super::comparison::method_color;
 use super::sensors::raw_sensor_panels;
-use super::{draw_board, draw_stacked, BoardCamera, BoardPose, ChartStyle, Line, Panel};
+use super::{board_mount, draw_board, draw_stacked, BoardCamera, BoardPose, ChartStyle, Line, Panel};
 use crate::attitude::{EulerAngles, EulerSequence};
 use crate::capture::RawSample;
 use crate::error::Result;
@@ -56,7 +56,7 @@ pub fn draw_live_attitude<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, liv
 /// and by TRIAD, side by side, seen from the pose while settling.
 pub fn draw_live_board<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, live: &LiveStream, style: &ChartStyle) -> Result<()> {
     let Some((up, field)) = live.reference_directions() else {
-        return draw_board(area, &[], &BoardCamera::new(nalgebra::Vector3::z(), nalgebra::Vector3::x()), style);
+        return draw_board(area, &[], &BoardCamera::new(nalgebra::Vector3::z(), nalgebra::Vector3::x()), &Default::default(), style);
     };
     let camera = BoardCamera::new(up, field);
     let latest = live.points().last();
@@ -78,5 +78,5 @@ pub fn draw_live_board<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, live: 
             })
         })
         .collect();
-    draw_board(area, &poses, &camera, style)
+    draw_board(area, &poses, &camera, &board_mount(&live.settings().maps.accelerometer), style)
 }

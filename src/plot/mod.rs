@@ -14,7 +14,7 @@ mod methods;
 mod sensors;
 
 pub use allan::draw_allan;
-pub use board::{draw_board, BoardCamera, BoardPose};
+pub use board::{board_mount, draw_board, BoardCamera, BoardPose};
 pub use comparison::{comparison_panels, draw_comparison, draw_report_comparison, report_comparison_panels};
 pub use interference::draw_interference;
 pub use live::{draw_live_attitude, draw_live_board, draw_live_sensors};

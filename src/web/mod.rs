@@ -277,7 +277,8 @@ impl Session {
 
     /// The settings as `{preset, accelerometerMap, magnetometerMap,
     /// gyroscopeMap, accelerometerScale, magnetometerScale, gyroscopeScale,
-    /// euler, shown, liveMethod}` (maps of the current preset).
+    /// euler, shown, liveMethod, board, cursor}` (maps of the current
+    /// preset; `board`: the board view's method keys; `cursor`: s or `null`).
     ///
     /// ```js
     /// const { preset, euler } = session.settings();
@@ -297,6 +298,8 @@ impl Session {
             ("euler", settings.corrected.euler_sequence.name().into()),
             ("shown", array(self.workspace.shown_methods().iter().map(|m| m.key().into())).into()),
             ("liveMethod", self.workspace.live_method().key().into()),
+            ("board", array(self.workspace.board_methods().iter().map(|m| m.key().into())).into()),
+            ("cursor", self.workspace.cursor().map_or(JsValue::NULL, JsValue::from)),
         ])
     }
 
@@ -314,7 +317,8 @@ impl Session {
     /// The charts of the current preset as `[{key, title, tall, section,
     /// time}]` (`tall`: several stacked panels; `section`: see `sections()`;
     /// `time`: its x axis is the analysed capture's time, shared with the
-    /// other time charts).
+    /// other time charts; `cursor`: it shows the instant at the cursor, and
+    /// replays the capture).
     ///
     /// ```js
     /// for (const { key, title } of session.charts()) addCanvas(key, title);
@@ -327,6 +331,7 @@ impl Session {
                 ("tall", chart.tall().into()),
                 ("section", chart.section().into()),
                 ("time", chart.is_time().into()),
+                ("cursor", (chart == Chart::Board).into()),
             ])
         }))
     }
