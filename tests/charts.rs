@@ -151,3 +151,34 @@ fn a_long_capture_is_drawn_decimated() {
 fn method(key: &str) -> Method {
     Method::from_key(key).unwrap_or_else(|| panic!("no method {key}"))
 }
+
+#[test]
+fn the_live_board_follows_the_latest_attitude_by_the_live_method_and_triad() {
+    use attitude_lab::attitude::{EulerAngles, EulerSequence};
+    use attitude_lab::live::{LiveSettings, LiveStream};
+    use attitude_lab::plot::draw_live_board;
+    use attitude_lab::simulate::{simulate, Scenario};
+    let simulated = simulate(Scenario::Motion, 3, &SimulatorSettings::default());
+    let text = simulated.lab_format();
+    let lines: Vec<&str> = text.lines().collect();
+    let mut live = LiveStream::new(LiveSettings::default());
+    // Before it settles there is nothing to show but a blank view.
+    let blank = svg(|area| draw_live_board(area, &live, &ChartStyle::default()).unwrap());
+    assert!(!blank.contains("<polygon"));
+    let mut details = Vec::new();
+    for part in [&lines[..300], &lines[300..500]] {
+        live.feed(format!("{}\n", part.join("\n")).as_bytes(), 0.0);
+        let svg = svg(|area| draw_live_board(area, &live, &ChartStyle::default()).unwrap()).replace('\n', "");
+        let latest = live.points().last().unwrap();
+        for (label, attitude) in [(live.settings().method.label(), latest.estimate.unwrap()), (Method::triad().label(), latest.triad.unwrap())] {
+            let [roll, pitch, yaw] = EulerAngles::from_quaternion(&attitude, EulerSequence::ZyxYawPitchRoll).degrees();
+            let detail = format!("t = {:.2} s: roll {roll:.1}°, pitch {pitch:.1}°, yaw {yaw:.1}°", latest.time_s);
+            assert!(svg.contains(&format!(">{label} (live)</text>")), "{label}");
+            assert!(svg.contains(&detail), "{detail}");
+            details.push(detail);
+        }
+        assert!(svg.matches("<polygon").count() >= 8);
+    }
+    // Later samples, another pose.
+    assert_ne!(details[0], details[2]);
+}

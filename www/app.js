@@ -116,6 +116,7 @@ const navigation = setupNavigation({
   onRange: redrawTimeCharts,
   onCursor: (t) => {
     cursorTime = t;
+    document.body.dataset.cursor = t === null ? '' : String(t);
     redrawCursorCharts();
   },
 });

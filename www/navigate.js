@@ -188,7 +188,11 @@ export function setupNavigation({ session, onRange, onCursor }) {
       const point = local(event);
       const frame = frameAt(canvas, point.x, point.y);
       if (!frame) return;
-      canvas.setPointerCapture?.(event.pointerId);
+      try {
+        canvas.setPointerCapture(event.pointerId);
+      } catch {
+        // A pointer the browser no longer tracks: follow it without capture.
+      }
       pointers.set(event.pointerId, point);
       if (event.pointerType === 'touch') {
         if (pointers.size === 2) {

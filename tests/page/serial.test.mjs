@@ -189,6 +189,10 @@ test('every line arrives, the recording equals the source line for line, and the
   await page.waitForTimeout(250);
   const second = await inkHash(page, 'live-attitude');
   assert.notEqual(first, second, 'the live attitude plot did not change while data arrived');
+  // The board in 3D follows the live attitude.
+  const boardBefore = await inkHash(page, 'live-board');
+  await page.waitForTimeout(250);
+  assert.notEqual(await inkHash(page, 'live-board'), boardBefore, 'the live board did not move while data arrived');
 
   // The 2000-sample recording is added to the captures by itself.
   await waitFor(page, () => [...document.querySelectorAll('#capture-list .name')].some((n) => n.textContent === 'live_motion_1.csv'));
