@@ -60,8 +60,8 @@ for (const [width, height] of [[1280, 800], [1920, 1080]]) {
 
     // One click reaches each section.
     const sections = await page.$$eval('#sections a:not([hidden])', (links) => links.map((a) => a.dataset.section));
-    assert.deepEqual(sections, ['sensors', 'methods', 'comparison', 'interference', 'calibration', 'allan', 'tables']);
-    for (const key of ['allan', 'interference', 'sensors']) {
+    assert.deepEqual(sections, ['sensors', 'board', 'methods', 'comparison', 'interference', 'calibration', 'allan', 'tables']);
+    for (const key of ['allan', 'interference', 'board', 'sensors']) {
       await page.click(`#sections a[data-section="${key}"]`);
       await page.waitForFunction((k) => {
         const top = document.getElementById(`section-${k}`).getBoundingClientRect().top;
