@@ -78,7 +78,7 @@ print(sorted(times)[1])
   return run.status === 0 ? Number(run.stdout.trim()) : null;
 }
 
-/** Drop → first chart, drop → every chart, longest main-thread task, wasm memory, redraw after a display change. */
+/** Drop → first chart, drop → every chart, longest main-thread task, wasm memory, redraw after a display change, zoom. */
 async function page(browser, base, file) {
   const tab = await browser.newPage({ viewport: { width: 1280, height: 800 } });
   await tab.goto(base);
@@ -109,8 +109,30 @@ async function page(browser, base, file) {
   await tab.click('input[name="show-trapz"]');
   await waitReady(again);
   const redraw = seconds(redrawStart);
+  // Zoom to half the capture (the `+` key on a focused chart): every time
+  // chart redrawn from the full data for the new range.
+  const viewBefore = await tab.evaluate(() => document.body.dataset.view);
+  const zoomStart = process.hrtime.bigint();
+  await tab.focus('canvas[data-chart="comparison"]');
+  await tab.keyboard.press('+');
+  const full = JSON.parse(viewBefore);
+  const half = (full[1] - full[0]) / 2;
+  // The chart zoomed (it is on screen, so it comes first)…
+  await tab.waitForFunction((width) => {
+    const f = document.querySelector('canvas[data-chart="comparison"]').frames?.[0];
+    return f && Math.abs(f.end - f.start - width) < 1e-6 * width;
+  }, half, { timeout: 600000, polling: 10 });
+  const zoomFirst = seconds(zoomStart);
+  // …then every time chart.
+  await tab.waitForFunction((old) => {
+    const shown = document.body.dataset.view;
+    if (!shown || shown === old) return false;
+    const [start, end] = JSON.parse(shown);
+    return [...document.querySelectorAll('canvas.time')].every((c) => (c.frames ?? []).every((f) => f.start === start && f.end === end));
+  }, viewBefore, { timeout: 600000, polling: 10 });
+  const zoom = seconds(zoomStart);
   await tab.close();
-  return { firstChart, analysed, longestMs, memoryMb, redraw };
+  return { firstChart, analysed, longestMs, memoryMb, redraw, zoom, zoomFirst };
 }
 
 const harness = await startHarness();
@@ -132,7 +154,8 @@ try {
       `CLI every method ${full.wall.toFixed(2)} s (${full.peakMb?.toFixed(0) ?? '?'} MB); ` +
       `page: first chart ${shown.firstChart.toFixed(2)} s, all ${shown.analysed.toFixed(2)} s ` +
       `(${((anchorS + (vqfS ?? 0)) / shown.analysed).toFixed(2)}× anchor + VQF), longest main-thread task ${shown.longestMs.toFixed(0)} ms, ` +
-      `wasm memory ${shown.memoryMb.toFixed(0)} MB, redraw after a display change ${(shown.redraw * 1000).toFixed(0)} ms`);
+      `wasm memory ${shown.memoryMb.toFixed(0)} MB, redraw after a display change ${(shown.redraw * 1000).toFixed(0)} ms, ` +
+      `zoom to half: that chart ${(shown.zoomFirst * 1000).toFixed(0)} ms, every time chart ${(shown.zoom * 1000).toFixed(0)} ms`);
   }
 } finally {
   await harness.close();

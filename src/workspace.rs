@@ -108,6 +108,26 @@ pub struct LoadedCapture {
     pub role: Role,
     /// Ground truth attached to it, one row per capture row.
     pub truth: Option<Truth>,
+    /// Its nine raw channels' extremes per block (accelerometer, magnetometer,
+    /// gyroscope; x, y, z each), computed when its sensors are first drawn.
+    sensor_extremes: std::sync::OnceLock<std::sync::Arc<[plot::BlockExtremes; 9]>>,
+}
+
+impl LoadedCapture {
+    /// The per-block extremes of its nine raw channels (the same samples are
+    /// the extremes once scaled: every scale factor is positive).
+    fn sensor_extremes(&self) -> &[plot::BlockExtremes; 9] {
+        self.sensor_extremes.get_or_init(|| {
+            let samples = &self.capture.samples;
+            std::sync::Arc::new(std::array::from_fn(|channel| {
+                let (sensor, axis) = (channel / 3, channel % 3);
+                plot::BlockExtremes::new(samples.len(), |i| {
+                    let s = &samples[i];
+                    [s.accelerometer, s.magnetometer, s.gyroscope][sensor][axis]
+                })
+            }))
+        })
+    }
 }
 
 /// What a file added to the workspace became.
@@ -353,7 +373,7 @@ impl Workspace {
     /// capture, or the first capture, becomes the analysed one.
     pub fn add(&mut self, capture: Capture) -> usize {
         let role = guess_role(&capture, &self.settings.corrected.sensor);
-        self.captures.push(LoadedCapture { capture, role, truth: None });
+        self.captures.push(LoadedCapture { capture, role, truth: None, sensor_extremes: Default::default() });
         let index = self.captures.len() - 1;
         if self.selected.is_none() || role == Role::Motion {
             self.choose(Some(index));
@@ -672,9 +692,12 @@ impl Workspace {
     }
 
     fn selected_capture(&self) -> Result<&Capture> {
+        self.selected_loaded().map(|c| &c.capture)
+    }
+
+    fn selected_loaded(&self) -> Result<&LoadedCapture> {
         self.selected
             .and_then(|i| self.captures.get(i))
-            .map(|c| &c.capture)
             .ok_or_else(|| Error::Analysis("no capture loaded: drop a capture file or load the sample".to_string()))
     }
 
@@ -785,7 +808,10 @@ impl Workspace {
     pub fn panels(&mut self, chart: Chart, range: Option<TimeRange>) -> Result<Vec<Panel>> {
         let model = self.settings.corrected.sensor;
         Ok(match chart {
-            Chart::Sensors => plot::sensor_panels(self.selected_capture()?, &model, range).to_vec(),
+            Chart::Sensors => {
+                let loaded = self.selected_loaded()?;
+                plot::sensor_panels(&loaded.capture, &model, range, Some(loaded.sensor_extremes())).to_vec()
+            }
             Chart::Method(method) => vec![plot::method_panel(&self.analysis()?.corrected, method, range)],
             Chart::ReportMethod(method) => vec![plot::report_method_panel(self.report()?, method, range)],
             Chart::Comparison => {

@@ -273,14 +273,13 @@ fn a_zoomed_time_chart_draws_every_sample_of_its_range_and_the_range_is_shared()
     assert_eq!(panels[0].lines[0].points, expected);
     assert_eq!(panels[0].x_range, Some((10.0, 12.0)));
 
-    // A method's angles come from its full series, not the outline.
+    // A method's angles come from its full series.
     let panels = workspace.panels(Chart::Comparison, workspace.view()).unwrap();
     let analysis = workspace.analysis().unwrap().corrected.clone();
     let triad = analysis.method(Method::triad());
     let line = panels[2].lines.iter().find(|l| l.label == Method::triad().label()).unwrap();
     let yaw: Vec<(f64, f64)> = (first..=last).map(|i| (analysis.body.time_s[i], triad.euler[i].degrees()[2])).collect();
     assert_eq!(line.points, yaw);
-    assert!(line.points.len() > triad.outline[2].iter().filter(|p| p.0 >= 10.0 && p.0 <= 12.0).count());
 
     // Drawn, each panel spans exactly the range, its lines cut at the frame.
     let mut svg = String::new();

@@ -93,12 +93,23 @@ async function rememberAddress() {
   history.replaceState(null, '', `#${new URLSearchParams(await session.settingPairs())}`);
 }
 
-// After a zoom or pan: the time charts, for the new range.
+/** Whether `canvas` is at least partly in the window. */
+function onScreen(canvas) {
+  const box = canvas.getBoundingClientRect();
+  return box.bottom > 0 && box.top < window.innerHeight;
+}
+
+// After a zoom or pan: the time charts for the new range, those in the
+// window first; a newer range drops the rest of an older one's redraw.
 const redrawTimeCharts = coalesced(async () => {
-  for (const [key, chart] of shownCharts) {
-    if (chart.time) await drawChart(key);
+  const range = JSON.stringify(navigation.range());
+  const charts = [...shownCharts].filter(([, chart]) => chart.time);
+  charts.sort(([, a], [, b]) => Number(onScreen(b.canvas)) - Number(onScreen(a.canvas)));
+  for (const [key] of charts) {
+    if (JSON.stringify(navigation.range()) !== range) return;
+    await drawChart(key);
   }
-  document.body.dataset.view = JSON.stringify(navigation.range());
+  document.body.dataset.view = range;
   await rememberAddress();
 });
 

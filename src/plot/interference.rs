@@ -21,7 +21,7 @@ pub fn draw_interference<DB: DrawingBackend>(
     if captures.is_empty() {
         return Ok(Vec::new());
     }
-    let mut columns: Vec<[super::Panel; 3]> = captures.iter().map(|c| sensor_panels(c, model, None)).collect();
+    let mut columns: Vec<[super::Panel; 3]> = captures.iter().map(|c| sensor_panels(c, model, None, None)).collect();
     for row in 0..3 {
         let shared = columns.iter().filter_map(|panels| panels[row].value_bounds()).reduce(|a, b| (a.0.min(b.0), a.1.max(b.1)));
         for panels in &mut columns {

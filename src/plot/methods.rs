@@ -4,7 +4,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::comparison::method_color;
-use super::{draw_stacked, indices_in, spans, ChartStyle, Line, Panel, PanelFrame, Shading, TimeRange, AXIS_COLORS};
+use super::{draw_stacked, indices_in, reduce_with, spans, LINE_POINTS, ChartStyle, Line, Panel, PanelFrame, Shading, TimeRange, AXIS_COLORS};
 use crate::error::Result;
 use crate::estimators::Flags;
 use crate::estimators::EULER;
@@ -23,20 +23,16 @@ pub fn draw_method<DB: DrawingBackend>(
     draw_stacked(area, &[method_panel(analysis, method, style.time_range)], style)
 }
 
-/// One method's angle `axis` (0 roll, 1 pitch, 2 yaw) in ° over `range`:
-/// the outline reduced once at analysis for the whole capture, else every
-/// sample in the range (reduced to the screen).
+/// One method's angle `axis` (0 roll, 1 pitch, 2 yaw) in ° over `range`
+/// (`None`: the whole capture), reduced to the screen through the
+/// per-block extremes computed once at analysis.
 pub(super) fn angle_line(analysis: &CorrectedAnalysis, method: Method, axis: usize, label: &str, color: RGBColor, range: Option<TimeRange>) -> Line {
     let result = analysis.method(method);
-    match range {
-        None => Line::from_points(label, color, result.outline[axis].clone()),
-        Some(_) => {
-            let t = &analysis.body.time_s;
-            let euler = &result.euler;
-            let indices = indices_in(t.len().min(euler.len()), |i| t[i], range);
-            Line::over(label, color, indices, |i| t[i], |i| euler[i].degrees()[axis])
-        }
-    }
+    let t = &analysis.body.time_s;
+    let euler = &result.euler;
+    let indices = indices_in(t.len().min(euler.len()), |i| t[i], range);
+    let points = reduce_with(indices, &|i| t[i], &|i| euler[i].degrees()[axis], &result.extremes[axis], LINE_POINTS);
+    Line::from_points(label, color, points)
 }
 
 /// The panel of one corrected-preset method over `range`.

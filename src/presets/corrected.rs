@@ -114,10 +114,10 @@ pub struct MethodResult {
     pub euler: Shared<EulerAngles>,
     /// Whether each sample is near gimbal lock.
     pub gimbal_lock: Shared<bool>,
-    /// The three angles of `euler` in ° against time, reduced once to
-    /// [`crate::plot::LINE_POINTS`] points each (per-bucket extremes), which
-    /// every chart of the whole capture draws.
-    pub outline: std::sync::Arc<[Vec<(f64, f64)>; 3]>,
+    /// The lowest and highest of each of `euler`'s three angles per block of
+    /// samples, so that every chart of the angles, of the whole capture or
+    /// of a span, reduces them to the screen without reading every sample.
+    pub extremes: std::sync::Arc<[crate::plot::BlockExtremes; 3]>,
     /// What the method noticed at each sample; empty when it never raised a flag.
     pub flags: Vec<Flags>,
     /// Its gyroscope-bias estimate at each sample, in rad/s (on top of the
@@ -265,16 +265,12 @@ pub fn analyze_with_progress(
             Some(angles) => Shared::new(angles.into_iter().map(|a| EulerAngles { roll: a.x, pitch: a.y, yaw: a.z }).collect()),
             None => Shared::clone(&in_sequence),
         };
-        let outline = [0, 1, 2].map(|k| {
-            let points =
-                body.time_s.iter().zip(euler.iter()).map(|(&t, e)| (t, e.degrees()[k])).filter(|(t, v)| t.is_finite() && v.is_finite());
-            crate::plot::decimate_stream(points, body.len(), crate::plot::LINE_POINTS)
-        });
+        let extremes = [0, 1, 2].map(|k| crate::plot::BlockExtremes::new(euler.len(), |i| euler[i].degrees()[k]));
         methods.push(MethodResult {
             method,
             attitudes: Shared::new(estimate.attitudes),
             euler,
-            outline: std::sync::Arc::new(outline),
+            extremes: std::sync::Arc::new(extremes),
             gimbal_lock: Shared::new(gimbal_lock),
             flags: estimate.flags,
             bias: estimate.bias,

@@ -1,0 +1,173 @@
+//! A series' lowest and highest sample per block, so that a chart of any
+//! span reduces it to the screen without reading every sample.
+//!
+//! A line is drawn from the lowest and highest sample of each of its buckets
+//! (see [`super::decimate_stream`]). When a bucket covers whole blocks of
+//! [`BLOCK`] samples, its extremes are among those of its blocks: a zoom or
+//! a redraw of a million-sample series reads a few thousand blocks, not the
+//! samples.
+
+use std::ops::Range;
+
+/// Samples per block.
+pub const BLOCK: usize = 64;
+
+/// No finite value in the block.
+const NONE: u32 = u32::MAX;
+
+/// For each block of [`BLOCK`] samples of a series, the index of its lowest
+/// and of its highest finite value.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct BlockExtremes {
+    blocks: Vec<[u32; 2]>,
+}
+
+impl BlockExtremes {
+    /// The extremes of `value(i)` for `i` in `0..count`, block by block.
+    pub fn new(count: usize, value: impl Fn(usize) -> f64) -> BlockExtremes {
+        let blocks = (0..count.div_ceil(BLOCK))
+            .map(|block| {
+                let (mut low, mut high) = (NONE, NONE);
+                let (mut low_value, mut high_value) = (f64::INFINITY, f64::NEG_INFINITY);
+                for i in block * BLOCK..((block + 1) * BLOCK).min(count) {
+                    let v = value(i);
+                    if v.is_finite() {
+                        if v < low_value {
+                            (low, low_value) = (i as u32, v);
+                        }
+                        if v > high_value {
+                            (high, high_value) = (i as u32, v);
+                        }
+                    }
+                }
+                [low, high]
+            })
+            .collect();
+        BlockExtremes { blocks }
+    }
+
+    /// How many samples it summarises at most.
+    pub fn capacity(&self) -> usize {
+        self.blocks.len() * BLOCK
+    }
+}
+
+/// The points of `range` reduced to at most about `max_points`: the lowest
+/// and highest sample of each bucket, in time order. Buckets are whole
+/// groups of blocks, read from `extremes`, but for the partial blocks at the
+/// two ends, read sample by sample; a span too short for that is read whole
+/// (see [`super::decimate_stream`]).
+pub fn reduce_with(
+    range: Range<usize>,
+    time: &impl Fn(usize) -> f64,
+    value: &impl Fn(usize) -> f64,
+    extremes: &BlockExtremes,
+    max_points: usize,
+) -> Vec<(f64, f64)> {
+    let count = range.len();
+    let buckets = (max_points / 2).max(1);
+    let size = count.div_ceil(buckets);
+    if count <= max_points.max(2) || size < 2 * BLOCK || range.end > extremes.capacity() {
+        let points = range.map(|i| (time(i), value(i))).filter(|(t, v)| t.is_finite() && v.is_finite());
+        return super::decimate_stream(points, count, max_points);
+    }
+    let blocks_per_bucket = size.div_ceil(BLOCK);
+    let mut kept = Vec::with_capacity(2 * buckets + 4);
+    // Keeps a bucket's lowest and highest sample, in time order.
+    let mut keep = |low: Option<usize>, high: Option<usize>| {
+        let (Some(low), Some(high)) = (low, high) else { return };
+        for i in if low <= high { [low, high] } else { [high, low] } {
+            let point = (time(i), value(i));
+            if point.0.is_finite() && kept.last() != Some(&point) {
+                kept.push(point);
+            }
+        }
+    };
+    let better = |a: Option<usize>, b: usize, lower: bool| match a {
+        None => Some(b),
+        Some(a) if (lower && value(b) < value(a)) || (!lower && value(b) > value(a)) => Some(b),
+        keep => keep,
+    };
+    let samples = |span: Range<usize>| {
+        span.filter(|&i| value(i).is_finite()).fold((None, None), |(low, high), i| (better(low, i, true), better(high, i, false)))
+    };
+    let first_block = range.start.div_ceil(BLOCK);
+    let last_block = range.end / BLOCK;
+    let (low, high) = samples(range.start..(first_block * BLOCK).min(range.end));
+    keep(low, high);
+    let mut block = first_block;
+    while block < last_block {
+        let end = (block + blocks_per_bucket).min(last_block);
+        let (mut low, mut high) = (None, None);
+        for &[block_low, block_high] in &extremes.blocks[block..end] {
+            if block_low != NONE {
+                low = better(low, block_low as usize, true);
+                high = better(high, block_high as usize, false);
+            }
+        }
+        keep(low, high);
+        block = end;
+    }
+    let (low, high) = samples((last_block * BLOCK).max(range.start)..range.end);
+    keep(low, high);
+    kept
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The same reduction by reading every sample of each bucket.
+    fn by_samples(range: Range<usize>, values: &[f64], max_points: usize) -> Vec<(f64, f64)> {
+        let size = range.len().div_ceil(max_points / 2).div_ceil(BLOCK) * BLOCK;
+        let mut edges = vec![range.start];
+        let mut at = range.start.div_ceil(BLOCK) * BLOCK;
+        while at < range.end / BLOCK * BLOCK {
+            edges.push(at);
+            at = (at + size).min(range.end / BLOCK * BLOCK);
+        }
+        edges.extend([range.end / BLOCK * BLOCK, range.end]);
+        edges.dedup();
+        let mut kept: Vec<(f64, f64)> = Vec::new();
+        for pair in edges.windows(2) {
+            let finite: Vec<usize> = (pair[0]..pair[1]).filter(|&i| values[i].is_finite()).collect();
+            let Some(&low) = finite.iter().min_by(|&&a, &&b| values[a].total_cmp(&values[b]).then(a.cmp(&b))) else { continue };
+            let high = *finite.iter().max_by(|&&a, &&b| values[a].total_cmp(&values[b]).then(b.cmp(&a))).unwrap();
+            for i in [low.min(high), low.max(high)] {
+                let point = (i as f64 * 0.01, values[i]);
+                if kept.last() != Some(&point) {
+                    kept.push(point);
+                }
+            }
+        }
+        kept
+    }
+
+    #[test]
+    fn whole_blocks_give_the_extremes_every_sample_gives() {
+        // A wavy series with spikes and gaps (NaN), a million samples long.
+        let values: Vec<f64> = (0..1_000_003)
+            .map(|i| match i {
+                _ if i % 99_991 == 7 => f64::NAN,
+                _ if i % 77_777 == 3 => 50.0 + i as f64 * 1e-6,
+                _ => (i as f64 * 1e-4).sin() + ((i as u64 * 7919) % 13) as f64 * 1e-3,
+            })
+            .collect();
+        let extremes = BlockExtremes::new(values.len(), |i| values[i]);
+        let (time, value) = (|i: usize| i as f64 * 0.01, |i: usize| values[i]);
+        for range in [0..values.len(), 12_345..987_654, 500_001..500_001 + 300_000, 64..64 + 2 * 64 * 2000, 3..2 * 64 * 4000 + 5] {
+            let reduced = reduce_with(range.clone(), &time, &value, &extremes, 4000);
+            assert_eq!(reduced, by_samples(range.clone(), &values, 4000), "{range:?}");
+            assert!(reduced.len() <= 4000 + 4);
+            assert!(reduced.windows(2).all(|w| w[0].0 < w[1].0));
+            // Every spike in the range survives.
+            for spike in range.clone().filter(|i| i % 77_777 == 3) {
+                assert!(reduced.contains(&(time(spike), values[spike])), "{range:?}: spike at {spike}");
+            }
+        }
+        // A span too short for blocks is read sample by sample, as before.
+        let short = 1000..1000 + 4000 * 50;
+        let points = short.clone().map(|i| (time(i), values[i])).filter(|p| p.1.is_finite());
+        assert_eq!(reduce_with(short.clone(), &time, &value, &extremes, 4000), super::super::decimate_stream(points, short.len(), 4000));
+    }
+}
