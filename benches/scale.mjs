@@ -103,34 +103,38 @@ async function page(browser, base, file) {
   const analysed = seconds(start);
   const longestMs = await tab.evaluate(() => window.__longest);
   const memoryMb = Number(await tab.evaluate(() => document.body.dataset.memory)) / 2 ** 20;
-  // A display-only change: every chart again, nothing recomputed.
+  // In the page's own clock, from the input event to the charts shown (the
+  // driver's round trips left out): a display-only change, and a zoom to
+  // half the capture (the `+` key on a focused chart), first the chart
+  // zoomed (it is on screen, so it comes first), then every time chart.
+  await tab.evaluate(() => {
+    window.__marks = {};
+    const mark = (name) => { window.__marks[name] = performance.now(); };
+    document.addEventListener('change', () => mark('input'), true);
+    document.addEventListener('keydown', () => mark('input'), true);
+    new MutationObserver(() => mark('ready')).observe(document.body, { attributes: true, attributeFilter: ['data-ready'] });
+    new MutationObserver(() => mark('view')).observe(document.body, { attributes: true, attributeFilter: ['data-view'] });
+    const zoomed = document.querySelector('canvas[data-chart="comparison"]');
+    new MutationObserver(() => mark('chart')).observe(zoomed, { attributes: true, attributeFilter: ['data-stamp'] });
+  });
+  const marks = () => tab.evaluate(() => window.__marks);
   const again = await ready();
-  const redrawStart = process.hrtime.bigint();
   await tab.click('input[name="show-trapz"]');
   await waitReady(again);
-  const redraw = seconds(redrawStart);
-  // Zoom to half the capture (the `+` key on a focused chart): every time
-  // chart redrawn from the full data for the new range.
+  const changed = await marks();
+  const redraw = (changed.ready - changed.input) / 1000;
   const viewBefore = await tab.evaluate(() => document.body.dataset.view);
-  const zoomStart = process.hrtime.bigint();
   await tab.focus('canvas[data-chart="comparison"]');
   await tab.keyboard.press('+');
-  const full = JSON.parse(viewBefore);
-  const half = (full[1] - full[0]) / 2;
-  // The chart zoomed (it is on screen, so it comes first)…
-  await tab.waitForFunction((width) => {
-    const f = document.querySelector('canvas[data-chart="comparison"]').frames?.[0];
-    return f && Math.abs(f.end - f.start - width) < 1e-6 * width;
-  }, half, { timeout: 600000, polling: 10 });
-  const zoomFirst = seconds(zoomStart);
-  // …then every time chart.
   await tab.waitForFunction((old) => {
     const shown = document.body.dataset.view;
     if (!shown || shown === old) return false;
     const [start, end] = JSON.parse(shown);
     return [...document.querySelectorAll('canvas.time')].every((c) => (c.frames ?? []).every((f) => f.start === start && f.end === end));
   }, viewBefore, { timeout: 600000, polling: 10 });
-  const zoom = seconds(zoomStart);
+  const zoomMarks = await marks();
+  const zoomFirst = (zoomMarks.chart - zoomMarks.input) / 1000;
+  const zoom = (zoomMarks.view - zoomMarks.input) / 1000;
   await tab.close();
   return { firstChart, analysed, longestMs, memoryMb, redraw, zoom, zoomFirst };
 }

@@ -141,6 +141,17 @@ pub enum Added {
     Truth(usize),
 }
 
+/// What a setting changed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Effect {
+    /// Only what the charts show (the methods shown, the time range, the
+    /// cursor, the board's methods, the live method): nothing is recomputed,
+    /// and only the charts whose stamps changed need drawing again.
+    Display,
+    /// The analysis: every result is computed again when next asked for.
+    Analysis,
+}
+
 /// The charts a workspace can draw.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Chart {
@@ -478,8 +489,9 @@ impl Workspace {
     /// key), `view` (the time charts' span, `start..end` in s, or `all`),
     /// `cursor` (a time in s, or `none`), `board` (one or two method keys,
     /// comma-separated, for the board view), and `<method>.<setting>` (a number, see
-    /// [`MethodSettings::set_by_name`]). Nothing changes when the value is refused.
-    pub fn set_setting(&mut self, name: &str, value: &str) -> Result<()> {
+    /// [`MethodSettings::set_by_name`]). Nothing changes when the value is
+    /// refused. Says whether the change was to the display only.
+    pub fn set_setting(&mut self, name: &str, value: &str) -> Result<Effect> {
         let mut settings = self.settings.clone();
         let number = || -> Result<f64> {
             let parsed: f64 =
@@ -504,11 +516,11 @@ impl Workspace {
                 if let Some(live) = self.live.as_mut() {
                     live.set_method(method);
                 }
-                return Ok(());
+                return Ok(Effect::Display);
             }
             "view" => {
                 self.view = parse_time_range(value)?;
-                return Ok(());
+                return Ok(Effect::Display);
             }
             "cursor" => {
                 self.cursor = match value.trim() {
@@ -517,7 +529,7 @@ impl Workspace {
                         Error::setting(name, format!("expected a time in s or `none`, found `{value}`"))
                     })?),
                 };
-                return Ok(());
+                return Ok(Effect::Display);
             }
             "board" => {
                 let methods = value
@@ -529,7 +541,7 @@ impl Workspace {
                     return Err(Error::setting(name, "the board view shows one or two methods"));
                 }
                 self.board_methods = methods;
-                return Ok(());
+                return Ok(Effect::Display);
             }
             _ if name.contains('.') => settings.corrected.methods.set_by_name(name, value)?,
             _ => {
@@ -541,7 +553,7 @@ impl Workspace {
                     if !shown {
                         self.hidden_methods.push(method);
                     }
-                    return Ok(());
+                    return Ok(Effect::Display);
                 }
                 return Err(Error::setting(name, "no such setting"));
             }
@@ -551,7 +563,7 @@ impl Workspace {
         settings.report.sensor = settings.corrected.sensor;
         self.settings = settings;
         self.invalidate();
-        Ok(())
+        Ok(Effect::Analysis)
     }
 
     /// Every setting as `(name, value)` pairs that [`Workspace::set_setting`]

@@ -44,13 +44,13 @@ let shownCharts = new Map();
  * this size; keeps where its panels lie for the navigation. `mine` is the
  * refresh drawing it (or the latest). Answers false when it failed.
  */
-async function drawChart(key, mine = generation) {
+async function drawChart(key, mine = generation, known = undefined) {
   const chart = shownCharts.get(key);
   if (!chart) return true;
   const { canvas } = chart;
   try {
     const { width, height } = canvasSize(canvas);
-    const stamp = `${await session.chartStamp(key)}@${width}x${height}`;
+    const stamp = `${known ?? await session.chartStamp(key)}@${width}x${height}`;
     if (canvas.dataset.stamp !== stamp || canvas.width !== width || canvas.height !== height) {
       canvas.frames = await drawInto(session, canvas, key);
       canvas.dataset.stamp = stamp;
@@ -223,9 +223,10 @@ async function refresh() {
   for (const { key } of sections) renderTables(places.tables.get(key), tables.filter((t) => t.section === key));
 
   const rest = [...canvases.keys()].filter((key) => key !== 'sensors');
+  const stamps = await session.chartStamps();
   for (const [i, key] of rest.entries()) {
     showProgress(`drawing ${title.get(key)}`, i / rest.length);
-    if (!(await draw(key))) return;
+    if (!(await drawChart(key, mine, stamps[key]))) return;
     if (stale()) return;
   }
   progress.hidden = true;
@@ -237,13 +238,41 @@ async function refresh() {
   document.body.dataset.ready = String(mine);
 }
 
+/**
+ * After a change of what the charts show only (the core says which): the
+ * charts whose stamps changed are drawn again, and nothing else is asked
+ * for. While a refresh runs, or when the charts themselves change, it is a
+ * refresh.
+ */
+async function redrawDisplay() {
+  const { ready, started } = document.body.dataset;
+  const charts = ready === started ? await session.charts() : null;
+  if (!charts || charts.map((c) => c.key).join(',') !== [...shownCharts.keys()].join(',')) {
+    refresh();
+    return;
+  }
+  const mine = ++generation;
+  document.body.dataset.started = String(mine);
+  const stamps = await session.chartStamps();
+  for (const key of shownCharts.keys()) {
+    if (mine !== generation) return;
+    if (!(await drawChart(key, mine, stamps[key]))) return;
+  }
+  if (mine !== generation) return;
+  await rememberAddress();
+  document.body.dataset.ready = String(mine);
+}
+
+/** Runs a change (a promise of the core's effect, or nothing), then redraws what it touched. */
 async function act(change) {
+  let effect;
   try {
-    await change();
+    effect = await change();
   } catch (error) {
     setStatus(errorText(error), 'error');
   }
-  refresh();
+  if (effect === 'display') redrawDisplay();
+  else refresh();
 }
 
 const captureActions = {
@@ -297,13 +326,15 @@ function wire() {
   $('live-method').addEventListener('change', (event) => act(() => session.setSetting('live-method', event.target.value)));
   watchSettings($('settings'), async (name, value) => {
     $('settings-error').textContent = '';
+    let effect;
     try {
       if (name === 'calibration') await session.setCalibration(value);
-      else await session.setSetting(name, value);
+      else effect = await session.setSetting(name, value);
     } catch (error) {
       $('settings-error').textContent = errorText(error);
     }
-    refresh();
+    if (effect === 'display') redrawDisplay();
+    else refresh();
   });
   $('export-results').addEventListener('click', async () => {
     try {

@@ -3,8 +3,14 @@
 // Numbers are right-aligned for comparison; words and vectors read from the left.
 const NUMBER = /^[-+]?\d+(\.\d+)?$/;
 
-/** Replaces the contents of `container` with `tables`. */
+// What each container shows, so that the same tables are not built again.
+const shown = new WeakMap();
+
+/** Replaces the contents of `container` with `tables` (unless it shows them already). */
 export function renderTables(container, tables) {
+  const text = JSON.stringify(tables);
+  if (shown.get(container) === text) return;
+  shown.set(container, text);
   container.replaceChildren();
   for (const table of tables) {
     const scroll = document.createElement('div');

@@ -12,14 +12,26 @@ use std::ops::Range;
 /// Samples per block.
 pub const BLOCK: usize = 64;
 
+/// A sample chosen as a bucket's extreme: its index and value.
+type Extreme = (usize, f64);
+
 /// No finite value in the block.
 const NONE: u32 = u32::MAX;
 
-/// For each block of [`BLOCK`] samples of a series, the index of its lowest
-/// and of its highest finite value.
+/// For each block of [`BLOCK`] samples of a series, the index and value of
+/// its lowest and of its highest finite value (the values kept beside the
+/// indices, so a reduction reads this summary alone, not the series).
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct BlockExtremes {
-    blocks: Vec<[u32; 2]>,
+    blocks: Vec<Block>,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Block {
+    low: u32,
+    high: u32,
+    low_value: f64,
+    high_value: f64,
 }
 
 impl BlockExtremes {
@@ -40,7 +52,7 @@ impl BlockExtremes {
                         }
                     }
                 }
-                [low, high]
+                Block { low, high, low_value, high_value }
             })
             .collect();
         BlockExtremes { blocks }
@@ -73,23 +85,32 @@ pub fn reduce_with(
     }
     let blocks_per_bucket = size.div_ceil(BLOCK);
     let mut kept = Vec::with_capacity(2 * buckets + 4);
-    // Keeps a bucket's lowest and highest sample, in time order.
-    let mut keep = |low: Option<usize>, high: Option<usize>| {
+    // Keeps a bucket's lowest and highest sample, (index, value), in time order.
+    let mut keep = |low: Option<Extreme>, high: Option<Extreme>| {
         let (Some(low), Some(high)) = (low, high) else { return };
-        for i in if low <= high { [low, high] } else { [high, low] } {
-            let point = (time(i), value(i));
+        for (i, v) in if low.0 <= high.0 { [low, high] } else { [high, low] } {
+            let point = (time(i), v);
             if point.0.is_finite() && kept.last() != Some(&point) {
                 kept.push(point);
             }
         }
     };
-    let better = |a: Option<usize>, b: usize, lower: bool| match a {
-        None => Some(b),
-        Some(a) if (lower && value(b) < value(a)) || (!lower && value(b) > value(a)) => Some(b),
-        keep => keep,
-    };
+    // The lowest and highest of a span read sample by sample; the earliest wins a tie.
     let samples = |span: Range<usize>| {
-        span.filter(|&i| value(i).is_finite()).fold((None, None), |(low, high), i| (better(low, i, true), better(high, i, false)))
+        let (mut low, mut high): (Option<Extreme>, Option<Extreme>) = (None, None);
+        for i in span {
+            let v = value(i);
+            if !v.is_finite() {
+                continue;
+            }
+            if low.is_none_or(|(_, l)| v < l) {
+                low = Some((i, v));
+            }
+            if high.is_none_or(|(_, h)| v > h) {
+                high = Some((i, v));
+            }
+        }
+        (low, high)
     };
     let first_block = range.start.div_ceil(BLOCK);
     let last_block = range.end / BLOCK;
@@ -98,11 +119,16 @@ pub fn reduce_with(
     let mut block = first_block;
     while block < last_block {
         let end = (block + blocks_per_bucket).min(last_block);
-        let (mut low, mut high) = (None, None);
-        for &[block_low, block_high] in &extremes.blocks[block..end] {
-            if block_low != NONE {
-                low = better(low, block_low as usize, true);
-                high = better(high, block_high as usize, false);
+        let (mut low, mut high): (Option<Extreme>, Option<Extreme>) = (None, None);
+        for b in &extremes.blocks[block..end] {
+            if b.low == NONE {
+                continue;
+            }
+            if low.is_none_or(|(_, v)| b.low_value < v) {
+                low = Some((b.low as usize, b.low_value));
+            }
+            if high.is_none_or(|(_, v)| b.high_value > v) {
+                high = Some((b.high as usize, b.high_value));
             }
         }
         keep(low, high);

@@ -387,6 +387,9 @@ fn padded_range(low: f64, high: f64) -> std::ops::Range<f64> {
 /// Draws one panel on `area`: title, axes with units, legend, lines, and
 /// shaded spans.
 pub fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panel: &Panel, style: &ChartStyle) -> Result<PanelFrame> {
+    // Two points (a column's lowest and highest) per device pixel of width
+    // are all a line can show.
+    let max_points = style.max_points.min(2 * area.dim_in_pixel().0 as usize).max(2);
     let lines: Vec<(&Line, Vec<(f64, f64)>)> = panel
         .lines
         .iter()
@@ -395,7 +398,7 @@ pub fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panel: &Pan
                 Some(range) => clip_points(&line.points, range),
                 None => line.points.clone(),
             };
-            (line, decimate(&points, style.max_points))
+            (line, decimate(&points, max_points))
         })
         .collect();
     let (mut t0, mut t1, mut y0, mut y1) = (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY);
@@ -452,9 +455,18 @@ pub fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panel: &Pan
     }
 
     let width = style.px(1.5);
+    let columns = area.dim_in_pixel().0 as usize;
     for (line, points) in lines {
         let stroke = line.color.stroke_width(width);
-        if line.dashed {
+        if line.dashed && points.len() > columns / 4 {
+            // Dense: dashes along the path would be thousands of strokes
+            // up and down the envelope; dashes along the time axis show the
+            // line beneath as well, in a few dozen.
+            let period = (x_range.end - x_range.start) * f64::from(style.px(10.0)) / columns.max(1) as f64;
+            for piece in dashes_in_time(&points, x_range.start, period) {
+                chart.draw_series(LineSeries::new(piece, stroke)).map_err(chart_error)?;
+            }
+        } else if line.dashed {
             chart.draw_series(DashedLineSeries::new(points, style.px(6.0), style.px(4.0), stroke)).map_err(chart_error)?;
         } else {
             chart.draw_series(LineSeries::new(points, stroke)).map_err(chart_error)?;
@@ -463,6 +475,25 @@ pub fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panel: &Pan
     }
     draw_legend(&chart.plotting_area().strip_coord_spec(), &legend, style)?;
     Ok(frame)
+}
+
+/// The runs of `points` (in time order) that fall in the first 60 % of each
+/// `period` of time from `start`: a dashed line whose dashes follow the
+/// time axis.
+fn dashes_in_time(points: &[(f64, f64)], start: f64, period: f64) -> Vec<Vec<(f64, f64)>> {
+    let mut pieces: Vec<Vec<(f64, f64)>> = Vec::new();
+    let mut open = false;
+    for &point in points {
+        let phase = ((point.0 - start) / period).rem_euclid(1.0);
+        let on = period > 0.0 && phase < 0.6;
+        match (on, open) {
+            (true, true) => pieces.last_mut().into_iter().for_each(|piece| piece.push(point)),
+            (true, false) => pieces.push(vec![point]),
+            _ => {}
+        }
+        open = on;
+    }
+    pieces
 }
 
 /// One row of a legend: a short line, or a filled box, and its text.
@@ -533,6 +564,17 @@ mod tests {
         assert_eq!(decimate(&points[..100], 200).len(), 100);
         // Reading the points as they come keeps the same ones.
         assert_eq!(decimate_stream(points.iter().copied(), points.len(), 200), kept);
+    }
+
+    #[test]
+    fn dashes_in_time_keep_the_points_of_each_dash() {
+        let points: Vec<(f64, f64)> = (0..100).map(|i| (i as f64 * 0.1 + 0.05, i as f64)).collect();
+        let pieces = dashes_in_time(&points, 0.0, 1.0);
+        assert_eq!(pieces.len(), 10);
+        for (k, piece) in pieces.iter().enumerate() {
+            // Times k.0 to k.5: the first 60 % of each second.
+            assert_eq!(piece.iter().map(|p| p.1 as usize).collect::<Vec<_>>(), (10 * k..10 * k + 6).collect::<Vec<_>>());
+        }
     }
 
     #[test]

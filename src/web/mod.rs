@@ -16,7 +16,7 @@ use crate::capture::{parse, to_lab_format, ParseOptions};
 use crate::estimators::Method;
 use crate::plot::ChartStyle;
 use crate::simulate::{simulate_lab, SimulatorSettings};
-use crate::workspace::{Added, CalibrationChoice, Chart, Role, Workspace};
+use crate::workspace::{Added, CalibrationChoice, Chart, Effect, Role, Workspace};
 use convert::{array, object};
 
 fn js_error(error: crate::Error) -> JsError {
@@ -304,14 +304,21 @@ impl Session {
     }
 
     /// Sets one setting from a control's text (see the core's
-    /// `Workspace::set_setting` for the names); a refused value changes nothing.
+    /// `Workspace::set_setting` for the names); a refused value changes
+    /// nothing. Answers `'display'` when only what the charts show changed
+    /// (redraw the charts whose stamps changed), else `'analysis'`.
     ///
     /// ```js
-    /// session.setSetting('euler', '1-2-3');
+    /// if (session.setSetting('euler', '1-2-3') === 'analysis') rerunEverything();
     /// ```
     #[wasm_bindgen(js_name = setSetting)]
-    pub fn set_setting(&mut self, name: &str, value: &str) -> Result<(), JsError> {
-        self.workspace.set_setting(name, value).map_err(js_error)
+    pub fn set_setting(&mut self, name: &str, value: &str) -> Result<String, JsError> {
+        let effect = self.workspace.set_setting(name, value).map_err(js_error)?;
+        Ok(match effect {
+            Effect::Display => "display",
+            Effect::Analysis => "analysis",
+        }
+        .to_string())
     }
 
     /// The charts of the current preset as `[{key, title, tall, section,
@@ -383,6 +390,15 @@ impl Session {
     pub fn chart_stamp(&self, key: &str) -> Result<String, JsError> {
         let chart: Chart = key.parse().map_err(js_error)?;
         Ok(self.workspace.chart_stamp(chart))
+    }
+
+    /// Every chart's stamp (see `chartStamp`) as `{key: stamp}`, in one call.
+    #[wasm_bindgen(js_name = chartStamps)]
+    pub fn chart_stamps(&self) -> JsValue {
+        let stamps: Vec<(String, JsValue)> =
+            self.workspace.charts().into_iter().map(|chart| (chart.key(), self.workspace.chart_stamp(chart).into())).collect();
+        let pairs: Vec<(&str, JsValue)> = stamps.iter().map(|(key, stamp)| (key.as_str(), stamp.clone())).collect();
+        object(&pairs)
     }
 
     /// The sections of the results, in page order, as `[{key, title}]`;
