@@ -302,6 +302,9 @@ pub struct Workspace {
     cursor: Option<f64>,
     /// The methods the board view shows (empty: the best estimate and TRIAD).
     board_methods: Vec<Method>,
+    /// The most memory, in bytes, an analysis may take (see
+    /// [`analysis::estimated_bytes`]); `None`: no limit.
+    memory_budget: Option<usize>,
 }
 
 /// Revisions are unique across every workspace of the process, so one that
@@ -350,6 +353,12 @@ impl Workspace {
         let time = &self.selected_capture().ok()?.time_s;
         let (low, high) = crate::stats::min_max(time);
         (high > low).then_some((low, high))
+    }
+
+    /// Limits the memory an analysis may take, in bytes (`None`: no limit):
+    /// a larger one is refused before it starts, with the reason.
+    pub fn set_memory_budget(&mut self, bytes: Option<usize>) {
+        self.memory_budget = bytes;
     }
 
     /// The cursor's time, in s (`None`: not placed).
@@ -723,6 +732,23 @@ impl Workspace {
     pub fn analysis_with_progress(&mut self, progress: &mut dyn FnMut(&str, f64)) -> Result<&Analysis> {
         if self.cached.is_none() {
             let capture = self.selected_capture()?;
+            // Refused before it starts, with the reason, rather than running
+            // out of memory half-way (which a page cannot recover from).
+            let needed = analysis::estimated_bytes(capture.len(), &self.settings);
+            if let Some(budget) = self.memory_budget.filter(|&budget| needed > budget) {
+                let mb = |bytes: usize| bytes.div_ceil(1 << 20);
+                return Err(Error::Analysis(format!(
+                    "{} has {} samples: analysing it needs about {} MB, more than the {} MB this page can use. \
+                     The capture stays loaded (its sensors chart and its export still work); analyse it with the command line \
+                     (`attitude-lab analyze {}`, which has no such limit), or in parts of at most {} samples",
+                    capture.name,
+                    capture.len(),
+                    mb(needed),
+                    mb(budget),
+                    capture.name,
+                    budget / (needed / capture.len().max(1)).max(1),
+                )));
+            }
             let calibration = self.calibration().and_then(|i| self.captures.get(i)).map(|c| &c.capture);
             self.cached = Some(analysis::analyze_with_progress(capture, calibration, &self.settings, progress)?);
         }

@@ -418,3 +418,30 @@ fn the_board_view_shows_the_chosen_methods_at_the_cursor() {
     assert!(one.contains(&format!(">{}</text>", madgwick.label())));
     assert!(!one.contains(&format!(">{}</text>", Method::triad().label())));
 }
+
+#[test]
+fn an_analysis_too_big_for_the_memory_allowed_is_refused_before_it_starts_and_nothing_is_lost() {
+    let mut workspace = sample();
+    let rows = workspace.captures()[3].capture.len();
+    let needed = attitude_lab::analysis::estimated_bytes(rows, workspace.settings());
+    workspace.set_memory_budget(Some(needed - 1));
+    let error = workspace.analysis().unwrap_err().to_string();
+    assert!(error.contains(&format!("sim_motion.csv has {rows} samples")), "{error}");
+    assert!(error.contains("attitude-lab analyze sim_motion.csv"), "{error}");
+    // The captures stay, their sensors still draw, and the workspace saves whole.
+    let mut svg = String::new();
+    {
+        let area = SVGBackend::with_string(&mut svg, (600, 400)).into_drawing_area();
+        workspace.draw(Chart::Sensors, &area, &ChartStyle::default()).unwrap();
+    }
+    assert!(svg.contains("<polyline"));
+    assert_eq!(attitude_lab::saved::load("w.attitudelab", attitude_lab::saved::save(&workspace).as_bytes()).unwrap().captures().len(), 4);
+    // Enough memory: it runs.
+    workspace.set_memory_budget(Some(needed));
+    assert!(workspace.analysis().is_ok());
+    // The estimate follows the methods run: fewer methods, less memory.
+    let mut fewer = workspace.settings().clone();
+    fewer.corrected.only = vec!["triad".parse().unwrap()];
+    fewer.run_report = false;
+    assert!(attitude_lab::analysis::estimated_bytes(rows, &fewer) < needed / 2);
+}

@@ -37,6 +37,11 @@ fn draw_on<T>(canvas: &OffscreenCanvas, scale: f64, draw: impl FnOnce(&Area, &Ch
     Ok(drawn)
 }
 
+/// The most memory an analysis may take in the page, in bytes: a wasm32
+/// module's memory ends at 4 GiB, and the captures, the files being read
+/// and the allocator's slack need the rest.
+const PAGE_MEMORY_BUDGET: usize = 3 << 30;
+
 /// The captures loaded in the page, their roles, the settings and the analysis.
 #[wasm_bindgen]
 pub struct Session {
@@ -58,7 +63,9 @@ impl Session {
     /// ```
     #[wasm_bindgen(constructor)]
     pub fn new() -> Session {
-        Session { workspace: Workspace::new() }
+        let mut workspace = Workspace::new();
+        workspace.set_memory_budget(Some(PAGE_MEMORY_BUDGET));
+        Session { workspace }
     }
 
     /// Adds the simulator's four lab captures (rest, phone, clap, motion) for
