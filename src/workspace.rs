@@ -119,12 +119,10 @@ impl LoadedCapture {
     fn sensor_extremes(&self) -> &[plot::BlockExtremes; 9] {
         self.sensor_extremes.get_or_init(|| {
             let samples = &self.capture.samples;
-            std::sync::Arc::new(std::array::from_fn(|channel| {
-                let (sensor, axis) = (channel / 3, channel % 3);
-                plot::BlockExtremes::new(samples.len(), |i| {
-                    let s = &samples[i];
-                    [s.accelerometer, s.magnetometer, s.gyroscope][sensor][axis]
-                })
+            std::sync::Arc::new(plot::BlockExtremes::of_channels(samples.len(), |i| {
+                let s = &samples[i];
+                let (a, m, g) = (&s.accelerometer, &s.magnetometer, &s.gyroscope);
+                [a[0], a[1], a[2], m[0], m[1], m[2], g[0], g[1], g[2]]
             }))
         })
     }

@@ -37,25 +37,35 @@ struct Block {
 impl BlockExtremes {
     /// The extremes of `value(i)` for `i` in `0..count`, block by block.
     pub fn new(count: usize, value: impl Fn(usize) -> f64) -> BlockExtremes {
-        let blocks = (0..count.div_ceil(BLOCK))
-            .map(|block| {
-                let (mut low, mut high) = (NONE, NONE);
-                let (mut low_value, mut high_value) = (f64::INFINITY, f64::NEG_INFINITY);
-                for i in block * BLOCK..((block + 1) * BLOCK).min(count) {
-                    let v = value(i);
+        let [extremes] = BlockExtremes::of_channels(count, |i| [value(i)]);
+        extremes
+    }
+
+    /// The extremes of `N` series read together, `values(i)` giving sample
+    /// `i` of each: one pass over the samples (a capture's nine channels
+    /// are read once, not nine times).
+    pub fn of_channels<const N: usize>(count: usize, values: impl Fn(usize) -> [f64; N]) -> [BlockExtremes; N] {
+        let blocks = count.div_ceil(BLOCK);
+        let mut all: [BlockExtremes; N] = std::array::from_fn(|_| BlockExtremes { blocks: Vec::with_capacity(blocks) });
+        for block in 0..blocks {
+            let mut extremes = [Block { low: NONE, high: NONE, low_value: f64::INFINITY, high_value: f64::NEG_INFINITY }; N];
+            for i in block * BLOCK..((block + 1) * BLOCK).min(count) {
+                for (e, v) in extremes.iter_mut().zip(values(i)) {
                     if v.is_finite() {
-                        if v < low_value {
-                            (low, low_value) = (i as u32, v);
+                        if v < e.low_value {
+                            (e.low, e.low_value) = (i as u32, v);
                         }
-                        if v > high_value {
-                            (high, high_value) = (i as u32, v);
+                        if v > e.high_value {
+                            (e.high, e.high_value) = (i as u32, v);
                         }
                     }
                 }
-                Block { low, high, low_value, high_value }
-            })
-            .collect();
-        BlockExtremes { blocks }
+            }
+            for (series, e) in all.iter_mut().zip(extremes) {
+                series.blocks.push(e);
+            }
+        }
+        all
     }
 
     /// How many samples it summarises at most.

@@ -265,7 +265,7 @@ pub fn analyze_with_progress(
             Some(angles) => Shared::new(angles.into_iter().map(|a| EulerAngles { roll: a.x, pitch: a.y, yaw: a.z }).collect()),
             None => Shared::clone(&in_sequence),
         };
-        let extremes = [0, 1, 2].map(|k| crate::plot::BlockExtremes::new(euler.len(), |i| euler[i].degrees()[k]));
+        let extremes = crate::plot::BlockExtremes::of_channels(euler.len(), |i| euler[i].degrees());
         methods.push(MethodResult {
             method,
             attitudes: Shared::new(estimate.attitudes),
