@@ -261,7 +261,8 @@ impl Smoother {
         let (mut attitude, mut bias, covariance) = (filter.attitude, filter.bias, filter.covariance);
         let mut flag = Flags { rest: at_rest, ..Flags::default() };
         let mut predicted_covariance = covariance;
-        let mut transition = Matrix6::identity();
+        // F = [[turn, −Δt·I], [0, I]], kept as its two parts.
+        let (mut turn_matrix, mut step_s) = (Matrix3::identity(), 0.0);
         if k > 0 {
             let interval = body.time_s[k] - body.time_s[k - 1];
             let interval = if interval.is_finite() && interval > 0.0 { interval } else { 0.0 };
@@ -269,13 +270,10 @@ impl Smoother {
             let rate = body.gyroscope[k] - bias;
             attitude = strapdown_step(&attitude, &previous_rate, &rate, interval);
             let mean_rate = 0.5 * (previous_rate + rate);
-            let turn = Rotation3::from_scaled_axis(-mean_rate * interval);
-            transition.fixed_view_mut::<3, 3>(0, 0).copy_from(turn.matrix());
-            transition.fixed_view_mut::<3, 3>(0, 3).copy_from(&(-Matrix3::identity() * interval));
-            let mut noise = Matrix6::zeros();
-            noise.fixed_view_mut::<3, 3>(0, 0).fill_diagonal(s.gyroscope_noise.powi(2) * interval);
-            noise.fixed_view_mut::<3, 3>(3, 3).fill_diagonal(s.bias_random_walk.powi(2) * interval);
-            predicted_covariance = transition * covariance * transition.transpose() + noise;
+            turn_matrix = *Rotation3::from_scaled_axis(-mean_rate * interval).matrix();
+            step_s = interval;
+            predicted_covariance =
+                blocks::predict(&covariance, &turn_matrix, interval, s.gyroscope_noise.powi(2) * interval, s.bias_random_walk.powi(2) * interval);
         }
 
         let mut state = Vector6::zeros();
@@ -294,18 +292,17 @@ impl Smoother {
             } else {
                 s.accelerometer_noise_rad + s.acceleration_noise_rad_per_g * departure + s.rotation_noise_rad_per_rad_s * rate
             };
-            let mut h = SMatrix::<f64, 3, 6>::zeros();
-            h.fixed_view_mut::<3, 3>(0, 0).copy_from(&predicted.cross_matrix());
+            let x = predicted.cross_matrix();
             let residual = measured - predicted;
             // The residual along `predicted` is second order: keep the
             // innovation covariance invertible with the full noise.
-            let innovation = h * updated * h.transpose() + Matrix3::identity() * sigma.powi(2);
+            let (innovation, covariance_ht) = blocks::direction_innovation(&updated, &x, sigma.powi(2));
             if let Some(inverse) = innovation.try_inverse() {
                 let distance = (residual.transpose() * inverse * residual)[0];
                 if distance <= s.accelerometer_gate || at_rest {
-                    let gain = updated * h.transpose() * inverse;
+                    let gain = covariance_ht * inverse;
                     state += gain * residual;
-                    updated = joseph(&updated, &gain, &h, &(Matrix3::identity() * sigma.powi(2)));
+                    updated = blocks::joseph_direction(&updated, &gain, &x, sigma.powi(2));
                 } else {
                     flag.accelerometer_rejected = true;
                 }
@@ -322,28 +319,28 @@ impl Smoother {
         if !disturbed {
             let measured = m.normalize();
             let predicted = corrected.inverse() * self.references.field.into_inner();
-            let mut h = SMatrix::<f64, 3, 6>::zeros();
-            h.fixed_view_mut::<3, 3>(0, 0).copy_from(&predicted.cross_matrix());
+            let x = predicted.cross_matrix();
             // The residual about the state corrected so far.
             let residual = measured - predicted;
-            let noise = Matrix3::identity() * s.magnetometer_noise_rad.powi(2);
-            if let Some(inverse) = (h * updated * h.transpose() + noise).try_inverse() {
-                let gain = updated * h.transpose() * inverse;
+            let noise = s.magnetometer_noise_rad.powi(2);
+            let (innovation, covariance_ht) = blocks::direction_innovation(&updated, &x, noise);
+            if let Some(inverse) = innovation.try_inverse() {
+                let gain = covariance_ht * inverse;
                 state += gain * residual;
-                updated = joseph(&updated, &gain, &h, &noise);
+                updated = blocks::joseph_direction(&updated, &gain, &x, noise);
             }
         }
 
         // At rest the true rate is zero: the gyroscope reads the bias.
         if at_rest {
-            let mut h = SMatrix::<f64, 3, 6>::zeros();
-            h.fixed_view_mut::<3, 3>(0, 3).copy_from(&Matrix3::identity());
-            let noise = Matrix3::identity() * s.rest_rate_noise.powi(2);
-            let residual = body.gyroscope[k] - bias - h * state;
-            if let Some(inverse) = (h * updated * h.transpose() + noise).try_inverse() {
-                let gain = updated * h.transpose() * inverse;
+            // H = [0, I]: H P Hᵀ is P's bias block, P Hᵀ its last three columns.
+            let noise = s.rest_rate_noise.powi(2);
+            let residual = body.gyroscope[k] - bias - state.fixed_rows::<3>(3);
+            let innovation = updated.fixed_view::<3, 3>(3, 3) + Matrix3::identity() * noise;
+            if let Some(inverse) = innovation.try_inverse() {
+                let gain = updated.fixed_view::<6, 3>(0, 3) * inverse;
                 state += gain * residual;
-                updated = joseph(&updated, &gain, &h, &noise);
+                updated = blocks::joseph_rate(&updated, &gain, noise);
             }
         }
 
@@ -355,10 +352,10 @@ impl Smoother {
         let step = (k > 0 && with_gain).then(|| {
             // C = P Fᵀ P_pred⁻¹, as Cᵀ = P_pred⁻¹ (F P): both symmetric,
             // so a Cholesky solve instead of an inverse.
-            let forward = transition * covariance;
+            let forward = blocks::transition_times(&covariance, &turn_matrix, step_s);
             let smoother_gain = match predicted_covariance.cholesky() {
                 Some(cholesky) => cholesky.solve(&forward).transpose(),
-                None => (covariance * transition.transpose()) * predicted_covariance.pseudo_inverse(1e-30).unwrap_or_default(),
+                None => forward.transpose() * predicted_covariance.pseudo_inverse(1e-30).unwrap_or_default(),
             };
             Step { gain: smoother_gain, correction: state }
         });
@@ -402,11 +399,131 @@ fn apply(attitude: &UnitQuaternion<f64>, error: &Vector6) -> UnitQuaternion<f64>
     attitude * UnitQuaternion::from_scaled_axis(error.fixed_rows::<3>(0).into_owned())
 }
 
-/// The Joseph form `(I − KH) P (I − KH)ᵀ + K R Kᵀ`: stays symmetric and
-/// positive under rounding.
-fn joseph<const M: usize>(covariance: &Matrix6, gain: &SMatrix<f64, 6, M>, h: &SMatrix<f64, M, 6>, noise: &SMatrix<f64, M, M>) -> Matrix6 {
-    let a = Matrix6::identity() - gain * h;
-    a * covariance * a.transpose() + gain * noise * gain.transpose()
+/// The covariance algebra of the filter by its 3×3 blocks: the error state
+/// is (attitude, bias), `F`'s and every `H`'s blocks are identities, zeros
+/// or 3×3 matrices, so each product is a few 3×3 ones instead of 6×6 ones
+/// (the same sums but for the terms that are exactly zero).
+mod blocks {
+    use super::Matrix6;
+    use nalgebra::SMatrix;
+
+    type Matrix3 = nalgebra::Matrix3<f64>;
+
+    /// A 6×6 gain, state by measurement.
+    pub type Gain = SMatrix<f64, 6, 3>;
+
+    /// `P = [[A, B], [Bᵀ, C]]`: (A, B, C).
+    fn split(p: &Matrix6) -> (Matrix3, Matrix3, Matrix3) {
+        (p.fixed_view::<3, 3>(0, 0).into_owned(), p.fixed_view::<3, 3>(0, 3).into_owned(), p.fixed_view::<3, 3>(3, 3).into_owned())
+    }
+
+    /// `[[a, b], [c, d]]`.
+    fn join(a: &Matrix3, b: &Matrix3, c: &Matrix3, d: &Matrix3) -> Matrix6 {
+        let mut p = Matrix6::zeros();
+        p.fixed_view_mut::<3, 3>(0, 0).copy_from(a);
+        p.fixed_view_mut::<3, 3>(0, 3).copy_from(b);
+        p.fixed_view_mut::<3, 3>(3, 0).copy_from(c);
+        p.fixed_view_mut::<3, 3>(3, 3).copy_from(d);
+        p
+    }
+
+    /// `F P` for `F = [[R, −Δt·I], [0, I]]`.
+    pub fn transition_times(p: &Matrix6, r: &Matrix3, dt: f64) -> Matrix6 {
+        let (a, b, c) = split(p);
+        join(&(r * a - b.transpose() * dt), &(r * b - c * dt), &b.transpose(), &c)
+    }
+
+    /// `F P Fᵀ + diag(q_attitude·I, q_bias·I)`.
+    pub fn predict(p: &Matrix6, r: &Matrix3, dt: f64, q_attitude: f64, q_bias: f64) -> Matrix6 {
+        let (a, b, c) = split(p);
+        let rb = r * b;
+        let top = r * a * r.transpose() - (rb + rb.transpose()) * dt + c * (dt * dt) + Matrix3::identity() * q_attitude;
+        let corner = rb - c * dt;
+        join(&top, &corner, &corner.transpose(), &(c + Matrix3::identity() * q_bias))
+    }
+
+    /// For `H = [X, 0]` (a direction measurement) and noise `r·I`: the
+    /// innovation covariance `H P Hᵀ + R` and `P Hᵀ`.
+    pub fn direction_innovation(p: &Matrix6, x: &Matrix3, r: f64) -> (Matrix3, SMatrix<f64, 6, 3>) {
+        let p_ht = p.fixed_view::<6, 3>(0, 0) * x.transpose();
+        let innovation = x * p_ht.fixed_rows::<3>(0) + Matrix3::identity() * r;
+        (innovation, p_ht)
+    }
+
+    /// The Joseph form `(I − KH) P (I − KH)ᵀ + K R Kᵀ` (symmetric and
+    /// positive under rounding) for `H = [X, 0]`, `R = r·I`:
+    /// `I − KH = [[U, 0], [V, I]]` with `U = I − K₁X`, `V = −K₂X`.
+    pub fn joseph_direction(p: &Matrix6, k: &Gain, x: &Matrix3, r: f64) -> Matrix6 {
+        let (a, b, c) = split(p);
+        let u = Matrix3::identity() - k.fixed_rows::<3>(0) * x;
+        let v = -(k.fixed_rows::<3>(3) * x);
+        let ua = u * a;
+        let va_bt = v * a + b.transpose();
+        let top = ua * u.transpose();
+        let corner = ua * v.transpose() + u * b;
+        let bottom = va_bt * v.transpose() + v * b + c;
+        join(&top, &corner, &corner.transpose(), &bottom) + k * k.transpose() * r
+    }
+
+    /// The Joseph form for `H = [0, I]` (the rate at rest), `R = r·I`:
+    /// `I − KH = [[I, U], [0, W]]` with `U = −K₁`, `W = I − K₂`.
+    pub fn joseph_rate(p: &Matrix6, k: &Gain, r: f64) -> Matrix6 {
+        let (a, b, c) = split(p);
+        let u = -k.fixed_rows::<3>(0).into_owned();
+        let w = Matrix3::identity() - k.fixed_rows::<3>(3);
+        let b_uc = b + u * c;
+        let top = a + u * b.transpose() + b_uc * u.transpose();
+        let corner = b_uc * w.transpose();
+        let bottom = w * c * w.transpose();
+        join(&top, &corner, &corner.transpose(), &bottom) + k * k.transpose() * r
+    }
+
+    #[cfg(test)]
+    mod tests {
+        use super::*;
+        use approx::assert_relative_eq;
+        use nalgebra::{Rotation3, Vector3};
+
+        /// A covariance with every block full, from a fixed pseudo-random matrix.
+        fn covariance() -> Matrix6 {
+            let m = Matrix6::from_fn(|i, j| ((i * 7 + j * 13) % 11) as f64 * 0.01 - 0.05);
+            m * m.transpose() + Matrix6::identity() * 1e-3
+        }
+
+        #[test]
+        fn block_products_equal_the_full_matrices() {
+            let p = covariance();
+            let r = *Rotation3::from_scaled_axis(Vector3::new(0.02, -0.01, 0.03)).matrix();
+            let dt = 0.01;
+            let mut f = Matrix6::identity();
+            f.fixed_view_mut::<3, 3>(0, 0).copy_from(&r);
+            f.fixed_view_mut::<3, 3>(0, 3).copy_from(&(-Matrix3::identity() * dt));
+            let q = Matrix6::from_diagonal(&nalgebra::SVector::<f64, 6>::from([1e-6, 1e-6, 1e-6, 1e-9, 1e-9, 1e-9]));
+            assert_relative_eq!(transition_times(&p, &r, dt), f * p, epsilon = 1e-15);
+            assert_relative_eq!(predict(&p, &r, dt, 1e-6, 1e-9), f * p * f.transpose() + q, epsilon = 1e-15);
+
+            // A direction measurement, H = [X, 0].
+            let x = Vector3::new(0.1, -0.2, 0.97).cross_matrix();
+            let mut h = SMatrix::<f64, 3, 6>::zeros();
+            h.fixed_view_mut::<3, 3>(0, 0).copy_from(&x);
+            let noise = 0.03f64.powi(2);
+            let (innovation, p_ht) = direction_innovation(&p, &x, noise);
+            assert_relative_eq!(innovation, h * p * h.transpose() + Matrix3::identity() * noise, epsilon = 1e-15);
+            assert_relative_eq!(p_ht, p * h.transpose(), epsilon = 1e-15);
+            let k = p_ht * innovation.try_inverse().unwrap();
+            let dense = |h: &SMatrix<f64, 3, 6>, k: &Gain| {
+                let a = Matrix6::identity() - k * h;
+                a * p * a.transpose() + k * (Matrix3::identity() * noise) * k.transpose()
+            };
+            assert_relative_eq!(joseph_direction(&p, &k, &x, noise), dense(&h, &k), epsilon = 1e-14);
+
+            // The rate at rest, H = [0, I].
+            let mut h = SMatrix::<f64, 3, 6>::zeros();
+            h.fixed_view_mut::<3, 3>(0, 3).copy_from(&Matrix3::identity());
+            let k = p * h.transpose() * (h * p * h.transpose() + Matrix3::identity() * noise).try_inverse().unwrap();
+            assert_relative_eq!(joseph_rate(&p, &k, noise), dense(&h, &k), epsilon = 1e-14);
+        }
+    }
 }
 
 /// Whether each sample lies in a rest window.
