@@ -165,9 +165,10 @@ try {
   await harness.close();
 }
 
-console.log('\n| rows | anchor (s) | VQF batch (s) | CLI, 3 methods (s) | ratio | CLI peak (MB) | CLI, all methods (s) | peak (MB) | page first chart (s) | page all (s) | longest task (ms) | wasm (MB) | redraw (ms) |');
-console.log('|---|---|---|---|---|---|---|---|---|---|---|---|---|');
+console.log('\n| rows | anchor (s) | VQF batch (s) | CLI, 3 methods (s) | ratio | CLI peak (MB) | CLI, all methods (s) | peak (MB) | page first chart (s) | page all (s) | longest task (ms) | wasm (MB) | redraw (ms) | zoom: that chart (ms) | zoom: every chart (ms) |');
+console.log('|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|');
 for (const r of rows) {
   console.log(`| ${r.n} | ${r.anchorS.toFixed(3)} | ${r.vqfS?.toFixed(3) ?? '–'} | ${r.lean.wall.toFixed(3)} | ${(r.anchorS / r.lean.wall).toFixed(1)}× | ${r.lean.peakMb?.toFixed(0) ?? '–'} | ` +
-    `${r.full.wall.toFixed(2)} | ${r.full.peakMb?.toFixed(0) ?? '–'} | ${r.shown.firstChart.toFixed(2)} | ${r.shown.analysed.toFixed(2)} | ${r.shown.longestMs.toFixed(0)} | ${r.shown.memoryMb.toFixed(0)} | ${(r.shown.redraw * 1000).toFixed(0)} |`);
+    `${r.full.wall.toFixed(2)} | ${r.full.peakMb?.toFixed(0) ?? '–'} | ${r.shown.firstChart.toFixed(2)} | ${r.shown.analysed.toFixed(2)} | ${r.shown.longestMs.toFixed(0)} | ${r.shown.memoryMb.toFixed(0)} | ${(r.shown.redraw * 1000).toFixed(0)} | ` +
+    `${(r.shown.zoomFirst * 1000).toFixed(0)} | ${(r.shown.zoom * 1000).toFixed(0)} |`);
 }
