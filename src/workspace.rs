@@ -532,9 +532,12 @@ impl Workspace {
             "cursor" => {
                 self.cursor = match value.trim() {
                     "" | "none" => None,
-                    text => Some(text.parse::<f64>().ok().filter(|t| t.is_finite()).ok_or_else(|| {
-                        Error::setting(name, format!("expected a time in s or `none`, found `{value}`"))
-                    })?),
+                    text => Some(
+                        text.parse::<f64>()
+                            .ok()
+                            .filter(|t| t.is_finite())
+                            .ok_or_else(|| Error::setting(name, format!("expected a time in s or `none`, found `{value}`")))?,
+                    ),
                 };
                 return Ok(Effect::Display);
             }

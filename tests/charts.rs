@@ -170,7 +170,9 @@ fn the_live_board_follows_the_latest_attitude_by_the_live_method_and_triad() {
         live.feed(format!("{}\n", part.join("\n")).as_bytes(), 0.0);
         let svg = svg(|area| draw_live_board(area, &live, &ChartStyle::default()).unwrap()).replace('\n', "");
         let latest = live.points().last().unwrap();
-        for (label, attitude) in [(live.settings().method.label(), latest.estimate.unwrap()), (Method::triad().label(), latest.triad.unwrap())] {
+        for (label, attitude) in
+            [(live.settings().method.label(), latest.estimate.unwrap()), (Method::triad().label(), latest.triad.unwrap())]
+        {
             let [roll, pitch, yaw] = EulerAngles::from_quaternion(&attitude, EulerSequence::ZyxYawPitchRoll).degrees();
             let detail = format!("t = {:.2} s: roll {roll:.1}°, pitch {pitch:.1}°, yaw {yaw:.1}°", latest.time_s);
             assert!(svg.contains(&format!(">{label} (live)</text>")), "{label}");

@@ -297,7 +297,18 @@ fn a_zoomed_time_chart_draws_every_sample_of_its_range_and_the_range_is_shared()
         .split("<polyline")
         .skip(1)
         .filter(|e| e.contains("stroke=\"#D62728\""))
-        .flat_map(|e| e.split("points=\"").nth(1).unwrap().split('"').next().unwrap().split(' ').filter(|p| !p.is_empty()).map(|p| p.split(',').next().unwrap().parse::<f64>().unwrap()).collect::<Vec<_>>())
+        .flat_map(|e| {
+            e.split("points=\"")
+                .nth(1)
+                .unwrap()
+                .split('"')
+                .next()
+                .unwrap()
+                .split(' ')
+                .filter(|p| !p.is_empty())
+                .map(|p| p.split(',').next().unwrap().parse::<f64>().unwrap())
+                .collect::<Vec<_>>()
+        })
         .collect();
     assert!(!xs.is_empty());
     let (left, right) = (frames[0].left as f64, frames[0].right as f64);

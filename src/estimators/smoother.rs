@@ -272,8 +272,13 @@ impl Smoother {
             let mean_rate = 0.5 * (previous_rate + rate);
             turn_matrix = *Rotation3::from_scaled_axis(-mean_rate * interval).matrix();
             step_s = interval;
-            predicted_covariance =
-                blocks::predict(&covariance, &turn_matrix, interval, s.gyroscope_noise.powi(2) * interval, s.bias_random_walk.powi(2) * interval);
+            predicted_covariance = blocks::predict(
+                &covariance,
+                &turn_matrix,
+                interval,
+                s.gyroscope_noise.powi(2) * interval,
+                s.bias_random_walk.powi(2) * interval,
+            );
         }
 
         let mut state = Vector6::zeros();

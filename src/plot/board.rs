@@ -173,12 +173,13 @@ fn draw_pose<DB: DrawingBackend>(
         ((centre_x + x * scale).round() as i32, (centre_y - y * scale).round() as i32)
     };
     let label_font = |color: RGBColor| style.font(12.0).into_font().color(&color).pos(Pos::new(HPos::Center, VPos::Center));
-    let axis = |area: &DrawingArea<DB, Shift>, direction: Vector3<f64>, length: f64, color: RGBColor, width: u32, label: &str| -> Result<()> {
-        let tip = direction * length;
-        area.draw(&PathElement::new(vec![screen(&Vector3::zeros()), screen(&tip)], color.stroke_width(width))).map_err(chart_error)?;
-        area.draw(&Text::new(label.to_string(), screen(&(direction * (length + 6.0))), label_font(color))).map_err(chart_error)?;
-        Ok(())
-    };
+    let axis =
+        |area: &DrawingArea<DB, Shift>, direction: Vector3<f64>, length: f64, color: RGBColor, width: u32, label: &str| -> Result<()> {
+            let tip = direction * length;
+            area.draw(&PathElement::new(vec![screen(&Vector3::zeros()), screen(&tip)], color.stroke_width(width))).map_err(chart_error)?;
+            area.draw(&Text::new(label.to_string(), screen(&(direction * (length + 6.0))), label_font(color))).map_err(chart_error)?;
+            Ok(())
+        };
 
     // The reference frame's axes, behind the board.
     let grey = RGBColor(150, 150, 150);

@@ -88,7 +88,9 @@ pub fn report_comparison_panels(analysis: &ReportAnalysis, range: Option<TimeRan
             lines: vec![
                 Line::over("TRIAD", REPORT_COLORS[0], indices.clone(), time, |i| samples[i].triad_deg[k]),
                 Line::over("trapezoid", REPORT_COLORS[1], indices.clone(), time, |i| samples[i].trapezoid_deg[k]),
-                Line::over(format!("rad2deg(q{})", k + 1), REPORT_COLORS[2], indices.clone(), time, |i| samples[i].quaternion[k].to_degrees()),
+                Line::over(format!("rad2deg(q{})", k + 1), REPORT_COLORS[2], indices.clone(), time, |i| {
+                    samples[i].quaternion[k].to_degrees()
+                }),
             ],
             shading: vec![Shading::gimbal_lock(locked.clone())],
             y_range: None,

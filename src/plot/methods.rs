@@ -4,7 +4,9 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::comparison::method_color;
-use super::{draw_stacked, indices_in, reduce_with, spans, LINE_POINTS, ChartStyle, Line, Panel, PanelFrame, Shading, TimeRange, AXIS_COLORS};
+use super::{
+    draw_stacked, indices_in, reduce_with, spans, ChartStyle, Line, Panel, PanelFrame, Shading, TimeRange, AXIS_COLORS, LINE_POINTS,
+};
 use crate::error::Result;
 use crate::estimators::Flags;
 use crate::estimators::EULER;
@@ -26,7 +28,14 @@ pub fn draw_method<DB: DrawingBackend>(
 /// One method's angle `axis` (0 roll, 1 pitch, 2 yaw) in ° over `range`
 /// (`None`: the whole capture), reduced to the screen through the
 /// per-block extremes computed once at analysis.
-pub(super) fn angle_line(analysis: &CorrectedAnalysis, method: Method, axis: usize, label: &str, color: RGBColor, range: Option<TimeRange>) -> Line {
+pub(super) fn angle_line(
+    analysis: &CorrectedAnalysis,
+    method: Method,
+    axis: usize,
+    label: &str,
+    color: RGBColor,
+    range: Option<TimeRange>,
+) -> Line {
     let result = analysis.method(method);
     let t = &analysis.body.time_s;
     let euler = &result.euler;
@@ -157,7 +166,9 @@ pub fn report_method_panel(analysis: &ReportAnalysis, method: ReportMethod, rang
                 quantity: String::new(),
                 y_label: "angle (°)".to_string(),
                 unit: "°".to_string(),
-                lines: (0..3).map(|k| Line::over(angle_names[k], AXIS_COLORS[k], indices.clone(), time, |i| pick(&samples[i])[k])).collect(),
+                lines: (0..3)
+                    .map(|k| Line::over(angle_names[k], AXIS_COLORS[k], indices.clone(), time, |i| pick(&samples[i])[k]))
+                    .collect(),
                 shading: vec![Shading::gimbal_lock(if method == ReportMethod::Triad {
                     report_gimbal_spans(analysis, 10.0)
                 } else {

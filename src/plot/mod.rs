@@ -221,7 +221,13 @@ pub fn readings(panels: &[Panel], time_s: f64) -> Vec<Reading> {
         for line in &panel.lines {
             let nearest = line.points.iter().min_by(|a, b| (a.0 - time_s).abs().total_cmp(&(b.0 - time_s).abs()));
             if let Some(&(t, value)) = nearest {
-                result.push(Reading { quantity: panel.quantity.clone(), series: line.label.clone(), time_s: t, value, unit: panel.unit.clone() });
+                result.push(Reading {
+                    quantity: panel.quantity.clone(),
+                    series: line.label.clone(),
+                    time_s: t,
+                    value,
+                    unit: panel.unit.clone(),
+                });
             }
         }
     }
@@ -428,7 +434,14 @@ pub fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panel: &Pan
         .build_cartesian_2d(x_range.clone(), y_range.clone())
         .map_err(chart_error)?;
     let (columns, rows) = chart.plotting_area().get_pixel_range();
-    let frame = PanelFrame { left: columns.start, right: columns.end, top: rows.start, bottom: rows.end, start_s: x_range.start, end_s: x_range.end };
+    let frame = PanelFrame {
+        left: columns.start,
+        right: columns.end,
+        top: rows.start,
+        bottom: rows.end,
+        start_s: x_range.start,
+        end_s: x_range.end,
+    };
     chart
         .configure_mesh()
         .x_desc("time (s)")

@@ -3,7 +3,9 @@
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::{draw_stacked, indices_in, reduce_with, BlockExtremes, ChartStyle, Line, Panel, PanelFrame, TimeRange, AXIS_COLORS, LINE_POINTS};
+use super::{
+    draw_stacked, indices_in, reduce_with, BlockExtremes, ChartStyle, Line, Panel, PanelFrame, TimeRange, AXIS_COLORS, LINE_POINTS,
+};
 use crate::capture::{Capture, RawSample};
 use crate::error::Result;
 use crate::sensor::SensorModel;
@@ -13,7 +15,12 @@ use crate::sensor::SensorModel;
 /// chip's own axes, scaled but not calibrated. `extremes`, the raw
 /// channels' per-block extremes (accelerometer x, y, z, magnetometer …),
 /// spares reading every sample of a long span.
-pub fn sensor_panels(capture: &Capture, model: &SensorModel, range: Option<TimeRange>, extremes: Option<&[BlockExtremes; 9]>) -> [Panel; 3] {
+pub fn sensor_panels(
+    capture: &Capture,
+    model: &SensorModel,
+    range: Option<TimeRange>,
+    extremes: Option<&[BlockExtremes; 9]>,
+) -> [Panel; 3] {
     raw_sensor_panels(&capture.name, &capture.time_s, &capture.samples, model, range, extremes)
 }
 
