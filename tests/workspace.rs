@@ -456,3 +456,43 @@ fn an_analysis_too_big_for_the_memory_allowed_is_refused_before_it_starts_and_no
     fewer.run_report = false;
     assert!(attitude_lab::analysis::estimated_bytes(rows, &fewer) < needed / 2);
 }
+
+#[test]
+fn display_settings_say_so_and_recompute_nothing() {
+    use attitude_lab::workspace::Effect;
+    let mut workspace = sample();
+    workspace.analysis().unwrap();
+    let stamps = |w: &Workspace| w.charts().into_iter().map(|c| (c.key(), w.chart_stamp(c))).collect::<Vec<_>>();
+    let before = stamps(&workspace);
+    for (name, value) in [("show-trapz", "false"), ("view", "2..4"), ("cursor", "3"), ("board", "vqf"), ("live-method", "madgwick")] {
+        assert_eq!(workspace.set_setting(name, value).unwrap(), Effect::Display, "{name}");
+    }
+    // Only the charts that show those changed their stamps.
+    for ((key, old), (_, new)) in before.iter().zip(stamps(&workspace)) {
+        let chart: Chart = key.parse().unwrap();
+        let shows_them = chart.is_time() || chart == Chart::Board || chart == Chart::Comparison;
+        assert_eq!(old != &new, shows_them, "{key}");
+    }
+    assert_eq!(workspace.set_setting("euler", "1-2-3").unwrap(), Effect::Analysis);
+    assert!(stamps(&workspace).iter().zip(&before).all(|(new, old)| new != old));
+}
+
+#[test]
+fn the_report_presets_charts_zoom_too() {
+    use attitude_lab::plot::ReportMethod;
+    let mut workspace = sample();
+    workspace.set_setting("preset", "report").unwrap();
+    workspace.set_setting("view", "5..6").unwrap();
+    for chart in [Chart::ReportMethod(ReportMethod::Triad), Chart::ReportMethod(ReportMethod::Quaternion), Chart::Comparison] {
+        let panels = workspace.panels(chart, workspace.view()).unwrap();
+        for panel in &panels {
+            assert_eq!(panel.x_range, Some((5.0, 6.0)));
+            for line in &panel.lines {
+                // About 30 samples a second: the second's samples and one on each side.
+                assert!((30..=34).contains(&line.points.len()), "{}: {} points", line.label, line.points.len());
+                assert!(line.points.iter().all(|p| p.0 > 4.9 && p.0 < 6.1), "{}", line.label);
+            }
+        }
+        assert!(!workspace.readout(chart, 5.5).unwrap().is_empty());
+    }
+}
