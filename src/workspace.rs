@@ -420,7 +420,9 @@ impl Workspace {
         let shift = |i: usize| if i > index { i - 1 } else { i };
         match self.selected {
             Some(s) if s == index => {
+                // The range and the cursor were spans of the capture removed.
                 self.view = None;
+                self.cursor = None;
                 self.selected =
                     self.captures.iter().position(|c| c.role == Role::Motion).or(if self.captures.is_empty() { None } else { Some(0) });
             }

@@ -393,6 +393,14 @@ fn the_range_cursor_and_board_methods_survive_settings_and_saving_but_not_anothe
     // Another capture analysed: the range and the cursor were of the old one.
     workspace.select(0).unwrap();
     assert_eq!((workspace.view(), workspace.cursor()), (None, None));
+    // So too when the analysed capture is removed; not when another one is.
+    workspace.select(3).unwrap();
+    workspace.set_setting("view", "1..2").unwrap();
+    workspace.set_setting("cursor", "1.5").unwrap();
+    workspace.remove(1).unwrap();
+    assert_eq!((workspace.view(), workspace.cursor()), (Some((1.0, 2.0)), Some(1.5)));
+    workspace.remove(2).unwrap();
+    assert_eq!((workspace.view(), workspace.cursor()), (None, None));
 }
 
 #[test]

@@ -49,7 +49,13 @@ export function setupPlayer({ caption, navigation, methods, chosen, onChoose }) 
   };
   const step = (now) => {
     if (!playing) return;
-    const [, end] = navigation.range();
+    const shown = navigation.range();
+    // The capture went, or the controls were rebuilt: the replay ends.
+    if (!shown || !play.isConnected) {
+      stop();
+      return;
+    }
+    const [, end] = shown;
     const t = (navigation.cursor() ?? end) + ((now - last) / 1000) * Number(speed.value);
     last = now;
     if (t >= end) {
