@@ -3,7 +3,15 @@
 //! Every chart function takes a `&DrawingArea<DB, Shift>` and never builds a
 //! backend itself: the page hands it a canvas, the tests an SVG string. Long
 //! captures are decimated (each bucket keeps its minimum and maximum, so
-//! spikes survive) before drawing.
+//! spikes survive) before drawing, through per-block extremes computed once
+//! ([`BlockExtremes`]) where a series has them.
+//!
+//! Time charts are built as [`Panel`]s for a time range (`None`: the whole
+//! capture) at full detail within it, so a zoom is drawn from the data, not
+//! stretched; drawing returns each panel's [`PanelFrame`] (where its plot
+//! lies in pixels, and the times its x axis spans), from which a page maps a
+//! pointer to a time; [`readings`] reads each line at a time. [`draw_board`]
+//! draws the board in 3D at one instant.
 
 mod allan;
 mod board;
