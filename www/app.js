@@ -246,14 +246,14 @@ async function refresh() {
  */
 async function redrawDisplay() {
   const { ready, started } = document.body.dataset;
-  const charts = ready === started ? await session.charts() : null;
-  if (!charts || charts.map((c) => c.key).join(',') !== [...shownCharts.keys()].join(',')) {
+  // The stamps name the charts there are now: other charts, a refresh.
+  const stamps = ready === started ? await session.chartStamps() : null;
+  if (!stamps || Object.keys(stamps).join(',') !== [...shownCharts.keys()].join(',')) {
     refresh();
     return;
   }
   const mine = ++generation;
   document.body.dataset.started = String(mine);
-  const stamps = await session.chartStamps();
   for (const key of shownCharts.keys()) {
     if (mine !== generation) return;
     if (!(await drawChart(key, mine, stamps[key]))) return;

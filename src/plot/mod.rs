@@ -475,9 +475,13 @@ pub fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panel: &Pan
         }
     }
 
-    let width = style.px(1.5);
     let columns = area.dim_in_pixel().0 as usize;
     for (line, points) in lines {
+        // Half again as many points as pixel columns draw an envelope (a
+        // lowest and a highest per column): one device pixel wide it looks
+        // the same, and a canvas strokes a dense zigzag ten times faster
+        // than a wider line.
+        let width = if 2 * points.len() >= 3 * columns { 1 } else { style.px(1.5) };
         let stroke = line.color.stroke_width(width);
         if line.dashed && points.len() > columns / 4 {
             // Dense: dashes along the path would be thousands of strokes

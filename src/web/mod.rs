@@ -399,7 +399,8 @@ impl Session {
         Ok(self.workspace.chart_stamp(chart))
     }
 
-    /// Every chart's stamp (see `chartStamp`) as `{key: stamp}`, in one call.
+    /// Every chart's stamp (see `chartStamp`) as `{key: stamp}`, in one call,
+    /// its keys in page order (those of `charts()`).
     #[wasm_bindgen(js_name = chartStamps)]
     pub fn chart_stamps(&self) -> JsValue {
         let stamps: Vec<(String, JsValue)> =
