@@ -88,6 +88,19 @@ async function page(browser, base, file) {
     new PerformanceObserver((list) => {
       for (const entry of list.getEntries()) window.__longest = Math.max(window.__longest, entry.duration);
     }).observe({ type: 'longtask' });
+    // In the page's clock, from the file's arrival (the `change` event a
+    // drop or the picker gives; the driver's upload of the file to the
+    // browser comes before it and is left out) to the first chart and to
+    // the last.
+    window.__load = {};
+    document.getElementById('file-input').addEventListener('change', () => { window.__load.dropped = performance.now(); }, true);
+    new MutationObserver((changes) => {
+      if (!window.__load.dropped) return;
+      for (const { target } of changes) {
+        if (target.dataset.chart === 'sensors') window.__load.first ??= performance.now();
+        if (target === document.body) window.__load.done = performance.now();
+      }
+    }).observe(document.body, { attributes: true, subtree: true, attributeFilter: ['data-drawn', 'data-ready'] });
   });
   const ready = () => tab.evaluate(() => Number(document.body.dataset.ready));
   const waitReady = (before) => tab.waitForFunction((b) => {
@@ -98,9 +111,12 @@ async function page(browser, base, file) {
   const start = process.hrtime.bigint();
   await tab.setInputFiles('#file-input', file);
   await tab.waitForFunction((b) => Number(document.querySelector('canvas[data-chart="sensors"]')?.dataset.drawn) > b, before, { timeout: 600000, polling: 10 });
-  const firstChart = seconds(start);
+  const firstChartDriver = seconds(start);
   await waitReady(before);
-  const analysed = seconds(start);
+  const analysedDriver = seconds(start);
+  const load = await tab.evaluate(() => window.__load);
+  const firstChart = (load.first - load.dropped) / 1000;
+  const analysed = (load.done - load.dropped) / 1000;
   const longestMs = await tab.evaluate(() => window.__longest);
   const memoryMb = Number(await tab.evaluate(() => document.body.dataset.memory)) / 2 ** 20;
   // In the page's own clock, from the input event to the charts shown (the
@@ -136,7 +152,7 @@ async function page(browser, base, file) {
   const zoomFirst = (zoomMarks.chart - zoomMarks.input) / 1000;
   const zoom = (zoomMarks.view - zoomMarks.input) / 1000;
   await tab.close();
-  return { firstChart, analysed, longestMs, memoryMb, redraw, zoom, zoomFirst };
+  return { firstChart, analysed, longestMs, memoryMb, redraw, zoom, zoomFirst, firstChartDriver, analysedDriver };
 }
 
 const harness = await startHarness();
@@ -156,7 +172,7 @@ try {
     console.log(`${n} rows (${mb.toFixed(1)} MB): anchor ${anchorS.toFixed(3)} s, VQF batch ${vqfS?.toFixed(3) ?? '–'} s; ` +
       `CLI --methods triad,quat,trapz ${lean.wall.toFixed(3)} s (${(anchorS / lean.wall).toFixed(1)}× the anchor's speed, ${lean.peakMb?.toFixed(0) ?? '?'} MB); ` +
       `CLI every method ${full.wall.toFixed(2)} s (${full.peakMb?.toFixed(0) ?? '?'} MB); ` +
-      `page: first chart ${shown.firstChart.toFixed(2)} s, all ${shown.analysed.toFixed(2)} s ` +
+      `page: first chart ${shown.firstChart.toFixed(2)} s (${shown.firstChartDriver.toFixed(2)} s with the driver's upload), all ${shown.analysed.toFixed(2)} s (${shown.analysedDriver.toFixed(2)} s) ` +
       `(${((anchorS + (vqfS ?? 0)) / shown.analysed).toFixed(2)}× anchor + VQF), longest main-thread task ${shown.longestMs.toFixed(0)} ms, ` +
       `wasm memory ${shown.memoryMb.toFixed(0)} MB, redraw after a display change ${(shown.redraw * 1000).toFixed(0)} ms, ` +
       `zoom to half: that chart ${(shown.zoomFirst * 1000).toFixed(0)} ms, every time chart ${(shown.zoom * 1000).toFixed(0)} ms`);

@@ -149,11 +149,16 @@ async function refresh() {
   document.body.dataset.started = String(mine);
   const stale = () => mine !== generation;
   showProgress('reading the captures', 0);
-  const [list, methods, settings, calibrationChoice] = await Promise.all([
+  // Everything the page lays out before the first chart, asked at once.
+  const [list, methods, settings, calibrationChoice, sections, charts, span, view] = await Promise.all([
     session.captures(),
     session.methods(),
     session.settings(),
     session.calibrationChoice(),
+    session.sections(),
+    session.charts(),
+    session.timeSpan(),
+    session.view(),
   ]);
   if (stale()) return;
   captures = list;
@@ -169,8 +174,6 @@ async function refresh() {
     return;
   }
 
-  const [sections, charts] = await Promise.all([session.sections(), session.charts()]);
-  if (stale()) return;
   // Sections with a chart show now; those with only tables when the tables come.
   let places = layoutSections($('results'), $('sections'), sections, new Set(charts.map((c) => c.section)));
   const canvases = new Map();
@@ -180,8 +183,6 @@ async function refresh() {
   }
   shownCharts = new Map(charts.map((c) => [c.key, { canvas: canvases.get(c.key), time: c.time, cursor: c.cursor }]));
   const title = new Map(charts.map((c) => [c.key, c.title]));
-  const [span, view] = await Promise.all([session.timeSpan(), session.view()]);
-  if (stale()) return;
   navigation.setSpan(span, view, settings.cursor);
   navigation.attach(charts.filter((c) => c.time).map((c) => ({ key: c.key, canvas: canvases.get(c.key) })));
   document.body.dataset.view = JSON.stringify(navigation.range());
