@@ -29,7 +29,17 @@ pub fn relative_error_of(pairs: impl Iterator<Item = (f64, f64)>) -> RelativeErr
 
 /// An angle in degrees wrapped to (−180, 180].
 pub fn wrap_degrees(angle: f64) -> f64 {
-    let wrapped = (angle + 180.0).rem_euclid(360.0) - 180.0;
+    // A difference of two wrapped angles is at most one turn away: no
+    // division (a remainder is a slow library call in wasm).
+    let wrapped = if angle > -180.0 && angle <= 180.0 {
+        angle
+    } else if angle > 180.0 && angle <= 540.0 {
+        angle - 360.0
+    } else if angle <= -180.0 && angle > -540.0 {
+        angle + 360.0
+    } else {
+        (angle + 180.0).rem_euclid(360.0) - 180.0
+    };
     if wrapped == -180.0 {
         180.0
     } else {
@@ -72,13 +82,8 @@ impl AngleStats {
         let mean_deg = stats::mean(&angles);
         let rms_deg = (angles.iter().map(|d| d * d).sum::<f64>() / n).sqrt();
         let max_deg = stats::min_max(&angles).1;
-        AngleStats {
-            mean_deg,
-            rms_deg,
-            median_deg: stats::median_in_place(&mut angles),
-            p95_deg: stats::percentile_in_place(&mut angles, 95.0),
-            max_deg,
-        }
+        let [median_deg, p95_deg] = stats::percentiles_in_place(&mut angles, [50.0, 95.0]);
+        AngleStats { mean_deg, rms_deg, median_deg, p95_deg, max_deg }
     }
 }
 
@@ -202,6 +207,13 @@ mod tests {
         assert_eq!(wrap_degrees(180.0), 180.0);
         assert_eq!(wrap_degrees(-180.0), 180.0);
         assert_eq!(wrap_degrees(720.5), 0.5);
+        // One turn either way without a division, the same answers.
+        assert_eq!(wrap_degrees(539.5), 179.5);
+        assert_eq!(wrap_degrees(-539.5), -179.5);
+        assert_eq!(wrap_degrees(540.0), 180.0);
+        assert_eq!(wrap_degrees(-540.0), 180.0);
+        assert_eq!(wrap_degrees(-180.25), 179.75);
+        assert!(wrap_degrees(f64::NAN).is_nan());
     }
 
     #[test]

@@ -40,6 +40,32 @@ pub fn percentile_in_place(values: &mut [f64], p: f64) -> f64 {
     }
 }
 
+/// Several percentiles of `values` at once, each as [`percentile_in_place`]
+/// gives it, for `ps` in increasing order: each selection works only on
+/// what the one before left above it (the median and the 95th percentile of
+/// a million samples select among 1.5 million values, not 2 million).
+pub fn percentiles_in_place<const N: usize>(values: &mut [f64], ps: [f64; N]) -> [f64; N] {
+    let mut from = 0;
+    ps.map(|p| {
+        let n = values.len();
+        if n < 2 {
+            return percentile_in_place(values, p);
+        }
+        let rank = (p / 100.0).clamp(0.0, 1.0) * (n - 1) as f64;
+        let below = (rank.floor() as usize).max(from);
+        let (_, &mut low, above) = values[from..].select_nth_unstable_by(below - from, f64::total_cmp);
+        let fraction = rank - below as f64;
+        let value = if fraction <= 0.0 {
+            low
+        } else {
+            let high = above.iter().copied().min_by(f64::total_cmp).unwrap_or(low);
+            low + (high - low) * fraction
+        };
+        from = below;
+        value
+    })
+}
+
 /// The median (the mean of the middle two for an even count); 0 for an
 /// empty slice. Reorders `values`; O(n).
 pub fn median_in_place(values: &mut [f64]) -> f64 {
@@ -96,6 +122,20 @@ pub fn matlab_mode(values: &[f64]) -> Option<f64> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn percentiles_at_once_equal_one_at_a_time() {
+        let values: Vec<f64> =
+            (0..10_001).map(|i| if i % 997 == 0 { f64::NAN } else { ((i * 7919) % 1009) as f64 * 0.5 - 100.0 }).collect();
+        for count in [0, 1, 2, 3, 10, 1000, 10_001] {
+            let ps = [0.0, 12.5, 50.0, 95.0, 99.9, 100.0];
+            let at_once = percentiles_in_place(&mut values[..count].to_vec(), ps);
+            for (p, got) in ps.iter().zip(at_once) {
+                let alone = percentile_in_place(&mut values[..count].to_vec(), *p);
+                assert!(got == alone || (got.is_nan() && alone.is_nan()), "{count} values, p{p}: {got} against {alone}");
+            }
+        }
+    }
 
     #[test]
     fn mode_prefers_the_most_frequent_value() {
