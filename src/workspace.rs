@@ -290,8 +290,8 @@ pub struct Workspace {
     live: Option<LiveStream>,
     live_role: Option<Role>,
     recordings: usize,
-    /// Changes with everything a chart shows, but for the methods shown
-    /// and the time range.
+    /// Changes with everything a chart shows but the display settings (see
+    /// [`Effect::Display`]), which the stamps add themselves.
     revision: u64,
     /// The time span the time charts show (`None`: the whole capture).
     view: Option<TimeRange>,
