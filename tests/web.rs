@@ -265,7 +265,7 @@ fn live_streaming_recording_and_drawing() {
     assert!(get(&status, "recorded").is_null());
     assert!((get(&status, "sampleRateHz").as_f64().unwrap() - 30.0).abs() < 2.0);
 
-    for key in ["live-sensors", "live-attitude"] {
+    for key in ["live-sensors", "live-attitude", "live-board"] {
         let canvas = canvas(800, 600);
         session.live_draw(key, &canvas, 1.0).unwrap();
         let pixels = pixels(&canvas);
@@ -286,4 +286,43 @@ fn live_streaming_recording_and_drawing() {
     let kept = session.live_disconnect().unwrap().expect("kept");
     assert_eq!(session.capture_name(kept).unwrap(), "live_motion_2.csv");
     assert_eq!(session.capture_csv(kept).unwrap().lines().filter(|l| !l.starts_with('#')).count(), 40);
+}
+
+#[wasm_bindgen_test]
+fn time_charts_draw_for_the_range_set_and_read_out_with_units() {
+    let mut session = sample();
+    let span = js_sys::Array::from(&session.time_span());
+    let (start, end) = (span.get(0).as_f64().unwrap(), span.get(1).as_f64().unwrap());
+    assert!(start < 1.0 && end > 30.0, "{start}..{end}");
+    assert!(session.view().is_null());
+    // A display setting says so; an analysis one too.
+    assert_eq!(session.set_setting("view", "10..12").unwrap(), "display");
+    assert_eq!(session.set_setting("show-trapz", "false").unwrap(), "display");
+    assert_eq!(session.set_setting("euler", "3-2-1").unwrap(), "analysis");
+    let view = js_sys::Array::from(&session.view());
+    assert_eq!((view.get(0).as_f64(), view.get(1).as_f64()), (Some(10.0), Some(12.0)));
+    // Each panel's frame spans the range, inside the canvas.
+    let frames = session.draw_chart("sensors", &canvas(800, 600), 1.0).unwrap();
+    assert_eq!(frames.length(), 3);
+    for frame in frames.iter() {
+        let number = |key: &str| get(&frame, key).as_f64().unwrap();
+        assert_eq!((number("start"), number("end")), (10.0, 12.0));
+        assert!(number("left") > 0.0 && number("right") <= 800.0 && number("left") < number("right"));
+        assert!(number("top") >= 0.0 && number("bottom") <= 600.0 && number("top") < number("bottom"));
+    }
+    // The board is drawn at the cursor and has no time frames.
+    session.set_setting("cursor", "11").unwrap();
+    assert_eq!(session.draw_chart("board", &canvas(600, 300), 1.0).unwrap().length(), 0);
+    // The readout: every series of the chart at the sample nearest the time, with its unit.
+    let readings = session.readout("sensors", 11.0).unwrap();
+    assert_eq!(readings.length(), 9);
+    let units: Vec<String> = readings.iter().map(|r| text(&r, "unit")).collect();
+    assert_eq!(units, ["g", "g", "g", "gauss", "gauss", "gauss", "°/s", "°/s", "°/s"]);
+    assert!(readings.iter().all(|r| (get(&r, "time").as_f64().unwrap() - 11.0).abs() < 0.05));
+    assert!(session.readout("allan", 11.0).is_err());
+    // The stamps, in one call, name the charts there are.
+    let stamps = session.chart_stamps();
+    let keys: Vec<String> = session.charts().iter().map(|c| text(&c, "key")).collect();
+    let named: Vec<String> = js_sys::Object::keys(&stamps.into()).iter().map(|k| k.as_string().unwrap()).collect();
+    assert_eq!(named, keys);
 }
