@@ -303,6 +303,8 @@ pub struct Workspace {
     /// The most memory, in bytes, an analysis may take (see
     /// [`analysis::estimated_bytes`]); `None`: no limit.
     memory_budget: Option<usize>,
+    /// The cached analysis awaits its angles in the settings' Euler sequence.
+    reangle: bool,
 }
 
 /// Revisions are unique across every workspace of the process, so one that
@@ -573,6 +575,19 @@ impl Workspace {
         settings.corrected.sensor.validate()?;
         // One sensor model for both presets.
         settings.report.sensor = settings.corrected.sensor;
+        // Only the Euler sequence changed and an analysis is at hand: its
+        // attitudes stand, and only their angles and what follows from them
+        // are computed again, when next asked for.
+        let mut same = settings.clone();
+        same.corrected.euler_sequence = self.settings.corrected.euler_sequence;
+        if same == self.settings && self.cached.is_some() {
+            if settings != self.settings {
+                self.settings = settings;
+                self.revision = next_revision();
+                self.reangle = true;
+            }
+            return Ok(Effect::Analysis);
+        }
         self.settings = settings;
         self.invalidate();
         Ok(Effect::Analysis)
@@ -690,6 +705,7 @@ impl Workspace {
     /// Forgets the cached analysis and scores after a change.
     fn invalidate(&mut self) {
         self.revision = next_revision();
+        self.reangle = false;
         self.cached = None;
         self.cached_scores = None;
         self.cached_allan = None;
@@ -733,6 +749,13 @@ impl Workspace {
     /// [`Workspace::analysis`], telling `progress` what it computes when it
     /// has to (see [`analysis::analyze_with_progress`]).
     pub fn analysis_with_progress(&mut self, progress: &mut dyn FnMut(&str, f64)) -> Result<&Analysis> {
+        if std::mem::take(&mut self.reangle) {
+            if let Some(cached) = self.cached.take() {
+                let sequence = self.settings.corrected.euler_sequence;
+                let corrected = crate::presets::corrected::with_sequence(cached.corrected, sequence, progress);
+                self.cached = Some(Analysis { settings: self.settings.clone(), corrected, ..cached });
+            }
+        }
         if self.cached.is_none() {
             let capture = self.selected_capture()?;
             // Refused before it starts, with the reason, rather than running

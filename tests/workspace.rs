@@ -504,3 +504,23 @@ fn the_report_presets_charts_zoom_too() {
         assert!(!workspace.readout(chart, 5.5).unwrap().is_empty());
     }
 }
+
+#[test]
+fn a_new_euler_sequence_reads_the_same_attitudes_again_and_equals_a_fresh_analysis() {
+    for sequence in ["1-2-3", "3-2-1"] {
+        let mut changed = sample();
+        let first_sequence = if sequence == "1-2-3" { "3-2-1" } else { "1-2-3" };
+        changed.set_setting("euler", first_sequence).unwrap();
+        let attitudes = std::sync::Arc::clone(&changed.analysis().unwrap().corrected.methods[0].attitudes);
+        let stamp = changed.chart_stamp(Chart::Comparison);
+        changed.set_setting("euler", sequence).unwrap();
+        assert_ne!(changed.chart_stamp(Chart::Comparison), stamp, "the charts must be drawn again");
+        // The attitudes were not computed again: the very same series.
+        assert!(std::sync::Arc::ptr_eq(&attitudes, &changed.analysis().unwrap().corrected.methods[0].attitudes));
+        let mut fresh = sample();
+        fresh.set_setting("euler", sequence).unwrap();
+        // Everything the analysis holds, to the bit, and every table.
+        assert_eq!(changed.analysis().unwrap(), fresh.analysis().unwrap());
+        assert_eq!(changed.tables().unwrap(), fresh.tables().unwrap());
+    }
+}

@@ -243,10 +243,8 @@ pub fn analyze_with_progress(
     // for its result and for its comparison with the reference (the first).
     let solve = |&method: &Method| {
         let estimate = method.run(&inputs, &settings.methods);
-        let in_sequence: Vec<EulerAngles> =
-            estimate.attitudes.iter().map(|q| EulerAngles::from_quaternion(q, settings.euler_sequence)).collect();
-        let gimbal_lock: Vec<bool> = in_sequence.iter().map(|e| e.near_gimbal_lock(margin)).collect();
-        (estimate, Shared::new(in_sequence), gimbal_lock)
+        let (in_sequence, gimbal_lock) = angles_in(&estimate.attitudes, settings.euler_sequence, margin);
+        (estimate, in_sequence, gimbal_lock)
     };
     let solved = each(&to_run, solve, &mut |done, method: &Method| progress(method.label(), 0.1 + 0.7 * done as f64 / to_run.len() as f64));
 
@@ -278,30 +276,9 @@ pub fn analyze_with_progress(
         in_sequence_of.push(in_sequence);
     }
 
-    // Every other method against the reference. A twin of a method compared
-    // (not of the reference itself) has that one's comparison: `source[i]`
-    // is the method whose comparison method i shows.
     progress("comparisons", 0.8);
-    let first = &methods[0];
-    let source: Vec<usize> = (0..methods.len())
-        .map(|i| {
-            let twin = twin(methods[i].method).filter(|&t| t != first.method);
-            twin.and_then(|t| methods.iter().position(|m| m.method == t)).unwrap_or(i)
-        })
-        .collect();
-    let compared: Vec<usize> = (1..methods.len()).filter(|&i| source[i] == i).collect();
-    let results = each(
-        &compared,
-        |&i| compare_series(&methods[i].attitudes, &in_sequence_of[i], &first.attitudes, &in_sequence_of[0], &reference.accelerometer),
-        &mut |_, _| {},
-    );
+    let comparisons = compare_methods(&methods, &in_sequence_of, &reference.accelerometer);
     drop(in_sequence_of);
-    let comparisons: Vec<(Method, AttitudeComparison)> = (1..methods.len())
-        .map(|i| {
-            let at = compared.iter().position(|&c| c == source[i]).unwrap_or(0);
-            (methods[i].method, results[at].clone())
-        })
-        .collect();
     // The alignment check compares TRIAD with strapdown, run for it if not chosen.
     let run_for_the_check;
     let strapdown_attitudes: &[UnitQuaternion<f64>] = match methods.iter().find(|m| m.method == Method::strapdown()) {
@@ -339,6 +316,84 @@ pub fn analyze_with_progress(
         alignment,
         notes,
     })
+}
+
+/// Euler angles of `attitudes` in `sequence`, and whether each is within
+/// `margin` rad of gimbal lock.
+fn angles_in(attitudes: &[UnitQuaternion<f64>], sequence: EulerSequence, margin: f64) -> (Shared<EulerAngles>, Vec<bool>) {
+    let angles: Vec<EulerAngles> = attitudes.iter().map(|q| EulerAngles::from_quaternion(q, sequence)).collect();
+    let gimbal_lock = angles.iter().map(|e| e.near_gimbal_lock(margin)).collect();
+    (Shared::new(angles), gimbal_lock)
+}
+
+/// The method among `earlier` whose result `method` shares (a twin, such as
+/// the quaternion view of TRIAD), if there is one.
+fn twin_among(earlier: &[MethodResult], method: Method) -> Option<usize> {
+    let key = method.info().same_as?;
+    earlier.iter().position(|m| m.method.key() == key)
+}
+
+/// Every method after the first against the first (the reference), from
+/// their attitudes and Euler angles (`in_sequence[i]` of `methods[i]`). A
+/// twin of a method compared (not of the reference itself) has that one's
+/// comparison rather than the same one again.
+fn compare_methods(
+    methods: &[MethodResult],
+    in_sequence: &[Shared<EulerAngles>],
+    vertical: &Unit<Vector3<f64>>,
+) -> Vec<(Method, AttitudeComparison)> {
+    let Some(first) = methods.first() else { return Vec::new() };
+    // `source[i]`: the method whose comparison method i shows.
+    let source: Vec<usize> =
+        (0..methods.len()).map(|i| twin_among(&methods[..i], methods[i].method).filter(|&t| t != 0).unwrap_or(i)).collect();
+    let compared: Vec<usize> = (1..methods.len()).filter(|&i| source[i] == i).collect();
+    let results = each(
+        &compared,
+        |&i| compare_series(&methods[i].attitudes, &in_sequence[i], &first.attitudes, &in_sequence[0], vertical),
+        &mut |_, _| {},
+    );
+    (1..methods.len())
+        .map(|i| {
+            let at = compared.iter().position(|&c| c == source[i]).unwrap_or(0);
+            (methods[i].method, results[at].clone())
+        })
+        .collect()
+}
+
+/// The same analysis read in another Euler sequence: the attitudes, flags,
+/// calibration and alignment check stay as they are (none of them depends
+/// on how attitudes are written as angles); each method's angles, their
+/// gimbal-lock spans and their charts' summaries, and the comparisons, are
+/// computed again, exactly as [`analyze`] computes them.
+pub fn with_sequence(mut analysis: CorrectedAnalysis, sequence: EulerSequence, progress: &mut dyn FnMut(&str, f64)) -> CorrectedAnalysis {
+    let margin = analysis.settings.gimbal_lock_margin_deg.to_radians();
+    let count = analysis.methods.len();
+    let mut methods: Vec<MethodResult> = Vec::with_capacity(count);
+    let mut in_sequence_of: Vec<Shared<EulerAngles>> = Vec::with_capacity(count);
+    for (index, result) in std::mem::take(&mut analysis.methods).into_iter().enumerate() {
+        if let Some(twin) = twin_among(&methods, result.method) {
+            methods.push(MethodResult { method: result.method, ..methods[twin].clone() });
+            in_sequence_of.push(Shared::clone(&in_sequence_of[twin]));
+            continue;
+        }
+        progress(result.method.label(), 0.8 * index as f64 / count as f64);
+        let (in_sequence, gimbal_lock) = angles_in(&result.attitudes, sequence, margin);
+        // A method with angles of its own (the trapezoid) keeps them.
+        let own_angles = result.method.info().angle_names != crate::estimators::EULER;
+        let (euler, extremes) = if own_angles {
+            (Shared::clone(&result.euler), std::sync::Arc::clone(&result.extremes))
+        } else {
+            let extremes = crate::plot::BlockExtremes::of_channels(in_sequence.len(), |i| in_sequence[i].degrees());
+            (Shared::clone(&in_sequence), std::sync::Arc::new(extremes))
+        };
+        methods.push(MethodResult { euler, extremes, gimbal_lock: Shared::new(gimbal_lock), ..result });
+        in_sequence_of.push(in_sequence);
+    }
+    progress("comparisons", 0.8);
+    analysis.comparisons = compare_methods(&methods, &in_sequence_of, &analysis.reference.accelerometer);
+    analysis.methods = methods;
+    analysis.settings.euler_sequence = sequence;
+    analysis
 }
 
 /// `work` on every item, in order of the items: natively each on a thread
