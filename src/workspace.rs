@@ -146,7 +146,8 @@ pub enum Effect {
     /// cursor, the board's methods, the live method): nothing is recomputed,
     /// and only the charts whose stamps changed need drawing again.
     Display,
-    /// The analysis: every result is computed again when next asked for.
+    /// The analysis: what follows from the setting is computed again when
+    /// next asked for.
     Analysis,
 }
 

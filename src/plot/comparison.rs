@@ -4,7 +4,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::methods::{angle_line, report_gimbal_spans};
-use super::{draw_stacked, indices_in, spans, ChartStyle, Line, Panel, PanelFrame, Shading, TimeRange};
+use super::{draw_stacked, indices_in, ChartStyle, Line, Panel, PanelFrame, Shading, TimeRange};
 use crate::error::Result;
 use crate::presets::corrected::{CorrectedAnalysis, Method};
 use crate::presets::report::ReportAnalysis;
@@ -26,13 +26,12 @@ pub fn draw_comparison<DB: DrawingBackend>(
     shown: &[Method],
     style: &ChartStyle,
 ) -> Result<Vec<PanelFrame>> {
-    draw_stacked(area, &comparison_panels(analysis, shown, style.time_range), style)
+    draw_stacked(area, &comparison_panels(analysis, shown, None), style)
 }
 
 /// The comparison's three panels (roll, pitch, yaw of each method in `shown`) over `range`.
 pub fn comparison_panels(analysis: &CorrectedAnalysis, shown: &[Method], range: Option<TimeRange>) -> Vec<Panel> {
-    let t = &analysis.body.time_s;
-    let locked = spans(t, &analysis.method(analysis.reference_method()).gimbal_lock);
+    let locked = analysis.method(analysis.reference_method()).gimbal_spans.to_vec();
     ["roll", "pitch", "yaw"]
         .iter()
         .enumerate()
@@ -68,7 +67,7 @@ pub fn draw_report_comparison<DB: DrawingBackend>(
     analysis: &ReportAnalysis,
     style: &ChartStyle,
 ) -> Result<Vec<PanelFrame>> {
-    draw_stacked(area, &report_comparison_panels(analysis, style.time_range), style)
+    draw_stacked(area, &report_comparison_panels(analysis, None), style)
 }
 
 /// The report comparison's three panels over `range`.

@@ -8,7 +8,6 @@ use super::{
     draw_stacked, indices_in, reduce_with, spans, ChartStyle, Line, Panel, PanelFrame, Shading, TimeRange, AXIS_COLORS, LINE_POINTS,
 };
 use crate::error::Result;
-use crate::estimators::Flags;
 use crate::estimators::EULER;
 use crate::presets::corrected::{CorrectedAnalysis, Method, MethodResult};
 use crate::presets::report::ReportAnalysis;
@@ -22,7 +21,7 @@ pub fn draw_method<DB: DrawingBackend>(
     method: Method,
     style: &ChartStyle,
 ) -> Result<Vec<PanelFrame>> {
-    draw_stacked(area, &[method_panel(analysis, method, style.time_range)], style)
+    draw_stacked(area, &[method_panel(analysis, method, None)], style)
 }
 
 /// One method's angle `axis` (0 roll, 1 pitch, 2 yaw) in ° over `range`
@@ -47,7 +46,6 @@ pub(super) fn angle_line(
 /// The panel of one corrected-preset method over `range`.
 pub fn method_panel(analysis: &CorrectedAnalysis, method: Method, range: Option<TimeRange>) -> Panel {
     let result = analysis.method(method);
-    let t = &analysis.body.time_s;
     let info = method.info();
     let names = info.angle_names;
     // A method with angles of its own (the trapezoid) says what they are.
@@ -62,24 +60,22 @@ pub fn method_panel(analysis: &CorrectedAnalysis, method: Method, range: Option<
         y_label: "angle (°)".to_string(),
         unit: "°".to_string(),
         lines: (0..3).map(|k| angle_line(analysis, method, k, names[k], AXIS_COLORS[k], range)).collect(),
-        shading: method_shading(t, result),
+        shading: method_shading(result),
         y_range: None,
         x_range: range,
     }
 }
 
-/// Gimbal lock and the method's own flags as shaded spans.
-fn method_shading(t: &[f64], result: &MethodResult) -> Vec<Shading> {
-    let flag = |label: &str, color: RGBColor, pick: fn(&Flags) -> bool| Shading {
-        label: label.to_string(),
-        color,
-        spans: spans(t, &result.flags.iter().map(pick).collect::<Vec<bool>>()),
-    };
+/// Gimbal lock and the method's own flags as shaded spans (computed once,
+/// at analysis).
+fn method_shading(result: &MethodResult) -> Vec<Shading> {
+    let [rest, magnetic, rejected] = &*result.flag_spans;
+    let flag = |label: &str, color: RGBColor, spans: &[TimeRange]| Shading { label: label.to_string(), color, spans: spans.to_vec() };
     vec![
-        Shading::gimbal_lock(spans(t, &result.gimbal_lock)),
-        flag("rest detected", RGBColor(44, 160, 44), |f| f.rest),
-        flag("magnetic disturbance", RGBColor(148, 103, 189), |f| f.magnetic_disturbance),
-        flag("accelerometer rejected", RGBColor(127, 127, 127), |f| f.accelerometer_rejected),
+        Shading::gimbal_lock(result.gimbal_spans.to_vec()),
+        flag("rest detected", RGBColor(44, 160, 44), rest),
+        flag("magnetic disturbance", RGBColor(148, 103, 189), magnetic),
+        flag("accelerometer rejected", RGBColor(127, 127, 127), rejected),
     ]
     .into_iter()
     .filter(|s| !s.spans.is_empty())
@@ -95,13 +91,13 @@ pub fn draw_truth_errors<DB: DrawingBackend>(
     score: &Score,
     style: &ChartStyle,
 ) -> Result<Vec<PanelFrame>> {
-    draw_stacked(area, &[truth_error_panel(analysis, method, score, style.time_range)], style)
+    draw_stacked(area, &[truth_error_panel(analysis, method, score, None)], style)
 }
 
 /// The panel of a method's error against a truth file over `range`.
 pub fn truth_error_panel(analysis: &CorrectedAnalysis, method: Method, score: &Score, range: Option<TimeRange>) -> Panel {
     let t = &analysis.body.time_s;
-    let mut shading = method_shading(t, analysis.method(method));
+    let mut shading = method_shading(analysis.method(method));
     shading.retain(|s| s.label != "near gimbal lock");
     let count = t.len().min(score.errors_deg.len()).min(score.heading_deg.len());
     let indices = indices_in(count, |i| t[i], range);
@@ -146,7 +142,7 @@ pub fn draw_report_method<DB: DrawingBackend>(
     method: ReportMethod,
     style: &ChartStyle,
 ) -> Result<Vec<PanelFrame>> {
-    draw_stacked(area, &[report_method_panel(analysis, method, style.time_range)], style)
+    draw_stacked(area, &[report_method_panel(analysis, method, None)], style)
 }
 
 /// The panel of one of the report's methods over `range`.

@@ -43,14 +43,11 @@ pub struct ChartStyle {
     pub scale: f64,
     /// At most this many points per line after decimation. Default 2000.
     pub max_points: usize,
-    /// The time span `(start, end)` in s that time charts show, at full
-    /// detail; `None` (the default) shows the whole capture.
-    pub time_range: Option<TimeRange>,
 }
 
 impl Default for ChartStyle {
     fn default() -> Self {
-        ChartStyle { scale: 1.0, max_points: 2000, time_range: None }
+        ChartStyle { scale: 1.0, max_points: 2000 }
     }
 }
 
@@ -128,20 +125,13 @@ pub struct Line {
 }
 
 impl Line {
-    /// A solid line from times and values; non-finite values (no data
-    /// there) are left out. A long series is reduced as it is read, to the
-    /// minimum and maximum of each of [`LINE_POINTS`]` / 2` buckets, so a
-    /// chart of a million samples never holds them all: its cost follows the
-    /// screen, not the capture.
-    pub fn new(label: impl Into<String>, color: RGBColor, time_s: &[f64], values: impl IntoIterator<Item = f64>) -> Line {
-        let points = time_s.iter().copied().zip(values).filter(|(t, v)| t.is_finite() && v.is_finite());
-        Line { label: label.into(), color, dashed: false, points: decimate_stream(points, time_s.len(), LINE_POINTS) }
-    }
-
     /// A solid line of samples `range` (see [`indices_in`]): the time and
-    /// value of sample `i` are `time(i)` and `value(i)`. Reduced as
-    /// [`Line::new`] reduces, so a zoomed chart shows every sample once the
-    /// span holds fewer than [`LINE_POINTS`].
+    /// value of sample `i` are `time(i)` and `value(i)`; non-finite ones (no
+    /// data there) are left out. A long span is reduced as it is read, to
+    /// the minimum and maximum of each of [`LINE_POINTS`]` / 2` buckets, so a
+    /// chart of a million samples never holds them all (its cost follows the
+    /// screen, not the capture), and a zoomed chart shows every sample once
+    /// the span holds fewer than [`LINE_POINTS`].
     pub fn over(
         label: impl Into<String>,
         color: RGBColor,
@@ -403,7 +393,8 @@ fn padded_range(low: f64, high: f64) -> std::ops::Range<f64> {
 pub fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panel: &Panel, style: &ChartStyle) -> Result<PanelFrame> {
     // Two points (a column's lowest and highest) per device pixel of width
     // are all a line can show.
-    let max_points = style.max_points.min(2 * area.dim_in_pixel().0 as usize).max(2);
+    let width_px = area.dim_in_pixel().0 as usize;
+    let max_points = style.max_points.min(2 * width_px).max(2);
     let lines: Vec<(&Line, Vec<(f64, f64)>)> = panel
         .lines
         .iter()
@@ -475,19 +466,18 @@ pub fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panel: &Pan
         }
     }
 
-    let columns = area.dim_in_pixel().0 as usize;
     for (line, points) in lines {
         // Half again as many points as pixel columns draw an envelope (a
         // lowest and a highest per column): one device pixel wide it looks
         // the same, and a canvas strokes a dense zigzag ten times faster
         // than a wider line.
-        let width = if 2 * points.len() >= 3 * columns { 1 } else { style.px(1.5) };
+        let width = if 2 * points.len() >= 3 * width_px { 1 } else { style.px(1.5) };
         let stroke = line.color.stroke_width(width);
-        if line.dashed && points.len() > columns / 4 {
+        if line.dashed && points.len() > width_px / 4 {
             // Dense: dashes along the path would be thousands of strokes
             // up and down the envelope; dashes along the time axis show the
             // line beneath as well, in a few dozen.
-            let period = (x_range.end - x_range.start) * f64::from(style.px(10.0)) / columns.max(1) as f64;
+            let period = (x_range.end - x_range.start) * f64::from(style.px(10.0)) / width_px.max(1) as f64;
             for piece in dashes_in_time(&points, x_range.start, period) {
                 chart.draw_series(LineSeries::new(piece, stroke)).map_err(chart_error)?;
             }

@@ -62,12 +62,12 @@ pub(super) fn raw_sensor_panels(
 }
 
 /// Draws the accelerometer, magnetometer and gyroscope of `capture`,
-/// stacked, over the style's time range.
+/// stacked, over the whole capture.
 pub fn draw_sensors<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     capture: &Capture,
     model: &SensorModel,
     style: &ChartStyle,
 ) -> Result<Vec<PanelFrame>> {
-    draw_stacked(area, &sensor_panels(capture, model, style.time_range, None), style)
+    draw_stacked(area, &sensor_panels(capture, model, None, None), style)
 }

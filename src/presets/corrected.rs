@@ -114,6 +114,11 @@ pub struct MethodResult {
     pub euler: Shared<EulerAngles>,
     /// Whether each sample is near gimbal lock.
     pub gimbal_lock: Shared<bool>,
+    /// The same as time spans `(start, end)` in s, for the charts' shading.
+    pub gimbal_spans: std::sync::Arc<Vec<crate::plot::TimeRange>>,
+    /// Where each of the method's flags (rest, magnetic disturbance,
+    /// accelerometer rejected) holds, as time spans in s, for the charts.
+    pub flag_spans: std::sync::Arc<[Vec<crate::plot::TimeRange>; 3]>,
     /// The lowest and highest of each of `euler`'s three angles per block of
     /// samples, so that every chart of the angles, of the whole capture or
     /// of a span, reduces them to the screen without reading every sample.
@@ -236,9 +241,8 @@ pub fn analyze_with_progress(
     }
     // A method equal to one chosen before it (the quaternion view of TRIAD)
     // shares that one's result instead of running again.
-    let twin =
-        |method: Method| method.info().same_as.and_then(|key| chosen.iter().copied().take_while(|m| *m != method).find(|m| m.key() == key));
-    let to_run: Vec<Method> = chosen.iter().copied().filter(|&m| twin(m).is_none()).collect();
+    let to_run: Vec<Method> =
+        chosen.iter().enumerate().filter(|&(i, &m)| twin_among(chosen[..i].iter().copied(), m).is_none()).map(|(_, &m)| m).collect();
     // Each method's Euler angles in the settings' sequence are computed once,
     // for its result and for its comparison with the reference (the first).
     let solve = |&method: &Method| {
@@ -252,8 +256,7 @@ pub fn analyze_with_progress(
     let mut in_sequence_of: Vec<Shared<EulerAngles>> = Vec::with_capacity(chosen.len());
     let mut solved = solved.into_iter();
     for &method in &chosen {
-        if let Some(twin) = twin(method) {
-            let position = methods.iter().position(|m| m.method == twin).unwrap_or(0);
+        if let Some(position) = twin_among(methods.iter().map(|m| m.method), method) {
             methods.push(MethodResult { method, ..methods[position].clone() });
             in_sequence_of.push(Shared::clone(&in_sequence_of[position]));
             continue;
@@ -263,13 +266,14 @@ pub fn analyze_with_progress(
             Some(angles) => Shared::new(angles.into_iter().map(|a| EulerAngles { roll: a.x, pitch: a.y, yaw: a.z }).collect()),
             None => Shared::clone(&in_sequence),
         };
-        let extremes = crate::plot::BlockExtremes::of_channels(euler.len(), |i| euler[i].degrees());
         methods.push(MethodResult {
             method,
             attitudes: Shared::new(estimate.attitudes),
+            extremes: angle_extremes(&euler),
             euler,
-            extremes: std::sync::Arc::new(extremes),
+            gimbal_spans: std::sync::Arc::new(crate::plot::spans(&body.time_s, &gimbal_lock)),
             gimbal_lock: Shared::new(gimbal_lock),
+            flag_spans: flag_spans(&body.time_s, &estimate.flags),
             flags: estimate.flags,
             bias: estimate.bias,
         });
@@ -326,11 +330,24 @@ fn angles_in(attitudes: &[UnitQuaternion<f64>], sequence: EulerSequence, margin:
     (Shared::new(angles), gimbal_lock)
 }
 
-/// The method among `earlier` whose result `method` shares (a twin, such as
-/// the quaternion view of TRIAD), if there is one.
-fn twin_among(earlier: &[MethodResult], method: Method) -> Option<usize> {
+/// The position among `earlier` (the methods before it, in order) of the
+/// one whose result `method` shares (a twin, such as the quaternion view of
+/// TRIAD), if there is one.
+fn twin_among(earlier: impl IntoIterator<Item = Method>, method: Method) -> Option<usize> {
     let key = method.info().same_as?;
-    earlier.iter().position(|m| m.method.key() == key)
+    earlier.into_iter().position(|m| m.key() == key)
+}
+
+/// The time spans (s) of each flag a method raised: rest, magnetic
+/// disturbance, accelerometer rejected.
+fn flag_spans(time_s: &[f64], flags: &[Flags]) -> std::sync::Arc<[Vec<crate::plot::TimeRange>; 3]> {
+    let picks: [fn(&Flags) -> bool; 3] = [|f| f.rest, |f| f.magnetic_disturbance, |f| f.accelerometer_rejected];
+    std::sync::Arc::new(picks.map(|pick| crate::plot::spans(time_s, &flags.iter().map(pick).collect::<Vec<bool>>())))
+}
+
+/// The per-block extremes of each of the three angles, in °, for the charts.
+fn angle_extremes(euler: &[EulerAngles]) -> std::sync::Arc<[crate::plot::BlockExtremes; 3]> {
+    std::sync::Arc::new(crate::plot::BlockExtremes::of_channels(euler.len(), |i| euler[i].degrees()))
 }
 
 /// Every method after the first against the first (the reference), from
@@ -344,8 +361,9 @@ fn compare_methods(
 ) -> Vec<(Method, AttitudeComparison)> {
     let Some(first) = methods.first() else { return Vec::new() };
     // `source[i]`: the method whose comparison method i shows.
-    let source: Vec<usize> =
-        (0..methods.len()).map(|i| twin_among(&methods[..i], methods[i].method).filter(|&t| t != 0).unwrap_or(i)).collect();
+    let source: Vec<usize> = (0..methods.len())
+        .map(|i| twin_among(methods[..i].iter().map(|m| m.method), methods[i].method).filter(|&t| t != 0).unwrap_or(i))
+        .collect();
     let compared: Vec<usize> = (1..methods.len()).filter(|&i| source[i] == i).collect();
     let results = each(
         &compared,
@@ -371,7 +389,7 @@ pub fn with_sequence(mut analysis: CorrectedAnalysis, sequence: EulerSequence, p
     let mut methods: Vec<MethodResult> = Vec::with_capacity(count);
     let mut in_sequence_of: Vec<Shared<EulerAngles>> = Vec::with_capacity(count);
     for (index, result) in std::mem::take(&mut analysis.methods).into_iter().enumerate() {
-        if let Some(twin) = twin_among(&methods, result.method) {
+        if let Some(twin) = twin_among(methods.iter().map(|m| m.method), result.method) {
             methods.push(MethodResult { method: result.method, ..methods[twin].clone() });
             in_sequence_of.push(Shared::clone(&in_sequence_of[twin]));
             continue;
@@ -383,10 +401,10 @@ pub fn with_sequence(mut analysis: CorrectedAnalysis, sequence: EulerSequence, p
         let (euler, extremes) = if own_angles {
             (Shared::clone(&result.euler), std::sync::Arc::clone(&result.extremes))
         } else {
-            let extremes = crate::plot::BlockExtremes::of_channels(in_sequence.len(), |i| in_sequence[i].degrees());
-            (Shared::clone(&in_sequence), std::sync::Arc::new(extremes))
+            (Shared::clone(&in_sequence), angle_extremes(&in_sequence))
         };
-        methods.push(MethodResult { euler, extremes, gimbal_lock: Shared::new(gimbal_lock), ..result });
+        let gimbal_spans = std::sync::Arc::new(crate::plot::spans(&analysis.body.time_s, &gimbal_lock));
+        methods.push(MethodResult { euler, extremes, gimbal_spans, gimbal_lock: Shared::new(gimbal_lock), ..result });
         in_sequence_of.push(in_sequence);
     }
     progress("comparisons", 0.8);
