@@ -3,7 +3,8 @@
 
 import assert from 'node:assert/strict';
 import { createServer } from 'node:http';
-import { existsSync, readFileSync } from 'node:fs';
+import { existsSync, mkdirSync, readFileSync } from 'node:fs';
+import { after, before } from 'node:test';
 import { extname, join, normalize, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { chromium } from 'playwright-core';
@@ -47,6 +48,23 @@ export async function startHarness() {
       server.close();
     },
   };
+}
+
+/**
+ * The harness of one test file: started (and test-output/ made) before its
+ * tests, closed after them. Returns the object that holds it from then on:
+ * `{ base, browser, requested, close }`.
+ */
+export function useHarness() {
+  const harness = {};
+  before(async () => {
+    Object.assign(harness, await startHarness());
+    mkdirSync(output, { recursive: true });
+  });
+  after(async () => {
+    await harness.close?.();
+  });
+  return harness;
 }
 
 /**

@@ -4,22 +4,13 @@
 // capture × channel matrix, a screenshot of each size, the lab report, and a
 // saved workspace and a link that reopen the same view.
 
-import { test, before, after } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { mkdirSync, readFileSync, writeFileSync } from 'node:fs';
+import { readFileSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
-import { output, readyCount, startHarness, tableRows, waitForRefresh } from './harness.mjs';
+import { output, readyCount, useHarness, tableRows, waitForRefresh } from './harness.mjs';
 
-let harness;
-
-before(async () => {
-  harness = await startHarness();
-  mkdirSync(output, { recursive: true });
-});
-
-after(async () => {
-  await harness?.close();
-});
+const harness = useHarness();
 
 for (const [width, height] of [[1280, 800], [1920, 1080]]) {
   test(`at ${width}×${height} every section is one click away and no table overflows the page`, async () => {

@@ -5,20 +5,12 @@
 // readout in units; the range and cursor survive a settings change and a
 // link; the replay moves the cursor and the board in 3D.
 
-import { test, before, after } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { join } from 'node:path';
-import { output, readyCount, startHarness, waitForRefresh } from './harness.mjs';
+import { output, readyCount, useHarness, waitForRefresh } from './harness.mjs';
 
-let harness;
-
-before(async () => {
-  harness = await startHarness();
-});
-
-after(async () => {
-  await harness?.close();
-});
+const harness = useHarness();
 
 async function openPage(hash = '') {
   const page = await harness.browser.newPage({ viewport: { width: 1280, height: 800 } });

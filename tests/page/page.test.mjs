@@ -2,37 +2,24 @@
 // over http on 127.0.0.1. Needs www/pkg (bash .ci/build-web) and the CLI
 // binary (cargo build); .ci/test runs both first.
 
-import { test, before, after } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { execFileSync } from 'node:child_process';
-import { existsSync, mkdirSync, readFileSync, writeFileSync } from 'node:fs';
+import { existsSync, readFileSync, writeFileSync } from 'node:fs';
 import { join, resolve } from 'node:path';
-import { canvasInk, cli, dropFiles, output, readyCount, root, startHarness, tableRows, waitForRefresh } from './harness.mjs';
+import { canvasInk, cli, dropFiles, output, readyCount, root, useHarness, tableRows, waitForRefresh } from './harness.mjs';
 
 const realData = resolve(root, '../shared/data/ufabc-lab4');
 
-let harness;
-let browser;
-let base;
-let requested;
-
-before(async () => {
-  harness = await startHarness();
-  ({ browser, base, requested } = harness);
-  mkdirSync(output, { recursive: true });
-});
-
-after(async () => {
-  await harness?.close();
-});
+const harness = useHarness();
 
 /** A page at 1280×800 with the sample analysed. */
 async function openPage() {
-  const page = await browser.newPage({ viewport: { width: 1280, height: 800 }, acceptDownloads: true });
+  const page = await harness.browser.newPage({ viewport: { width: 1280, height: 800 }, acceptDownloads: true });
   const errors = [];
   page.on('pageerror', (error) => errors.push(error.message));
   page.on('console', (message) => { if (message.type() === 'error') errors.push(message.text()); });
-  await page.goto(base);
+  await page.goto(harness.base);
   await page.waitForSelector('body[data-ready]');
   return { page, errors };
 }
@@ -72,13 +59,13 @@ test('the sample is analysed on first open, with every plot drawn and nothing fe
   assert.equal(file.suggestedFilename(), 'sim_motion_summary.txt');
   assert.match(readFileSync(await file.path(), 'utf8'), /Table 4\.1 {2}TRIAD vs trapezoid/);
   assert.deepEqual(errors, []);
-  assert.ok(requested.every((path) => !path.startsWith('http')), 'only the page\'s own files are requested');
+  assert.ok(harness.requested.every((path) => !path.startsWith('http')), 'only the page\'s own files are requested');
   await page.close();
 });
 
 test('on a high-density screen every canvas has device pixels, with text and lines at their CSS size', async () => {
-  const page = await browser.newPage({ viewport: { width: 1280, height: 800 }, deviceScaleFactor: 2 });
-  await page.goto(base);
+  const page = await harness.browser.newPage({ viewport: { width: 1280, height: 800 }, deviceScaleFactor: 2 });
+  await page.goto(harness.base);
   await page.waitForSelector('body[data-ready]');
   const sizes = await page.$$eval('canvas[data-chart]', (canvases) => canvases.map((c) => [c.width, c.height, c.clientWidth, c.clientHeight]));
   assert.ok(sizes.length >= 6);

@@ -3,16 +3,14 @@
 // more. Needs www/pkg and the CLI (for the simulated source); .ci/test
 // builds both first.
 
-import { test, before, after } from 'node:test';
+import { test, before } from 'node:test';
 import assert from 'node:assert/strict';
 import { execFileSync } from 'node:child_process';
 import { mkdirSync, readFileSync } from 'node:fs';
 import { join } from 'node:path';
-import { cli, output, startHarness } from './harness.mjs';
+import { cli, output, useHarness } from './harness.mjs';
 
-let harness;
-let browser;
-let base;
+const harness = useHarness();
 let sourceLines;
 let streamText;
 let invalidLines = 0;
@@ -39,15 +37,7 @@ function buildStream() {
   streamText = `${parts.join('\r\n')}\r\n`;
 }
 
-before(async () => {
-  buildStream();
-  harness = await startHarness();
-  ({ browser, base } = harness);
-});
-
-after(async () => {
-  await harness?.close();
-});
+before(buildStream);
 
 /**
  * Installed before the page's scripts: navigator.serial whose ports stream
@@ -113,7 +103,7 @@ function installStubSerial() {
 }
 
 async function openPage({ stub = true } = {}) {
-  const page = await browser.newPage({ viewport: { width: 1280, height: 900 }, acceptDownloads: true });
+  const page = await harness.browser.newPage({ viewport: { width: 1280, height: 900 }, acceptDownloads: true });
   const errors = [];
   page.on('pageerror', (error) => errors.push(error.message));
   if (stub) {
@@ -121,7 +111,7 @@ async function openPage({ stub = true } = {}) {
   } else {
     await page.addInitScript(() => { delete Navigator.prototype.serial; });
   }
-  await page.goto(base);
+  await page.goto(harness.base);
   await page.waitForSelector('body[data-ready]');
   return { page, errors };
 }

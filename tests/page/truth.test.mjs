@@ -3,26 +3,17 @@
 // attached to its capture by name, the truth table equal to the CLI's
 // `evaluate`, the error chart drawn, and a method setting applied.
 
-import { test, before, after } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { execFileSync } from 'node:child_process';
-import { existsSync, mkdirSync, readFileSync } from 'node:fs';
+import { existsSync, readFileSync } from 'node:fs';
 import { join, resolve } from 'node:path';
-import { canvasInk, cli, dropFiles, output, readyCount, root, startHarness, tableRows, waitForRefresh } from './harness.mjs';
+import { canvasInk, cli, dropFiles, output, readyCount, root, useHarness, tableRows, waitForRefresh } from './harness.mjs';
 
 const broad = resolve(root, '../shared/data/broad-lab');
 const trial = '05_undisturbed_slow_rotation_with_breaks_B';
 
-let harness;
-
-before(async () => {
-  harness = await startHarness();
-  mkdirSync(output, { recursive: true });
-});
-
-after(async () => {
-  await harness?.close();
-});
+const harness = useHarness();
 
 async function openPage() {
   const page = await harness.browser.newPage({ viewport: { width: 1280, height: 800 } });
