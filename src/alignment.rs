@@ -112,8 +112,8 @@ pub fn check_alignment(
     reference_window: Range<usize>,
 ) -> AlignmentCheck {
     let hard_iron_sensor = hard_iron_body.map(|c| maps.magnetometer.inverse().apply(&c)).unwrap_or_else(Vector3::zeros);
-    let accelerometer_at = |i: usize| capture.samples[i].accelerometer / sensor.accelerometer_lsb_per_g;
-    let magnetometer_at = |i: usize| capture.samples[i].magnetometer / sensor.magnetometer_lsb_per_gauss - hard_iron_sensor;
+    let accelerometer_at = |i: usize| capture.samples.at(i).accelerometer / sensor.accelerometer_lsb_per_g;
+    let magnetometer_at = |i: usize| capture.samples.at(i).magnetometer / sensor.magnetometer_lsb_per_gauss - hard_iron_sensor;
     let window = reference_window.start.min(capture.len())..reference_window.end.min(capture.len());
     let indices: Vec<usize> = (0..capture.len()).step_by(capture.len().div_ceil(SCORE_SAMPLES).max(1)).collect();
     let vectors = SensorVectors {

@@ -238,8 +238,8 @@ impl BodySeries {
             magnetometer: Vec::with_capacity(capture.len()),
             gyroscope: Vec::with_capacity(capture.len()),
         };
-        for sample in &capture.samples {
-            let (accelerometer, magnetometer, gyroscope) = body_sample(sample, model, maps);
+        for sample in capture.samples.iter() {
+            let (accelerometer, magnetometer, gyroscope) = body_sample(&sample, model, maps);
             series.accelerometer.push(accelerometer);
             series.magnetometer.push(magnetometer);
             series.gyroscope.push(gyroscope);

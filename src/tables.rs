@@ -377,7 +377,7 @@ pub fn interference_tables(captures: &[&Capture], model: &SensorModel, settings:
         let mut row = vec![capture.name.clone()];
         for k in 0..9 {
             let (sensor, axis) = (k / 3, k % 3);
-            let values: Vec<f64> = capture.samples.iter().map(|sample| scaled(sample, sensor)[axis]).collect();
+            let values: Vec<f64> = capture.samples.iter().map(|sample| scaled(&sample, sensor)[axis]).collect();
             row.push(format!("{:.4} ± {:.4}", stats::mean(&values), stats::standard_deviation(&values)));
         }
         channels.rows.push(row);

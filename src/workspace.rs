@@ -120,7 +120,7 @@ impl LoadedCapture {
         self.sensor_extremes.get_or_init(|| {
             let samples = &self.capture.samples;
             std::sync::Arc::new(plot::BlockExtremes::of_channels(samples.len(), |i| {
-                let s = &samples[i];
+                let s = samples.at(i);
                 let (a, m, g) = (&s.accelerometer, &s.magnetometer, &s.gyroscope);
                 [a[0], a[1], a[2], m[0], m[1], m[2], g[0], g[1], g[2]]
             }))

@@ -208,9 +208,7 @@ fn a_moving_calibration_capture_is_named_as_such_everywhere() {
     // A calibration capture that shakes from start to end: no rest in it.
     let lab = simulate_lab(3, &SimulatorSettings::default());
     let mut shaking = lab[0].capture.clone();
-    for (k, sample) in shaking.samples.iter_mut().enumerate() {
-        sample.gyroscope.x += 300.0 * (k as f64 / 3.0).sin();
-    }
+    shaking.samples.update(|k, sample| sample.gyroscope.x += 300.0 * (k as f64 / 3.0).sin());
     let analysis = analyze(&lab[3].capture, Some(&shaking), &CorrectedSettings::default()).unwrap();
     assert!(matches!(analysis.bias_source, BiasSource::Calibration { at_rest: false, .. }), "{:?}", analysis.bias_source);
     let table = attitude_lab::tables::calibration_table(&analysis);
@@ -224,11 +222,13 @@ fn samples_with_the_two_vectors_nearly_parallel_are_flagged_not_fatal() {
     // Tilt the field onto the accelerometer (3° apart) for 100 samples.
     let lab = simulate_lab(3, &SimulatorSettings::default());
     let mut capture = lab[3].capture.clone();
-    for sample in &mut capture.samples[400..500] {
-        let a = AxisMaps::default().accelerometer.apply(&sample.accelerometer).normalize();
-        let tilted = nalgebra::UnitQuaternion::from_axis_angle(&nalgebra::Vector3::x_axis(), 3f64.to_radians()) * a;
-        sample.magnetometer = AxisMaps::default().magnetometer.inverse().apply(&(tilted * 300.0));
-    }
+    capture.samples.update(|k, sample| {
+        if (400..500).contains(&k) {
+            let a = AxisMaps::default().accelerometer.apply(&sample.accelerometer).normalize();
+            let tilted = nalgebra::UnitQuaternion::from_axis_angle(&nalgebra::Vector3::x_axis(), 3f64.to_radians()) * a;
+            sample.magnetometer = AxisMaps::default().magnetometer.inverse().apply(&(tilted * 300.0));
+        }
+    });
     let analysis = analyze(&capture, Some(&lab[0].capture), &CorrectedSettings::default()).unwrap();
     let note = analysis.notes.iter().find(|n| n.contains("TRIAD cannot separate")).expect("a note on the parallel vectors");
     assert!(note.starts_with("100 samples") && note.contains(&format!("line {}", capture.lines[400])), "{note}");

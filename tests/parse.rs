@@ -22,9 +22,11 @@ fn location_of(error: Error) -> (Location, String) {
 fn lab_format_reads_counts_and_running_time() {
     let capture = detect(LAB.as_bytes()).unwrap();
     assert_eq!(capture.len(), 3);
-    assert_eq!(capture.samples[0].accelerometer.as_slice(), &[-26.0, -18.0, 278.0]);
-    assert_eq!(capture.samples[2].magnetometer.as_slice(), &[308.0, -8.0, -139.0]);
-    assert_eq!(capture.samples[1].gyroscope.as_slice(), &[-41.0, 39.0, 7.0]);
+    assert_eq!(capture.samples.at(0).accelerometer.as_slice(), &[-26.0, -18.0, 278.0]);
+    assert_eq!(capture.samples.at(2).magnetometer.as_slice(), &[308.0, -8.0, -139.0]);
+    assert_eq!(capture.samples.at(1).gyroscope.as_slice(), &[-41.0, 39.0, 7.0]);
+    // Integer counts, as the chips give them, are kept in 16 bits.
+    assert!(capture.samples.is_compact());
     assert_eq!(capture.time_column, TimeColumn::Interval);
     assert_eq!(capture.time_s, vec![0.005, 0.010, 0.042]);
     assert_eq!(capture.lines, vec![1, 2, 3]);
@@ -67,9 +69,32 @@ fn header_and_comments_are_kept() {
 #[test]
 fn decimal_commas_with_semicolons() {
     let capture = detect(b"0,5;-1,25;1;300;0;-100;-41,5;39;7;33,5\n").unwrap();
-    assert_eq!(capture.samples[0].accelerometer.as_slice(), &[0.5, -1.25, 1.0]);
-    assert_eq!(capture.samples[0].gyroscope.x, -41.5);
+    assert_eq!(capture.samples.at(0).accelerometer.as_slice(), &[0.5, -1.25, 1.0]);
+    assert_eq!(capture.samples.at(0).gyroscope.x, -41.5);
     assert_relative_eq!(capture.time_s[0], 0.0335);
+}
+
+#[test]
+fn counts_written_otherwise_than_as_integers_are_kept_as_read() {
+    // A decimal anywhere (or a "-0") keeps every value of the capture as
+    // read, on the fast path and the field-by-field one (the padded line).
+    for (text, compact) in [
+        ("1,2,3,4,5,6,7,8,9,10\n-1,-2,-3,-4,-5,-6,-7,-8,-9,10\n", true),
+        ("1,2,3,4,5,6,7,8,9,10\n1,2,3.0,4,5,6,7,8,9,10\n", true),
+        ("1,2,3,4,5,6,7,8,9,10\n1,2,3.25,4,5,6,7,8,9,10\n", false),
+        ("1,2,3,4,5,6,7,8,9,10\n1,2,-0,4,5,6,7,8,9,10\n", false),
+        ("1,2,3,4,5,6,7,8,9,10\n1,2,\t3.5,4,5,6,7,8,9,10\n", false),
+    ] {
+        let capture = detect(text.as_bytes()).unwrap();
+        assert_eq!(capture.samples.is_compact(), compact, "{text:?}");
+        let written: Vec<&str> = text.lines().nth(1).unwrap().split(',').map(str::trim).collect();
+        let expected: Vec<f64> = written.iter().map(|field| field.parse().unwrap()).collect();
+        let read = capture.samples.at(1);
+        let values: Vec<f64> = read.accelerometer.iter().chain(read.magnetometer.iter()).chain(read.gyroscope.iter()).copied().collect();
+        let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        assert_eq!(bits(&values), bits(&expected[..9]), "{text:?}");
+        assert_eq!(capture.samples.at(0).accelerometer.x, 1.0);
+    }
 }
 
 #[test]
@@ -225,7 +250,7 @@ fn counts_no_chip_can_output_are_refused_where_they_are() {
 fn a_magnetometer_overflow_is_a_flagged_sample_not_data() {
     let text = "-26,-18,278,308,-8,-139,-42,39,6,33\n-26,-18,278,-4096,-8,-139,-42,39,6,33\n";
     let capture = detect(text.as_bytes()).unwrap();
-    assert_eq!(capture.samples[1].magnetometer, capture.samples[0].magnetometer);
+    assert_eq!(capture.samples.at(1).magnetometer, capture.samples.at(0).magnetometer);
     assert_eq!(capture.warnings.len(), 1);
     assert_eq!(capture.warnings[0].line, 2);
     assert!(capture.warnings[0].message.contains("overflow"));

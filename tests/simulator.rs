@@ -48,7 +48,7 @@ fn captures_are_in_the_labs_exact_format() {
 #[test]
 fn about_43_percent_of_rows_repeat_the_previous_magnetometer_triple() {
     let capture = simulate(Scenario::Rest, 2, &SimulatorSettings::default()).capture;
-    let repeats = capture.samples.windows(2).filter(|w| w[0].magnetometer == w[1].magnetometer).count();
+    let repeats = capture.samples.iter().zip(capture.samples.iter().skip(1)).filter(|(a, b)| a.magnetometer == b.magnetometer).count();
     let share = repeats as f64 / (capture.len() - 1) as f64;
     assert!((0.38..0.48).contains(&share), "{share}");
 }
@@ -57,7 +57,7 @@ fn about_43_percent_of_rows_repeat_the_previous_magnetometer_triple() {
 fn rest_statistics_match_the_sensor_model() {
     let capture = simulate(Scenario::Rest, 3, &SimulatorSettings::default()).capture;
     let errors = BoardErrors::default();
-    let channel = |f: &dyn Fn(&attitude_lab::capture::RawSample) -> f64| capture.samples.iter().map(f).collect::<Vec<f64>>();
+    let channel = |f: &dyn Fn(&attitude_lab::capture::RawSample) -> f64| capture.samples.iter().map(|s| f(&s)).collect::<Vec<f64>>();
     let gyroscope = [channel(&|s| s.gyroscope.x), channel(&|s| s.gyroscope.y), channel(&|s| s.gyroscope.z)];
     for (channel, bias) in gyroscope.iter().zip(errors.gyroscope_bias.iter()) {
         assert_relative_eq!(stats::mean(channel), *bias, epsilon = 0.15);
@@ -116,7 +116,7 @@ fn the_motion_turns_about_90_degrees_about_y_then_z_then_x() {
 fn the_phone_disturbs_the_field_and_the_claps_the_accelerometer() {
     let lab = simulate_lab(8, &SimulatorSettings::default());
     let spread = |capture: &attitude_lab::capture::Capture, f: &dyn Fn(&attitude_lab::capture::RawSample) -> f64| {
-        let values: Vec<f64> = capture.samples.iter().map(f).collect();
+        let values: Vec<f64> = capture.samples.iter().map(|s| f(&s)).collect();
         stats::standard_deviation(&values)
     };
     let (rest, phone, clap) = (&lab[0].capture, &lab[1].capture, &lab[2].capture);

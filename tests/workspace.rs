@@ -269,7 +269,7 @@ fn a_zoomed_time_chart_draws_every_sample_of_its_range_and_the_range_is_shared()
     let (first, last) = (first_at(t, 10.0) - 1, first_at(t, 12.0));
     let panels = workspace.panels(Chart::Sensors, workspace.view()).unwrap();
     let lsb = workspace.settings().corrected.sensor.accelerometer_lsb_per_g;
-    let expected: Vec<(f64, f64)> = (first..=last).map(|i| (t[i], capture.samples[i].accelerometer[0] / lsb)).collect();
+    let expected: Vec<(f64, f64)> = (first..=last).map(|i| (t[i], capture.samples.at(i).accelerometer[0] / lsb)).collect();
     assert_eq!(panels[0].lines[0].points, expected);
     assert_eq!(panels[0].x_range, Some((10.0, 12.0)));
 
@@ -333,9 +333,9 @@ fn the_readout_gives_each_series_at_the_nearest_sample_with_its_unit() {
     for (i, reading) in readings.iter().enumerate() {
         let (sensor, axis) = (i / 3, i % 3);
         let (quantity, unit, value) = match sensor {
-            0 => ("accelerometer", "g", capture.samples[k].accelerometer[axis] / model.accelerometer_lsb_per_g),
-            1 => ("magnetometer", "gauss", capture.samples[k].magnetometer[axis] / model.magnetometer_lsb_per_gauss),
-            _ => ("gyroscope", "°/s", capture.samples[k].gyroscope[axis] / model.gyroscope_lsb_per_deg_s),
+            0 => ("accelerometer", "g", capture.samples.at(k).accelerometer[axis] / model.accelerometer_lsb_per_g),
+            1 => ("magnetometer", "gauss", capture.samples.at(k).magnetometer[axis] / model.magnetometer_lsb_per_gauss),
+            _ => ("gyroscope", "°/s", capture.samples.at(k).gyroscope[axis] / model.gyroscope_lsb_per_deg_s),
         };
         assert_eq!((reading.quantity.as_str(), reading.series.as_str(), reading.unit.as_str()), (quantity, ["x", "y", "z"][axis], unit));
         assert_eq!((reading.time_s, reading.value), (capture.time_s[k], value));

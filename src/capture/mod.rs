@@ -5,10 +5,12 @@
 //! in the file, so that later errors can still name a line.
 
 pub(crate) mod parse;
+mod samples;
 mod time;
 mod write;
 
 pub use parse::{parse, ParseOptions};
+pub use samples::Samples;
 pub use time::{Gap, TimeColumn, TimingDiagnostics, MAX_GAP_FACTOR, MAX_INTERVAL_S, MIN_GAP_S};
 pub use write::to_lab_format;
 
@@ -35,8 +37,8 @@ pub struct RawSample {
 pub struct Capture {
     /// The name the capture was loaded under (usually its file name).
     pub name: String,
-    /// The samples in file order.
-    pub samples: Vec<RawSample>,
+    /// The samples in file order (see [`Samples`] for how they are kept).
+    pub samples: Samples,
     /// Time of each sample in s: the running sum of the intervals, or the timestamp.
     pub time_s: Vec<f64>,
     /// How the time column was read.

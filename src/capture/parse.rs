@@ -1,9 +1,7 @@
 //! Parsing capture files (bytes → [`Capture`]): one record per line, read
 //! at memory speed on the common path.
 
-use nalgebra::Vector3;
-
-use super::{limits, Capture, RawSample, TimeColumn, Warning, FIELD_NAMES, MAX_GAP_FACTOR, MAX_INTERVAL_S, MIN_GAP_S};
+use super::{limits, Capture, Samples, TimeColumn, Warning, FIELD_NAMES, MAX_GAP_FACTOR, MAX_INTERVAL_S, MIN_GAP_S};
 use crate::error::{Error, Location, Result};
 
 /// How to read a capture file. The default detects everything.
@@ -47,18 +45,17 @@ pub fn parse(name: &str, bytes: &[u8], options: ParseOptions) -> Result<Capture>
     let delimiter = detect_delimiter(bytes);
     let decimal_comma = delimiter != b',';
 
-    let Lines { mut samples, lines, comments, header } = read_lines(name, bytes, delimiter, decimal_comma)?;
+    let Lines { mut samples, lines, comments, header, overflows } = read_lines(name, bytes, delimiter, decimal_comma)?;
     let mut warnings = Vec::new();
-    for i in 0..samples.len() {
-        if samples[i].magnetometer.iter().any(|&v| v == limits::MAGNETOMETER_OVERFLOW) {
-            // A saturated axis is no reading: hold the last good field.
-            let held = i.checked_sub(1).map(|previous| samples[previous].magnetometer);
-            let what =
-                if held.is_some() { "the previous sample's field is used instead" } else { "no earlier field to hold: left as read" };
-            warnings.push(Warning { line: lines[i], message: format!("the HMC5883L reported an overflow (−4096 counts): {what}") });
-            if let Some(held) = held {
-                samples[i].magnetometer = held;
-            }
+    for i in overflows {
+        // A saturated axis is no reading: hold the last good field.
+        let held = i.checked_sub(1).map(|previous| samples.at(previous).magnetometer);
+        let what = if held.is_some() { "the previous sample's field is used instead" } else { "no earlier field to hold: left as read" };
+        warnings.push(Warning { line: lines[i], message: format!("the HMC5883L reported an overflow (−4096 counts): {what}") });
+        if let Some(held) = held {
+            let mut sample = samples.at(i);
+            sample.magnetometer = held;
+            samples.set(i, sample);
         }
     }
 
@@ -69,19 +66,20 @@ pub fn parse(name: &str, bytes: &[u8], options: ParseOptions) -> Result<Capture>
         });
     }
 
-    let time_values: Vec<f64> = samples.iter().map(|sample| sample.time_value).collect();
-    let time_column = options.time_column.unwrap_or_else(|| TimeColumn::detect(&time_values));
-    let time_s = sample_times(name, &time_values, &lines, time_column, &mut warnings)?;
+    let time_column = options.time_column.unwrap_or_else(|| TimeColumn::detect(samples.time_values()));
+    let time_s = sample_times(name, samples.time_values(), &lines, time_column, &mut warnings)?;
 
     Ok(Capture { name: name.to_string(), samples, time_s, time_column, lines, header, comments, warnings })
 }
 
 /// The records of a file, in file order.
 struct Lines {
-    samples: Vec<RawSample>,
+    samples: Samples,
     lines: Vec<u64>,
     comments: Vec<String>,
     header: Option<Vec<String>>,
+    /// The positions (into `samples`) of the samples with a magnetometer overflow, in order.
+    overflows: Vec<usize>,
 }
 
 /// Files larger than this are read in two halves at once where threads exist.
@@ -110,7 +108,9 @@ fn read_lines(name: &str, bytes: &[u8], delimiter: u8, decimal_comma: bool) -> R
             // half had none, read the whole file in order instead.
             if !front.samples.is_empty() {
                 let back = back?;
-                front.samples.extend_from_slice(&back.samples);
+                let offset = front.samples.len();
+                front.overflows.extend(back.overflows.iter().map(|&i| offset + i));
+                front.samples.extend_from(&back.samples);
                 front.lines.extend_from_slice(&back.lines);
                 front.comments.extend(back.comments);
                 return Ok(front);
@@ -137,7 +137,8 @@ fn read_chunk(
     decimal_comma: bool,
     capacity: usize,
 ) -> Result<Lines> {
-    let mut samples: Vec<RawSample> = Vec::with_capacity(capacity);
+    let mut samples = Samples::with_capacity(capacity);
+    let mut overflows = Vec::new();
     let mut lines: Vec<u64> = Vec::with_capacity(capacity);
     let mut comments = Vec::new();
     let mut header = None;
@@ -145,10 +146,10 @@ fn read_chunk(
     let mut line = first_line - 1;
     while start < bytes.len() {
         line += 1;
-        let values = match fast_record(bytes, start, delimiter, decimal_comma) {
-            Some((values, next)) => {
+        let (values, counts) = match fast_record(bytes, start, delimiter, decimal_comma) {
+            Some(FastRecord { values, counts, next }) => {
                 start = next;
-                values
+                (values, counts)
             }
             None => {
                 let end = memchr::memchr(b'\n', &bytes[start..]).map_or(bytes.len(), |at| start + at);
@@ -172,18 +173,31 @@ fn read_chunk(
                     header = Some(fields.iter().map(|field| String::from_utf8_lossy(field).into_owned()).collect());
                     continue;
                 }
-                slow_record(name, line, &fields, decimal_comma)?
+                (slow_record(name, line, &fields, decimal_comma)?, None)
             }
         };
-        samples.push(RawSample {
-            accelerometer: Vector3::new(values[0], values[1], values[2]),
-            magnetometer: Vector3::new(values[3], values[4], values[5]),
-            gyroscope: Vector3::new(values[6], values[7], values[8]),
-            time_value: values[9],
-        });
+        if values[3..6].contains(&limits::MAGNETOMETER_OVERFLOW) {
+            overflows.push(samples.len());
+        }
+        let [ax, ay, az, mx, my, mz, gx, gy, gz, time_value] = values;
+        match counts {
+            Some(counts) => samples.push_counts(counts, time_value),
+            None => samples.push_values([ax, ay, az, mx, my, mz, gx, gy, gz], time_value),
+        }
         lines.push(line);
     }
-    Ok(Lines { samples, lines, comments, header })
+    Ok(Lines { samples, lines, comments, header, overflows })
+}
+
+/// What the fast path read of one line.
+struct FastRecord {
+    /// The ten values, in file order.
+    values: [f64; 10],
+    /// The nine sensor counts, when each was written as a plain integer
+    /// (no decimal point, not `-0`); every accepted count fits in 16 bits.
+    counts: Option<[i16; 9]>,
+    /// Where the next line starts.
+    next: usize,
 }
 
 /// The ten values of the line starting at `start`, and where the next line
@@ -197,12 +211,26 @@ fn read_chunk(
 /// The value is exact: a mantissa under 2⁵³ divided by a power of ten up
 /// to 10¹⁵, both exact in `f64`, is one correctly rounded division, which is
 /// what the standard parser returns for the same text.
-fn fast_record(bytes: &[u8], start: usize, delimiter: u8, decimal_comma: bool) -> Option<([f64; 10], usize)> {
+fn fast_record(bytes: &[u8], start: usize, delimiter: u8, decimal_comma: bool) -> Option<FastRecord> {
     const POWERS: [f64; 16] = [1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15];
     let decimal = if decimal_comma { b',' } else { b'.' };
+    let line = &bytes[start..];
     let mut values = [0.0f64; 10];
-    let mut i = start;
-    let at = |i: usize| bytes.get(i).copied().unwrap_or(b'\n');
+    let mut counts = [0i16; 9];
+    let mut integers = true;
+    let mut i = 0;
+    // Past the end reads as a line end, so the last line needs no LF.
+    let at = |i: usize| line.get(i).copied().unwrap_or(b'\n');
+    // Digits from `i` on, into `mantissa`: how many there were.
+    let digits_into = |i: &mut usize, mantissa: &mut u64| {
+        let first = *i;
+        while let Some(digit) = line.get(*i).map(|c| c.wrapping_sub(b'0')).filter(|&d| d <= 9) {
+            // Wrapping: a field of over 15 digits is refused below anyway.
+            *mantissa = mantissa.wrapping_mul(10).wrapping_add(u64::from(digit));
+            *i += 1;
+        }
+        *i - first
+    };
     for (column, value) in values.iter_mut().enumerate() {
         while at(i) == b' ' {
             i += 1;
@@ -212,33 +240,24 @@ fn fast_record(bytes: &[u8], start: usize, delimiter: u8, decimal_comma: bool) -
         i += usize::from(negative || sign == b'+');
         // At most 15 digits in all: more could overflow the mantissa and
         // would not be exact in f64; the field-by-field reading takes them.
-        let (mut mantissa, mut digits) = (0u64, 0usize);
-        while at(i).is_ascii_digit() {
-            mantissa = mantissa * 10 + u64::from(at(i) - b'0');
-            digits += 1;
-            i += 1;
-            if digits > 15 {
-                return None;
-            }
-        }
+        let mut mantissa = 0u64;
+        let mut digits = digits_into(&mut i, &mut mantissa);
         let mut decimals = 0;
         if at(i) == b'.' || at(i) == decimal {
             i += 1;
-            while at(i).is_ascii_digit() {
-                mantissa = mantissa * 10 + u64::from(at(i) - b'0');
-                digits += 1;
-                decimals += 1;
-                i += 1;
-                if digits > 15 {
-                    return None;
-                }
-            }
+            decimals = digits_into(&mut i, &mut mantissa);
+            digits += decimals;
         }
-        if digits == 0 {
+        if digits == 0 || digits > 15 {
             return None;
         }
         let magnitude = if decimals == 0 { mantissa as f64 } else { mantissa as f64 / POWERS[decimals] };
         *value = if negative { -magnitude } else { magnitude };
+        if column < 9 {
+            integers &= decimals == 0 && !(negative && mantissa == 0);
+            // In range (checked below) means it fits; out of range is refused.
+            counts[column] = if negative { (mantissa as i64).wrapping_neg() as i16 } else { mantissa as i16 };
+        }
         while at(i) == b' ' {
             i += 1;
         }
@@ -265,7 +284,7 @@ fn fast_record(bytes: &[u8], start: usize, delimiter: u8, decimal_comma: bool) -
     (within(0..3, -limits::ACCELEROMETER, limits::ACCELEROMETER)
         && magnetometer_ok
         && within(6..9, limits::GYROSCOPE_MIN, limits::GYROSCOPE_MAX))
-    .then_some((values, i))
+    .then_some(FastRecord { values, counts: integers.then_some(counts), next: start + i })
 }
 
 /// Reads a data line field by field, naming the field at fault.

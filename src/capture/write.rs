@@ -13,7 +13,7 @@ pub fn to_lab_format(capture: &Capture) -> String {
         text.push_str(comment);
         text.push('\n');
     }
-    for sample in &capture.samples {
+    for sample in capture.samples.iter() {
         let values = sample
             .accelerometer
             .iter()

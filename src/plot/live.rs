@@ -16,7 +16,7 @@ use crate::presets::corrected::Method;
 pub fn draw_live_sensors<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, live: &LiveStream, style: &ChartStyle) -> Result<()> {
     let time: Vec<f64> = live.points().map(|p| p.time_s).collect();
     let samples: Vec<RawSample> = live.points().map(|p| p.raw).collect();
-    draw_stacked(area, &raw_sensor_panels("live", &time, &samples, &live.settings().sensor, None, None), style).map(drop)
+    draw_stacked(area, &raw_sensor_panels("live", &time, &|i| samples[i], &live.settings().sensor, None, None), style).map(drop)
 }
 
 /// Draws the live roll, pitch and yaw (3-2-1, °) by TRIAD and the live

@@ -21,22 +21,22 @@ pub fn sensor_panels(
     range: Option<TimeRange>,
     extremes: Option<&[BlockExtremes; 9]>,
 ) -> [Panel; 3] {
-    raw_sensor_panels(&capture.name, &capture.time_s, &capture.samples, model, range, extremes)
+    raw_sensor_panels(&capture.name, &capture.time_s, &|i| capture.samples.at(i), model, range, extremes)
 }
 
-/// The three raw-sensor panels of `samples` at `time_s` over `range`, titled `label — sensor`.
+/// The three raw-sensor panels of the samples at `time_s` (`sample(i)`
+/// is the one at `time_s[i]`) over `range`, titled `label — sensor`.
 pub(super) fn raw_sensor_panels(
     label: &str,
     time_s: &[f64],
-    samples: &[RawSample],
+    sample: &dyn Fn(usize) -> RawSample,
     model: &SensorModel,
     range: Option<TimeRange>,
     extremes: Option<&[BlockExtremes; 9]>,
 ) -> [Panel; 3] {
-    let count = time_s.len().min(samples.len());
-    let indices = indices_in(count, |i| time_s[i], range);
+    let indices = indices_in(time_s.len(), |i| time_s[i], range);
     let line = |name: &'static str, axis: usize, channel: usize, pick: &dyn Fn(&RawSample, usize) -> f64| {
-        let (time, value) = (|i: usize| time_s[i], |i: usize| pick(&samples[i], axis));
+        let (time, value) = (|i: usize| time_s[i], |i: usize| pick(&sample(i), axis));
         match extremes {
             Some(extremes) => {
                 Line::from_points(name, AXIS_COLORS[axis], reduce_with(indices.clone(), &time, &value, &extremes[channel], LINE_POINTS))

@@ -28,7 +28,7 @@ impl Default for ReportSettings {
 /// magnetometer normalised to unit length, the gyroscope in °/s; an error
 /// naming the line where the magnetometer reads zero.
 fn scaled(capture: &Capture, i: usize, sensor: &SensorModel) -> Result<[Vector3<f64>; 3]> {
-    let sample = &capture.samples[i];
+    let sample = capture.samples.at(i);
     let magnitude = sample.magnetometer.norm();
     if magnitude == 0.0 {
         return Err(Error::Parse {

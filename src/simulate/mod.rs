@@ -22,7 +22,7 @@ use rand::SeedableRng;
 use rand_distr::{Distribution, StandardNormal};
 
 use crate::attitude::{EulerAngles, EulerSequence};
-use crate::capture::{to_lab_format, Capture, RawSample, TimeColumn};
+use crate::capture::{to_lab_format, Capture, RawSample, Samples, TimeColumn};
 use crate::sensor::{AxisMaps, SensorModel};
 
 /// Settings of the simulator.
@@ -160,7 +160,7 @@ pub fn simulate(scenario: Scenario, seed: u64, settings: &SimulatorSettings) -> 
 
     let mut truth = Vec::with_capacity(n);
     let mut ideal = Vec::with_capacity(n);
-    let mut samples = Vec::with_capacity(n);
+    let mut samples = Samples::with_capacity(n);
     let mut held_magnetometer: Option<(i64, Vector3<f64>)> = None;
     for k in 0..n {
         let t = time_s[k];

@@ -1,0 +1,257 @@
+//! The samples of a capture, stored compactly.
+//!
+//! The three chips output integer counts, and every count they can output
+//! fits in 16 bits (see [`super::limits`]), so a capture whose counts are all
+//! integers keeps them as `i16`: 18 bytes a sample for the nine channels
+//! instead of 72, which a million-row capture feels in memory and in every
+//! pass over it. A capture with any other value (a count written with
+//! decimals) keeps every count as `f64`, so nothing read is ever rounded.
+//! Either way a sample reads back as the [`RawSample`] that was stored.
+
+use nalgebra::Vector3;
+
+use super::RawSample;
+
+/// Every sample of a capture, in file order. See the module's note.
+#[derive(Debug, Clone, Default)]
+pub struct Samples {
+    counts: Counts,
+    /// The time column as written, one per sample.
+    time_values: Vec<f64>,
+}
+
+#[derive(Debug, Clone)]
+enum Counts {
+    /// ax, ay, az, mx, my, mz, gx, gy, gz, each an integer count.
+    Integers(Vec<[i16; 9]>),
+    /// The same nine values where one of them is not an integer count.
+    Values(Vec<[f64; 9]>),
+}
+
+impl Default for Counts {
+    fn default() -> Self {
+        Counts::Integers(Vec::new())
+    }
+}
+
+/// The nine counts as integers, when every one is an integer an `i16` holds.
+fn as_integers(values: &[f64; 9]) -> Option<[i16; 9]> {
+    let mut counts = [0i16; 9];
+    for (count, &value) in counts.iter_mut().zip(values) {
+        // The cast saturates (and NaN gives 0), so the round trip tells.
+        let integer = value as i16;
+        if f64::from(integer) != value || (value == 0.0 && value.is_sign_negative()) {
+            return None;
+        }
+        *count = integer;
+    }
+    Some(counts)
+}
+
+fn channels(sample: &RawSample) -> [f64; 9] {
+    let (a, m, g) = (sample.accelerometer, sample.magnetometer, sample.gyroscope);
+    [a.x, a.y, a.z, m.x, m.y, m.z, g.x, g.y, g.z]
+}
+
+fn from_channels(values: [f64; 9], time_value: f64) -> RawSample {
+    RawSample {
+        accelerometer: Vector3::new(values[0], values[1], values[2]),
+        magnetometer: Vector3::new(values[3], values[4], values[5]),
+        gyroscope: Vector3::new(values[6], values[7], values[8]),
+        time_value,
+    }
+}
+
+impl Samples {
+    /// No samples, with room for `capacity`.
+    pub fn with_capacity(capacity: usize) -> Samples {
+        Samples { counts: Counts::Integers(Vec::with_capacity(capacity)), time_values: Vec::with_capacity(capacity) }
+    }
+
+    /// Number of samples.
+    pub fn len(&self) -> usize {
+        self.time_values.len()
+    }
+
+    /// Whether there are none.
+    pub fn is_empty(&self) -> bool {
+        self.time_values.is_empty()
+    }
+
+    /// Whether the counts are kept as 16-bit integers (every one an integer).
+    pub fn is_compact(&self) -> bool {
+        matches!(self.counts, Counts::Integers(_))
+    }
+
+    /// Sample `index`. Panics when `index >= len()`, as indexing does.
+    pub fn at(&self, index: usize) -> RawSample {
+        let time_value = self.time_values[index];
+        match &self.counts {
+            Counts::Integers(counts) => from_channels(counts[index].map(f64::from), time_value),
+            Counts::Values(values) => from_channels(values[index], time_value),
+        }
+    }
+
+    /// The time column as written, one value per sample.
+    pub fn time_values(&self) -> &[f64] {
+        &self.time_values
+    }
+
+    /// Every sample, in order.
+    pub fn iter(&self) -> impl ExactSizeIterator<Item = RawSample> + DoubleEndedIterator + Clone + '_ {
+        (0..self.len()).map(|index| self.at(index))
+    }
+
+    /// Adds a sample at the end.
+    pub fn push(&mut self, sample: RawSample) {
+        self.push_values(channels(&sample), sample.time_value);
+    }
+
+    /// Adds a sample given as its nine integer counts (file order) and time value.
+    pub fn push_counts(&mut self, counts: [i16; 9], time_value: f64) {
+        match &mut self.counts {
+            Counts::Integers(all) => all.push(counts),
+            Counts::Values(all) => all.push(counts.map(f64::from)),
+        }
+        self.time_values.push(time_value);
+    }
+
+    /// Adds a sample given as its nine counts (file order) and time value.
+    pub fn push_values(&mut self, values: [f64; 9], time_value: f64) {
+        match (&mut self.counts, as_integers(&values)) {
+            (Counts::Integers(counts), Some(integers)) => counts.push(integers),
+            (Counts::Values(all), _) => all.push(values),
+            (Counts::Integers(_), None) => {
+                self.widen();
+                if let Counts::Values(all) = &mut self.counts {
+                    all.push(values);
+                }
+            }
+        }
+        self.time_values.push(time_value);
+    }
+
+    /// Replaces sample `index`. Panics when `index >= len()`.
+    pub fn set(&mut self, index: usize, sample: RawSample) {
+        let values = channels(&sample);
+        match (&mut self.counts, as_integers(&values)) {
+            (Counts::Integers(counts), Some(integers)) => counts[index] = integers,
+            (Counts::Values(all), _) => all[index] = values,
+            (Counts::Integers(_), None) => {
+                self.widen();
+                if let Counts::Values(all) = &mut self.counts {
+                    all[index] = values;
+                }
+            }
+        }
+        self.time_values[index] = sample.time_value;
+    }
+
+    /// Changes every sample with `change` (its index and the sample).
+    pub fn update(&mut self, mut change: impl FnMut(usize, &mut RawSample)) {
+        for index in 0..self.len() {
+            let mut sample = self.at(index);
+            change(index, &mut sample);
+            self.set(index, sample);
+        }
+    }
+
+    /// Appends every sample of `other`.
+    pub fn extend_from(&mut self, other: &Samples) {
+        match (&mut self.counts, &other.counts) {
+            (Counts::Integers(counts), Counts::Integers(more)) => counts.extend_from_slice(more),
+            (Counts::Values(all), Counts::Values(more)) => all.extend_from_slice(more),
+            (Counts::Values(all), Counts::Integers(more)) => all.extend(more.iter().map(|c| c.map(f64::from))),
+            (Counts::Integers(_), Counts::Values(more)) => {
+                self.widen();
+                if let Counts::Values(all) = &mut self.counts {
+                    all.extend_from_slice(more);
+                }
+            }
+        }
+        self.time_values.extend_from_slice(&other.time_values);
+    }
+
+    /// Keeps every count as `f64` from now on.
+    fn widen(&mut self) {
+        if let Counts::Integers(counts) = &self.counts {
+            let mut values = Vec::with_capacity(counts.capacity());
+            values.extend(counts.iter().map(|c| c.map(f64::from)));
+            self.counts = Counts::Values(values);
+        }
+    }
+}
+
+impl PartialEq for Samples {
+    /// Equal when every sample reads back the same, however stored.
+    fn eq(&self, other: &Samples) -> bool {
+        self.len() == other.len() && self.iter().eq(other.iter())
+    }
+}
+
+impl FromIterator<RawSample> for Samples {
+    fn from_iter<I: IntoIterator<Item = RawSample>>(iter: I) -> Samples {
+        let iter = iter.into_iter();
+        let mut samples = Samples::with_capacity(iter.size_hint().0);
+        for sample in iter {
+            samples.push(sample);
+        }
+        samples
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sample(values: [f64; 9], time_value: f64) -> RawSample {
+        from_channels(values, time_value)
+    }
+
+    #[test]
+    fn integer_counts_are_kept_compact_and_read_back_exactly() {
+        let a = sample([-4096.0, 0.0, 4096.0, -4096.0, 2047.0, -2048.0, -32768.0, 32767.0, 1.0], 5.0);
+        let b = sample([1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0], 1.7e12);
+        let samples: Samples = [a, b].into_iter().collect();
+        assert!(samples.is_compact());
+        assert_eq!(samples.at(0), a);
+        assert_eq!(samples.at(1), b);
+        assert_eq!(samples.time_values(), &[5.0, 1.7e12]);
+    }
+
+    #[test]
+    fn a_value_that_is_not_an_integer_count_keeps_every_value_as_read() {
+        let a = sample([1.0; 9], 5.0);
+        let fractional = sample([1.0, 2.5, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0], 32.0);
+        let large = sample([40000.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0], 32.0);
+        let negative_zero = sample([-0.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0], 32.0);
+        for odd in [fractional, large, negative_zero] {
+            let mut samples: Samples = [a].into_iter().collect();
+            samples.push(odd);
+            assert!(!samples.is_compact());
+            assert_eq!(samples.iter().collect::<Vec<_>>(), vec![a, odd]);
+            assert_eq!(samples.at(1).accelerometer.x.to_bits(), odd.accelerometer.x.to_bits());
+        }
+        let mut samples: Samples = [a, a].into_iter().collect();
+        samples.set(1, fractional);
+        assert_eq!(samples.iter().collect::<Vec<_>>(), vec![a, fractional]);
+    }
+
+    #[test]
+    fn joining_and_comparing_do_not_depend_on_the_storage() {
+        let a = sample([1.0; 9], 5.0);
+        let fractional = sample([0.5; 9], 6.0);
+        let compact: Samples = [a].into_iter().collect();
+        let wide: Samples = [fractional].into_iter().collect();
+        let mut joined = compact.clone();
+        joined.extend_from(&wide);
+        assert_eq!(joined.iter().collect::<Vec<_>>(), vec![a, fractional]);
+        let mut other = wide.clone();
+        other.extend_from(&compact);
+        assert_eq!(other.iter().collect::<Vec<_>>(), vec![fractional, a]);
+        let mut widened = compact.clone();
+        widened.widen();
+        assert!(!widened.is_compact());
+        assert_eq!(widened, compact);
+    }
+}
