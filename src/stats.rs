@@ -84,7 +84,43 @@ pub fn lower_median_in_place(values: &mut [f64]) -> f64 {
         return 0.0;
     }
     let k = (values.len() - 1) / 2;
-    *values.select_nth_unstable_by(k, f64::total_cmp).1
+    match kth_of_few(values, k) {
+        Some(value) => value,
+        None => *values.select_nth_unstable_by(k, f64::total_cmp).1,
+    }
+}
+
+/// The `k`-th smallest of `values` (in `f64::total_cmp`'s order) when they
+/// hold at most 16 distinct values, as a capture's sample intervals in ms
+/// do; `None` (after one pass) when they hold more.
+fn kth_of_few(values: &[f64], k: usize) -> Option<f64> {
+    const MOST: usize = 16;
+    let mut distinct: Vec<(f64, usize)> = Vec::with_capacity(MOST);
+    let mut last = 0;
+    for &value in values {
+        // Most values repeat the one before: look there first.
+        let same = |&(seen, _): &(f64, usize)| seen.to_bits() == value.to_bits();
+        if distinct.get(last).is_some_and(same) {
+            distinct[last].1 += 1;
+        } else if let Some(at) = distinct.iter().position(same) {
+            distinct[at].1 += 1;
+            last = at;
+        } else if distinct.len() < MOST {
+            distinct.push((value, 1));
+            last = distinct.len() - 1;
+        } else {
+            return None;
+        }
+    }
+    distinct.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let mut below = 0;
+    distinct
+        .into_iter()
+        .find(|&(_, count)| {
+            below += count;
+            below > k
+        })
+        .map(|(value, _)| value)
 }
 
 /// Smallest and largest value (NaN ignored); `(0, 0)` for an empty slice.
@@ -182,6 +218,27 @@ mod tests {
         sorted.sort_by(f64::total_cmp);
         assert_eq!(median(even), 0.5 * (sorted[499] + sorted[500]));
         assert_eq!(lower_median_in_place(&mut even.to_vec()), sorted[499]);
+    }
+
+    #[test]
+    fn the_lower_median_of_few_distinct_values_is_the_sorted_one() {
+        // Sample intervals in ms: a few values (and -0, 0, NaN), many times
+        // each, against a full sort; then 17 distinct values (selection).
+        for distinct in [1u64, 3, 16, 17] {
+            for n in [1usize, 2, 999, 1000] {
+                let values: Vec<f64> = (0..n as u64)
+                    .map(|i| match (i * 7919 + 13) % distinct {
+                        0 if distinct > 3 => -0.0,
+                        1 if distinct > 3 => f64::NAN,
+                        v => 10.0 + v as f64 - distinct as f64 / 2.0,
+                    })
+                    .collect();
+                let mut sorted = values.clone();
+                sorted.sort_by(f64::total_cmp);
+                let median = lower_median_in_place(&mut values.clone());
+                assert_eq!(median.to_bits(), sorted[(n - 1) / 2].to_bits(), "{distinct} values, n = {n}");
+            }
+        }
     }
 
     #[test]

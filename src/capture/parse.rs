@@ -358,25 +358,20 @@ pub(crate) fn check_range(column: usize, value: f64, written: &str) -> std::resu
 fn sample_times(name: &str, values: &[f64], lines: &[u64], kind: TimeColumn, warnings: &mut Vec<Warning>) -> Result<Vec<f64>> {
     let location = |i: usize| Location { file: name.to_string(), line: lines[i], column: Some(10), field: Some("dt") };
     // Intervals in ms, the first sample's own (its dt, or 0 for a timestamp).
-    let mut intervals = Vec::with_capacity(values.len());
-    match kind {
-        TimeColumn::Interval => {
-            for (i, &interval) in values.iter().enumerate() {
-                if interval < 0.0 {
-                    return Err(Error::Parse {
-                        location: location(i),
-                        message: format!("expected an interval of 0 ms or more since the previous sample, found {interval}"),
-                    });
-                }
-                intervals.push(interval);
-            }
-        }
-        TimeColumn::Timestamp => {
-            intervals.push(0.0);
-            intervals.extend(values.windows(2).map(|w| w[1] - w[0]));
+    if kind == TimeColumn::Interval {
+        if let Some(i) = values.iter().position(|&interval| interval < 0.0) {
+            return Err(Error::Parse {
+                location: location(i),
+                message: format!("expected an interval of 0 ms or more since the previous sample, found {}", values[i]),
+            });
         }
     }
-    let mut steps: Vec<f64> = intervals.iter().skip(1).copied().filter(|d| *d > 0.0).collect();
+    let interval = |i: usize| match kind {
+        TimeColumn::Interval => values[i],
+        TimeColumn::Timestamp if i == 0 => 0.0,
+        TimeColumn::Timestamp => values[i] - values[i - 1],
+    };
+    let mut steps: Vec<f64> = (1..values.len()).map(interval).filter(|d| *d > 0.0).collect();
     if steps.is_empty() && values.len() > 1 {
         return Err(Error::Capture {
             file: name.to_string(),
@@ -398,7 +393,8 @@ fn sample_times(name: &str, values: &[f64], lines: &[u64], kind: TimeColumn, war
     }
     let mut times = Vec::with_capacity(values.len());
     let mut elapsed_ms = if kind == TimeColumn::Timestamp { values[0] } else { 0.0 };
-    for (i, &interval) in intervals.iter().enumerate() {
+    for i in 0..values.len() {
+        let interval = interval(i);
         let read = if i > 0 && interval < 0.0 {
             warnings.push(Warning {
                 line: lines[i],
