@@ -174,7 +174,7 @@ pub fn compare_series(
 
 /// Running sums of one axis' errors, in °, for [`AxisError`].
 #[derive(Debug, Clone, Copy, Default)]
-struct AxisSums {
+pub(crate) struct AxisSums {
     count: usize,
     absolute: f64,
     squares: f64,
@@ -182,14 +182,14 @@ struct AxisSums {
 }
 
 impl AxisSums {
-    fn add(&mut self, error_deg: f64) {
+    pub(crate) fn add(&mut self, error_deg: f64) {
         self.count += 1;
         self.absolute += error_deg.abs();
         self.squares += error_deg * error_deg;
         self.max = self.max.max(error_deg.abs());
     }
 
-    fn finish(self) -> AxisError {
+    pub(crate) fn finish(self) -> AxisError {
         let n = self.count.max(1) as f64;
         AxisError { mean_absolute_deg: self.absolute / n, rmse_deg: (self.squares / n).sqrt(), max_deg: self.max }
     }

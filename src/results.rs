@@ -53,7 +53,7 @@ pub fn corrected_csv(analysis: &CorrectedAnalysis) -> String {
         let _ = write!(text, "{t}");
         for result in &analysis.methods {
             let q = &result.attitudes[i];
-            let [roll, pitch, yaw] = result.euler[i].degrees();
+            let [roll, pitch, yaw] = result.angles(i, analysis.settings.euler_sequence).unwrap_or_default().degrees();
             let _ = write!(text, ",{},{},{},{},{roll},{pitch},{yaw}", q.w, q.i, q.j, q.k);
         }
         text.push('\n');

@@ -920,7 +920,7 @@ impl Workspace {
             .filter_map(|&method| {
                 let result = corrected.try_method(method)?;
                 let attitude = *result.attitudes.get(index)?;
-                let angles = result.euler.get(index)?.degrees();
+                let angles = result.angles(index, corrected.settings.euler_sequence)?.degrees();
                 let names = method.info().angle_names;
                 let detail = format!(
                     "t = {:.2} s: {} {:.1}°, {} {:.1}°, {} {:.1}°",

@@ -5,6 +5,7 @@
 mod common;
 
 use approx::assert_relative_eq;
+use attitude_lab::attitude::{EulerAngles, EulerSequence};
 use attitude_lab::compare::compare_attitudes;
 use attitude_lab::presets::corrected::{analyze, BiasSource, CorrectedSettings, Method};
 use attitude_lab::sensor::AxisMaps;
@@ -144,10 +145,23 @@ fn gimbal_lock_is_flagged_only_around_the_90_degree_pitch_swings() {
     let motion = simulate(Scenario::Motion, 2, &SimulatorSettings::default());
     let analysis = analyze(&motion.capture, None, &CorrectedSettings::default()).unwrap();
     let strapdown = analysis.method(method("strapdown"));
-    let flagged: Vec<f64> = strapdown.gimbal_lock.iter().zip(&analysis.body.time_s).filter(|(&f, _)| f).map(|(_, &t)| t).collect();
+    // Flagged where the pitch (3-2-1, read from the attitudes) is within the margin of ±90°.
+    let margin = CorrectedSettings::default().gimbal_lock_margin_deg;
+    let flagged: Vec<f64> = strapdown
+        .attitudes
+        .iter()
+        .zip(&analysis.body.time_s)
+        .filter(|(q, _)| EulerAngles::from_quaternion(q, EulerSequence::default()).pitch.to_degrees().abs() >= 90.0 - margin)
+        .map(|(_, &t)| t)
+        .collect();
     assert!(!flagged.is_empty());
     // The y swing peaks at ±90° at 4 s and 8 s (2 s lead-in, 2 s legs).
     assert!(flagged.iter().all(|t| (3.0..5.0).contains(t) || (7.0..9.0).contains(t)), "{flagged:?}");
+    let reading = strapdown.reading(EulerSequence::default()).unwrap();
+    assert_eq!(reading.gimbal_samples, flagged.len());
+    let spans = &reading.gimbal_spans;
+    assert!(flagged.iter().all(|t| spans.iter().any(|(start, end)| (start..=end).contains(&t))), "{spans:?}");
+    assert!(spans.iter().all(|(start, end)| flagged.contains(start) && flagged.contains(end)), "{spans:?}");
 }
 
 #[test]

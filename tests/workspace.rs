@@ -9,6 +9,20 @@ use attitude_lab::simulate::{simulate_lab, SimulatorSettings};
 use attitude_lab::workspace::{CalibrationChoice, Chart, Role, Workspace};
 use plotters::prelude::*;
 
+/// Sample `k` of a method's angles in °: its own (the trapezoid's), else its
+/// attitude read in the analysis' Euler sequence.
+fn angles_deg(
+    analysis: &attitude_lab::presets::corrected::CorrectedAnalysis,
+    method: attitude_lab::estimators::Method,
+    k: usize,
+) -> [f64; 3] {
+    let result = analysis.method(method);
+    match &result.own_angles {
+        Some(own) => own[k].degrees(),
+        None => attitude_lab::attitude::EulerAngles::from_quaternion(&result.attitudes[k], analysis.settings.euler_sequence).degrees(),
+    }
+}
+
 fn sample() -> Workspace {
     let mut workspace = Workspace::new();
     for simulated in simulate_lab(1, &SimulatorSettings::default()) {
@@ -276,9 +290,8 @@ fn a_zoomed_time_chart_draws_every_sample_of_its_range_and_the_range_is_shared()
     // A method's angles come from its full series.
     let panels = workspace.panels(Chart::Comparison, workspace.view()).unwrap();
     let analysis = workspace.analysis().unwrap().corrected.clone();
-    let triad = analysis.method(Method::triad());
     let line = panels[2].lines.iter().find(|l| l.label == Method::triad().label()).unwrap();
-    let yaw: Vec<(f64, f64)> = (first..=last).map(|i| (analysis.body.time_s[i], triad.euler[i].degrees()[2])).collect();
+    let yaw: Vec<(f64, f64)> = (first..=last).map(|i| (analysis.body.time_s[i], angles_deg(&analysis, Method::triad(), i)[2])).collect();
     assert_eq!(line.points, yaw);
 
     // Drawn, each panel spans exactly the range, its lines cut at the frame.
@@ -348,7 +361,7 @@ fn the_readout_gives_each_series_at_the_nearest_sample_with_its_unit() {
     for reading in &readings {
         let method = Method::all().iter().copied().find(|m| m.label() == reading.series).unwrap();
         let axis = ["roll", "pitch", "yaw"].iter().position(|a| *a == reading.quantity).unwrap();
-        assert_eq!(reading.value, analysis.method(method).euler[k].degrees()[axis], "{reading:?}");
+        assert_eq!(reading.value, angles_deg(&analysis, method, k)[axis], "{reading:?}");
         assert_eq!(reading.unit, "°");
     }
     // Before the start and after the end: the first and the last sample.
@@ -422,7 +435,7 @@ fn the_board_view_shows_the_chosen_methods_at_the_cursor() {
     let t = &analysis.body.time_s;
     let k = (0..t.len()).min_by(|&a, &b| (t[a] - 8.0).abs().total_cmp(&(t[b] - 8.0).abs())).unwrap();
     for method in [Method::best(), Method::triad()] {
-        let [roll, ..] = analysis.method(method).euler[k].degrees();
+        let [roll, ..] = angles_deg(&analysis, method, k);
         assert!(svg.contains(&format!(">{}</text>", method.label())), "{}", method.label());
         assert!(svg.contains(&format!("t = {:.2} s: roll {roll:.1}°", t[k])), "{svg}");
     }
@@ -519,8 +532,26 @@ fn a_new_euler_sequence_reads_the_same_attitudes_again_and_equals_a_fresh_analys
         assert!(std::sync::Arc::ptr_eq(&attitudes, &changed.analysis().unwrap().corrected.methods[0].attitudes));
         let mut fresh = sample();
         fresh.set_setting("euler", sequence).unwrap();
-        // Everything the analysis holds, to the bit, and every table.
-        assert_eq!(changed.analysis().unwrap(), fresh.analysis().unwrap());
+        // Everything a fresh analysis holds, to the bit, and every table; the
+        // changed one keeps its reading in the sequence it came from beside.
+        let in_sequence = |analysis: &attitude_lab::analysis::Analysis, sequence: &str| {
+            let sequence: attitude_lab::attitude::EulerSequence = sequence.parse().unwrap();
+            let mut analysis = analysis.clone();
+            for result in &mut analysis.corrected.methods {
+                std::sync::Arc::make_mut(&mut result.readings).retain(|(read_in, _)| *read_in == sequence);
+            }
+            analysis.corrected.other_comparisons = None;
+            analysis
+        };
+        let first = changed.analysis().unwrap().clone();
+        assert_eq!(first.corrected.methods[0].readings.len(), 2);
+        assert_eq!(in_sequence(&first, sequence), in_sequence(fresh.analysis().unwrap(), sequence));
         assert_eq!(changed.tables().unwrap(), fresh.tables().unwrap());
+        // Back to the first sequence: what it read then, and its tables.
+        let mut before = sample();
+        before.set_setting("euler", first_sequence).unwrap();
+        changed.set_setting("euler", first_sequence).unwrap();
+        assert_eq!(in_sequence(changed.analysis().unwrap(), first_sequence), in_sequence(before.analysis().unwrap(), first_sequence));
+        assert_eq!(changed.tables().unwrap(), before.tables().unwrap());
     }
 }

@@ -393,17 +393,17 @@ fn sample_times(name: &str, values: &[f64], lines: &[u64], kind: TimeColumn, war
     }
     let mut times = Vec::with_capacity(values.len());
     let mut elapsed_ms = if kind == TimeColumn::Timestamp { values[0] } else { 0.0 };
-    for i in 0..values.len() {
+    for (i, &line) in lines.iter().enumerate().take(values.len()) {
         let interval = interval(i);
         let read = if i > 0 && interval < 0.0 {
             warnings.push(Warning {
-                line: lines[i],
+                line,
                 message: format!("the timestamp steps back by {} ms: read as one median interval ({median} ms)", -interval),
             });
             median
         } else if interval > limit_ms {
             warnings.push(Warning {
-                line: lines[i],
+                line,
                 message: format!(
                     "an interval of {} ms, {} times the median ({median} ms): read as a break in the log, one median interval long",
                     quote(&short_number(interval)),

@@ -44,7 +44,7 @@ impl BlockExtremes {
     /// The extremes of `N` series read together, `values(i)` giving sample
     /// `i` of each: one pass over the samples (a capture's nine channels
     /// are read once, not nine times).
-    pub fn of_channels<const N: usize>(count: usize, values: impl Fn(usize) -> [f64; N]) -> [BlockExtremes; N] {
+    pub fn of_channels<const N: usize>(count: usize, mut values: impl FnMut(usize) -> [f64; N]) -> [BlockExtremes; N] {
         let blocks = count.div_ceil(BLOCK);
         let mut all: [BlockExtremes; N] = std::array::from_fn(|_| BlockExtremes { blocks: Vec::with_capacity(blocks) });
         for block in 0..blocks {

@@ -7,11 +7,12 @@ use std::ops::Range;
 
 use nalgebra::{Unit, UnitQuaternion, Vector3};
 
+use super::angles;
 use crate::alignment::{check_alignment, AlignmentCheck};
 use crate::attitude::{EulerAngles, EulerSequence};
 use crate::calibration::{mean_over, rest_windows_at, MagnetometerCalibration, MagnetometerFit, RestDetection};
 use crate::capture::Capture;
-use crate::compare::{compare_series, AttitudeComparison};
+use crate::compare::AttitudeComparison;
 use crate::error::{Error, Result};
 use crate::estimators::{far_enough_apart, median_interval_s, Flags, Inputs, MethodSettings, References, TRIAD_MIN_ANGLE_DEG};
 use crate::sensor::{AxisMaps, BodySeries, SensorModel};
@@ -110,19 +111,17 @@ pub struct MethodResult {
     pub method: Method,
     /// Attitude body → reference at every sample.
     pub attitudes: Shared<UnitQuaternion<f64>>,
-    /// Euler angles in the settings' sequence (for the trapezoid: its per-axis angles).
-    pub euler: Shared<EulerAngles>,
-    /// Whether each sample is near gimbal lock.
-    pub gimbal_lock: Shared<bool>,
-    /// The same as time spans `(start, end)` in s, for the charts' shading.
-    pub gimbal_spans: std::sync::Arc<Vec<crate::plot::TimeRange>>,
+    /// The method's own angles, in rad, where they do not follow from its
+    /// attitudes (the trapezoid's per-axis angles); `None` for the others,
+    /// whose angles are their attitudes' Euler angles (see [`MethodResult::angles`]).
+    pub own_angles: Option<Shared<EulerAngles>>,
+    /// What the charts and tables show of its angles (extremes per block,
+    /// gimbal lock) in the settings' Euler sequence, and in the other once
+    /// it has been asked for; never empty.
+    pub readings: std::sync::Arc<Vec<(EulerSequence, angles::SequenceReading)>>,
     /// Where each of the method's flags (rest, magnetic disturbance,
     /// accelerometer rejected) holds, as time spans in s, for the charts.
     pub flag_spans: std::sync::Arc<[Vec<crate::plot::TimeRange>; 3]>,
-    /// The lowest and highest of each of `euler`'s three angles per block of
-    /// samples, so that every chart of the angles, of the whole capture or
-    /// of a span, reduces them to the screen without reading every sample.
-    pub extremes: std::sync::Arc<[crate::plot::BlockExtremes; 3]>,
     /// What the method noticed at each sample; empty when it never raised a flag.
     pub flags: Vec<Flags>,
     /// Its gyroscope-bias estimate at each sample, in rad/s (on top of the
@@ -149,12 +148,32 @@ pub struct CorrectedAnalysis {
     pub reference: ReferenceVectors,
     /// Every method's attitudes, in [`Method::all`] order.
     pub methods: Vec<MethodResult>,
-    /// Each other method against the reference method ([`Method::best`]).
+    /// Each other method against the reference method (the first run), in
+    /// the settings' Euler sequence.
     pub comparisons: Vec<(Method, AttitudeComparison)>,
+    /// The same in the other sequence, once [`with_sequence`] has read it.
+    pub other_comparisons: Option<Vec<(Method, AttitudeComparison)>>,
     /// The alignment check, when enabled.
     pub alignment: Option<AlignmentCheck>,
     /// Things the user should know (fallbacks taken).
     pub notes: Vec<String>,
+}
+
+impl MethodResult {
+    /// Its angles at sample `index`, in rad: its own where it has them,
+    /// else its attitude's Euler angles in `sequence`. `None` past the end.
+    pub fn angles(&self, index: usize, sequence: EulerSequence) -> Option<EulerAngles> {
+        match &self.own_angles {
+            Some(own) => own.get(index).copied(),
+            None => self.attitudes.get(index).map(|q| EulerAngles::from_quaternion(q, sequence)),
+        }
+    }
+
+    /// What its charts and tables show of its angles in `sequence` (read
+    /// with the analysis, or when the sequence was chosen after it).
+    pub fn reading(&self, sequence: EulerSequence) -> Option<&angles::SequenceReading> {
+        self.readings.iter().find(|(read_in, _)| *read_in == sequence).map(|(_, reading)| reading)
+    }
 }
 
 impl CorrectedAnalysis {
@@ -243,46 +262,39 @@ pub fn analyze_with_progress(
     // shares that one's result instead of running again.
     let to_run: Vec<Method> =
         chosen.iter().enumerate().filter(|&(i, &m)| twin_among(chosen[..i].iter().copied(), m).is_none()).map(|(_, &m)| m).collect();
-    // Each method's Euler angles in the settings' sequence are computed once,
-    // for its result and for its comparison with the reference (the first).
-    let solve = |&method: &Method| {
-        let estimate = method.run(&inputs, &settings.methods);
-        let (in_sequence, gimbal_lock) = angles_in(&estimate.attitudes, settings.euler_sequence, margin);
-        (estimate, in_sequence, gimbal_lock)
-    };
-    let solved = each(&to_run, solve, &mut |done, method: &Method| progress(method.label(), 0.1 + 0.7 * done as f64 / to_run.len() as f64));
+    let estimates = each(&to_run, |&method: &Method| method.run(&inputs, &settings.methods), &mut |done, method: &Method| {
+        progress(method.label(), 0.1 + 0.7 * done as f64 / to_run.len() as f64)
+    });
 
+    // The results in the order chosen; a twin shares its method's series.
     let mut methods: Vec<MethodResult> = Vec::with_capacity(chosen.len());
-    let mut in_sequence_of: Vec<Shared<EulerAngles>> = Vec::with_capacity(chosen.len());
-    let mut solved = solved.into_iter();
+    let mut estimates = estimates.into_iter();
     for &method in &chosen {
         if let Some(position) = twin_among(methods.iter().map(|m| m.method), method) {
             methods.push(MethodResult { method, ..methods[position].clone() });
-            in_sequence_of.push(Shared::clone(&in_sequence_of[position]));
             continue;
         }
-        let Some((estimate, in_sequence, gimbal_lock)) = solved.next() else { break };
-        let euler = match estimate.angles {
-            Some(angles) => Shared::new(angles.into_iter().map(|a| EulerAngles { roll: a.x, pitch: a.y, yaw: a.z }).collect()),
-            None => Shared::clone(&in_sequence),
-        };
+        let Some(estimate) = estimates.next() else { break };
+        let own_angles =
+            estimate.angles.map(|own| Shared::new(own.into_iter().map(|a| EulerAngles { roll: a.x, pitch: a.y, yaw: a.z }).collect()));
         methods.push(MethodResult {
             method,
             attitudes: Shared::new(estimate.attitudes),
-            extremes: angle_extremes(&euler),
-            euler,
-            gimbal_spans: std::sync::Arc::new(crate::plot::spans(&body.time_s, &gimbal_lock)),
-            gimbal_lock: Shared::new(gimbal_lock),
+            own_angles,
+            readings: std::sync::Arc::new(Vec::new()),
             flag_spans: flag_spans(&body.time_s, &estimate.flags),
             flags: estimate.flags,
             bias: estimate.bias,
         });
-        in_sequence_of.push(in_sequence);
     }
 
     progress("comparisons", 0.8);
-    let comparisons = compare_methods(&methods, &in_sequence_of, &reference.accelerometer);
-    drop(in_sequence_of);
+    let sequence = settings.euler_sequence;
+    let (readings, comparisons) = read_in(sequence, &methods, &body.time_s, margin, &reference.accelerometer);
+    for (result, reading) in methods.iter_mut().zip(readings) {
+        result.readings = std::sync::Arc::new(vec![(sequence, reading)]);
+    }
+
     // The alignment check compares TRIAD with strapdown, run for it if not chosen.
     let run_for_the_check;
     let strapdown_attitudes: &[UnitQuaternion<f64>] = match methods.iter().find(|m| m.method == Method::strapdown()) {
@@ -317,17 +329,10 @@ pub fn analyze_with_progress(
         reference,
         methods,
         comparisons,
+        other_comparisons: None,
         alignment,
         notes,
     })
-}
-
-/// Euler angles of `attitudes` in `sequence`, and whether each is within
-/// `margin` rad of gimbal lock.
-fn angles_in(attitudes: &[UnitQuaternion<f64>], sequence: EulerSequence, margin: f64) -> (Shared<EulerAngles>, Vec<bool>) {
-    let angles: Vec<EulerAngles> = attitudes.iter().map(|q| EulerAngles::from_quaternion(q, sequence)).collect();
-    let gimbal_lock = angles.iter().map(|e| e.near_gimbal_lock(margin)).collect();
-    (Shared::new(angles), gimbal_lock)
 }
 
 /// The position among `earlier` (the methods before it, in order) of the
@@ -345,71 +350,80 @@ fn flag_spans(time_s: &[f64], flags: &[Flags]) -> std::sync::Arc<[Vec<crate::plo
     std::sync::Arc::new(picks.map(|pick| crate::plot::spans(time_s, &flags.iter().map(pick).collect::<Vec<bool>>())))
 }
 
-/// The per-block extremes of each of the three angles, in °, for the charts.
-fn angle_extremes(euler: &[EulerAngles]) -> std::sync::Arc<[crate::plot::BlockExtremes; 3]> {
-    std::sync::Arc::new(crate::plot::BlockExtremes::of_channels(euler.len(), |i| euler[i].degrees()))
-}
-
-/// Every method after the first against the first (the reference), from
-/// their attitudes and Euler angles (`in_sequence[i]` of `methods[i]`). A
-/// twin of a method compared (not of the reference itself) has that one's
-/// comparison rather than the same one again.
-fn compare_methods(
+/// Every method's angles read in `sequence` (in the order of `methods`; a
+/// twin shares its method's reading) and every method after the first
+/// compared with the first in it. A twin of the first is compared too: the
+/// first's own pass compares it with itself for it.
+fn read_in(
+    sequence: EulerSequence,
     methods: &[MethodResult],
-    in_sequence: &[Shared<EulerAngles>],
+    time_s: &[f64],
+    margin_rad: f64,
     vertical: &Unit<Vector3<f64>>,
-) -> Vec<(Method, AttitudeComparison)> {
-    let Some(first) = methods.first() else { return Vec::new() };
-    // `source[i]`: the method whose comparison method i shows.
-    let source: Vec<usize> = (0..methods.len())
-        .map(|i| twin_among(methods[..i].iter().map(|m| m.method), methods[i].method).filter(|&t| t != 0).unwrap_or(i))
-        .collect();
-    let compared: Vec<usize> = (1..methods.len()).filter(|&i| source[i] == i).collect();
-    let results = each(
-        &compared,
-        |&i| compare_series(&methods[i].attitudes, &in_sequence[i], &first.attitudes, &in_sequence[0], vertical),
+) -> (Vec<angles::SequenceReading>, Vec<(Method, AttitudeComparison)>) {
+    let Some(first) = methods.first() else { return (Vec::new(), Vec::new()) };
+    let keys: Vec<Method> = methods.iter().map(|m| m.method).collect();
+    let twin = |i: usize| twin_among(keys[..i].iter().copied(), keys[i]);
+    let distinct: Vec<usize> = (0..methods.len()).filter(|&i| twin(i).is_none()).collect();
+    let first_twinned = (1..methods.len()).any(|i| twin(i) == Some(0));
+    let reference = angles::Reference::new(&first.attitudes, sequence);
+    let read = each(
+        &distinct,
+        |&i| {
+            let result = &methods[i];
+            let compared = (i > 0 || first_twinned).then_some((&reference, vertical));
+            angles::read(&result.attitudes, result.own_angles.as_ref().map(|own| own.as_slice()), time_s, margin_rad, sequence, compared)
+        },
         &mut |_, _| {},
     );
-    (1..methods.len())
-        .map(|i| {
-            let at = compared.iter().position(|&c| c == source[i]).unwrap_or(0);
-            (methods[i].method, results[at].clone())
-        })
-        .collect()
-}
-
-/// The same analysis read in another Euler sequence: the attitudes, flags,
-/// calibration and alignment check stay as they are (none of them depends
-/// on how attitudes are written as angles); each method's angles, their
-/// gimbal-lock spans and their charts' summaries, and the comparisons, are
-/// computed again, exactly as [`analyze`] computes them.
-pub fn with_sequence(mut analysis: CorrectedAnalysis, sequence: EulerSequence, progress: &mut dyn FnMut(&str, f64)) -> CorrectedAnalysis {
-    let margin = analysis.settings.gimbal_lock_margin_deg.to_radians();
-    let count = analysis.methods.len();
-    let mut methods: Vec<MethodResult> = Vec::with_capacity(count);
-    let mut in_sequence_of: Vec<Shared<EulerAngles>> = Vec::with_capacity(count);
-    for (index, result) in std::mem::take(&mut analysis.methods).into_iter().enumerate() {
-        if let Some(twin) = twin_among(methods.iter().map(|m| m.method), result.method) {
-            methods.push(MethodResult { method: result.method, ..methods[twin].clone() });
-            in_sequence_of.push(Shared::clone(&in_sequence_of[twin]));
+    let mut read = read.into_iter();
+    let mut readings: Vec<angles::SequenceReading> = Vec::with_capacity(methods.len());
+    let mut compared: Vec<Option<AttitudeComparison>> = Vec::with_capacity(methods.len());
+    let mut first_with_itself = None;
+    for i in 0..methods.len() {
+        if let Some(t) = twin(i) {
+            readings.push(readings[t].clone());
+            compared.push(if t == 0 { first_with_itself.clone() } else { compared[t].clone() });
             continue;
         }
-        progress(result.method.label(), 0.8 * index as f64 / count as f64);
-        let (in_sequence, gimbal_lock) = angles_in(&result.attitudes, sequence, margin);
-        // A method with angles of its own (the trapezoid) keeps them.
-        let own_angles = result.method.info().angle_names != crate::estimators::EULER;
-        let (euler, extremes) = if own_angles {
-            (Shared::clone(&result.euler), std::sync::Arc::clone(&result.extremes))
+        let Some((reading, comparison)) = read.next() else { break };
+        readings.push(reading);
+        if i == 0 {
+            first_with_itself = comparison;
+            compared.push(None);
         } else {
-            (Shared::clone(&in_sequence), angle_extremes(&in_sequence))
-        };
-        let gimbal_spans = std::sync::Arc::new(crate::plot::spans(&analysis.body.time_s, &gimbal_lock));
-        methods.push(MethodResult { euler, extremes, gimbal_spans, gimbal_lock: Shared::new(gimbal_lock), ..result });
-        in_sequence_of.push(in_sequence);
+            compared.push(comparison);
+        }
     }
-    progress("comparisons", 0.8);
-    analysis.comparisons = compare_methods(&methods, &in_sequence_of, &analysis.reference.accelerometer);
-    analysis.methods = methods;
+    let comparisons = keys.iter().zip(compared).skip(1).filter_map(|(&method, c)| Some((method, c?))).collect();
+    (readings, comparisons)
+}
+
+/// The same analysis read in another Euler sequence: everything else stays
+/// as it is (nothing else depends on how attitudes are written as angles).
+/// The first time `sequence` is asked for, each method's angles are read in
+/// it from the attitudes already computed (their charts' summaries, gimbal
+/// lock, comparisons), exactly as [`analyze`] reads them; both readings are
+/// then kept, so going back costs nothing.
+pub fn with_sequence(mut analysis: CorrectedAnalysis, sequence: EulerSequence, progress: &mut dyn FnMut(&str, f64)) -> CorrectedAnalysis {
+    let current = analysis.settings.euler_sequence;
+    if sequence == current {
+        return analysis;
+    }
+    let other = match analysis.other_comparisons.take() {
+        Some(other) => other,
+        None => {
+            progress("comparisons", 0.0);
+            let margin = analysis.settings.gimbal_lock_margin_deg.to_radians();
+            let (readings, comparisons) =
+                read_in(sequence, &analysis.methods, &analysis.body.time_s, margin, &analysis.reference.accelerometer);
+            for (result, reading) in analysis.methods.iter_mut().zip(readings) {
+                std::sync::Arc::make_mut(&mut result.readings).push((sequence, reading));
+            }
+            comparisons
+        }
+    };
+    analysis.other_comparisons = Some(std::mem::replace(&mut analysis.comparisons, other));
     analysis.settings.euler_sequence = sequence;
     analysis
 }

@@ -1,5 +1,6 @@
 //! The two pipelines: the lab report's, exactly, and the corrected default.
 
+pub mod angles;
 pub mod corrected;
 pub mod report;
 

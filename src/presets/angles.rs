@@ -1,0 +1,100 @@
+//! A method's attitudes read as Euler angles.
+//!
+//! Angles follow from the attitudes (for every method but the trapezoid,
+//! whose per-axis angles are its own), so they are not kept per sample:
+//! one pass per method reads each attitude in the chosen sequence and keeps
+//! what the charts and tables show of them — the lowest and highest angle
+//! per block of samples, the gimbal-lock spans, and the errors against the
+//! reference method. The other sequence is read the same way the first time
+//! it is asked for and then kept beside it, so going back and forth costs
+//! nothing; a chart or an export reads the angles of the samples it shows
+//! from the attitudes.
+
+use std::sync::Arc;
+
+use nalgebra::{Unit, UnitQuaternion, Vector3};
+
+use crate::attitude::{EulerAngles, EulerSequence};
+use crate::compare::{error_angles, wrap_degrees, AngleStats, AttitudeComparison, AxisSums};
+use crate::plot::{spans, BlockExtremes, TimeRange};
+
+/// What the charts and tables show of a method's angles in one sequence.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SequenceReading {
+    /// The lowest and highest of each angle (°) per block of samples, so a
+    /// chart of any span reduces them to the screen without reading every
+    /// sample. For a method with angles of its own, of those angles.
+    pub extremes: Arc<[BlockExtremes; 3]>,
+    /// Where the attitude is within the margin of gimbal lock (pitch near
+    /// ±90° in this sequence), as time spans in s.
+    pub gimbal_spans: Arc<Vec<TimeRange>>,
+    /// How many samples are.
+    pub gimbal_samples: usize,
+}
+
+/// The reference method's attitudes and their angles in one sequence,
+/// computed once for every comparison in it.
+pub struct Reference<'a> {
+    attitudes: &'a [UnitQuaternion<f64>],
+    angles: Vec<EulerAngles>,
+}
+
+impl<'a> Reference<'a> {
+    /// The reference method's attitudes, read in `sequence`.
+    pub fn new(attitudes: &'a [UnitQuaternion<f64>], sequence: EulerSequence) -> Reference<'a> {
+        Reference { attitudes, angles: attitudes.iter().map(|q| EulerAngles::from_quaternion(q, sequence)).collect() }
+    }
+}
+
+/// One method's angles read in `sequence`: `attitudes` at `time_s`, with
+/// its own angles (rad) when it has them; compared with `reference` (in
+/// the same sequence) when given, the errors split about `vertical`.
+/// Gimbal lock is a pitch within `margin_rad` of ±90°. One pass over the
+/// samples.
+pub fn read(
+    attitudes: &[UnitQuaternion<f64>],
+    own_angles: Option<&[EulerAngles]>,
+    time_s: &[f64],
+    margin_rad: f64,
+    sequence: EulerSequence,
+    reference: Option<(&Reference, &Unit<Vector3<f64>>)>,
+) -> (SequenceReading, Option<AttitudeComparison>) {
+    let n = attitudes.len();
+    let mut locked = Vec::with_capacity(n);
+    let mut axes = [AxisSums::default(); 3];
+    let compared = reference.map(|(reference, _)| n.min(reference.attitudes.len())).unwrap_or(0);
+    let (mut totals, mut headings, mut inclinations) =
+        (Vec::with_capacity(compared), Vec::with_capacity(compared), Vec::with_capacity(compared));
+    let extremes = BlockExtremes::of_channels(n, |i| {
+        let angles = EulerAngles::from_quaternion(&attitudes[i], sequence);
+        locked.push(angles.near_gimbal_lock(margin_rad));
+        if let Some((reference, vertical)) = reference.filter(|_| i < compared) {
+            let (estimate, truth) = (angles.degrees(), reference.angles[i].degrees());
+            for (axis, sums) in axes.iter_mut().enumerate() {
+                sums.add(wrap_degrees(estimate[axis] - truth[axis]));
+            }
+            let (total, heading, inclination) = error_angles(&attitudes[i], &reference.attitudes[i], vertical);
+            totals.push(total);
+            headings.push(heading);
+            inclinations.push(inclination);
+        }
+        angles.degrees()
+    });
+    // A method's own angles are charted, not its attitudes' Euler angles.
+    let extremes = match own_angles {
+        Some(own) => BlockExtremes::of_channels(own.len(), |i| own[i].degrees()),
+        None => extremes,
+    };
+    let reading = SequenceReading {
+        extremes: Arc::new(extremes),
+        gimbal_spans: Arc::new(spans(time_s, &locked)),
+        gimbal_samples: locked.iter().filter(|&&f| f).count(),
+    };
+    let comparison = reference.map(|_| AttitudeComparison {
+        axes: axes.map(AxisSums::finish),
+        total: AngleStats::from_radians(totals),
+        heading: AngleStats::from_radians(headings),
+        inclination: AngleStats::from_radians(inclinations),
+    });
+    (reading, comparison)
+}
