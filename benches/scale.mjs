@@ -146,6 +146,12 @@ async function page(browser, base, file) {
   await waitReady(sequenceReady);
   const sequenceMarks = await marks();
   const sequence = (sequenceMarks.ready - sequenceMarks.input) / 1000;
+  // And back: that sequence's reading was kept.
+  const backReady = await ready();
+  await tab.selectOption('select[name="euler"]', '3-2-1');
+  await waitReady(backReady);
+  const backMarks = await marks();
+  const sequenceBack = (backMarks.ready - backMarks.input) / 1000;
   const viewBefore = await tab.evaluate(() => document.body.dataset.view);
   await tab.focus('canvas[data-chart="comparison"]');
   await tab.keyboard.press('+');
@@ -159,7 +165,7 @@ async function page(browser, base, file) {
   const zoomFirst = (zoomMarks.chart - zoomMarks.input) / 1000;
   const zoom = (zoomMarks.view - zoomMarks.input) / 1000;
   await tab.close();
-  return { firstChart, analysed, longestMs, memoryMb, redraw, sequence, zoom, zoomFirst, firstChartDriver, analysedDriver };
+  return { firstChart, analysed, longestMs, memoryMb, redraw, sequence, sequenceBack, zoom, zoomFirst, firstChartDriver, analysedDriver };
 }
 
 const harness = await startHarness();
@@ -182,17 +188,17 @@ try {
       `page: first chart ${shown.firstChart.toFixed(2)} s (${shown.firstChartDriver.toFixed(2)} s with the driver's upload), all ${shown.analysed.toFixed(2)} s (${shown.analysedDriver.toFixed(2)} s) ` +
       `(${((anchorS + (vqfS ?? 0)) / shown.analysed).toFixed(2)}× anchor + VQF), longest main-thread task ${shown.longestMs.toFixed(0)} ms, ` +
       `wasm memory ${shown.memoryMb.toFixed(0)} MB, redraw after a display change ${(shown.redraw * 1000).toFixed(0)} ms, ` +
-      `another Euler sequence ${(shown.sequence * 1000).toFixed(0)} ms, ` +
+      `another Euler sequence ${(shown.sequence * 1000).toFixed(0)} ms (and back ${(shown.sequenceBack * 1000).toFixed(0)} ms), ` +
       `zoom to half: that chart ${(shown.zoomFirst * 1000).toFixed(0)} ms, every time chart ${(shown.zoom * 1000).toFixed(0)} ms`);
   }
 } finally {
   await harness.close();
 }
 
-console.log('\n| rows | anchor (s) | VQF batch (s) | CLI, 3 methods (s) | ratio | CLI peak (MB) | CLI, all methods (s) | peak (MB) | page first chart (s) | page all (s) | longest task (ms) | wasm (MB) | redraw (ms) | Euler sequence (ms) | zoom: that chart (ms) | zoom: every chart (ms) |');
-console.log('|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|');
+console.log('\n| rows | anchor (s) | VQF batch (s) | CLI, 3 methods (s) | ratio | CLI peak (MB) | CLI, all methods (s) | peak (MB) | page first chart (s) | page all (s) | longest task (ms) | wasm (MB) | redraw (ms) | Euler sequence (ms) | and back (ms) | zoom: that chart (ms) | zoom: every chart (ms) |');
+console.log('|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|');
 for (const r of rows) {
   console.log(`| ${r.n} | ${r.anchorS.toFixed(3)} | ${r.vqfS?.toFixed(3) ?? '–'} | ${r.lean.wall.toFixed(3)} | ${(r.anchorS / r.lean.wall).toFixed(1)}× | ${r.lean.peakMb?.toFixed(0) ?? '–'} | ` +
     `${r.full.wall.toFixed(2)} | ${r.full.peakMb?.toFixed(0) ?? '–'} | ${r.shown.firstChart.toFixed(2)} | ${r.shown.analysed.toFixed(2)} | ${r.shown.longestMs.toFixed(0)} | ${r.shown.memoryMb.toFixed(0)} | ${(r.shown.redraw * 1000).toFixed(0)} | ` +
-    `${(r.shown.sequence * 1000).toFixed(0)} | ${(r.shown.zoomFirst * 1000).toFixed(0)} | ${(r.shown.zoom * 1000).toFixed(0)} |`);
+    `${(r.shown.sequence * 1000).toFixed(0)} | ${(r.shown.sequenceBack * 1000).toFixed(0)} | ${(r.shown.zoomFirst * 1000).toFixed(0)} | ${(r.shown.zoom * 1000).toFixed(0)} |`);
 }
