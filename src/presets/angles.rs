@@ -46,6 +46,21 @@ impl<'a> Reference<'a> {
     }
 }
 
+impl Reference<'_> {
+    /// The reference method's own reading (its angles are already read),
+    /// compared with itself when `with_itself` (for a method sharing its
+    /// series); see [`read`].
+    pub fn read_itself(
+        &self,
+        own_angles: Option<&[EulerAngles]>,
+        time_s: &[f64],
+        margin_rad: f64,
+        with_itself: Option<&Unit<Vector3<f64>>>,
+    ) -> (SequenceReading, Option<AttitudeComparison>) {
+        read_angles(self.attitudes, |i| self.angles[i], own_angles, time_s, margin_rad, with_itself.map(|vertical| (self, vertical)))
+    }
+}
+
 /// One method's angles read in `sequence`: `attitudes` at `time_s`, with
 /// its own angles (rad) when it has them; compared with `reference` (in
 /// the same sequence) when given, the errors split about `vertical`.
@@ -59,6 +74,18 @@ pub fn read(
     sequence: EulerSequence,
     reference: Option<(&Reference, &Unit<Vector3<f64>>)>,
 ) -> (SequenceReading, Option<AttitudeComparison>) {
+    read_angles(attitudes, |i| EulerAngles::from_quaternion(&attitudes[i], sequence), own_angles, time_s, margin_rad, reference)
+}
+
+/// [`read`] with `angle(i)` the attitude `i`'s Euler angles.
+fn read_angles(
+    attitudes: &[UnitQuaternion<f64>],
+    angle: impl Fn(usize) -> EulerAngles,
+    own_angles: Option<&[EulerAngles]>,
+    time_s: &[f64],
+    margin_rad: f64,
+    reference: Option<(&Reference, &Unit<Vector3<f64>>)>,
+) -> (SequenceReading, Option<AttitudeComparison>) {
     let n = attitudes.len();
     let mut locked = Vec::with_capacity(n);
     let mut axes = [AxisSums::default(); 3];
@@ -66,7 +93,7 @@ pub fn read(
     let (mut totals, mut headings, mut inclinations) =
         (Vec::with_capacity(compared), Vec::with_capacity(compared), Vec::with_capacity(compared));
     let extremes = BlockExtremes::of_channels(n, |i| {
-        let angles = EulerAngles::from_quaternion(&attitudes[i], sequence);
+        let angles = angle(i);
         locked.push(angles.near_gimbal_lock(margin_rad));
         if let Some((reference, vertical)) = reference.filter(|_| i < compared) {
             let (estimate, truth) = (angles.degrees(), reference.angles[i].degrees());

@@ -371,8 +371,13 @@ fn read_in(
         &distinct,
         |&i| {
             let result = &methods[i];
-            let compared = (i > 0 || first_twinned).then_some((&reference, vertical));
-            angles::read(&result.attitudes, result.own_angles.as_ref().map(|own| own.as_slice()), time_s, margin_rad, sequence, compared)
+            let own = result.own_angles.as_ref().map(|own| own.as_slice());
+            if i == 0 {
+                // Its angles are read already.
+                reference.read_itself(own, time_s, margin_rad, first_twinned.then_some(vertical))
+            } else {
+                angles::read(&result.attitudes, own, time_s, margin_rad, sequence, Some((&reference, vertical)))
+            }
         },
         &mut |_, _| {},
     );
