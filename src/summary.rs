@@ -8,7 +8,9 @@ use crate::tables;
 
 /// The timing table of the analysed capture and its calibration capture.
 pub fn capture_summary(captures: &[&Capture]) -> String {
-    tables::timing_table(captures).to_text(0)
+    let timings: Vec<_> = captures.iter().map(|capture| capture.timing()).collect();
+    let rows: Vec<_> = captures.iter().copied().zip(&timings).collect();
+    tables::timing_table(&rows).to_text(0)
 }
 
 /// The report preset's offsets and its Tables 4.1 and 4.2.

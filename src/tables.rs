@@ -6,7 +6,7 @@ use std::fmt::Write;
 use nalgebra::{UnitQuaternion, Vector3};
 
 use crate::alignment::AlignmentCheck;
-use crate::capture::Capture;
+use crate::capture::{Capture, TimingDiagnostics};
 use crate::compare::heading_inclination;
 use crate::error::Result;
 use crate::presets::corrected::{self, BiasSource, CorrectedAnalysis, CorrectedSettings, Method};
@@ -112,8 +112,9 @@ fn vector(v: &Vector3<f64>, decimals: usize) -> String {
     format!("({:.d$}, {:.d$}, {:.d$})", v.x, v.y, v.z, d = decimals)
 }
 
-/// Timing of each capture: samples, duration, rate, time column, intervals, gaps.
-pub fn timing_table(captures: &[&Capture]) -> Table {
+/// Timing of each capture: samples, duration, rate, time column, intervals,
+/// gaps; each capture with its [`Capture::timing`].
+pub fn timing_table(captures: &[(&Capture, &TimingDiagnostics)]) -> Table {
     let mut table = Table::new(
         "timing",
         "Timing diagnostics",
@@ -129,8 +130,7 @@ pub fn timing_table(captures: &[&Capture]) -> Table {
             "gaps > 3 median dt",
         ],
     );
-    for capture in captures {
-        let timing = capture.timing();
+    for &(capture, timing) in captures {
         let gaps = if timing.gaps.is_empty() {
             "none".to_string()
         } else {

@@ -10,7 +10,7 @@ use plotters::prelude::{DrawingArea, DrawingBackend};
 use crate::alignment::MIN_PEAK_RATE_DEG_S;
 use crate::analysis::{self, Analysis, Settings};
 use crate::attitude::EulerSequence;
-use crate::capture::Capture;
+use crate::capture::{Capture, TimingDiagnostics};
 use crate::error::{Error, Result};
 use crate::keyed::Keyed;
 use crate::live::{LiveSettings, LiveStream};
@@ -111,9 +111,17 @@ pub struct LoadedCapture {
     /// Its nine raw channels' extremes per block (accelerometer, magnetometer,
     /// gyroscope; x, y, z each), computed when its sensors are first drawn.
     sensor_extremes: std::sync::OnceLock<std::sync::Arc<[plot::BlockExtremes; 9]>>,
+    /// Its timing diagnostics, computed when first asked for.
+    timing: std::sync::OnceLock<TimingDiagnostics>,
 }
 
 impl LoadedCapture {
+    /// Its sampling diagnostics ([`Capture::timing`]), computed once: the
+    /// page lists them for every capture at every refresh.
+    pub fn timing(&self) -> &TimingDiagnostics {
+        self.timing.get_or_init(|| self.capture.timing())
+    }
+
     /// The per-block extremes of its nine raw channels (the same samples are
     /// the extremes once scaled: every scale factor is positive).
     fn sensor_extremes(&self) -> &[plot::BlockExtremes; 9] {
@@ -351,8 +359,9 @@ impl Workspace {
 
     /// The analysed capture's first and last time, in s.
     pub fn time_span(&self) -> Option<TimeRange> {
+        // A capture's time never steps back (see `capture::parse`).
         let time = &self.selected_capture().ok()?.time_s;
-        let (low, high) = crate::stats::min_max(time);
+        let (low, high) = (*time.first()?, *time.last()?);
         (high > low).then_some((low, high))
     }
 
@@ -394,7 +403,7 @@ impl Workspace {
     /// capture, or the first capture, becomes the analysed one.
     pub fn add(&mut self, capture: Capture) -> usize {
         let role = guess_role(&capture, &self.settings.corrected.sensor);
-        self.captures.push(LoadedCapture { capture, role, truth: None, sensor_extremes: Default::default() });
+        self.captures.push(LoadedCapture { capture, role, truth: None, sensor_extremes: Default::default(), timing: Default::default() });
         let index = self.captures.len() - 1;
         if self.selected.is_none() || role == Role::Motion {
             self.choose(Some(index));
@@ -948,7 +957,7 @@ impl Workspace {
     pub fn tables(&mut self) -> Result<Vec<Table>> {
         let model = self.settings.corrected.sensor;
         let corrected_settings = self.settings.corrected.clone();
-        let all: Vec<&Capture> = self.captures.iter().map(|c| &c.capture).collect();
+        let all: Vec<(&Capture, &TimingDiagnostics)> = self.captures.iter().map(|c| (&c.capture, c.timing())).collect();
         let mut result = vec![tables::timing_table(&all)];
         let interference = tables::interference_tables(&self.interference_captures(), &model, &corrected_settings);
         let analysis = self.analysis()?;

@@ -39,7 +39,8 @@ pub struct Capture {
     pub name: String,
     /// The samples in file order (see [`Samples`] for how they are kept).
     pub samples: Samples,
-    /// Time of each sample in s: the running sum of the intervals, or the timestamp.
+    /// Time of each sample in s: the running sum of the intervals, or the
+    /// timestamp; it never steps back (a step back is read as one median interval).
     pub time_s: Vec<f64>,
     /// How the time column was read.
     pub time_column: TimeColumn,

@@ -212,7 +212,7 @@ impl Session {
         let calibration = self.workspace.calibration();
         array(self.workspace.captures().iter().enumerate().map(|(index, loaded)| {
             let capture = &loaded.capture;
-            let timing = capture.timing();
+            let timing = loaded.timing();
             object(&[
                 ("index", index.into()),
                 ("name", capture.name.as_str().into()),
