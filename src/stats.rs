@@ -28,13 +28,18 @@ pub fn percentile_in_place(values: &mut [f64], p: f64) -> f64 {
         n => {
             let rank = (p / 100.0).clamp(0.0, 1.0) * (n - 1) as f64;
             let below = rank.floor() as usize;
-            let (_, &mut low, above) = values.select_nth_unstable_by(below, f64::total_cmp);
             let fraction = rank - below as f64;
+            let (low, high) = match few_distinct(values) {
+                Some(counted) => (ranked(&counted, below), ranked(&counted, (below + 1).min(n - 1))),
+                None => {
+                    let (_, &mut low, above) = values.select_nth_unstable_by(below, f64::total_cmp);
+                    // The next rank is the least of what selection put above.
+                    (low, above.iter().copied().min_by(f64::total_cmp).unwrap_or(low))
+                }
+            };
             if fraction == 0.0 {
                 return low;
             }
-            // The next rank is the least of what selection put above.
-            let high = above.iter().copied().min_by(f64::total_cmp).unwrap_or(low);
             low + (high - low) * fraction
         }
     }
@@ -72,9 +77,22 @@ pub fn median_in_place(values: &mut [f64]) -> f64 {
     percentile_in_place(values, 50.0)
 }
 
-/// The median of a copy of `values`; O(n).
+/// The median of a copy of `values` (none is made when they hold at most
+/// 16 distinct values, as sample intervals do); O(n).
 pub fn median(values: &[f64]) -> f64 {
-    median_in_place(&mut values.to_vec())
+    match few_distinct(values) {
+        Some(counted) if values.len() > 1 => {
+            let rank = 0.5 * (values.len() - 1) as f64;
+            let below = rank.floor() as usize;
+            let low = ranked(&counted, below);
+            if rank == below as f64 {
+                low
+            } else {
+                low + (ranked(&counted, below + 1) - low) * 0.5
+            }
+        }
+        _ => median_in_place(&mut values.to_vec()),
+    }
 }
 
 /// The lower median: of the middle two, the smaller; 0 for an empty slice.
@@ -84,16 +102,17 @@ pub fn lower_median_in_place(values: &mut [f64]) -> f64 {
         return 0.0;
     }
     let k = (values.len() - 1) / 2;
-    match kth_of_few(values, k) {
-        Some(value) => value,
+    match few_distinct(values) {
+        Some(counted) => ranked(&counted, k),
         None => *values.select_nth_unstable_by(k, f64::total_cmp).1,
     }
 }
 
-/// The `k`-th smallest of `values` (in `f64::total_cmp`'s order) when they
-/// hold at most 16 distinct values, as a capture's sample intervals in ms
-/// do; `None` (after one pass) when they hold more.
-fn kth_of_few(values: &[f64], k: usize) -> Option<f64> {
+/// The distinct values of `values` with how often each occurs, in
+/// `f64::total_cmp`'s order, when there are at most 16 of them (a capture's
+/// sample intervals in ms, say); `None` as soon as a 17th turns up (for
+/// readings that vary, within the first few dozen values).
+fn few_distinct(values: &[f64]) -> Option<Vec<(f64, usize)>> {
     const MOST: usize = 16;
     let mut distinct: Vec<(f64, usize)> = Vec::with_capacity(MOST);
     let mut last = 0;
@@ -113,14 +132,19 @@ fn kth_of_few(values: &[f64], k: usize) -> Option<f64> {
         }
     }
     distinct.sort_by(|a, b| a.0.total_cmp(&b.0));
+    Some(distinct)
+}
+
+/// The `k`-th smallest (from 0) of the values [`few_distinct`] counted.
+fn ranked(counted: &[(f64, usize)], k: usize) -> f64 {
     let mut below = 0;
-    distinct
-        .into_iter()
-        .find(|&(_, count)| {
+    counted
+        .iter()
+        .find(|&&(_, count)| {
             below += count;
             below > k
         })
-        .map(|(value, _)| value)
+        .map_or(f64::NAN, |&(value, _)| value)
 }
 
 /// Smallest and largest value (NaN ignored); `(0, 0)` for an empty slice.
@@ -221,7 +245,7 @@ mod tests {
     }
 
     #[test]
-    fn the_lower_median_of_few_distinct_values_is_the_sorted_one() {
+    fn quantiles_of_few_distinct_values_are_the_sorted_ones() {
         // Sample intervals in ms: a few values (and -0, 0, NaN), many times
         // each, against a full sort; then 17 distinct values (selection).
         for distinct in [1u64, 3, 16, 17] {
@@ -237,6 +261,23 @@ mod tests {
                 sorted.sort_by(f64::total_cmp);
                 let median = lower_median_in_place(&mut values.clone());
                 assert_eq!(median.to_bits(), sorted[(n - 1) / 2].to_bits(), "{distinct} values, n = {n}");
+                // Percentiles and the median, interpolated between the sorted ranks.
+                let finite: Vec<f64> = values.iter().copied().filter(|v| !v.is_nan()).collect();
+                let mut sorted = finite.clone();
+                sorted.sort_by(f64::total_cmp);
+                let m = finite.len();
+                for p in [0.0, 25.0, 50.0, 95.0, 100.0] {
+                    if m == 0 {
+                        break;
+                    }
+                    let rank = p / 100.0 * (m - 1) as f64;
+                    let (below, above) = (rank.floor() as usize, rank.ceil() as usize);
+                    let expected = sorted[below] + (sorted[above] - sorted[below]) * (rank - below as f64);
+                    assert_eq!(percentile_in_place(&mut finite.clone(), p), expected, "{distinct} values, n = {n}, p = {p}");
+                    if p == 50.0 {
+                        assert_eq!(self::median(&finite), expected, "{distinct} values, n = {n}");
+                    }
+                }
             }
         }
     }
