@@ -117,8 +117,9 @@ pub struct TimingDiagnostics {
 impl TimingDiagnostics {
     /// Computes the statistics from sample times in s and their file lines.
     pub fn from_times(time_s: &[f64], lines: &[u64]) -> TimingDiagnostics {
-        // In ms, rounded to the nanosecond so that whole-ms intervals read back whole.
-        let intervals: Vec<f64> = time_s.windows(2).map(|w| ((w[1] - w[0]) * 1e9).round() / 1e6).collect();
+        // In ms, rounded to the nanosecond so that whole-ms intervals read back
+        // whole (ties to even: one instruction in wasm, a library call otherwise).
+        let intervals: Vec<f64> = time_s.windows(2).map(|w| ((w[1] - w[0]) * 1e9).round_ties_even() / 1e6).collect();
         let duration_s = match (time_s.first(), time_s.last()) {
             (Some(first), Some(last)) => last - first,
             _ => 0.0,
