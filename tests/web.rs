@@ -68,6 +68,15 @@ fn the_sample_loads_four_captures_with_roles() {
 }
 
 #[wasm_bindgen_test]
+fn warming_up_the_reader_leaves_the_workspace_as_it_was() {
+    let session = sample();
+    let before = session.save_workspace();
+    session.warm_up(2000).unwrap();
+    assert_eq!(session.capture_count(), 4);
+    assert_eq!(session.save_workspace(), before);
+}
+
+#[wasm_bindgen_test]
 fn the_wasm_build_gives_the_same_summary_as_the_native_core() {
     let mut session = Session::new();
     session.load_sample(7);

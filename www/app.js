@@ -34,6 +34,8 @@ function showProgress(stage, fraction) {
   setStatus(`Analysing: ${stage}…`, 'busy');
 }
 
+/** Rows of the simulated capture read once while idle (see main). */
+const WARM_UP_ROWS = 20000;
 const session = startSession({ onProgress: ({ stage, fraction }) => showProgress(stage, fraction) });
 
 /** The charts on the page: `key → {canvas, time, cursor}` (see Session.charts). */
@@ -421,6 +423,9 @@ async function main() {
   await session.loadSample(1);
   await applyAddress();
   await refresh();
+  // While the page waits for a file: the browser compiles the reader fully
+  // once it has run a while, so the first big file is read at full speed.
+  session.warmUp(WARM_UP_ROWS).catch(() => {});
 }
 
 main().catch((error) => setStatus(`The analysis module failed to load: ${errorText(error)}`, 'error'));

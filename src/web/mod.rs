@@ -15,7 +15,7 @@ use web_sys::OffscreenCanvas;
 use crate::capture::{parse, to_lab_format, ParseOptions};
 use crate::estimators::Method;
 use crate::plot::ChartStyle;
-use crate::simulate::{simulate_lab, SimulatorSettings};
+use crate::simulate::{simulate, simulate_lab, Scenario, SimulatorSettings};
 use crate::workspace::{Added, CalibrationChoice, Chart, Effect, Role, Workspace};
 use convert::{array, object};
 
@@ -81,6 +81,21 @@ impl Session {
             self.workspace.add(simulated.capture);
         }
         first
+    }
+
+    /// Reads a simulated capture of `rows` rows as a dropped file is read,
+    /// and forgets it. A browser compiles a wasm function fully only after
+    /// it has run a while; a page that calls this while it waits for a file
+    /// reads the first big one at full speed.
+    ///
+    /// ```js
+    /// session.warmUp(20000);
+    /// ```
+    #[wasm_bindgen(js_name = warmUp)]
+    pub fn warm_up(&self, rows: usize) -> Result<(), JsError> {
+        let settings = SimulatorSettings { samples: rows, ..SimulatorSettings::default() };
+        let text = simulate(Scenario::Motion, 1, &settings).lab_format();
+        parse("warm-up.csv", text.as_bytes(), ParseOptions::default()).map(drop).map_err(js_error)
     }
 
     /// Parses a capture file and adds it; returns its index. A file that does
