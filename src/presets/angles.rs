@@ -49,13 +49,14 @@ impl<'a> Reference<'a> {
 impl Reference<'_> {
     /// The reference method's own reading (its angles are already read),
     /// compared with itself when `with_itself` (for a method sharing its
-    /// series); see [`read`].
+    /// series; the rotation errors about the vertical it holds, if any);
+    /// see [`read`].
     pub fn read_itself(
         &self,
         own_angles: Option<&[EulerAngles]>,
         time_s: &[f64],
         margin_rad: f64,
-        with_itself: Option<&Unit<Vector3<f64>>>,
+        with_itself: Option<Option<&Unit<Vector3<f64>>>>,
     ) -> (SequenceReading, Option<AttitudeComparison>) {
         read_angles(self.attitudes, |i| self.angles[i], own_angles, time_s, margin_rad, with_itself.map(|vertical| (self, vertical)))
     }
@@ -63,7 +64,10 @@ impl Reference<'_> {
 
 /// One method's angles read in `sequence`: `attitudes` at `time_s`, with
 /// its own angles (rad) when it has them; compared with `reference` (in
-/// the same sequence) when given, the errors split about `vertical`.
+/// the same sequence) when given. The comparison's rotation errors (total,
+/// heading and inclination, split about `vertical`) are computed when
+/// `vertical` is given, else left at zero: they do not depend on the
+/// sequence, so a caller that has them already keeps its own.
 /// Gimbal lock is a pitch within `margin_rad` of ±90°. One pass over the
 /// samples.
 pub fn read(
@@ -72,7 +76,7 @@ pub fn read(
     time_s: &[f64],
     margin_rad: f64,
     sequence: EulerSequence,
-    reference: Option<(&Reference, &Unit<Vector3<f64>>)>,
+    reference: Option<(&Reference, Option<&Unit<Vector3<f64>>>)>,
 ) -> (SequenceReading, Option<AttitudeComparison>) {
     read_angles(attitudes, |i| EulerAngles::from_quaternion(&attitudes[i], sequence), own_angles, time_s, margin_rad, reference)
 }
@@ -84,7 +88,7 @@ fn read_angles(
     own_angles: Option<&[EulerAngles]>,
     time_s: &[f64],
     margin_rad: f64,
-    reference: Option<(&Reference, &Unit<Vector3<f64>>)>,
+    reference: Option<(&Reference, Option<&Unit<Vector3<f64>>>)>,
 ) -> (SequenceReading, Option<AttitudeComparison>) {
     let n = attitudes.len();
     let mut locked = Vec::with_capacity(n);
@@ -100,10 +104,12 @@ fn read_angles(
             for (axis, sums) in axes.iter_mut().enumerate() {
                 sums.add(wrap_degrees(estimate[axis] - truth[axis]));
             }
-            let (total, heading, inclination) = error_angles(&attitudes[i], &reference.attitudes[i], vertical);
-            totals.push(total);
-            headings.push(heading);
-            inclinations.push(inclination);
+            if let Some(vertical) = vertical {
+                let (total, heading, inclination) = error_angles(&attitudes[i], &reference.attitudes[i], vertical);
+                totals.push(total);
+                headings.push(heading);
+                inclinations.push(inclination);
+            }
         }
         angles.degrees()
     });

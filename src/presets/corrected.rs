@@ -290,7 +290,7 @@ pub fn analyze_with_progress(
 
     progress("comparisons", 0.8);
     let sequence = settings.euler_sequence;
-    let (readings, comparisons) = read_in(sequence, &methods, &body.time_s, margin, &reference.accelerometer);
+    let (readings, comparisons) = read_in(sequence, &methods, &body.time_s, margin, &reference.accelerometer, None);
     for (result, reading) in methods.iter_mut().zip(readings) {
         result.readings = std::sync::Arc::new(vec![(sequence, reading)]);
     }
@@ -353,14 +353,18 @@ fn flag_spans(time_s: &[f64], flags: &[Flags]) -> std::sync::Arc<[Vec<crate::plo
 /// Every method's angles read in `sequence` (in the order of `methods`; a
 /// twin shares its method's reading) and every method after the first
 /// compared with the first in it. A twin of the first is compared too: the
-/// first's own pass compares it with itself for it.
+/// first's own pass compares it with itself for it. The comparisons'
+/// rotation errors (about `vertical`) are taken from `known` comparisons
+/// (in another sequence) when given, else computed.
 fn read_in(
     sequence: EulerSequence,
     methods: &[MethodResult],
     time_s: &[f64],
     margin_rad: f64,
     vertical: &Unit<Vector3<f64>>,
+    known: Option<&[(Method, AttitudeComparison)]>,
 ) -> (Vec<angles::SequenceReading>, Vec<(Method, AttitudeComparison)>) {
+    let about = known.is_none().then_some(vertical);
     let Some(first) = methods.first() else { return (Vec::new(), Vec::new()) };
     let keys: Vec<Method> = methods.iter().map(|m| m.method).collect();
     let twin = |i: usize| twin_among(keys[..i].iter().copied(), keys[i]);
@@ -374,9 +378,9 @@ fn read_in(
             let own = result.own_angles.as_ref().map(|own| own.as_slice());
             if i == 0 {
                 // Its angles are read already.
-                reference.read_itself(own, time_s, margin_rad, first_twinned.then_some(vertical))
+                reference.read_itself(own, time_s, margin_rad, first_twinned.then_some(about))
             } else {
-                angles::read(&result.attitudes, own, time_s, margin_rad, sequence, Some((&reference, vertical)))
+                angles::read(&result.attitudes, own, time_s, margin_rad, sequence, Some((&reference, about)))
             }
         },
         &mut |_, _| {},
@@ -400,7 +404,13 @@ fn read_in(
             compared.push(comparison);
         }
     }
-    let comparisons = keys.iter().zip(compared).skip(1).filter_map(|(&method, c)| Some((method, c?))).collect();
+    let mut comparisons: Vec<(Method, AttitudeComparison)> =
+        keys.iter().zip(compared).skip(1).filter_map(|(&method, c)| Some((method, c?))).collect();
+    for (method, comparison) in &mut comparisons {
+        if let Some((_, other)) = known.unwrap_or_default().iter().find(|(m, _)| m == method) {
+            (comparison.total, comparison.heading, comparison.inclination) = (other.total, other.heading, other.inclination);
+        }
+    }
     (readings, comparisons)
 }
 
@@ -420,8 +430,14 @@ pub fn with_sequence(mut analysis: CorrectedAnalysis, sequence: EulerSequence, p
         None => {
             progress("comparisons", 0.0);
             let margin = analysis.settings.gimbal_lock_margin_deg.to_radians();
-            let (readings, comparisons) =
-                read_in(sequence, &analysis.methods, &analysis.body.time_s, margin, &analysis.reference.accelerometer);
+            let (readings, comparisons) = read_in(
+                sequence,
+                &analysis.methods,
+                &analysis.body.time_s,
+                margin,
+                &analysis.reference.accelerometer,
+                Some(&analysis.comparisons),
+            );
             for (result, reading) in analysis.methods.iter_mut().zip(readings) {
                 std::sync::Arc::make_mut(&mut result.readings).push((sequence, reading));
             }
