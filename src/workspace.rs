@@ -300,8 +300,12 @@ pub struct Workspace {
     live_role: Option<Role>,
     recordings: usize,
     /// Changes with everything a chart shows but the display settings (see
-    /// [`Effect::Display`]), which the stamps add themselves.
+    /// [`Effect::Display`]), which the stamps add themselves, and the Euler
+    /// sequence, which has its own.
     revision: u64,
+    /// Changes with the Euler sequence the corrected preset's angles are
+    /// read in: only the charts that show them are drawn again.
+    sequence_revision: u64,
     /// The time span the time charts show (`None`: the whole capture).
     view: Option<TimeRange>,
     /// The cursor's time, in s, where the board view shows the attitude
@@ -339,16 +343,22 @@ impl Workspace {
             (true, Some((start, end))) => format!("@{start}..{end}"),
             _ => String::new(),
         };
+        // The raw sensors, the report preset's own angles, the interference
+        // study and the Allan deviation do not depend on the Euler sequence.
+        let revision = match chart {
+            Chart::Sensors | Chart::ReportMethod(_) | Chart::Interference | Chart::Allan => self.revision.to_string(),
+            _ => format!("{}.{}", self.revision, self.sequence_revision),
+        };
         if chart == Chart::Board {
             let methods: Vec<&str> = self.board_methods().iter().map(|m| m.key()).collect();
-            return format!("{}:{}@{:?}", self.revision, methods.join(","), self.cursor);
+            return format!("{revision}:{}@{:?}", methods.join(","), self.cursor);
         }
         match chart {
             Chart::Comparison | Chart::TruthErrors(_) => {
                 let shown: Vec<&str> = self.shown_methods().iter().map(|m| m.key()).collect();
-                format!("{}:{}{view}", self.revision, shown.join(","))
+                format!("{revision}:{}{view}", shown.join(","))
             }
-            _ => format!("{}{view}", self.revision),
+            _ => format!("{revision}{view}"),
         }
     }
 
@@ -593,7 +603,7 @@ impl Workspace {
         if same == self.settings && self.cached.is_some() {
             if settings != self.settings {
                 self.settings = settings;
-                self.revision = next_revision();
+                self.sequence_revision = next_revision();
                 self.reangle = true;
             }
             return Ok(Effect::Analysis);

@@ -494,8 +494,27 @@ fn display_settings_say_so_and_recompute_nothing() {
         let shows_them = chart.is_time() || chart == Chart::Board || chart == Chart::Comparison;
         assert_eq!(old != &new, shows_them, "{key}");
     }
+    // Another Euler sequence: the charts that show the corrected preset's
+    // angles change; the others keep their stamps, and do draw the same.
+    let svg = |w: &mut Workspace, chart: Chart| {
+        let mut svg = String::new();
+        {
+            let area = SVGBackend::with_string(&mut svg, (800, 600)).into_drawing_area();
+            w.draw(chart, &area, &ChartStyle::default()).unwrap();
+        }
+        svg
+    };
+    let displayed = stamps(&workspace);
+    let unchanged = [Chart::Sensors, Chart::Interference, Chart::Allan];
+    let drawn: Vec<String> = unchanged.iter().map(|&chart| svg(&mut workspace, chart)).collect();
     assert_eq!(workspace.set_setting("euler", "1-2-3").unwrap(), Effect::Analysis);
-    assert!(stamps(&workspace).iter().zip(&before).all(|(new, old)| new != old));
+    for ((key, old), (_, new)) in displayed.iter().zip(stamps(&workspace)) {
+        let chart: Chart = key.parse().unwrap();
+        assert_eq!(old != &new, !unchanged.contains(&chart), "{key}");
+    }
+    for (&chart, before) in unchanged.iter().zip(&drawn) {
+        assert_eq!(&svg(&mut workspace, chart), before, "{chart:?}");
+    }
 }
 
 #[test]
