@@ -149,32 +149,72 @@ pub fn compare_series(
     reference_euler: &[EulerAngles],
     vertical: &Unit<Vector3<f64>>,
 ) -> AttitudeComparison {
-    let n = estimate.len().min(reference.len());
-    let mut axes = [AxisSums::default(); 3];
-    let mut totals = Vec::with_capacity(n);
-    let mut headings = Vec::with_capacity(n);
-    let mut inclinations = Vec::with_capacity(n);
+    let mut sums = ComparisonSums::with_capacity(estimate.len().min(reference.len()), Some(vertical));
     for (((a, b), ea), eb) in estimate.iter().zip(reference).zip(estimate_euler).zip(reference_euler) {
-        let (ea, eb) = (ea.degrees(), eb.degrees());
-        for (axis, sums) in axes.iter_mut().enumerate() {
+        sums.add(a, ea, b, eb);
+    }
+    sums.finish()
+}
+
+/// An [`AttitudeComparison`] built one sample at a time: the per-axis Euler
+/// errors as running sums, and the rotation errors (total, heading and
+/// inclination, split about `vertical`) kept for their quantiles, when a
+/// vertical is given (else left at zero).
+pub(crate) struct ComparisonSums<'a> {
+    axes: [AxisSums; 3],
+    vertical: Option<&'a Unit<Vector3<f64>>>,
+    totals: Vec<f64>,
+    headings: Vec<f64>,
+    inclinations: Vec<f64>,
+}
+
+impl<'a> ComparisonSums<'a> {
+    /// Room for `samples` samples.
+    pub(crate) fn with_capacity(samples: usize, vertical: Option<&'a Unit<Vector3<f64>>>) -> Self {
+        let room = if vertical.is_some() { samples } else { 0 };
+        ComparisonSums {
+            axes: [AxisSums::default(); 3],
+            vertical,
+            totals: Vec::with_capacity(room),
+            headings: Vec::with_capacity(room),
+            inclinations: Vec::with_capacity(room),
+        }
+    }
+
+    /// One sample: the estimate and the reference, as attitudes and as
+    /// Euler angles (rad, one sequence).
+    pub(crate) fn add(
+        &mut self,
+        estimate: &UnitQuaternion<f64>,
+        estimate_euler: &EulerAngles,
+        reference: &UnitQuaternion<f64>,
+        reference_euler: &EulerAngles,
+    ) {
+        let (ea, eb) = (estimate_euler.degrees(), reference_euler.degrees());
+        for (axis, sums) in self.axes.iter_mut().enumerate() {
             sums.add(wrap_degrees(ea[axis] - eb[axis]));
         }
-        let (total, heading, inclination) = error_angles(a, b, vertical);
-        totals.push(total);
-        headings.push(heading);
-        inclinations.push(inclination);
+        if let Some(vertical) = self.vertical {
+            let (total, heading, inclination) = error_angles(estimate, reference, vertical);
+            self.totals.push(total);
+            self.headings.push(heading);
+            self.inclinations.push(inclination);
+        }
     }
-    AttitudeComparison {
-        axes: axes.map(|sums| sums.finish()),
-        total: AngleStats::from_radians(totals),
-        heading: AngleStats::from_radians(headings),
-        inclination: AngleStats::from_radians(inclinations),
+
+    pub(crate) fn finish(self) -> AttitudeComparison {
+        AttitudeComparison {
+            axes: self.axes.map(AxisSums::finish),
+            total: AngleStats::from_radians(self.totals),
+            heading: AngleStats::from_radians(self.headings),
+            inclination: AngleStats::from_radians(self.inclinations),
+        }
     }
 }
 
 /// Running sums of one axis' errors, in °, for [`AxisError`].
 #[derive(Debug, Clone, Copy, Default)]
-pub(crate) struct AxisSums {
+struct AxisSums {
     count: usize,
     absolute: f64,
     squares: f64,
@@ -182,14 +222,14 @@ pub(crate) struct AxisSums {
 }
 
 impl AxisSums {
-    pub(crate) fn add(&mut self, error_deg: f64) {
+    fn add(&mut self, error_deg: f64) {
         self.count += 1;
         self.absolute += error_deg.abs();
         self.squares += error_deg * error_deg;
         self.max = self.max.max(error_deg.abs());
     }
 
-    pub(crate) fn finish(self) -> AxisError {
+    fn finish(self) -> AxisError {
         let n = self.count.max(1) as f64;
         AxisError { mean_absolute_deg: self.absolute / n, rmse_deg: (self.squares / n).sqrt(), max_deg: self.max }
     }

@@ -15,7 +15,7 @@ use std::sync::Arc;
 use nalgebra::{Unit, UnitQuaternion, Vector3};
 
 use crate::attitude::{EulerAngles, EulerSequence};
-use crate::compare::{error_angles, wrap_degrees, AngleStats, AttitudeComparison, AxisSums};
+use crate::compare::{AttitudeComparison, ComparisonSums};
 use crate::plot::{spans, BlockExtremes, TimeRange};
 
 /// What the charts and tables show of a method's angles in one sequence.
@@ -92,24 +92,13 @@ fn read_angles(
 ) -> (SequenceReading, Option<AttitudeComparison>) {
     let n = attitudes.len();
     let mut locked = Vec::with_capacity(n);
-    let mut axes = [AxisSums::default(); 3];
     let compared = reference.map(|(reference, _)| n.min(reference.attitudes.len())).unwrap_or(0);
-    let (mut totals, mut headings, mut inclinations) =
-        (Vec::with_capacity(compared), Vec::with_capacity(compared), Vec::with_capacity(compared));
+    let mut sums = reference.map(|(_, vertical)| ComparisonSums::with_capacity(compared, vertical));
     let extremes = BlockExtremes::of_channels(n, |i| {
         let angles = angle(i);
         locked.push(angles.near_gimbal_lock(margin_rad));
-        if let Some((reference, vertical)) = reference.filter(|_| i < compared) {
-            let (estimate, truth) = (angles.degrees(), reference.angles[i].degrees());
-            for (axis, sums) in axes.iter_mut().enumerate() {
-                sums.add(wrap_degrees(estimate[axis] - truth[axis]));
-            }
-            if let Some(vertical) = vertical {
-                let (total, heading, inclination) = error_angles(&attitudes[i], &reference.attitudes[i], vertical);
-                totals.push(total);
-                headings.push(heading);
-                inclinations.push(inclination);
-            }
+        if let (Some(sums), Some((reference, _))) = (sums.as_mut(), reference.filter(|_| i < compared)) {
+            sums.add(&attitudes[i], &angles, &reference.attitudes[i], &reference.angles[i]);
         }
         angles.degrees()
     });
@@ -123,11 +112,5 @@ fn read_angles(
         gimbal_spans: Arc::new(spans(time_s, &locked)),
         gimbal_samples: locked.iter().filter(|&&f| f).count(),
     };
-    let comparison = reference.map(|_| AttitudeComparison {
-        axes: axes.map(AxisSums::finish),
-        total: AngleStats::from_radians(totals),
-        heading: AngleStats::from_radians(headings),
-        inclination: AngleStats::from_radians(inclinations),
-    });
-    (reading, comparison)
+    (reading, sums.map(ComparisonSums::finish))
 }
