@@ -263,3 +263,22 @@ fn a_calibration_capture_sampled_differently_is_questioned_in_the_notes() {
     let questioned = analyze(&lab[3].capture, Some(&other), &CorrectedSettings::default()).unwrap();
     assert!(questioned.notes.iter().any(|n| n.contains("different boards")), "{:?}", questioned.notes);
 }
+
+#[test]
+fn progress_names_every_stage_in_order() {
+    let lab = simulate_lab(3, &SimulatorSettings::default());
+    let mut heard: Vec<(String, f64)> = Vec::new();
+    attitude_lab::presets::corrected::analyze_with_progress(
+        &lab[3].capture,
+        Some(&lab[0].capture),
+        &CorrectedSettings::default(),
+        &mut |stage, done| heard.push((stage.to_string(), done)),
+    )
+    .unwrap();
+    assert_eq!(heard.first().map(|h| h.0.as_str()), Some("calibration"));
+    assert_eq!(heard.last().map(|h| h.0.as_str()), Some("alignment check"));
+    assert!(heard.windows(2).all(|w| w[0].1 <= w[1].1) && heard.iter().all(|h| (0.0..=1.0).contains(&h.1)), "{heard:?}");
+    // The angles are read and compared after every method has run.
+    let reading = heard.iter().position(|h| h.0.starts_with("angles and comparisons: ")).expect("a reading stage");
+    assert!(heard[reading].1 >= 0.8, "{heard:?}");
+}

@@ -288,9 +288,10 @@ pub fn analyze_with_progress(
         });
     }
 
-    progress("comparisons", 0.8);
     let sequence = settings.euler_sequence;
-    let (readings, comparisons) = read_in(sequence, &methods, &body.time_s, margin, &reference.accelerometer, None);
+    let (readings, comparisons) = read_in(sequence, &methods, &body.time_s, margin, &reference.accelerometer, None, &mut |stage, done| {
+        progress(stage, 0.8 + 0.1 * done)
+    });
     for (result, reading) in methods.iter_mut().zip(readings) {
         result.readings = std::sync::Arc::new(vec![(sequence, reading)]);
     }
@@ -355,7 +356,8 @@ fn flag_spans(time_s: &[f64], flags: &[Flags]) -> std::sync::Arc<[Vec<crate::plo
 /// compared with the first in it. A twin of the first is compared too: the
 /// first's own pass compares it with itself for it. The comparisons'
 /// rotation errors (about `vertical`) are taken from `known` comparisons
-/// (in another sequence) when given, else computed.
+/// (in another sequence) when given, else computed. `progress` hears each
+/// method's stage before it, with the fraction of them done.
 fn read_in(
     sequence: EulerSequence,
     methods: &[MethodResult],
@@ -363,6 +365,7 @@ fn read_in(
     margin_rad: f64,
     vertical: &Unit<Vector3<f64>>,
     known: Option<&[(Method, AttitudeComparison)]>,
+    progress: &mut dyn FnMut(&str, f64),
 ) -> (Vec<angles::SequenceReading>, Vec<(Method, AttitudeComparison)>) {
     let about = known.is_none().then_some(vertical);
     let Some(first) = methods.first() else { return (Vec::new(), Vec::new()) };
@@ -383,7 +386,7 @@ fn read_in(
                 angles::read(&result.attitudes, own, time_s, margin_rad, sequence, Some((&reference, about)))
             }
         },
-        &mut |_, _| {},
+        &mut |done, &i| progress(&format!("angles and comparisons: {}", keys[i].label()), done as f64 / distinct.len() as f64),
     );
     let mut read = read.into_iter();
     let mut readings: Vec<angles::SequenceReading> = Vec::with_capacity(methods.len());
@@ -428,7 +431,6 @@ pub fn with_sequence(mut analysis: CorrectedAnalysis, sequence: EulerSequence, p
     let other = match analysis.other_comparisons.take() {
         Some(other) => other,
         None => {
-            progress("comparisons", 0.0);
             let margin = analysis.settings.gimbal_lock_margin_deg.to_radians();
             let (readings, comparisons) = read_in(
                 sequence,
@@ -437,6 +439,7 @@ pub fn with_sequence(mut analysis: CorrectedAnalysis, sequence: EulerSequence, p
                 margin,
                 &analysis.reference.accelerometer,
                 Some(&analysis.comparisons),
+                progress,
             );
             for (result, reading) in analysis.methods.iter_mut().zip(readings) {
                 std::sync::Arc::make_mut(&mut result.readings).push((sequence, reading));
