@@ -388,6 +388,27 @@ fn padded_range(low: f64, high: f64) -> std::ops::Range<f64> {
     (low - pad)..(high + pad)
 }
 
+/// The spans that show within `range` across `width` pixel columns, each
+/// widened to whole columns and those that then touch merged: at most one
+/// rectangle a column, not one a span (a flag that comes and goes every few
+/// samples of a million made tens of thousands), and a span shorter than a
+/// column still shows.
+fn spans_on_screen(spans: &[TimeRange], range: &std::ops::Range<f64>, width: i32) -> Vec<TimeRange> {
+    let width = f64::from(width.max(1));
+    let per_column = (range.end - range.start) / width;
+    let column = |t: f64| ((t - range.start) / per_column).clamp(0.0, width);
+    let mut shown: Vec<(f64, f64)> = Vec::new();
+    for &(start, end) in spans.iter().filter(|&&(start, end)| end >= range.start && start <= range.end) {
+        let first = column(start).floor().min(width - 1.0);
+        let last = column(end).ceil().max(first + 1.0);
+        match shown.last_mut() {
+            Some(previous) if first <= previous.1 => previous.1 = previous.1.max(last),
+            _ => shown.push((first, last)),
+        }
+    }
+    shown.into_iter().map(|(first, last)| (range.start + first * per_column, (range.start + last * per_column).min(range.end))).collect()
+}
+
 /// Draws one panel on `area`: title, axes with units, legend, lines, and
 /// shaded spans.
 pub fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panel: &Panel, style: &ChartStyle) -> Result<PanelFrame> {
@@ -457,9 +478,11 @@ pub fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panel: &Pan
     for shading in &panel.shading {
         let shade = shading.color.mix(0.22);
         chart
-            .draw_series(shading.spans.iter().filter(|&&(start, end)| end >= x_range.start && start <= x_range.end).map(|&(start, end)| {
-                Rectangle::new([(start.max(x_range.start), y_range.start), (end.min(x_range.end), y_range.end)], shade.filled())
-            }))
+            .draw_series(
+                spans_on_screen(&shading.spans, &x_range, columns.end - columns.start)
+                    .into_iter()
+                    .map(|(start, end)| Rectangle::new([(start, y_range.start), (end, y_range.end)], shade.filled())),
+            )
             .map_err(chart_error)?;
         if !shading.spans.is_empty() {
             legend.push(LegendEntry { label: &shading.label, color: shade, filled: true });
@@ -597,5 +620,19 @@ mod tests {
         let time = [0.0, 1.0, 2.0, 3.0, 4.0, 5.0];
         assert_eq!(spans(&time, &[false, true, true, false, true, true]), vec![(1.0, 2.0), (4.0, 5.0)]);
         assert!(spans(&time, &[false; 6]).is_empty());
+    }
+
+    #[test]
+    fn spans_are_drawn_a_column_at_most_and_none_is_lost() {
+        // 0..10 s across 10 columns: one column a second.
+        let range = 0.0..10.0;
+        let spans = [(0.1, 0.2), (0.3, 0.4), (5.0, 5.0), (8.5, 20.0), (-3.0, -1.0), (11.0, 12.0)];
+        assert_eq!(spans_on_screen(&spans, &range, 10), vec![(0.0, 1.0), (5.0, 6.0), (8.0, 10.0)]);
+        // Ten thousand short spans: at most one rectangle a column, each
+        // span inside one of them.
+        let many: Vec<TimeRange> = (0..10_000).map(|i| (i as f64 * 1e-3, i as f64 * 1e-3 + 2e-4)).collect();
+        let shown = spans_on_screen(&many, &range, 10);
+        assert!(shown.len() <= 10, "{shown:?}");
+        assert!(many.iter().all(|&(start, end)| shown.iter().any(|&(a, b)| a <= start && end <= b)));
     }
 }
