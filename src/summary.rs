@@ -1,5 +1,5 @@
 //! Plain-text summaries for the CLI (and the page's text export), rendered
-//! from the same [`tables`](crate::tables) the page shows.
+//! from the same [`tables`](mod@crate::tables) the page shows.
 
 use crate::capture::Capture;
 use crate::presets::corrected::CorrectedAnalysis;

@@ -520,7 +520,7 @@ impl Workspace {
     /// key), `view` (the time charts' span, `start..end` in s, or `all`),
     /// `cursor` (a time in s, or `none`), `board` (one or two method keys,
     /// comma-separated, for the board view), and `<method>.<setting>` (a number, see
-    /// [`MethodSettings::set_by_name`]). Nothing changes when the value is
+    /// [`crate::estimators::MethodSettings::set_by_name`]). Nothing changes when the value is
     /// refused. Says whether the change was to the display only.
     pub fn set_setting(&mut self, name: &str, value: &str) -> Result<Effect> {
         let mut settings = self.settings.clone();

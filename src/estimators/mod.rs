@@ -10,7 +10,7 @@
 //! [`run_online`] is the batch wrapper over the per-sample update. Offline
 //! estimators, which need the whole capture, produce the same [`Estimate`].
 //!
-//! [`Method`] is one row of the method table ([`table`]): key, label,
+//! [`Method`] is one row of the method table (`table.rs`): key, label,
 //! colour, settings with ranges, and how to run it. The corrected preset,
 //! the CLI, the page and live capture all go through that table.
 

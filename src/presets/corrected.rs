@@ -177,7 +177,6 @@ impl MethodResult {
 }
 
 impl CorrectedAnalysis {
-    /// The result of one method.
     /// The result of one method, if it was run.
     pub fn try_method(&self, method: Method) -> Option<&MethodResult> {
         self.methods.iter().find(|m| m.method == method)
