@@ -309,7 +309,7 @@ pub fn metrics_table(analysis: &CorrectedAnalysis) -> Table {
         ]);
         table.rows.push(row);
     }
-    let locked = analysis.method(analysis.reference_method()).reading(analysis.settings.euler_sequence).map_or(0, |r| r.gimbal_samples);
+    let locked = analysis.method(analysis.reference_method()).reading.gimbal_samples;
     let mut note = "Euler errors wrapped to ±180°; total = rotation angle between the attitudes, split into heading (about the measured vertical) and inclination as in the BROAD benchmark.".to_string();
     if locked > 0 {
         let _ = write!(

@@ -157,7 +157,8 @@ fn gimbal_lock_is_flagged_only_around_the_90_degree_pitch_swings() {
     assert!(!flagged.is_empty());
     // The y swing peaks at ±90° at 4 s and 8 s (2 s lead-in, 2 s legs).
     assert!(flagged.iter().all(|t| (3.0..5.0).contains(t) || (7.0..9.0).contains(t)), "{flagged:?}");
-    let reading = strapdown.reading(EulerSequence::default()).unwrap();
+    // The analysis read its angles in the default sequence.
+    let reading = &strapdown.reading;
     assert_eq!(reading.gimbal_samples, flagged.len());
     let spans = &reading.gimbal_spans;
     assert!(flagged.iter().all(|t| spans.iter().any(|(start, end)| (start..=end).contains(&t))), "{spans:?}");

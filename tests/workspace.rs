@@ -553,24 +553,23 @@ fn a_new_euler_sequence_reads_the_same_attitudes_again_and_equals_a_fresh_analys
         fresh.set_setting("euler", sequence).unwrap();
         // Everything a fresh analysis holds, to the bit, and every table; the
         // changed one keeps its reading in the sequence it came from beside.
-        let in_sequence = |analysis: &attitude_lab::analysis::Analysis, sequence: &str| {
-            let sequence: attitude_lab::attitude::EulerSequence = sequence.parse().unwrap();
+        let in_sequence = |analysis: &attitude_lab::analysis::Analysis| {
             let mut analysis = analysis.clone();
             for result in &mut analysis.corrected.methods {
-                std::sync::Arc::make_mut(&mut result.readings).retain(|(read_in, _)| *read_in == sequence);
+                result.other_reading = None;
             }
             analysis.corrected.other_comparisons = None;
             analysis
         };
         let first = changed.analysis().unwrap().clone();
-        assert_eq!(first.corrected.methods[0].readings.len(), 2);
-        assert_eq!(in_sequence(&first, sequence), in_sequence(fresh.analysis().unwrap(), sequence));
+        assert!(first.corrected.methods.iter().all(|m| m.other_reading.is_some()) && first.corrected.other_comparisons.is_some());
+        assert_eq!(in_sequence(&first), in_sequence(fresh.analysis().unwrap()));
         assert_eq!(changed.tables().unwrap(), fresh.tables().unwrap());
         // Back to the first sequence: what it read then, and its tables.
         let mut before = sample();
         before.set_setting("euler", first_sequence).unwrap();
         changed.set_setting("euler", first_sequence).unwrap();
-        assert_eq!(in_sequence(changed.analysis().unwrap(), first_sequence), in_sequence(before.analysis().unwrap(), first_sequence));
+        assert_eq!(in_sequence(changed.analysis().unwrap()), in_sequence(before.analysis().unwrap()));
         assert_eq!(changed.tables().unwrap(), before.tables().unwrap());
     }
 }

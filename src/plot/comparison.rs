@@ -31,10 +31,7 @@ pub fn draw_comparison<DB: DrawingBackend>(
 
 /// The comparison's three panels (roll, pitch, yaw of each method in `shown`) over `range`.
 pub fn comparison_panels(analysis: &CorrectedAnalysis, shown: &[Method], range: Option<TimeRange>) -> Vec<Panel> {
-    let locked = analysis
-        .method(analysis.reference_method())
-        .reading(analysis.settings.euler_sequence)
-        .map_or_else(Vec::new, |r| r.gimbal_spans.to_vec());
+    let locked = analysis.method(analysis.reference_method()).reading.gimbal_spans.to_vec();
     ["roll", "pitch", "yaw"]
         .iter()
         .enumerate()

@@ -7,7 +7,6 @@ use super::comparison::method_color;
 use super::{
     draw_stacked, indices_in, reduce_with, spans, ChartStyle, Line, Panel, PanelFrame, Shading, TimeRange, AXIS_COLORS, LINE_POINTS,
 };
-use crate::attitude::EulerSequence;
 use crate::error::Result;
 use crate::estimators::EULER;
 use crate::presets::corrected::{CorrectedAnalysis, Method, MethodResult};
@@ -42,10 +41,7 @@ pub(super) fn angle_line(
     let indices = indices_in(t.len().min(result.attitudes.len()), |i| t[i], range);
     // Samples are read (from the attitudes) only where a block is cut.
     let angle = |i: usize| result.angles(i, sequence).map_or(f64::NAN, |angles| angles.degrees()[axis]);
-    match result.reading(sequence) {
-        Some(reading) => Line::from_points(label, color, reduce_with(indices, &|i| t[i], &angle, &reading.extremes[axis], LINE_POINTS)),
-        None => Line::over(label, color, indices, |i| t[i], angle),
-    }
+    Line::from_points(label, color, reduce_with(indices, &|i| t[i], &angle, &result.reading.extremes[axis], LINE_POINTS))
 }
 
 /// The panel of one corrected-preset method over `range`.
@@ -65,7 +61,7 @@ pub fn method_panel(analysis: &CorrectedAnalysis, method: Method, range: Option<
         y_label: "angle (°)".to_string(),
         unit: "°".to_string(),
         lines: (0..3).map(|k| angle_line(analysis, method, k, names[k], AXIS_COLORS[k], range)).collect(),
-        shading: method_shading(result, analysis.settings.euler_sequence),
+        shading: method_shading(result),
         y_range: None,
         x_range: range,
     }
@@ -73,11 +69,11 @@ pub fn method_panel(analysis: &CorrectedAnalysis, method: Method, range: Option<
 
 /// Gimbal lock and the method's own flags as shaded spans (computed once,
 /// at analysis).
-fn method_shading(result: &MethodResult, sequence: EulerSequence) -> Vec<Shading> {
+fn method_shading(result: &MethodResult) -> Vec<Shading> {
     let [rest, magnetic, rejected] = &*result.flag_spans;
     let flag = |label: &str, color: RGBColor, spans: &[TimeRange]| Shading { label: label.to_string(), color, spans: spans.to_vec() };
     vec![
-        Shading::gimbal_lock(result.reading(sequence).map_or_else(Vec::new, |r| r.gimbal_spans.to_vec())),
+        Shading::gimbal_lock(result.reading.gimbal_spans.to_vec()),
         flag("rest detected", RGBColor(44, 160, 44), rest),
         flag("magnetic disturbance", RGBColor(148, 103, 189), magnetic),
         flag("accelerometer rejected", RGBColor(127, 127, 127), rejected),
@@ -102,7 +98,7 @@ pub fn draw_truth_errors<DB: DrawingBackend>(
 /// The panel of a method's error against a truth file over `range`.
 pub fn truth_error_panel(analysis: &CorrectedAnalysis, method: Method, score: &Score, range: Option<TimeRange>) -> Panel {
     let t = &analysis.body.time_s;
-    let mut shading = method_shading(analysis.method(method), analysis.settings.euler_sequence);
+    let mut shading = method_shading(analysis.method(method));
     shading.retain(|s| s.label != "near gimbal lock");
     let count = t.len().min(score.errors_deg.len()).min(score.heading_deg.len());
     let indices = indices_in(count, |i| t[i], range);

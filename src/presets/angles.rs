@@ -19,7 +19,7 @@ use crate::compare::{AttitudeComparison, ComparisonSums};
 use crate::plot::{spans, BlockExtremes, TimeRange};
 
 /// What the charts and tables show of a method's angles in one sequence.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Default)]
 pub struct SequenceReading {
     /// The lowest and highest of each angle (°) per block of samples, so a
     /// chart of any span reduces them to the screen without reading every

@@ -116,9 +116,10 @@ pub struct MethodResult {
     /// whose angles are their attitudes' Euler angles (see [`MethodResult::angles`]).
     pub own_angles: Option<Shared<EulerAngles>>,
     /// What the charts and tables show of its angles (extremes per block,
-    /// gimbal lock) in the settings' Euler sequence, and in the other once
-    /// it has been asked for; never empty.
-    pub readings: std::sync::Arc<Vec<(EulerSequence, angles::SequenceReading)>>,
+    /// gimbal lock) in the settings' Euler sequence.
+    pub reading: angles::SequenceReading,
+    /// The same in the other sequence, once [`with_sequence`] has read it.
+    pub other_reading: Option<angles::SequenceReading>,
     /// Where each of the method's flags (rest, magnetic disturbance,
     /// accelerometer rejected) holds, as time spans in s, for the charts.
     pub flag_spans: std::sync::Arc<[Vec<crate::plot::TimeRange>; 3]>,
@@ -167,12 +168,6 @@ impl MethodResult {
             Some(own) => own.get(index).copied(),
             None => self.attitudes.get(index).map(|q| EulerAngles::from_quaternion(q, sequence)),
         }
-    }
-
-    /// What its charts and tables show of its angles in `sequence` (read
-    /// with the analysis, or when the sequence was chosen after it).
-    pub fn reading(&self, sequence: EulerSequence) -> Option<&angles::SequenceReading> {
-        self.readings.iter().find(|(read_in, _)| *read_in == sequence).map(|(_, reading)| reading)
     }
 }
 
@@ -280,7 +275,8 @@ pub fn analyze_with_progress(
             method,
             attitudes: Shared::new(estimate.attitudes),
             own_angles,
-            readings: std::sync::Arc::new(Vec::new()),
+            reading: angles::SequenceReading::default(),
+            other_reading: None,
             flag_spans: flag_spans(&body.time_s, &estimate.flags),
             flags: estimate.flags,
             bias: estimate.bias,
@@ -292,7 +288,7 @@ pub fn analyze_with_progress(
         progress(stage, 0.8 + 0.1 * done)
     });
     for (result, reading) in methods.iter_mut().zip(readings) {
-        result.readings = std::sync::Arc::new(vec![(sequence, reading)]);
+        result.reading = reading;
     }
 
     // The alignment check compares TRIAD with strapdown, run for it if not chosen.
@@ -427,26 +423,24 @@ pub fn with_sequence(mut analysis: CorrectedAnalysis, sequence: EulerSequence, p
     if sequence == current {
         return analysis;
     }
-    let other = match analysis.other_comparisons.take() {
-        Some(other) => other,
-        None => {
-            let margin = analysis.settings.gimbal_lock_margin_deg.to_radians();
-            let (readings, comparisons) = read_in(
-                sequence,
-                &analysis.methods,
-                &analysis.body.time_s,
-                margin,
-                &analysis.reference.accelerometer,
-                Some(&analysis.comparisons),
-                progress,
-            );
-            for (result, reading) in analysis.methods.iter_mut().zip(readings) {
-                std::sync::Arc::make_mut(&mut result.readings).push((sequence, reading));
-            }
-            comparisons
-        }
+    // The other sequence's readings and comparisons, kept or read now (they
+    // are kept and read together).
+    let (readings, comparisons): (Vec<angles::SequenceReading>, _) = match analysis.other_comparisons.take() {
+        Some(comparisons) => (analysis.methods.iter_mut().map(|m| m.other_reading.take().unwrap_or_default()).collect(), comparisons),
+        None => read_in(
+            sequence,
+            &analysis.methods,
+            &analysis.body.time_s,
+            analysis.settings.gimbal_lock_margin_deg.to_radians(),
+            &analysis.reference.accelerometer,
+            Some(&analysis.comparisons),
+            progress,
+        ),
     };
-    analysis.other_comparisons = Some(std::mem::replace(&mut analysis.comparisons, other));
+    for (result, reading) in analysis.methods.iter_mut().zip(readings) {
+        result.other_reading = Some(std::mem::replace(&mut result.reading, reading));
+    }
+    analysis.other_comparisons = Some(std::mem::replace(&mut analysis.comparisons, comparisons));
     analysis.settings.euler_sequence = sequence;
     analysis
 }
