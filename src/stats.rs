@@ -25,24 +25,34 @@ pub fn percentile_in_place(values: &mut [f64], p: f64) -> f64 {
     match values.len() {
         0 => 0.0,
         1 => values[0],
-        n => {
-            let rank = (p / 100.0).clamp(0.0, 1.0) * (n - 1) as f64;
-            let below = rank.floor() as usize;
-            let fraction = rank - below as f64;
-            let (low, high) = match few_distinct(values) {
-                Some(counted) => (ranked(&counted, below), ranked(&counted, (below + 1).min(n - 1))),
-                None => {
-                    let (_, &mut low, above) = values.select_nth_unstable_by(below, f64::total_cmp);
-                    // The next rank is the least of what selection put above.
-                    (low, above.iter().copied().min_by(f64::total_cmp).unwrap_or(low))
-                }
-            };
-            if fraction == 0.0 {
-                return low;
-            }
-            low + (high - low) * fraction
-        }
+        n => match few_distinct(values) {
+            Some(counted) => percentile_of_counted(&counted, n, p),
+            None => interpolated(n, p, |below| {
+                let (_, &mut low, above) = values.select_nth_unstable_by(below, f64::total_cmp);
+                // The next rank is the least of what selection put above.
+                (low, above.iter().copied().min_by(f64::total_cmp).unwrap_or(low))
+            }),
+        },
     }
+}
+
+/// The `p`-th percentile of `n ≥ 2` values by linear interpolation between
+/// closest ranks, `ranks(k)` giving the `k`-th and `k + 1`-th smallest.
+fn interpolated(n: usize, p: f64, ranks: impl FnOnce(usize) -> (f64, f64)) -> f64 {
+    let rank = (p / 100.0).clamp(0.0, 1.0) * (n - 1) as f64;
+    let below = rank.floor() as usize;
+    let fraction = rank - below as f64;
+    let (low, high) = ranks(below);
+    if fraction == 0.0 {
+        low
+    } else {
+        low + (high - low) * fraction
+    }
+}
+
+/// [`interpolated`] over the `n ≥ 2` values [`few_distinct`] counted.
+fn percentile_of_counted(counted: &[(f64, usize)], n: usize, p: f64) -> f64 {
+    interpolated(n, p, |below| (ranked(counted, below), ranked(counted, (below + 1).min(n - 1))))
 }
 
 /// Several percentiles of `values` at once, each as [`percentile_in_place`]
@@ -81,16 +91,7 @@ pub fn median_in_place(values: &mut [f64]) -> f64 {
 /// 16 distinct values, as sample intervals do); O(n).
 pub fn median(values: &[f64]) -> f64 {
     match few_distinct(values) {
-        Some(counted) if values.len() > 1 => {
-            let rank = 0.5 * (values.len() - 1) as f64;
-            let below = rank.floor() as usize;
-            let low = ranked(&counted, below);
-            if rank == below as f64 {
-                low
-            } else {
-                low + (ranked(&counted, below + 1) - low) * 0.5
-            }
-        }
+        Some(counted) if values.len() > 1 => percentile_of_counted(&counted, values.len(), 50.0),
         _ => median_in_place(&mut values.to_vec()),
     }
 }
