@@ -118,33 +118,35 @@ impl Samples {
 
     /// Adds a sample given as its nine counts (file order) and time value.
     pub fn push_values(&mut self, values: [f64; 9], time_value: f64) {
-        match (&mut self.counts, as_integers(&values)) {
-            (Counts::Integers(counts), Some(integers)) => counts.push(integers),
-            (Counts::Values(all), _) => all.push(values),
-            (Counts::Integers(_), None) => {
-                self.widen();
-                if let Counts::Values(all) = &mut self.counts {
-                    all.push(values);
-                }
-            }
-        }
+        self.put(None, values);
         self.time_values.push(time_value);
     }
 
     /// Replaces sample `index`. Panics when `index >= len()`.
     pub fn set(&mut self, index: usize, sample: RawSample) {
-        let values = channels(&sample);
-        match (&mut self.counts, as_integers(&values)) {
-            (Counts::Integers(counts), Some(integers)) => counts[index] = integers,
-            (Counts::Values(all), _) => all[index] = values,
-            (Counts::Integers(_), None) => {
-                self.widen();
-                if let Counts::Values(all) = &mut self.counts {
-                    all[index] = values;
-                }
+        self.put(Some(index), channels(&sample));
+        self.time_values[index] = sample.time_value;
+    }
+
+    /// Stores nine counts at `index`, or at the end for `None`: as integers
+    /// while they all are, else as read (every count from then on).
+    fn put(&mut self, index: Option<usize>, values: [f64; 9]) {
+        fn place<T>(all: &mut Vec<T>, index: Option<usize>, value: T) {
+            match index {
+                Some(index) => all[index] = value,
+                None => all.push(value),
             }
         }
-        self.time_values[index] = sample.time_value;
+        let integers = as_integers(&values);
+        if integers.is_none() {
+            self.widen();
+        }
+        match (&mut self.counts, integers) {
+            (Counts::Integers(all), Some(integers)) => place(all, index, integers),
+            (Counts::Values(all), _) => place(all, index, values),
+            // Widened above.
+            (Counts::Integers(_), None) => {}
+        }
     }
 
     /// Changes every sample with `change` (its index and the sample).
