@@ -102,6 +102,53 @@ pub fn analyze_with_progress(
     Ok(Analysis { settings: settings.clone(), report: report?, corrected: corrected? })
 }
 
+/// An analysis whose corrected preset waits for a method handed off (see
+/// [`start`]); the report preset, when run, is done.
+#[derive(Debug)]
+pub struct Waiting {
+    settings: Settings,
+    report: Option<ReportAnalysis>,
+    corrected: corrected::Waiting,
+}
+
+/// [`analyze_with_progress`], one preset after the other, offering the
+/// corrected preset's offline method to `hand_off` (see
+/// [`corrected::start`]) before anything else runs: a page's second worker
+/// then runs it while this one runs the rest. [`Waiting::finish`] completes it.
+pub fn start(
+    capture: &Capture,
+    calibration: Option<&Capture>,
+    settings: &Settings,
+    hand_off: corrected::HandOff,
+    progress: &mut dyn FnMut(&str, f64),
+) -> Result<Waiting> {
+    let run_report = settings.run_report || settings.preset == Preset::Report;
+    let corrected = corrected::start(capture, calibration, &settings.corrected, Some(hand_off), progress);
+    // The report preset after the other methods, while the handed-off one still runs.
+    let report = run_report
+        .then(|| {
+            progress("report preset", 0.9);
+            report::analyze(capture, calibration, &settings.report)
+        })
+        .transpose();
+    // The report preset's error first, as when both run at once.
+    let report = report?;
+    Ok(Waiting { settings: settings.clone(), report, corrected: corrected? })
+}
+
+impl Waiting {
+    /// The method the corrected preset handed off, if it did.
+    pub fn handed_off(&self) -> Option<corrected::Method> {
+        self.corrected.handed_off()
+    }
+
+    /// The whole analysis, with `answer` the handed-off method's estimate
+    /// (see [`corrected::Waiting::finish`]).
+    pub fn finish(self, answer: Option<crate::estimators::handoff::Message>, progress: &mut dyn FnMut(&str, f64)) -> Result<Analysis> {
+        Ok(Analysis { settings: self.settings, report: self.report, corrected: self.corrected.finish(answer, progress)? })
+    }
+}
+
 impl Analysis {
     /// The text summary: both captures' timing, then both presets.
     pub fn summary(&self, capture: &Capture, calibration: Option<&Capture>) -> String {

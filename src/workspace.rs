@@ -318,6 +318,8 @@ pub struct Workspace {
     memory_budget: Option<usize>,
     /// The cached analysis awaits its angles in the settings' Euler sequence.
     reangle: bool,
+    /// The analysis started with a method handed off, until its answer comes.
+    waiting: Option<analysis::Waiting>,
 }
 
 /// Revisions are unique across every workspace of the process, so one that
@@ -727,6 +729,7 @@ impl Workspace {
         self.revision = next_revision();
         self.reangle = false;
         self.cached = None;
+        self.waiting = None;
         self.cached_scores = None;
         self.cached_allan = None;
     }
@@ -767,8 +770,67 @@ impl Workspace {
     }
 
     /// [`Workspace::analysis`], telling `progress` what it computes when it
-    /// has to (see [`analysis::analyze_with_progress`]).
+    /// has to (see [`analysis::analyze_with_progress`]). An analysis waiting
+    /// for a method handed off (see [`Workspace::start_analysis`]) is
+    /// finished here, that method run here.
     pub fn analysis_with_progress(&mut self, progress: &mut dyn FnMut(&str, f64)) -> Result<&Analysis> {
+        if self.waiting.is_some() {
+            self.finish_analysis(None, progress)?;
+        }
+        self.reangle_cached(progress);
+        if self.cached.is_none() {
+            let capture = self.selected_capture()?;
+            self.check_budget(capture)?;
+            let calibration = self.calibration().and_then(|i| self.captures.get(i)).map(|c| &c.capture);
+            self.cached = Some(analysis::analyze_with_progress(capture, calibration, &self.settings, progress)?);
+        }
+        self.cached.as_ref().ok_or_else(|| Error::Analysis("the analysis is unavailable".to_string()))
+    }
+
+    /// Starts the analysis if a change needs it, as
+    /// [`Workspace::analysis_with_progress`] does, but offering the
+    /// corrected preset's offline method to `hand_off` (a page's second
+    /// worker; see [`analysis::start`]). Answers whether the analysis now
+    /// waits for that method: then [`Workspace::finish_analysis`] takes its
+    /// answer; until then, anything that needs the analysis finishes it here.
+    pub fn start_analysis(&mut self, hand_off: crate::presets::corrected::HandOff, progress: &mut dyn FnMut(&str, f64)) -> Result<bool> {
+        if self.waiting.is_some() {
+            return Ok(true);
+        }
+        self.reangle_cached(progress);
+        if self.cached.is_some() {
+            return Ok(false);
+        }
+        let capture = self.selected_capture()?;
+        self.check_budget(capture)?;
+        let calibration = self.calibration().and_then(|i| self.captures.get(i)).map(|c| &c.capture);
+        let waiting = analysis::start(capture, calibration, &self.settings, hand_off, progress)?;
+        if waiting.handed_off().is_some() {
+            self.waiting = Some(waiting);
+            return Ok(true);
+        }
+        self.cached = Some(waiting.finish(None, progress)?);
+        Ok(false)
+    }
+
+    /// Finishes the analysis [`Workspace::start_analysis`] left waiting, with
+    /// `answer` the handed-off method's estimate from the other worker (none
+    /// when it failed: the method then runs here). Nothing waiting (a change
+    /// since forgot it), nothing happens.
+    pub fn finish_analysis(
+        &mut self,
+        answer: Option<crate::estimators::handoff::Message>,
+        progress: &mut dyn FnMut(&str, f64),
+    ) -> Result<()> {
+        if let Some(waiting) = self.waiting.take() {
+            self.cached = Some(waiting.finish(answer, progress)?);
+        }
+        Ok(())
+    }
+
+    /// The cached analysis read in the settings' Euler sequence, if only
+    /// that changed since.
+    fn reangle_cached(&mut self, progress: &mut dyn FnMut(&str, f64)) {
         if std::mem::take(&mut self.reangle) {
             if let Some(cached) = self.cached.take() {
                 let sequence = self.settings.corrected.euler_sequence;
@@ -776,29 +838,28 @@ impl Workspace {
                 self.cached = Some(Analysis { settings: self.settings.clone(), corrected, ..cached });
             }
         }
-        if self.cached.is_none() {
-            let capture = self.selected_capture()?;
-            // Refused before it starts, with the reason, rather than running
-            // out of memory half-way (which a page cannot recover from).
-            let needed = analysis::estimated_bytes(capture.len(), &self.settings);
-            if let Some(budget) = self.memory_budget.filter(|&budget| needed > budget) {
-                let mb = |bytes: usize| bytes.div_ceil(1 << 20);
-                return Err(Error::Analysis(format!(
-                    "{} has {} samples: analysing it needs about {} MB, more than the {} MB this page can use. \
-                     The capture stays loaded (its sensors chart and its export still work); analyse it with the command line \
-                     (`attitude-lab analyze {}`, which has no such limit), or in parts of at most {} samples",
-                    capture.name,
-                    capture.len(),
-                    mb(needed),
-                    mb(budget),
-                    capture.name,
-                    budget / (needed / capture.len().max(1)).max(1),
-                )));
-            }
-            let calibration = self.calibration().and_then(|i| self.captures.get(i)).map(|c| &c.capture);
-            self.cached = Some(analysis::analyze_with_progress(capture, calibration, &self.settings, progress)?);
+    }
+
+    /// Refuses an analysis of `capture` bigger than the memory budget before
+    /// it starts, with the reason, rather than running out of memory
+    /// half-way (which a page cannot recover from).
+    fn check_budget(&self, capture: &Capture) -> Result<()> {
+        let needed = analysis::estimated_bytes(capture.len(), &self.settings);
+        if let Some(budget) = self.memory_budget.filter(|&budget| needed > budget) {
+            let mb = |bytes: usize| bytes.div_ceil(1 << 20);
+            return Err(Error::Analysis(format!(
+                "{} has {} samples: analysing it needs about {} MB, more than the {} MB this page can use. \
+                 The capture stays loaded (its sensors chart and its export still work); analyse it with the command line \
+                 (`attitude-lab analyze {}`, which has no such limit), or in parts of at most {} samples",
+                capture.name,
+                capture.len(),
+                mb(needed),
+                mb(budget),
+                capture.name,
+                budget / (needed / capture.len().max(1)).max(1),
+            )));
         }
-        self.cached.as_ref().ok_or_else(|| Error::Analysis("the analysis is unavailable".to_string()))
+        Ok(())
     }
 
     /// The report preset's analysis of the selected capture.

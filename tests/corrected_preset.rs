@@ -277,9 +277,13 @@ fn progress_names_every_stage_in_order() {
     )
     .unwrap();
     assert_eq!(heard.first().map(|h| h.0.as_str()), Some("calibration"));
-    assert_eq!(heard.last().map(|h| h.0.as_str()), Some("alignment check"));
     assert!(heard.windows(2).all(|w| w[0].1 <= w[1].1) && heard.iter().all(|h| (0.0..=1.0).contains(&h.1)), "{heard:?}");
-    // The angles are read and compared after every method has run.
+    // The methods run (natively at once, so only the first is named), then
+    // the alignment check, then the angles are read and compared.
+    let stage = |name: &str| heard.iter().position(|h| h.0 == name).unwrap_or_else(|| panic!("no stage {name}: {heard:?}"));
+    let check = stage("alignment check");
+    assert!(stage(Method::all()[0].label()) < check, "{heard:?}");
     let reading = heard.iter().position(|h| h.0.starts_with("angles and comparisons: ")).expect("a reading stage");
-    assert!(heard[reading].1 >= 0.8, "{heard:?}");
+    assert!(reading > check && heard[reading].1 >= 0.9, "{heard:?}");
+    assert!(heard.last().is_some_and(|h| h.0.starts_with("angles and comparisons: ")), "{heard:?}");
 }

@@ -335,3 +335,50 @@ fn time_charts_draw_for_the_range_set_and_read_out_with_units() {
     let named: Vec<String> = js_sys::Object::keys(&stamps.into()).iter().map(|k| k.as_string().unwrap()).collect();
     assert_eq!(named, keys);
 }
+
+#[wasm_bindgen_test]
+fn an_analysis_handing_the_smoother_to_another_worker_gives_the_same_results() {
+    use wasm_bindgen::closure::Closure;
+    let expected = text(&sample().results_csv().unwrap(), "text");
+
+    let stages = js_sys::Array::new();
+    let progress = Closure::<dyn Fn(String, f64)>::new({
+        let stages = stages.clone();
+        move |stage: String, _: f64| {
+            stages.push(&JsValue::from_str(&stage));
+        }
+    });
+    let progress: &js_sys::Function = progress.as_ref().unchecked_ref();
+    let jobs = js_sys::Array::new();
+    let keep = Closure::<dyn Fn(js_sys::Uint8Array) -> bool>::new({
+        let jobs = jobs.clone();
+        move |job: js_sys::Uint8Array| {
+            jobs.push(&job);
+            true
+        }
+    });
+    let keep: js_sys::Function = keep.as_ref().unchecked_ref::<js_sys::Function>().clone();
+
+    // The job run as the second worker runs it, and its answer read back
+    // from a JS byte array.
+    let mut session = sample();
+    assert!(session.analyse(progress, Some(keep.clone())).unwrap());
+    assert_eq!(jobs.length(), 1);
+    let job = js_sys::Uint8Array::from(jobs.get(0));
+    let answer = attitude_lab::web::run_job(&job.to_vec()).unwrap();
+    session.finish_analysis(Some(js_sys::Uint8Array::from(&answer[..])), progress).unwrap();
+    assert_eq!(text(&session.results_csv().unwrap(), "text"), expected);
+    let heard: Vec<String> = stages.iter().filter_map(|s| s.as_string()).collect();
+    assert!(heard.iter().any(|s| s == "Smoother (offline) (in a second worker)"), "{heard:?}");
+    // Nothing waits any more: analysing again computes nothing.
+    assert!(!session.analyse(progress, Some(keep.clone())).unwrap());
+    assert_eq!(jobs.length(), 1);
+
+    // The second worker failed: the smoother runs here.
+    let mut session = sample();
+    assert!(session.analyse(progress, Some(keep)).unwrap());
+    session.finish_analysis(None, progress).unwrap();
+    assert_eq!(text(&session.results_csv().unwrap(), "text"), expected);
+    // A broken job is an error, not a result.
+    assert!(message(attitude_lab::web::run_job(b"attitude-lab method job 1\n").unwrap_err()).contains("ends before the method"));
+}

@@ -2,6 +2,8 @@
 // wasm core) and answers the page's calls one at a time, in order. Charts
 // are drawn here by Rust on offscreen canvases and sent back as bitmaps, so
 // the page's thread only shows results and never waits on a computation.
+// An analysis hands its offline method to a second worker (helper.js), so
+// the two run on two cores.
 
 import init, { Session } from './pkg/attitude_lab.js';
 
@@ -13,6 +15,63 @@ const ready = init().then(
 );
 
 const message = (error) => (error instanceof Error ? error.message : String(error));
+
+// A helper that ran a job this big (bytes) is replaced by a fresh one, so
+// that the memory it grew to goes back to the browser (a wasm memory only
+// grows); a small one stays, ready for the next analysis.
+const RECYCLE_BYTES = 8 << 20;
+
+let helper = null;
+const spawnHelper = () => {
+  try {
+    helper = new Worker(new URL('./helper.js', import.meta.url), { type: 'module' });
+  } catch {
+    helper = null; // No nested workers here: every method runs in this one.
+  }
+};
+spawnHelper();
+
+/**
+ * Sends `job` (bytes from Session.analyse) to the helper; answers a promise
+ * of its answer, or of null when it failed (the method then runs here).
+ */
+function runElsewhere(job) {
+  const current = helper;
+  const recycle = job.byteLength > RECYCLE_BYTES;
+  const answer = new Promise((resolve) => {
+    const done = (value) => {
+      current.onmessage = null;
+      current.onerror = null;
+      if (recycle || value === null) {
+        current.terminate();
+        spawnHelper();
+      }
+      resolve(value);
+    };
+    current.onmessage = ({ data }) => {
+      if (data.error !== undefined) console.warn(`The second worker failed; this one runs its method: ${data.error}`);
+      done(data.answer ?? null);
+    };
+    current.onerror = (event) => {
+      console.warn(`The second worker failed; this one runs its method: ${event.message ?? 'unknown error'}`);
+      done(null);
+    };
+  });
+  current.postMessage(job, [job.buffer]);
+  return answer;
+}
+
+/** Analyses, handing the offline method to the helper while the rest runs here. */
+async function analyse() {
+  const report = (stage, fraction) => postMessage({ progress: { stage, fraction } });
+  let answer = null;
+  const waiting = session.analyse(report, (job) => {
+    if (!helper) return false;
+    answer = runElsewhere(job);
+    return true;
+  });
+  if (waiting) session.finishAnalysis(await answer, report);
+}
 
 /**
  * A chart drawn at `width`×`height` device pixels: `{bitmap, frames}`, its
@@ -28,16 +87,15 @@ function bitmap(draw, width, height, ratio) {
 const local = {
   drawChart: (key, width, height, ratio) => bitmap((canvas, r) => session.drawChart(key, canvas, r), width, height, ratio),
   liveDraw: (key, width, height, ratio) => bitmap((canvas, r) => session.liveDraw(key, canvas, r), width, height, ratio),
-  analyse: () => session.analyse((stage, fraction) => postMessage({ progress: { stage, fraction } })),
+  analyse,
 };
 
-self.onmessage = async ({ data: { id, name, args } }) => {
-  await ready;
+async function answer({ id, name, args }) {
   try {
     if (loadError) throw new Error(`The analysis module failed to load: ${message(loadError)}`);
     let result;
     if (name in local) {
-      result = local[name](...args);
+      result = await local[name](...args);
     } else {
       const member = session[name];
       result = typeof member === 'function' ? member.apply(session, args) : member;
@@ -46,4 +104,10 @@ self.onmessage = async ({ data: { id, name, args } }) => {
   } catch (error) {
     postMessage({ id, error: message(error) });
   }
+}
+
+// One call at a time, in order, even while an analysis waits for the helper.
+let queue = ready;
+self.onmessage = ({ data }) => {
+  queue = queue.then(() => answer(data));
 };

@@ -15,6 +15,7 @@
 //! the CLI, the page and live capture all go through that table.
 
 mod complementary;
+pub mod handoff;
 mod madgwick;
 mod settings;
 mod smoother;

@@ -14,7 +14,9 @@ use crate::calibration::{mean_over, rest_windows_at, MagnetometerCalibration, Ma
 use crate::capture::Capture;
 use crate::compare::AttitudeComparison;
 use crate::error::{Error, Result};
-use crate::estimators::{far_enough_apart, median_interval_s, Flags, Inputs, MethodSettings, References, TRIAD_MIN_ANGLE_DEG};
+use crate::estimators::{
+    far_enough_apart, handoff, median_interval_s, Estimate, Flags, Inputs, MethodSettings, References, TRIAD_MIN_ANGLE_DEG,
+};
 use crate::sensor::{AxisMaps, BodySeries, SensorModel};
 
 /// Settings of the corrected preset.
@@ -214,6 +216,48 @@ pub fn analyze_with_progress(
     settings: &CorrectedSettings,
     progress: &mut dyn FnMut(&str, f64),
 ) -> Result<CorrectedAnalysis> {
+    start(capture, calibration, settings, None, progress)?.finish(None, progress)
+}
+
+/// Where [`start`] may run an offline method meanwhile: given the method and
+/// its job (see [`crate::estimators::handoff`]), it answers whether it took it.
+pub type HandOff<'a> = &'a mut dyn FnMut(Method, Vec<u8>) -> bool;
+
+/// The corrected analysis, all but what [`Waiting::finish`] adds: the
+/// estimate of a method handed off (if one was), every method's angles and
+/// the comparisons, which need the reference method's attitudes.
+#[derive(Debug)]
+pub struct Waiting {
+    capture_name: String,
+    settings: CorrectedSettings,
+    body: BodySeries,
+    interval_s: f64,
+    windows: Vec<Range<usize>>,
+    gyroscope_bias: Vector3<f64>,
+    bias_source: BiasSource,
+    magnetometer: std::result::Result<MagnetometerFit, String>,
+    reference: ReferenceVectors,
+    notes: Vec<String>,
+    /// The methods chosen, in table order.
+    chosen: Vec<Method>,
+    /// The methods run (a twin shares its method's result), with their
+    /// estimates; `None` for the one handed off.
+    estimates: Vec<(Method, Option<Estimate>)>,
+    alignment: Option<AlignmentCheck>,
+}
+
+/// [`analyze_with_progress`] up to [`Waiting::finish`]: calibration, the
+/// reference frame, every chosen method and the alignment check. With
+/// `hand_off`, the first offline method (the smoother) is offered to it
+/// before the others run; taken, it runs there meanwhile and its estimate is
+/// given to [`Waiting::finish`].
+pub fn start(
+    capture: &Capture,
+    calibration: Option<&Capture>,
+    settings: &CorrectedSettings,
+    hand_off: Option<HandOff>,
+    progress: &mut dyn FnMut(&str, f64),
+) -> Result<Waiting> {
     progress("calibration", 0.0);
     let mut notes = Vec::new();
     let mut body = BodySeries::from_capture(capture, &settings.sensor, &settings.maps)?;
@@ -246,7 +290,6 @@ pub fn analyze_with_progress(
     let references =
         References { up: reference.accelerometer, field: reference.magnetometer, up_magnitude_g: reference.accelerometer_magnitude };
 
-    let margin = settings.gimbal_lock_margin_deg.to_radians();
     let inputs = Inputs { body: &body, references, nominal_interval_s: interval_s, rest_windows: &windows };
     let chosen: Vec<Method> = Method::all().iter().copied().filter(|m| settings.only.is_empty() || settings.only.contains(m)).collect();
     if chosen.is_empty() {
@@ -256,53 +299,29 @@ pub fn analyze_with_progress(
     // shares that one's result instead of running again.
     let to_run: Vec<Method> =
         chosen.iter().enumerate().filter(|&(i, &m)| twin_among(chosen[..i].iter().copied(), m).is_none()).map(|(_, &m)| m).collect();
-    let estimates = each(&to_run, |&method: &Method| method.run(&inputs, &settings.methods), &mut |done, method: &Method| {
-        progress(method.label(), 0.1 + 0.7 * done as f64 / to_run.len() as f64)
+    let handed = hand_off.and_then(|hand_off| {
+        let method = to_run.iter().copied().find(|m| !m.is_online())?;
+        hand_off(method, handoff::job(method, &inputs, &settings.methods)).then_some(method)
     });
-
-    // The results in the order chosen; a twin shares its method's series.
-    let mut methods: Vec<MethodResult> = Vec::with_capacity(chosen.len());
-    let mut estimates = estimates.into_iter();
-    for &method in &chosen {
-        if let Some(position) = twin_among(methods.iter().map(|m| m.method), method) {
-            methods.push(MethodResult { method, ..methods[position].clone() });
-            continue;
-        }
-        let Some(estimate) = estimates.next() else { break };
-        let own_angles =
-            estimate.angles.map(|own| Shared::new(own.into_iter().map(|a| EulerAngles { roll: a.x, pitch: a.y, yaw: a.z }).collect()));
-        methods.push(MethodResult {
-            method,
-            attitudes: Shared::new(estimate.attitudes),
-            own_angles,
-            reading: angles::SequenceReading::default(),
-            other_reading: None,
-            flag_spans: flag_spans(&body.time_s, &estimate.flags),
-            flags: estimate.flags,
-            bias: estimate.bias,
-        });
-    }
-
-    let sequence = settings.euler_sequence;
-    let (readings, comparisons) = read_in(sequence, &methods, &body.time_s, margin, &reference.accelerometer, None, &mut |stage, done| {
-        progress(stage, 0.8 + 0.1 * done)
-    });
-    for (result, reading) in methods.iter_mut().zip(readings) {
-        result.reading = reading;
-    }
+    let here: Vec<Method> = to_run.iter().copied().filter(|&m| Some(m) != handed).collect();
+    let mut ran = each(&here, |&method: &Method| method.run(&inputs, &settings.methods), &mut |done, method: &Method| {
+        progress(method.label(), 0.1 + 0.7 * done as f64 / here.len() as f64)
+    })
+    .into_iter();
+    let estimates: Vec<(Method, Option<Estimate>)> =
+        to_run.iter().map(|&m| (m, if Some(m) == handed { None } else { ran.next() })).collect();
 
     // The alignment check compares TRIAD with strapdown, run for it if not chosen.
     let run_for_the_check;
-    let strapdown_attitudes: &[UnitQuaternion<f64>] = match methods.iter().find(|m| m.method == Method::strapdown()) {
-        Some(result) => &result.attitudes,
-        None if settings.check_alignment => {
+    let strapdown_attitudes: &[UnitQuaternion<f64>] = match estimates.iter().find(|(m, _)| *m == Method::strapdown()) {
+        Some((_, Some(estimate))) => &estimate.attitudes,
+        _ if settings.check_alignment => {
             run_for_the_check = Method::strapdown().run(&inputs, &settings.methods).attitudes;
             &run_for_the_check
         }
-        None => &[],
+        _ => &[],
     };
-
-    progress("alignment check", 0.9);
+    progress("alignment check", 0.8);
     let alignment = settings.check_alignment.then(|| {
         check_alignment(
             capture,
@@ -314,21 +333,107 @@ pub fn analyze_with_progress(
             reference.window.clone(),
         )
     });
+    if let Some(method) = handed {
+        progress(&format!("{} (in a second worker)", method.label()), 0.85);
+    }
 
-    Ok(CorrectedAnalysis {
+    Ok(Waiting {
         capture_name: capture.name.clone(),
         settings: settings.clone(),
         body,
+        interval_s,
+        windows,
         gyroscope_bias,
         bias_source,
         magnetometer,
         reference,
-        methods,
-        comparisons,
-        other_comparisons: None,
-        alignment,
         notes,
+        chosen,
+        estimates,
+        alignment,
     })
+}
+
+impl Waiting {
+    /// The method handed off, if one was.
+    pub fn handed_off(&self) -> Option<Method> {
+        self.estimates.iter().find(|(_, e)| e.is_none()).map(|(m, _)| *m)
+    }
+
+    /// The whole analysis, with `answer` the handed-off method's estimate as
+    /// the other worker gave it back. Without an answer (the other worker
+    /// failed), or with one that cannot be read (then a note says so), the
+    /// method runs here: the same result either way.
+    pub fn finish(mut self, mut answer: Option<handoff::Message>, progress: &mut dyn FnMut(&str, f64)) -> Result<CorrectedAnalysis> {
+        let settings = &self.settings;
+        let references = References {
+            up: self.reference.accelerometer,
+            field: self.reference.magnetometer,
+            up_magnitude_g: self.reference.accelerometer_magnitude,
+        };
+        let inputs = Inputs { body: &self.body, references, nominal_interval_s: self.interval_s, rest_windows: &self.windows };
+        for (method, estimate) in self.estimates.iter_mut().filter(|(_, e)| e.is_none()) {
+            let read = answer.take().map(|message| handoff::read_estimate(message, inputs.body.len()));
+            *estimate = Some(match read {
+                Some(Ok(estimate)) => estimate,
+                unread => {
+                    if let Some(Err(error)) = unread {
+                        self.notes.push(format!("{error}; {} ran in this one instead.", method.label()));
+                    }
+                    progress(method.label(), 0.85);
+                    method.run(&inputs, &settings.methods)
+                }
+            });
+        }
+
+        // The results in the order chosen; a twin shares its method's series.
+        let mut methods: Vec<MethodResult> = Vec::with_capacity(self.chosen.len());
+        let mut estimates = self.estimates.into_iter().filter_map(|(_, e)| e);
+        for &method in &self.chosen {
+            if let Some(position) = twin_among(methods.iter().map(|m| m.method), method) {
+                methods.push(MethodResult { method, ..methods[position].clone() });
+                continue;
+            }
+            let Some(estimate) = estimates.next() else { break };
+            let own_angles =
+                estimate.angles.map(|own| Shared::new(own.into_iter().map(|a| EulerAngles { roll: a.x, pitch: a.y, yaw: a.z }).collect()));
+            methods.push(MethodResult {
+                method,
+                attitudes: Shared::new(estimate.attitudes),
+                own_angles,
+                reading: angles::SequenceReading::default(),
+                other_reading: None,
+                flag_spans: flag_spans(&self.body.time_s, &estimate.flags),
+                flags: estimate.flags,
+                bias: estimate.bias,
+            });
+        }
+
+        let margin = settings.gimbal_lock_margin_deg.to_radians();
+        let vertical = &self.reference.accelerometer;
+        let (readings, comparisons) =
+            read_in(settings.euler_sequence, &methods, &self.body.time_s, margin, vertical, None, &mut |stage, done| {
+                progress(stage, 0.9 + 0.1 * done)
+            });
+        for (result, reading) in methods.iter_mut().zip(readings) {
+            result.reading = reading;
+        }
+
+        Ok(CorrectedAnalysis {
+            capture_name: self.capture_name,
+            settings: self.settings,
+            body: self.body,
+            gyroscope_bias: self.gyroscope_bias,
+            bias_source: self.bias_source,
+            magnetometer: self.magnetometer,
+            reference: self.reference,
+            methods,
+            comparisons,
+            other_comparisons: None,
+            alignment: self.alignment,
+            notes: self.notes,
+        })
+    }
 }
 
 /// The position among `earlier` (the methods before it, in order) of the

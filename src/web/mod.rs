@@ -37,6 +37,22 @@ fn draw_on<T>(canvas: &OffscreenCanvas, scale: f64, draw: impl FnOnce(&Area, &Ch
     Ok(drawn)
 }
 
+/// A JS byte array read from the start, copied into wasm memory only as
+/// far as each read asks.
+struct JsBytes {
+    bytes: js_sys::Uint8Array,
+    at: u32,
+}
+
+impl std::io::Read for JsBytes {
+    fn read(&mut self, buffer: &mut [u8]) -> std::io::Result<usize> {
+        let count = (self.bytes.length() - self.at).min(u32::try_from(buffer.len()).unwrap_or(u32::MAX));
+        self.bytes.subarray(self.at, self.at + count).copy_to(&mut buffer[..count as usize]);
+        self.at += count;
+        Ok(count as usize)
+    }
+}
+
 /// The most memory an analysis may take in the page, in bytes: a wasm32
 /// module's memory ends at 4 GiB, and the captures, the files being read
 /// and the allocator's slack need the rest.
@@ -475,17 +491,46 @@ impl Session {
 
     /// Runs the analysis of the selected capture, if a change needs it,
     /// calling `progress(stage, fraction)` before each step (fraction from 0
-    /// to 1), so that the page can say what is being computed.
+    /// to 1), so that the page can say what is being computed. With
+    /// `handOff(job)`, the offline method (the smoother) is offered to it as
+    /// bytes for [`run_job`] in another worker before the other methods run;
+    /// it answers whether it took the job. Answers whether the analysis now
+    /// waits for that job's answer, for [`Session::finish_analysis`].
     ///
     /// ```js
-    /// session.analyse((stage, fraction) => postMessage({ progress: { stage, fraction } }));
+    /// const waiting = session.analyse(report, (job) => { helper.postMessage(job, [job.buffer]); return true; });
     /// ```
-    pub fn analyse(&mut self, progress: &js_sys::Function) -> Result<(), JsError> {
+    pub fn analyse(&mut self, progress: &js_sys::Function, hand_off: Option<js_sys::Function>) -> Result<bool, JsError> {
         let mut report = |stage: &str, fraction: f64| {
             // The page's progress display failing must not stop the analysis.
             let _ = progress.call2(&JsValue::NULL, &JsValue::from_str(stage), &JsValue::from_f64(fraction));
         };
-        self.workspace.analysis_with_progress(&mut report).map(|_| ()).map_err(js_error)
+        let Some(hand_off) = hand_off else {
+            return self.workspace.analysis_with_progress(&mut report).map(|_| false).map_err(js_error);
+        };
+        let mut offer = |_: Method, job: Vec<u8>| {
+            let job = js_sys::Uint8Array::from(&job[..]);
+            hand_off.call1(&JsValue::NULL, &job).is_ok_and(|taken| taken.is_truthy())
+        };
+        self.workspace.start_analysis(&mut offer, &mut report).map_err(js_error)
+    }
+
+    /// Finishes the analysis [`Session::analyse`] left waiting, with
+    /// `answer` what [`run_job`] answered in the other worker, or nothing
+    /// when that worker failed (the method then runs here).
+    ///
+    /// ```js
+    /// session.finishAnalysis(answer, report);
+    /// ```
+    #[wasm_bindgen(js_name = finishAnalysis)]
+    pub fn finish_analysis(&mut self, answer: Option<js_sys::Uint8Array>, progress: &js_sys::Function) -> Result<(), JsError> {
+        let mut report = |stage: &str, fraction: f64| {
+            let _ = progress.call2(&JsValue::NULL, &JsValue::from_str(stage), &JsValue::from_f64(fraction));
+        };
+        let mut source =
+            answer.map(|bytes| (bytes.length() as usize, std::io::BufReader::with_capacity(1 << 20, JsBytes { bytes, at: 0 })));
+        let message = source.as_mut().map(|(length, source)| crate::estimators::handoff::Message { source, length: *length });
+        self.workspace.finish_analysis(message, &mut report).map_err(js_error)
     }
 
     /// Every table as `[{id, title, columns, rows, note, section}]`, cells as text.
@@ -681,4 +726,15 @@ impl Session {
     pub fn summary(&mut self) -> Result<String, JsError> {
         self.workspace.summary().map_err(js_error)
     }
+}
+
+/// Runs a method job that [`Session::analyse`] handed off, in another
+/// worker, and answers its estimate as bytes for [`Session::finish_analysis`].
+///
+/// ```js
+/// const answer = runJob(job);
+/// ```
+#[wasm_bindgen(js_name = runJob)]
+pub fn run_job(job: &[u8]) -> Result<Vec<u8>, JsError> {
+    crate::estimators::handoff::run_job(job).map_err(js_error)
 }

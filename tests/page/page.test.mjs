@@ -253,7 +253,7 @@ test('hostile files each get a clear message, and every other capture stays', as
   await page.close();
 });
 
-test('a 100,000-row capture is analysed and drawn, and the page keeps answering', async () => {
+test('a 100,000-row capture is analysed and drawn, the smoother in a second worker, and the page keeps answering', async () => {
   const { page, errors } = await openPage();
   // The simulated motion capture, downloaded from its row in the lab's format…
   const download = page.waitForEvent('download');
@@ -270,9 +270,17 @@ test('a 100,000-row capture is analysed and drawn, and the page keeps answering'
     new PerformanceObserver((list) => {
       for (const entry of list.getEntries()) window.__longest = Math.max(window.__longest, entry.duration);
     }).observe({ type: 'longtask', buffered: false });
+    // Every status the page shows while it works.
+    window.__statuses = [];
+    const status = document.getElementById('status');
+    new MutationObserver(() => window.__statuses.push(status.textContent)).observe(status, { childList: true, characterData: true, subtree: true });
   });
   await dropFiles(page, [{ name: 'long_motion.csv', text: big }]);
   assert.match(await page.textContent('#status'), /Analysed long_motion\.csv/);
+  // The smoother ran in the second worker while this one ran the rest.
+  const statuses = await page.evaluate(() => window.__statuses);
+  assert.ok(statuses.includes('Analysing: Smoother (offline) (in a second worker)…'), statuses.join(' | '));
+  assert.ok(statuses.indexOf('Analysing: Smoother (offline) (in a second worker)…') < statuses.indexOf('Analysing: angles and comparisons: Smoother (offline)…'), statuses.join(' | '));
   const row = await page.$$eval('#capture-list tbody tr', (rows) => rows.map((r) => r.querySelector('.meta').textContent).at(-1));
   assert.match(row, /^100000 rows/);
   await assertEveryCanvasDrawn(page, '100k rows');

@@ -1,0 +1,320 @@
+//! A method run handed to another worker, as bytes.
+//!
+//! A page has no threads that share memory without server headers, so its
+//! second core is another worker with a memory of its own. The corrected
+//! preset hands it an offline method (the smoother: the longest to run,
+//! needing nothing but the calibrated series) as a [`job`], goes on with the
+//! other methods, and reads the answer back with [`read_estimate`]. The
+//! worker runs it with [`run_job`]: the same code on the same numbers, so the
+//! same result, bit for bit, as running it in place.
+//!
+//! Both layouts are little-endian, with a first line naming them:
+//!
+//! ```text
+//! job:      "attitude-lab method job 1\n", method key (u32 length, bytes),
+//!           changed settings (u32 count, each: u32 length, name, f64),
+//!           up (3 f64), field (3 f64), |up| (f64, g), nominal interval (f64, s),
+//!           rest windows (u64 count, each: u64 start, u64 end),
+//!           n (u64), time (n f64, s), accelerometer (3n f64, g),
+//!           magnetometer (3n f64, gauss), gyroscope (3n f64, rad/s)
+//! estimate: "attitude-lab estimate 1\n", n, flags count, bias count,
+//!           angles count (u64 each; angles: u64::MAX when there are none),
+//!           attitudes (4n f64: w, i, j, k), flags (one byte each: rest 1,
+//!           magnetic disturbance 2, accelerometer rejected 4),
+//!           bias (3 f64 each, rad/s), angles (3 f64 each, rad)
+//! ```
+//!
+//! Each side checks what it reads, so a broken message is an error that
+//! says what was missing, never a wrong result.
+
+use std::io::Read;
+use std::ops::Range;
+
+use nalgebra::{Quaternion, Unit, UnitQuaternion, Vector3};
+
+use super::{Estimate, Flags, Inputs, Method, MethodSettings, References};
+use crate::error::{Error, Result};
+use crate::sensor::BodySeries;
+
+const JOB: &[u8] = b"attitude-lab method job 1\n";
+const ESTIMATE: &[u8] = b"attitude-lab estimate 1\n";
+/// The angles count of an estimate without angles.
+const NO_ANGLES: u64 = u64::MAX;
+
+/// `method` over `inputs` with the user's `settings`, as a job for
+/// [`run_job`]. Only the method's own settings go with it.
+pub fn job(method: Method, inputs: &Inputs, settings: &MethodSettings) -> Vec<u8> {
+    let body = inputs.body;
+    let n = body.len();
+    let mut out = Writer(Vec::with_capacity(JOB.len() + 256 + 16 * inputs.rest_windows.len() + 80 * n));
+    out.bytes(JOB);
+    out.text(method.key());
+    let own: Vec<(&str, f64)> = settings.changes().filter(|&(key, _, _)| key == method.key()).map(|(_, name, v)| (name, v)).collect();
+    out.u32(own.len() as u32);
+    for (name, value) in own {
+        out.text(name);
+        out.f64(value);
+    }
+    let References { up, field, up_magnitude_g } = inputs.references;
+    out.vector(&up);
+    out.vector(&field);
+    out.f64(up_magnitude_g);
+    out.f64(inputs.nominal_interval_s);
+    out.u64(inputs.rest_windows.len() as u64);
+    for window in inputs.rest_windows {
+        out.u64(window.start as u64);
+        out.u64(window.end as u64);
+    }
+    out.u64(n as u64);
+    body.time_s.iter().for_each(|&t| out.f64(t));
+    for series in [&body.accelerometer, &body.magnetometer, &body.gyroscope] {
+        series.iter().for_each(|v| out.vector(v));
+    }
+    out.0
+}
+
+/// Runs a [`job`] and answers its estimate, as [`read_estimate`] reads it.
+pub fn run_job(bytes: &[u8]) -> Result<Vec<u8>> {
+    let mut input = Reader::new(bytes, bytes.len(), "method job");
+    input.magic(JOB)?;
+    let key = input.text("the method")?;
+    let method = Method::from_key(&key).ok_or_else(|| input.error(&format!("no method `{key}`")))?;
+    let mut settings = MethodSettings::default();
+    for _ in 0..input.u32("the settings count")? {
+        let name = input.text("a setting's name")?;
+        let value = input.f64("a setting's value")?;
+        // Through the one path that sets a setting by name, with its checks.
+        settings.set(method.key(), &method.settings(), &name, value)?;
+    }
+    let up = input.unit("the up direction")?;
+    let field = input.unit("the field direction")?;
+    let references = References { up, field, up_magnitude_g: input.f64("|up|")? };
+    let nominal_interval_s = input.f64("the nominal interval")?;
+    let windows = input.count("the rest windows count", 16)?;
+    let mut rest_windows: Vec<Range<usize>> = Vec::with_capacity(windows);
+    for _ in 0..windows {
+        rest_windows.push(input.index("a rest window")?..input.index("a rest window")?);
+    }
+    let n = input.count("the sample count", 80)?;
+    let mut time_s = Vec::with_capacity(n);
+    input.each::<8>(n, "the times", |c| time_s.push(f64::from_le_bytes(*c)))?;
+    let accelerometer = input.vectors("the accelerometer", n)?;
+    let magnetometer = input.vectors("the magnetometer", n)?;
+    let gyroscope = input.vectors("the gyroscope", n)?;
+    input.end()?;
+    if let Some(window) = rest_windows.iter().find(|w| w.start > w.end || w.end > n) {
+        return Err(input.error(&format!("rest window {}..{} is outside the {n} samples", window.start, window.end)));
+    }
+    let body = BodySeries { time_s, accelerometer, magnetometer, gyroscope };
+    let inputs = Inputs { body: &body, references, nominal_interval_s, rest_windows: &rest_windows };
+    Ok(estimate_bytes(&method.run(&inputs, &settings)))
+}
+
+/// An estimate as bytes (see the module's layout).
+fn estimate_bytes(estimate: &Estimate) -> Vec<u8> {
+    let n = estimate.attitudes.len();
+    let angles = estimate.angles.as_deref();
+    let mut out = Writer(Vec::with_capacity(ESTIMATE.len() + 32 + 32 * n + estimate.flags.len() + 24 * estimate.bias.len()));
+    out.bytes(ESTIMATE);
+    out.u64(n as u64);
+    out.u64(estimate.flags.len() as u64);
+    out.u64(estimate.bias.len() as u64);
+    out.u64(angles.map_or(NO_ANGLES, |a| a.len() as u64));
+    for q in &estimate.attitudes {
+        [q.w, q.i, q.j, q.k].into_iter().for_each(|c| out.f64(c));
+    }
+    out.0.extend(
+        estimate.flags.iter().map(|f| u8::from(f.rest) | u8::from(f.magnetic_disturbance) << 1 | u8::from(f.accelerometer_rejected) << 2),
+    );
+    estimate.bias.iter().for_each(|b| out.vector(b));
+    angles.unwrap_or_default().iter().for_each(|a| out.vector(a));
+    out.0
+}
+
+/// A message to read: where its bytes come from, and how many there are.
+/// A page reads the other worker's answer straight from its message, a
+/// block at a time, rather than copying it whole into its memory first.
+pub struct Message<'a> {
+    /// Its bytes, in order.
+    pub source: &'a mut dyn Read,
+    /// How many.
+    pub length: usize,
+}
+
+/// The estimate [`run_job`] answered for a job of `samples` samples.
+pub fn read_estimate(message: Message, samples: usize) -> Result<Estimate> {
+    let mut input = Reader::new(message.source, message.length, "estimate");
+    input.magic(ESTIMATE)?;
+    let n = input.count("the attitude count", 32)?;
+    let flag_count = input.count("the flag count", 1)?;
+    let bias_count = input.count("the bias count", 24)?;
+    let angle_count = match input.u64("the angles count")? {
+        NO_ANGLES => None,
+        count => Some(usize::try_from(count).map_err(|_| input.error("the angles count is too large"))?),
+    };
+    if n != samples || [flag_count, bias_count, angle_count.unwrap_or(n)].iter().any(|&c| c != 0 && c != n) {
+        return Err(input.error(&format!("it holds {n} attitudes, {flag_count} flags, {bias_count} biases for {samples} samples")));
+    }
+    let mut attitudes = Vec::with_capacity(n);
+    input.each::<32>(n, "the attitudes", |c| {
+        let [w, i, j, k] = [0, 8, 16, 24].map(|at| f64_at(c, at));
+        // As computed: a unit quaternion, not normalized again (which could change its last bit).
+        attitudes.push(UnitQuaternion::new_unchecked(Quaternion::new(w, i, j, k)));
+    })?;
+    let mut flags = Vec::with_capacity(flag_count);
+    input.each::<1>(flag_count, "the flags", |&[b]| {
+        flags.push(Flags { rest: b & 1 != 0, magnetic_disturbance: b & 2 != 0, accelerometer_rejected: b & 4 != 0 });
+    })?;
+    let bias = input.vectors("the biases", bias_count)?;
+    let angles = angle_count.map(|count| input.vectors("the angles", count)).transpose()?;
+    input.end()?;
+    Ok(Estimate { attitudes, flags, bias, angles })
+}
+
+/// The little-endian f64 at byte `at` of `bytes`.
+fn f64_at<const N: usize>(bytes: &[u8; N], at: usize) -> f64 {
+    let mut b = [0; 8];
+    b.copy_from_slice(&bytes[at..at + 8]);
+    f64::from_le_bytes(b)
+}
+
+struct Writer(Vec<u8>);
+
+impl Writer {
+    fn bytes(&mut self, bytes: &[u8]) {
+        self.0.extend_from_slice(bytes);
+    }
+    fn u32(&mut self, value: u32) {
+        self.bytes(&value.to_le_bytes());
+    }
+    fn u64(&mut self, value: u64) {
+        self.bytes(&value.to_le_bytes());
+    }
+    fn f64(&mut self, value: f64) {
+        self.bytes(&value.to_le_bytes());
+    }
+    fn text(&mut self, text: &str) {
+        self.u32(text.len() as u32);
+        self.bytes(text.as_bytes());
+    }
+    fn vector(&mut self, v: &Vector3<f64>) {
+        [v.x, v.y, v.z].into_iter().for_each(|c| self.f64(c));
+    }
+}
+
+/// Reads a message of `length` bytes from `source`, checking each part.
+struct Reader<R> {
+    source: R,
+    length: usize,
+    at: usize,
+    kind: &'static str,
+}
+
+/// Bytes read from the source at a time, for the per-sample blocks.
+const BLOCK: usize = 1 << 16;
+
+impl<R: Read> Reader<R> {
+    fn new(source: R, length: usize, kind: &'static str) -> Self {
+        Reader { source, length, at: 0, kind }
+    }
+
+    fn error(&self, message: &str) -> Error {
+        Error::Analysis(format!("the second worker's {} is unreadable at byte {}: {message}", self.kind, self.at))
+    }
+
+    fn fill(&mut self, buffer: &mut [u8], what: &str) -> Result<()> {
+        if buffer.len() > self.length - self.at {
+            return Err(self.error(&format!("it ends before {what}")));
+        }
+        self.source.read_exact(buffer).map_err(|e| self.error(&format!("{what}: {e}")))?;
+        self.at += buffer.len();
+        Ok(())
+    }
+
+    fn array<const N: usize>(&mut self, what: &str) -> Result<[u8; N]> {
+        let mut array = [0; N];
+        self.fill(&mut array, what)?;
+        Ok(array)
+    }
+
+    /// `count` items of `N` bytes each, a block at a time.
+    fn each<const N: usize>(&mut self, count: usize, what: &str, mut item: impl FnMut(&[u8; N])) -> Result<()> {
+        let per_block = (BLOCK / N).max(1);
+        let mut block = vec![0; per_block.min(count) * N];
+        let mut left = count;
+        while left > 0 {
+            let taking = left.min(per_block);
+            let bytes = &mut block[..taking * N];
+            self.fill(bytes, what)?;
+            bytes.chunks_exact(N).filter_map(|c| c.first_chunk::<N>()).for_each(&mut item);
+            left -= taking;
+        }
+        Ok(())
+    }
+
+    fn magic(&mut self, magic: &[u8]) -> Result<()> {
+        let expected = || format!("it does not start with {:?}", String::from_utf8_lossy(magic).trim_end());
+        let mut start = vec![0; magic.len()];
+        if self.fill(&mut start, "its first line").is_err() || start != magic {
+            return Err(self.error(&expected()));
+        }
+        Ok(())
+    }
+
+    fn u32(&mut self, what: &str) -> Result<u32> {
+        Ok(u32::from_le_bytes(self.array(what)?))
+    }
+
+    fn u64(&mut self, what: &str) -> Result<u64> {
+        Ok(u64::from_le_bytes(self.array(what)?))
+    }
+
+    fn f64(&mut self, what: &str) -> Result<f64> {
+        Ok(f64::from_le_bytes(self.array(what)?))
+    }
+
+    fn index(&mut self, what: &str) -> Result<usize> {
+        let value = self.u64(what)?;
+        usize::try_from(value).map_err(|_| self.error(&format!("{what} ({value}) is too large")))
+    }
+
+    /// A count of items of `size` bytes each, checked against what is left
+    /// before anything is allocated for them.
+    fn count(&mut self, what: &str, size: usize) -> Result<usize> {
+        let count = self.index(what)?;
+        if count.checked_mul(size).is_none_or(|bytes| bytes > self.length - self.at) {
+            return Err(self.error(&format!("{what} ({count}) is more than it holds")));
+        }
+        Ok(count)
+    }
+
+    fn text(&mut self, what: &str) -> Result<String> {
+        let length = self.u32(what)? as usize;
+        if length > self.length - self.at {
+            return Err(self.error(&format!("it ends before {what}")));
+        }
+        let mut bytes = vec![0; length];
+        self.fill(&mut bytes, what)?;
+        String::from_utf8(bytes).map_err(|_| self.error(&format!("{what} is not UTF-8")))
+    }
+
+    fn vectors(&mut self, what: &str, count: usize) -> Result<Vec<Vector3<f64>>> {
+        let mut values = Vec::with_capacity(count);
+        self.each::<24>(count, what, |c| values.push(Vector3::new(f64_at(c, 0), f64_at(c, 8), f64_at(c, 16))))?;
+        Ok(values)
+    }
+
+    fn unit(&mut self, what: &str) -> Result<Unit<Vector3<f64>>> {
+        let bytes = self.array::<24>(what)?;
+        // As sent: already unit, so not normalized again.
+        Ok(Unit::new_unchecked(Vector3::new(f64_at(&bytes, 0), f64_at(&bytes, 8), f64_at(&bytes, 16))))
+    }
+
+    fn end(&self) -> Result<()> {
+        if self.at == self.length {
+            Ok(())
+        } else {
+            Err(self.error(&format!("{} bytes follow its end", self.length - self.at)))
+        }
+    }
+}

@@ -1,0 +1,166 @@
+//! An offline method handed to another worker: the analysis finished with
+//! its answer is the analysis run in one place, bit for bit; a missing or
+//! broken answer still gives that analysis; a broken job is an error that
+//! says what is wrong.
+#![cfg(not(target_arch = "wasm32"))]
+
+use attitude_lab::estimators::handoff::{read_estimate, run_job, Message};
+use attitude_lab::presets::corrected::{analyze, start, CorrectedSettings, Method};
+use attitude_lab::simulate::{simulate_lab, SimulatorSettings};
+use attitude_lab::workspace::Workspace;
+
+/// The lab's simulated motion capture and its rest capture.
+fn lab() -> Vec<attitude_lab::simulate::SimulatedCapture> {
+    simulate_lab(5, &SimulatorSettings::default())
+}
+
+/// Starts the corrected analysis handing off, and answers it with the
+/// handed-off method and its job.
+fn started(settings: &CorrectedSettings) -> (attitude_lab::presets::corrected::Waiting, Vec<(Method, Vec<u8>)>) {
+    let lab = lab();
+    let mut jobs = Vec::new();
+    let mut hand_off = |method: Method, job: Vec<u8>| {
+        jobs.push((method, job));
+        true
+    };
+    let waiting = start(&lab[3].capture, Some(&lab[0].capture), settings, Some(&mut hand_off), &mut |_, _| {}).unwrap();
+    (waiting, jobs)
+}
+
+fn message(bytes: &[u8]) -> (usize, &[u8]) {
+    (bytes.len(), bytes)
+}
+
+#[test]
+fn the_smoother_run_elsewhere_gives_the_analysis_run_here() {
+    let lab = lab();
+    let mut settings = CorrectedSettings::default();
+    // A changed setting of the method handed off travels with its job.
+    settings.methods.set("smoother", &Method::best().settings(), "gyroscope_noise", 0.008).unwrap();
+    let here = analyze(&lab[3].capture, Some(&lab[0].capture), &settings).unwrap();
+
+    let (waiting, jobs) = started(&settings);
+    assert_eq!(jobs.len(), 1);
+    assert_eq!(jobs[0].0.key(), "smoother");
+    assert_eq!(waiting.handed_off(), Some(jobs[0].0));
+    let answer = run_job(&jobs[0].1).unwrap();
+    let (length, mut source) = message(&answer);
+    let elsewhere = waiting.finish(Some(Message { source: &mut source, length }), &mut |_, _| {}).unwrap();
+    assert_eq!(elsewhere, here);
+
+    // And the setting mattered: at its default the smoother's attitudes differ.
+    let default = analyze(&lab[3].capture, Some(&lab[0].capture), &CorrectedSettings::default()).unwrap();
+    assert_ne!(default.method(Method::best()).attitudes, here.method(Method::best()).attitudes);
+}
+
+#[test]
+fn without_an_answer_or_with_a_broken_one_the_method_runs_here() {
+    let lab = lab();
+    let settings = CorrectedSettings::default();
+    let here = analyze(&lab[3].capture, Some(&lab[0].capture), &settings).unwrap();
+
+    let (waiting, _) = started(&settings);
+    assert_eq!(waiting.finish(None, &mut |_, _| {}).unwrap(), here);
+
+    let (waiting, jobs) = started(&settings);
+    let answer = run_job(&jobs[0].1).unwrap();
+    let cut = &answer[..answer.len() - 5];
+    let (length, mut source) = message(cut);
+    let mended = waiting.finish(Some(Message { source: &mut source, length }), &mut |_, _| {}).unwrap();
+    assert_eq!(mended.methods, here.methods);
+    assert_eq!(mended.comparisons, here.comparisons);
+    let note = mended.notes.iter().find(|n| n.contains("unreadable")).expect("a note on the broken answer");
+    assert!(note.contains("ends before the biases") && note.contains("Smoother (offline) ran in this one instead"), "{note}");
+}
+
+#[test]
+fn an_estimate_for_another_capture_is_refused() {
+    let (waiting, jobs) = started(&CorrectedSettings::default());
+    let samples = waiting.finish(None, &mut |_, _| {}).unwrap().body.len();
+    let answer = run_job(&jobs[0].1).unwrap();
+    let (length, mut source) = message(&answer);
+    let error = read_estimate(Message { source: &mut source, length }, samples + 1).unwrap_err().to_string();
+    assert!(error.contains(&format!("attitudes, {samples} flags")) && error.contains(&format!("for {} samples", samples + 1)), "{error}");
+}
+
+#[test]
+fn a_broken_job_is_an_error_naming_what_is_wrong() {
+    let (_, jobs) = started(&CorrectedSettings::default());
+    let job = &jobs[0].1;
+    let error = |bytes: &[u8]| run_job(bytes).unwrap_err().to_string();
+
+    assert!(error(b"hello").contains("does not start with \"attitude-lab method job 1\""), "{}", error(b"hello"));
+    // Every count is checked against what follows it before anything is read.
+    let samples = lab()[3].capture.len();
+    let cut = error(&job[..job.len() - 1]);
+    assert!(
+        cut.contains("method job is unreadable") && cut.contains(&format!("the sample count ({samples}) is more than it holds")),
+        "{cut}"
+    );
+    let mut longer = job.clone();
+    longer.push(0);
+    assert!(error(&longer).contains("1 bytes follow its end"), "{}", error(&longer));
+
+    // The method's key follows the first line (a u32 length, then the key).
+    let at = b"attitude-lab method job 1\n".len() + 4;
+    assert_eq!(&job[at..at + 8], b"smoother");
+    let mut unknown = job.clone();
+    unknown[at..at + 8].copy_from_slice(b"smoothex");
+    assert!(error(&unknown).contains("no method `smoothex`"), "{}", error(&unknown));
+
+    // A huge sample count is refused before anything is allocated for it.
+    // The count comes just before the samples, 80 bytes each.
+    let mut huge = job.clone();
+    let count_at = huge.len() - 80 * samples - 8;
+    assert_eq!(huge[count_at..count_at + 8], (samples as u64).to_le_bytes());
+    huge[count_at..count_at + 8].copy_from_slice(&(u64::MAX / 2).to_le_bytes());
+    assert!(error(&huge).contains(&format!("the sample count ({}) is more than it holds", u64::MAX / 2)), "{}", error(&huge));
+    // A setting out of its range is refused by the setting's own check.
+    let mut settings = CorrectedSettings::default();
+    settings.methods.set("smoother", &Method::best().settings(), "gyroscope_noise", 0.5).unwrap();
+    let (_, jobs) = started(&settings);
+    let mut wrong = jobs[0].1.clone();
+    let value_at = at + 8 + 4 + 4 + "gyroscope_noise".len();
+    assert_eq!(wrong[value_at..value_at + 8], 0.5f64.to_le_bytes());
+    wrong[value_at..value_at + 8].copy_from_slice(&7.0f64.to_le_bytes());
+    assert!(error(&wrong).contains("setting `smoother.gyroscope_noise`: expected a number from"), "{}", error(&wrong));
+}
+
+#[test]
+fn a_change_while_waiting_forgets_the_started_analysis() {
+    let lab = lab();
+    let samples = lab[3].capture.len();
+    let mut workspace = Workspace::new();
+    for simulated in lab {
+        workspace.add(simulated.capture);
+    }
+    let here = workspace.analysis().unwrap().clone();
+    assert_eq!(here.corrected.body.len(), samples, "the motion capture is analysed");
+    workspace.set_setting("smoother.gyroscope_noise", "0.008").unwrap();
+
+    let mut jobs = Vec::new();
+    let mut hand_off = |_: Method, job: Vec<u8>| {
+        jobs.push(job);
+        true
+    };
+    assert!(workspace.start_analysis(&mut hand_off, &mut |_, _| {}).unwrap());
+    // Back to the default before the answer comes: that answer is for
+    // nothing any more, and is not used.
+    workspace.set_setting("smoother.gyroscope_noise", "0.005").unwrap();
+    let answer = run_job(&jobs[0]).unwrap();
+    let (length, mut source) = message(&answer);
+    workspace.finish_analysis(Some(Message { source: &mut source, length }), &mut |_, _| {}).unwrap();
+    assert_eq!(workspace.analysis().unwrap().corrected, here.corrected);
+
+    // Asked for while it waits, the analysis is finished here.
+    let mut hand_off = |_: Method, _: Vec<u8>| true;
+    workspace.set_setting("smoother.gyroscope_noise", "0.008").unwrap();
+    assert!(workspace.start_analysis(&mut hand_off, &mut |_, _| {}).unwrap());
+    let waited = workspace.analysis().unwrap().corrected.clone();
+    assert_ne!(waited, here.corrected);
+    workspace.set_setting("smoother.gyroscope_noise", "0.005").unwrap();
+    // A hand-off refused runs every method here, and nothing waits.
+    let mut refuse = |_: Method, _: Vec<u8>| false;
+    assert!(!workspace.start_analysis(&mut refuse, &mut |_, _| {}).unwrap());
+    assert_eq!(workspace.analysis().unwrap().corrected, here.corrected);
+}
