@@ -96,11 +96,12 @@ async function page(browser, base, file) {
     document.getElementById('file-input').addEventListener('change', () => { window.__load.dropped = performance.now(); }, true);
     new MutationObserver((changes) => {
       if (!window.__load.dropped) return;
-      for (const { target } of changes) {
+      for (const { target, attributeName } of changes) {
         if (target.dataset.chart === 'sensors') window.__load.first ??= performance.now();
-        if (target === document.body) window.__load.done = performance.now();
+        if (target === document.body && attributeName === 'data-ready') window.__load.done = performance.now();
+        if (target === document.body && attributeName === 'data-read-ahead') window.__load.ahead = performance.now();
       }
-    }).observe(document.body, { attributes: true, subtree: true, attributeFilter: ['data-drawn', 'data-ready'] });
+    }).observe(document.body, { attributes: true, subtree: true, attributeFilter: ['data-drawn', 'data-ready', 'data-read-ahead'] });
   });
   const ready = () => tab.evaluate(() => Number(document.body.dataset.ready));
   const waitReady = (before) => tab.waitForFunction((b) => {
@@ -119,6 +120,11 @@ async function page(browser, base, file) {
   const analysed = (load.done - load.dropped) / 1000;
   const longestMs = await tab.evaluate(() => window.__longest);
   const memoryMb = Number(await tab.evaluate(() => document.body.dataset.memory)) / 2 ** 20;
+  // The interactions below are measured once the page has read the other
+  // Euler sequence ahead, while idle (an input before then waits for one
+  // method's reading at most).
+  await tab.waitForFunction(() => document.body.dataset.readAhead === document.body.dataset.ready, null, { timeout: 600000, polling: 10 });
+  const readAhead = ((await tab.evaluate(() => window.__load.ahead)) - load.done) / 1000;
   // In the page's own clock, from the input event to the charts shown (the
   // driver's round trips left out): a display-only change, and a zoom to
   // half the capture (the `+` key on a focused chart), first the chart
@@ -139,8 +145,9 @@ async function page(browser, base, file) {
   await waitReady(again);
   const changed = await marks();
   const redraw = (changed.ready - changed.input) / 1000;
-  // Another Euler sequence: the same attitudes read again as angles, the
-  // comparisons and tables after them, every chart drawn again.
+  // Another Euler sequence: read ahead already (the same attitudes read as
+  // angles, the comparisons after them), so the tables and the charts that
+  // show angles are drawn again.
   const sequenceReady = await ready();
   await tab.selectOption('select[name="euler"]', '1-2-3');
   await waitReady(sequenceReady);
@@ -165,7 +172,7 @@ async function page(browser, base, file) {
   const zoomFirst = (zoomMarks.chart - zoomMarks.input) / 1000;
   const zoom = (zoomMarks.view - zoomMarks.input) / 1000;
   await tab.close();
-  return { firstChart, analysed, longestMs, memoryMb, redraw, sequence, sequenceBack, zoom, zoomFirst, firstChartDriver, analysedDriver };
+  return { firstChart, analysed, longestMs, memoryMb, readAhead, redraw, sequence, sequenceBack, zoom, zoomFirst, firstChartDriver, analysedDriver };
 }
 
 const harness = await startHarness();
@@ -187,7 +194,7 @@ try {
       `CLI every method ${full.wall.toFixed(2)} s (${full.peakMb?.toFixed(0) ?? '?'} MB); ` +
       `page: first chart ${shown.firstChart.toFixed(2)} s (${shown.firstChartDriver.toFixed(2)} s with the driver's upload), all ${shown.analysed.toFixed(2)} s (${shown.analysedDriver.toFixed(2)} s) ` +
       `(${((anchorS + (vqfS ?? 0)) / shown.analysed).toFixed(2)}× anchor + VQF), longest main-thread task ${shown.longestMs.toFixed(0)} ms, ` +
-      `wasm memory ${shown.memoryMb.toFixed(0)} MB, redraw after a display change ${(shown.redraw * 1000).toFixed(0)} ms, ` +
+      `wasm memory ${shown.memoryMb.toFixed(0)} MB, other sequence read ahead in ${shown.readAhead.toFixed(2)} s, redraw after a display change ${(shown.redraw * 1000).toFixed(0)} ms, ` +
       `another Euler sequence ${(shown.sequence * 1000).toFixed(0)} ms (and back ${(shown.sequenceBack * 1000).toFixed(0)} ms), ` +
       `zoom to half: that chart ${(shown.zoomFirst * 1000).toFixed(0)} ms, every time chart ${(shown.zoom * 1000).toFixed(0)} ms`);
   }
@@ -195,10 +202,10 @@ try {
   await harness.close();
 }
 
-console.log('\n| rows | anchor (s) | VQF batch (s) | CLI, 3 methods (s) | ratio | CLI peak (MB) | CLI, all methods (s) | peak (MB) | page first chart (s) | page all (s) | longest task (ms) | wasm (MB) | redraw (ms) | Euler sequence (ms) | and back (ms) | zoom: that chart (ms) | zoom: every chart (ms) |');
-console.log('|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|');
+console.log('\n| rows | anchor (s) | VQF batch (s) | CLI, 3 methods (s) | ratio | CLI peak (MB) | CLI, all methods (s) | peak (MB) | page first chart (s) | page all (s) | longest task (ms) | wasm (MB) | read ahead (s) | redraw (ms) | Euler sequence (ms) | and back (ms) | zoom: that chart (ms) | zoom: every chart (ms) |');
+console.log('|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|');
 for (const r of rows) {
   console.log(`| ${r.n} | ${r.anchorS.toFixed(3)} | ${r.vqfS?.toFixed(3) ?? '–'} | ${r.lean.wall.toFixed(3)} | ${(r.anchorS / r.lean.wall).toFixed(1)}× | ${r.lean.peakMb?.toFixed(0) ?? '–'} | ` +
-    `${r.full.wall.toFixed(2)} | ${r.full.peakMb?.toFixed(0) ?? '–'} | ${r.shown.firstChart.toFixed(2)} | ${r.shown.analysed.toFixed(2)} | ${r.shown.longestMs.toFixed(0)} | ${r.shown.memoryMb.toFixed(0)} | ${(r.shown.redraw * 1000).toFixed(0)} | ` +
+    `${r.full.wall.toFixed(2)} | ${r.full.peakMb?.toFixed(0) ?? '–'} | ${r.shown.firstChart.toFixed(2)} | ${r.shown.analysed.toFixed(2)} | ${r.shown.longestMs.toFixed(0)} | ${r.shown.memoryMb.toFixed(0)} | ${r.shown.readAhead.toFixed(2)} | ${(r.shown.redraw * 1000).toFixed(0)} | ` +
     `${(r.shown.sequence * 1000).toFixed(0)} | ${(r.shown.sequenceBack * 1000).toFixed(0)} | ${(r.shown.zoomFirst * 1000).toFixed(0)} | ${(r.shown.zoom * 1000).toFixed(0)} |`);
 }

@@ -320,6 +320,8 @@ pub struct Workspace {
     reangle: bool,
     /// The analysis started with a method handed off, until its answer comes.
     waiting: Option<analysis::Waiting>,
+    /// The cached analysis's other Euler sequence, as far as it is read ahead.
+    ahead: Option<crate::presets::corrected::ReadAhead>,
 }
 
 /// Revisions are unique across every workspace of the process, so one that
@@ -730,6 +732,7 @@ impl Workspace {
         self.reangle = false;
         self.cached = None;
         self.waiting = None;
+        self.ahead = None;
         self.cached_scores = None;
         self.cached_allan = None;
     }
@@ -828,10 +831,26 @@ impl Workspace {
         Ok(())
     }
 
+    /// Reads a little more of the analysis in the other Euler sequence, for
+    /// a page to call while it is idle: each call reads one method's angles
+    /// (see [`crate::presets::corrected::CorrectedAnalysis::read_ahead`]),
+    /// so that switching to it later costs only the drawing. Answers whether
+    /// there is more to read; with no analysis at hand there is none.
+    pub fn read_ahead(&mut self) -> bool {
+        if self.reangle || self.waiting.is_some() {
+            return false;
+        }
+        match self.cached.as_mut() {
+            Some(analysis) => analysis.corrected.read_ahead(&mut self.ahead),
+            None => false,
+        }
+    }
+
     /// The cached analysis read in the settings' Euler sequence, if only
     /// that changed since.
     fn reangle_cached(&mut self, progress: &mut dyn FnMut(&str, f64)) {
         if std::mem::take(&mut self.reangle) {
+            self.ahead = None;
             if let Some(cached) = self.cached.take() {
                 let sequence = self.settings.corrected.euler_sequence;
                 let corrected = crate::presets::corrected::with_sequence(cached.corrected, sequence, progress);

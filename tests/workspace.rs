@@ -573,3 +573,56 @@ fn a_new_euler_sequence_reads_the_same_attitudes_again_and_equals_a_fresh_analys
         assert_eq!(changed.tables().unwrap(), before.tables().unwrap());
     }
 }
+
+#[test]
+fn the_other_euler_sequence_read_ahead_is_what_a_switch_would_read() {
+    for sequence in ["1-2-3", "3-2-1"] {
+        let first_sequence = if sequence == "1-2-3" { "3-2-1" } else { "1-2-3" };
+        let mut switched = sample();
+        switched.set_setting("euler", first_sequence).unwrap();
+        switched.analysis().unwrap();
+        switched.set_setting("euler", sequence).unwrap();
+        let expected = switched.analysis().unwrap().clone();
+
+        let mut ahead = sample();
+        ahead.set_setting("euler", first_sequence).unwrap();
+        let before = ahead.analysis().unwrap().clone();
+        // One step for the reference's angles, then one per method read (a
+        // twin shares its method's reading), then nothing more to read.
+        let distinct = before.corrected.methods.iter().filter(|m| m.method.info().same_as.is_none()).count();
+        let mut steps = 0;
+        while ahead.read_ahead() {
+            steps += 1;
+            assert!(steps <= distinct + 1, "read ahead without end");
+        }
+        assert_eq!(steps, distinct);
+        assert!(!ahead.read_ahead());
+        // Reading ahead changes nothing the page shows now.
+        let now = ahead.analysis().unwrap().clone();
+        assert_eq!(now.corrected.comparisons, before.corrected.comparisons);
+        assert!(now.corrected.methods.iter().zip(&before.corrected.methods).all(|(a, b)| a.reading == b.reading));
+
+        // The switch then reads nothing, and gives what reading would have.
+        ahead.set_setting("euler", sequence).unwrap();
+        let mut heard = Vec::new();
+        let after = ahead.analysis_with_progress(&mut |stage, _| heard.push(stage.to_string())).unwrap().clone();
+        assert!(heard.is_empty(), "{heard:?}");
+        assert_eq!(after, expected);
+        assert_eq!(ahead.tables().unwrap(), switched.tables().unwrap());
+    }
+}
+
+#[test]
+fn reading_ahead_stops_at_any_change_and_waits_for_an_analysis() {
+    let mut workspace = sample();
+    assert!(!workspace.read_ahead(), "nothing analysed yet");
+    workspace.analysis().unwrap();
+    assert!(workspace.read_ahead() && workspace.read_ahead());
+    // A change forgets what was read ahead with the analysis.
+    workspace.set_setting("smoother.gyroscope_noise", "0.008").unwrap();
+    assert!(!workspace.read_ahead());
+    let fresh = workspace.analysis().unwrap().clone();
+    assert!(fresh.corrected.other_comparisons.is_none());
+    while workspace.read_ahead() {}
+    assert!(workspace.analysis().unwrap().corrected.other_comparisons.is_some());
+}

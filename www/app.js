@@ -19,7 +19,7 @@ const progress = $('progress');
 let generation = 0;
 let live = { connected: () => false };
 /** Past this much wasm memory, removing a capture moves the workspace to a fresh worker. */
-const RESTART_ABOVE_BYTES = 64 * 2 ** 20;
+const RESTART_ABOVE_BYTES = 32 * 2 ** 20;
 let captures = [];
 
 function setStatus(text, kind = '') {
@@ -239,6 +239,22 @@ async function refresh() {
   await rememberAddress();
   document.body.dataset.memory = String(await session.memoryBytes());
   document.body.dataset.ready = String(mine);
+  readAhead(mine);
+}
+
+/**
+ * While nothing else is asked of it, the worker reads the analysis in the
+ * other Euler sequence, one method at a time, so that switching to it later
+ * only draws. A newer refresh or redraw stops it; each step is short (about
+ * 0.2 s at a million rows), so an input waits for one at most.
+ */
+async function readAhead(mine) {
+  try {
+    while (mine === generation && (await session.readAhead()));
+  } catch {
+    return; // Nothing to read ahead (the analysis changed or failed).
+  }
+  if (mine === generation) document.body.dataset.readAhead = String(mine);
 }
 
 /**
@@ -264,6 +280,7 @@ async function redrawDisplay() {
   if (mine !== generation) return;
   await rememberAddress();
   document.body.dataset.ready = String(mine);
+  readAhead(mine);
 }
 
 /** Runs a change (a promise of the core's effect, or nothing), then redraws what it touched. */

@@ -34,19 +34,25 @@ pub struct SequenceReading {
 
 /// The reference method's attitudes and their angles in one sequence,
 /// computed once for every comparison in it.
-pub struct Reference<'a> {
-    attitudes: &'a [UnitQuaternion<f64>],
+#[derive(Debug)]
+pub struct Reference {
+    attitudes: Arc<Vec<UnitQuaternion<f64>>>,
     angles: Vec<EulerAngles>,
+    sequence: EulerSequence,
 }
 
-impl<'a> Reference<'a> {
-    /// The reference method's attitudes, read in `sequence`.
-    pub fn new(attitudes: &'a [UnitQuaternion<f64>], sequence: EulerSequence) -> Reference<'a> {
-        Reference { attitudes, angles: attitudes.iter().map(|q| EulerAngles::from_quaternion(q, sequence)).collect() }
+impl Reference {
+    /// The reference method's attitudes (shared with its result), read in `sequence`.
+    pub fn new(attitudes: Arc<Vec<UnitQuaternion<f64>>>, sequence: EulerSequence) -> Reference {
+        let angles = attitudes.iter().map(|q| EulerAngles::from_quaternion(q, sequence)).collect();
+        Reference { attitudes, angles, sequence }
     }
-}
 
-impl Reference<'_> {
+    /// The sequence its angles are read in.
+    pub fn sequence(&self) -> EulerSequence {
+        self.sequence
+    }
+
     /// The reference method's own reading (its angles are already read),
     /// compared with itself when `with_itself` (for a method sharing its
     /// series; the rotation errors about the vertical it holds, if any);
@@ -58,7 +64,7 @@ impl Reference<'_> {
         margin_rad: f64,
         with_itself: Option<Option<&Unit<Vector3<f64>>>>,
     ) -> (SequenceReading, Option<AttitudeComparison>) {
-        read_angles(self.attitudes, |i| self.angles[i], own_angles, time_s, margin_rad, with_itself.map(|vertical| (self, vertical)))
+        read_angles(&self.attitudes, |i| self.angles[i], own_angles, time_s, margin_rad, with_itself.map(|vertical| (self, vertical)))
     }
 }
 

@@ -467,54 +467,150 @@ fn read_in(
     known: Option<&[(Method, AttitudeComparison)]>,
     progress: &mut dyn FnMut(&str, f64),
 ) -> (Vec<angles::SequenceReading>, Vec<(Method, AttitudeComparison)>) {
+    let Some(reading) = Reading::new(sequence, methods) else { return (Vec::new(), Vec::new()) };
     let about = known.is_none().then_some(vertical);
-    let Some(first) = methods.first() else { return (Vec::new(), Vec::new()) };
-    let keys: Vec<Method> = methods.iter().map(|m| m.method).collect();
-    let twin = |i: usize| twin_among(keys[..i].iter().copied(), keys[i]);
-    let distinct: Vec<usize> = (0..methods.len()).filter(|&i| twin(i).is_none()).collect();
-    let first_twinned = (1..methods.len()).any(|i| twin(i) == Some(0));
-    let reference = angles::Reference::new(&first.attitudes, sequence);
-    let read = each(
-        &distinct,
-        |&i| {
-            let result = &methods[i];
-            let own = result.own_angles.as_ref().map(|own| own.as_slice());
-            if i == 0 {
-                // Its angles are read already.
-                reference.read_itself(own, time_s, margin_rad, first_twinned.then_some(about))
-            } else {
-                angles::read(&result.attitudes, own, time_s, margin_rad, sequence, Some((&reference, about)))
-            }
-        },
-        &mut |done, &i| progress(&format!("angles and comparisons: {}", keys[i].label()), done as f64 / distinct.len() as f64),
-    );
-    let mut read = read.into_iter();
-    let mut readings: Vec<angles::SequenceReading> = Vec::with_capacity(methods.len());
-    let mut compared: Vec<Option<AttitudeComparison>> = Vec::with_capacity(methods.len());
-    let mut first_with_itself = None;
-    for i in 0..methods.len() {
-        if let Some(t) = twin(i) {
-            readings.push(readings[t].clone());
-            compared.push(if t == 0 { first_with_itself.clone() } else { compared[t].clone() });
-            continue;
-        }
-        let Some((reading, comparison)) = read.next() else { break };
-        readings.push(reading);
+    let read = each(&reading.distinct, |&i| reading.one(i, methods, time_s, margin_rad, about), &mut |done, &i| {
+        progress(&format!("angles and comparisons: {}", methods[i].method.label()), done as f64 / reading.distinct.len() as f64)
+    });
+    reading.assemble(read, known)
+}
+
+/// What reading every method's angles in one sequence shares: the
+/// reference method's angles, and which methods are read (a twin is not).
+#[derive(Debug)]
+struct Reading {
+    keys: Vec<Method>,
+    /// The methods read, by position: those that are no twin.
+    distinct: Vec<usize>,
+    /// Whether a twin of the first method is among them.
+    first_twinned: bool,
+    reference: angles::Reference,
+}
+
+impl Reading {
+    fn new(sequence: EulerSequence, methods: &[MethodResult]) -> Option<Reading> {
+        let first = methods.first()?;
+        let keys: Vec<Method> = methods.iter().map(|m| m.method).collect();
+        let twin = |i: usize| twin_among(keys[..i].iter().copied(), keys[i]);
+        let distinct = (0..methods.len()).filter(|&i| twin(i).is_none()).collect();
+        let first_twinned = (1..methods.len()).any(|i| twin(i) == Some(0));
+        let reference = angles::Reference::new(first.attitudes.clone(), sequence);
+        Some(Reading { keys, distinct, first_twinned, reference })
+    }
+
+    fn twin(&self, i: usize) -> Option<usize> {
+        twin_among(self.keys[..i].iter().copied(), self.keys[i])
+    }
+
+    /// Method `i`'s reading, and its comparison with the first (computing
+    /// the rotation errors about `about` when given).
+    fn one(
+        &self,
+        i: usize,
+        methods: &[MethodResult],
+        time_s: &[f64],
+        margin_rad: f64,
+        about: Option<&Unit<Vector3<f64>>>,
+    ) -> (angles::SequenceReading, Option<AttitudeComparison>) {
+        let result = &methods[i];
+        let own = result.own_angles.as_ref().map(|own| own.as_slice());
         if i == 0 {
-            first_with_itself = comparison;
-            compared.push(None);
+            // Its angles are read already.
+            self.reference.read_itself(own, time_s, margin_rad, self.first_twinned.then_some(about))
         } else {
-            compared.push(comparison);
+            let sequence = self.reference.sequence();
+            angles::read(&result.attitudes, own, time_s, margin_rad, sequence, Some((&self.reference, about)))
         }
     }
-    let mut comparisons: Vec<(Method, AttitudeComparison)> =
-        keys.iter().zip(compared).skip(1).filter_map(|(&method, c)| Some((method, c?))).collect();
-    for (method, comparison) in &mut comparisons {
-        if let Some((_, other)) = known.unwrap_or_default().iter().find(|(m, _)| m == method) {
-            (comparison.total, comparison.heading, comparison.inclination) = (other.total, other.heading, other.inclination);
+
+    /// Every method's reading and the comparisons, from the distinct
+    /// methods' (in order), the rotation errors taken from `known` when given.
+    fn assemble(
+        &self,
+        read: Vec<(angles::SequenceReading, Option<AttitudeComparison>)>,
+        known: Option<&[(Method, AttitudeComparison)]>,
+    ) -> (Vec<angles::SequenceReading>, Vec<(Method, AttitudeComparison)>) {
+        let mut read = read.into_iter();
+        let mut readings: Vec<angles::SequenceReading> = Vec::with_capacity(self.keys.len());
+        let mut compared: Vec<Option<AttitudeComparison>> = Vec::with_capacity(self.keys.len());
+        let mut first_with_itself = None;
+        for i in 0..self.keys.len() {
+            if let Some(t) = self.twin(i) {
+                readings.push(readings[t].clone());
+                compared.push(if t == 0 { first_with_itself.clone() } else { compared[t].clone() });
+                continue;
+            }
+            let Some((reading, comparison)) = read.next() else { break };
+            readings.push(reading);
+            if i == 0 {
+                first_with_itself = comparison;
+                compared.push(None);
+            } else {
+                compared.push(comparison);
+            }
         }
+        let mut comparisons: Vec<(Method, AttitudeComparison)> =
+            self.keys.iter().zip(compared).skip(1).filter_map(|(&method, c)| Some((method, c?))).collect();
+        for (method, comparison) in &mut comparisons {
+            if let Some((_, other)) = known.unwrap_or_default().iter().find(|(m, _)| m == method) {
+                (comparison.total, comparison.heading, comparison.inclination) = (other.total, other.heading, other.inclination);
+            }
+        }
+        (readings, comparisons)
     }
-    (readings, comparisons)
+}
+
+/// The other Euler sequence read ahead, one method at a time, while the page
+/// is idle: once done, switching to it costs only the drawing. See
+/// [`CorrectedAnalysis::read_ahead`].
+#[derive(Debug)]
+pub struct ReadAhead {
+    reading: Reading,
+    read: Vec<(angles::SequenceReading, Option<AttitudeComparison>)>,
+}
+
+impl CorrectedAnalysis {
+    /// Reads one more method's angles in the other Euler sequence (the one
+    /// not in the settings), as [`with_sequence`] would read them, keeping
+    /// the work so far in `ahead`; the last one stores the other sequence's
+    /// readings and comparisons, so [`with_sequence`] only swaps them in.
+    /// Answers whether there is more to read. `ahead` must be this
+    /// analysis's (the workspace forgets it with the analysis).
+    pub fn read_ahead(&mut self, ahead: &mut Option<ReadAhead>) -> bool {
+        if self.other_comparisons.is_some() {
+            *ahead = None;
+            return false;
+        }
+        let sequence = match self.settings.euler_sequence {
+            EulerSequence::ZyxYawPitchRoll => EulerSequence::XyzRollPitchYaw,
+            EulerSequence::XyzRollPitchYaw => EulerSequence::ZyxYawPitchRoll,
+        };
+        // Begun for the other sequence (this one, before a switch): begun again.
+        if ahead.as_ref().is_some_and(|a| a.reading.reference.sequence() != sequence) {
+            *ahead = None;
+        }
+        if ahead.is_none() {
+            let Some(reading) = Reading::new(sequence, &self.methods) else { return false };
+            *ahead = Some(ReadAhead { reading, read: Vec::new() });
+            // Reading the reference's angles is a step of its own.
+            return true;
+        }
+        let Some(state) = ahead.as_mut() else { return false };
+        let margin = self.settings.gimbal_lock_margin_deg.to_radians();
+        if let Some(&i) = state.reading.distinct.get(state.read.len()) {
+            state.read.push(state.reading.one(i, &self.methods, &self.body.time_s, margin, None));
+        }
+        if state.read.len() < state.reading.distinct.len() {
+            return true;
+        }
+        let Some(state) = ahead.take() else { return false };
+        let (readings, comparisons) = state.reading.assemble(state.read, Some(&self.comparisons));
+        for (result, reading) in self.methods.iter_mut().zip(readings) {
+            result.other_reading = Some(reading);
+        }
+        self.other_comparisons = Some(comparisons);
+        false
+    }
 }
 
 /// The same analysis read in another Euler sequence: everything else stays

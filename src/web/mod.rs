@@ -533,6 +533,18 @@ impl Session {
         self.workspace.finish_analysis(message, &mut report).map_err(js_error)
     }
 
+    /// Reads a little more of the analysis in the other Euler sequence
+    /// (one method's angles, up to about 0.2 s for a million rows), for the
+    /// page to call while idle; answers whether there is more to read.
+    ///
+    /// ```js
+    /// while (idle() && session.readAhead()) {}
+    /// ```
+    #[wasm_bindgen(js_name = readAhead)]
+    pub fn read_ahead(&mut self) -> bool {
+        self.workspace.read_ahead()
+    }
+
     /// Every table as `[{id, title, columns, rows, note, section}]`, cells as text.
     ///
     /// ```js
