@@ -75,7 +75,8 @@ pub fn job(method: Method, inputs: &Inputs, settings: &MethodSettings) -> Vec<u8
 
 /// Runs a [`job`] and answers its estimate, as [`read_estimate`] reads it.
 pub fn run_job(bytes: &[u8]) -> Result<Vec<u8>> {
-    let mut input = Reader::new(bytes, bytes.len(), "method job");
+    let mut source = bytes;
+    let mut input = Reader::new(&mut source, bytes.len(), "method job");
     input.magic(JOB)?;
     let key = input.text("the method")?;
     let method = Method::from_key(&key).ok_or_else(|| input.error(&format!("no method `{key}`")))?;
@@ -203,8 +204,8 @@ impl Writer {
 }
 
 /// Reads a message of `length` bytes from `source`, checking each part.
-struct Reader<R> {
-    source: R,
+struct Reader<'a> {
+    source: &'a mut dyn Read,
     length: usize,
     at: usize,
     kind: &'static str,
@@ -213,8 +214,8 @@ struct Reader<R> {
 /// Bytes read from the source at a time, for the per-sample blocks.
 const BLOCK: usize = 1 << 16;
 
-impl<R: Read> Reader<R> {
-    fn new(source: R, length: usize, kind: &'static str) -> Self {
+impl<'a> Reader<'a> {
+    fn new(source: &'a mut dyn Read, length: usize, kind: &'static str) -> Self {
         Reader { source, length, at: 0, kind }
     }
 

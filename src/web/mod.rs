@@ -527,8 +527,8 @@ impl Session {
         let mut report = |stage: &str, fraction: f64| {
             let _ = progress.call2(&JsValue::NULL, &JsValue::from_str(stage), &JsValue::from_f64(fraction));
         };
-        let mut source =
-            answer.map(|bytes| (bytes.length() as usize, std::io::BufReader::with_capacity(1 << 20, JsBytes { bytes, at: 0 })));
+        // Read a block at a time as the reader asks (64 KB for the per-sample parts).
+        let mut source = answer.map(|bytes| (bytes.length() as usize, JsBytes { bytes, at: 0 }));
         let message = source.as_mut().map(|(length, source)| crate::estimators::handoff::Message { source, length: *length });
         self.workspace.finish_analysis(message, &mut report).map_err(js_error)
     }
