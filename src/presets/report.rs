@@ -135,6 +135,8 @@ pub fn analyze(capture: &Capture, calibration: Option<&Capture>, settings: &Repo
     };
 
     let maps = &settings.maps;
+    // The reference triad is the same for every sample: built once.
+    let reference = report_reference_triad();
     let mut samples = Vec::with_capacity(capture.len());
     let mut trapezoid = [0.0f64; 3];
     let mut previous = Vector3::zeros();
@@ -144,7 +146,7 @@ pub fn analyze(capture: &Capture, calibration: Option<&Capture>, settings: &Repo
         let magnetometer = maps.magnetometer.apply(&(magnetometer + offsets.magnetometer));
         let gyroscope = maps.gyroscope.apply(&(gyroscope + offsets.gyroscope));
 
-        let rotation = report_triad(&accelerometer, &magnetometer).ok_or_else(|| {
+        let rotation = report_triad_rows(&accelerometer, &magnetometer).map(|body| body * reference).ok_or_else(|| {
             Error::Analysis(format!(
                 "{}: line {}: the accelerometer and magnetometer are parallel, so TRIAD is undefined",
                 capture.name, capture.lines[i]
@@ -179,9 +181,14 @@ pub fn analyze(capture: &Capture, calibration: Option<&Capture>, settings: &Repo
 /// The report's TRIAD: `t1 = a` (not normalised), reference vectors
 /// `An = (0, 0, 1)`, `Mn = (0, 1, 0)`, and `R = BT · NTᵀ` with the triads as rows.
 pub fn report_triad(accelerometer: &Vector3<f64>, magnetometer: &Vector3<f64>) -> Option<Matrix3<f64>> {
-    let body = report_triad_rows(accelerometer, magnetometer)?;
-    let reference = report_triad_rows(&Vector3::new(0.0, 0.0, 1.0), &Vector3::new(0.0, 1.0, 0.0))?;
-    Some(body * reference.transpose())
+    Some(report_triad_rows(accelerometer, magnetometer)? * report_reference_triad())
+}
+
+/// `NTᵀ`: the transposed triad of the report's reference vectors.
+fn report_reference_triad() -> Matrix3<f64> {
+    let reference = report_triad_rows(&Vector3::new(0.0, 0.0, 1.0), &Vector3::new(0.0, 1.0, 0.0));
+    // Two unit vectors at right angles: their triad always exists.
+    reference.unwrap_or_else(Matrix3::identity).transpose()
 }
 
 fn report_triad_rows(primary: &Vector3<f64>, secondary: &Vector3<f64>) -> Option<Matrix3<f64>> {
@@ -200,8 +207,9 @@ fn real_asin(x: f64) -> f64 {
 /// `phi = asin(R31)`, `psi = −asin(R32 / cos phi)`, `theta = −asin(R21 / cos phi)`.
 pub fn report_triad_angles(r: &Matrix3<f64>) -> [f64; 3] {
     let phi = real_asin(r[(2, 0)]);
-    let psi = -real_asin(r[(2, 1)] / phi.cos());
-    let theta = -real_asin(r[(1, 0)] / phi.cos());
+    let cos_phi = phi.cos();
+    let psi = -real_asin(r[(2, 1)] / cos_phi);
+    let theta = -real_asin(r[(1, 0)] / cos_phi);
     [theta.to_degrees(), phi.to_degrees(), psi.to_degrees()]
 }
 
