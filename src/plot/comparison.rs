@@ -3,7 +3,7 @@
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::methods::{angle_line, report_gimbal_spans};
+use super::methods::{angle_points, report_gimbal_spans};
 use super::{draw_stacked, indices_in, ChartStyle, Line, Panel, PanelFrame, Shading, TimeRange};
 use crate::error::Result;
 use crate::presets::corrected::{CorrectedAnalysis, Method};
@@ -32,6 +32,8 @@ pub fn draw_comparison<DB: DrawingBackend>(
 /// The comparison's three panels (roll, pitch, yaw of each method in `shown`) over `range`.
 pub fn comparison_panels(analysis: &CorrectedAnalysis, shown: &[Method], range: Option<TimeRange>) -> Vec<Panel> {
     let locked = analysis.method(analysis.reference_method()).reading.gimbal_spans.to_vec();
+    // Each method's three angles read together, then one panel per axis.
+    let mut points: Vec<[Vec<(f64, f64)>; 3]> = shown.iter().map(|&method| angle_points(analysis, method, range)).collect();
     ["roll", "pitch", "yaw"]
         .iter()
         .enumerate()
@@ -42,8 +44,9 @@ pub fn comparison_panels(analysis: &CorrectedAnalysis, shown: &[Method], range: 
             unit: "°".to_string(),
             lines: shown
                 .iter()
-                .map(|&method| {
-                    let line = angle_line(analysis, method, k, method.label(), method_color(method), range);
+                .zip(&mut points)
+                .map(|(&method, points)| {
+                    let line = Line::from_points(method.label(), method_color(method), std::mem::take(&mut points[k]));
                     // A method that may lie on another (the quaternion is
                     // TRIAD's matrix converted) is dashed so both show.
                     if method.info().dashed {

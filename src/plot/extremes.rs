@@ -74,6 +74,14 @@ impl BlockExtremes {
     }
 }
 
+/// Whether [`reduce_with`] reads every sample of `range` (a span too short
+/// for whole groups of blocks, or beyond `extremes`), so that a caller
+/// drawing several lines of the same samples can read each sample once.
+pub fn reads_every_sample(range: &Range<usize>, extremes: &BlockExtremes, max_points: usize) -> bool {
+    let count = range.len();
+    count <= max_points.max(2) || count.div_ceil((max_points / 2).max(1)) < 2 * BLOCK || range.end > extremes.capacity()
+}
+
 /// The points of `range` reduced to at most about `max_points`: the lowest
 /// and highest sample of each bucket, in time order. Buckets are whole
 /// groups of blocks, read from `extremes`, but for the partial blocks at the
@@ -89,7 +97,7 @@ pub fn reduce_with(
     let count = range.len();
     let buckets = (max_points / 2).max(1);
     let size = count.div_ceil(buckets);
-    if count <= max_points.max(2) || size < 2 * BLOCK || range.end > extremes.capacity() {
+    if reads_every_sample(&range, extremes, max_points) {
         let points = range.map(|i| (time(i), value(i))).filter(|(t, v)| t.is_finite() && v.is_finite());
         return super::decimate_stream(points, count, max_points);
     }

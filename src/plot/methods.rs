@@ -5,7 +5,8 @@ use plotters::prelude::*;
 
 use super::comparison::method_color;
 use super::{
-    draw_stacked, indices_in, reduce_with, spans, ChartStyle, Line, Panel, PanelFrame, Shading, TimeRange, AXIS_COLORS, LINE_POINTS,
+    draw_stacked, indices_in, reads_every_sample, reduce_with, spans, ChartStyle, Line, Panel, PanelFrame, Shading, TimeRange, AXIS_COLORS,
+    LINE_POINTS,
 };
 use crate::error::Result;
 use crate::estimators::EULER;
@@ -24,24 +25,25 @@ pub fn draw_method<DB: DrawingBackend>(
     draw_stacked(area, &[method_panel(analysis, method, None)], style)
 }
 
-/// One method's angle `axis` (0 roll, 1 pitch, 2 yaw) in ° over `range`
-/// (`None`: the whole capture), reduced to the screen through the
-/// per-block extremes computed once at analysis.
-pub(super) fn angle_line(
-    analysis: &CorrectedAnalysis,
-    method: Method,
-    axis: usize,
-    label: &str,
-    color: RGBColor,
-    range: Option<TimeRange>,
-) -> Line {
+/// One method's roll, pitch and yaw (its own angles for the trapezoid) in °
+/// over `range` (`None`: the whole capture), each reduced to the screen
+/// through the per-block extremes computed once at analysis.
+pub(super) fn angle_points(analysis: &CorrectedAnalysis, method: Method, range: Option<TimeRange>) -> [Vec<(f64, f64)>; 3] {
     let result = analysis.method(method);
     let sequence = analysis.settings.euler_sequence;
     let t = &analysis.body.time_s;
     let indices = indices_in(t.len().min(result.attitudes.len()), |i| t[i], range);
-    // Samples are read (from the attitudes) only where a block is cut.
-    let angle = |i: usize| result.angles(i, sequence).map_or(f64::NAN, |angles| angles.degrees()[axis]);
-    Line::from_points(label, color, reduce_with(indices, &|i| t[i], &angle, &result.reading.extremes[axis], LINE_POINTS))
+    let extremes = &result.reading.extremes;
+    let degrees = |i: usize| result.angles(i, sequence).map_or([f64::NAN; 3], |angles| angles.degrees());
+    // A span short enough to be read sample by sample: each sample's angles
+    // once for the three lines, not once a line.
+    let read: Option<Vec<[f64; 3]>> =
+        reads_every_sample(&indices, &extremes[0], LINE_POINTS).then(|| indices.clone().map(degrees).collect());
+    [0, 1, 2].map(|axis| {
+        // Otherwise samples are read (from the attitudes) only where a block is cut.
+        let angle = |i: usize| read.as_ref().map_or_else(|| degrees(i)[axis], |read| read[i - indices.start][axis]);
+        reduce_with(indices.clone(), &|i| t[i], &angle, &extremes[axis], LINE_POINTS)
+    })
 }
 
 /// The panel of one corrected-preset method over `range`.
@@ -60,7 +62,11 @@ pub fn method_panel(analysis: &CorrectedAnalysis, method: Method, range: Option<
         quantity: String::new(),
         y_label: "angle (°)".to_string(),
         unit: "°".to_string(),
-        lines: (0..3).map(|k| angle_line(analysis, method, k, names[k], AXIS_COLORS[k], range)).collect(),
+        lines: angle_points(analysis, method, range)
+            .into_iter()
+            .enumerate()
+            .map(|(k, points)| Line::from_points(names[k], AXIS_COLORS[k], points))
+            .collect(),
         shading: method_shading(result),
         y_range: None,
         x_range: range,

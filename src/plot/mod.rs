@@ -25,7 +25,7 @@ mod sensors;
 pub use allan::draw_allan;
 pub use board::{board_mount, draw_board, BoardCamera, BoardPose};
 pub use comparison::{comparison_panels, draw_comparison, draw_report_comparison, report_comparison_panels};
-pub use extremes::{reduce_with, BlockExtremes, BLOCK};
+pub use extremes::{reads_every_sample, reduce_with, BlockExtremes, BLOCK};
 pub use interference::draw_interference;
 pub use live::{draw_live_attitude, draw_live_board, draw_live_sensors};
 pub use methods::{draw_method, draw_report_method, draw_truth_errors, method_panel, report_method_panel, truth_error_panel, ReportMethod};
