@@ -74,12 +74,14 @@ impl BlockExtremes {
     }
 }
 
-/// Whether [`reduce_with`] reads every sample of `range` (a span too short
-/// for whole groups of blocks, or beyond `extremes`), so that a caller
-/// drawing several lines of the same samples can read each sample once.
+/// Whether [`reduce_with`] reads every sample of `range`, so that a caller
+/// drawing several lines of the same samples can read each sample once:
+/// when it has no more than `max_points` samples, when its blocks would be
+/// coarser than two of the `max_points / 2` columns it is reduced to (fewer
+/// than `max_points / 4` blocks), or when it reaches beyond `extremes`.
 pub fn reads_every_sample(range: &Range<usize>, extremes: &BlockExtremes, max_points: usize) -> bool {
     let count = range.len();
-    count <= max_points.max(2) || count.div_ceil((max_points / 2).max(1)) < 2 * BLOCK || range.end > extremes.capacity()
+    count <= max_points.max(2) || count < BLOCK * (max_points / 4).max(1) || range.end > extremes.capacity()
 }
 
 /// The points of `range` reduced to at most about `max_points`: the lowest
@@ -199,18 +201,21 @@ mod tests {
             .collect();
         let extremes = BlockExtremes::new(values.len(), |i| values[i]);
         let (time, value) = (|i: usize| i as f64 * 0.01, |i: usize| values[i]);
-        for range in [0..values.len(), 12_345..987_654, 500_001..500_001 + 300_000, 64..64 + 2 * 64 * 2000, 3..2 * 64 * 4000 + 5] {
+        // Spans of one, two and more blocks a bucket, and of whole and cut blocks.
+        let spans = [0..values.len(), 12_345..987_654, 500_001..500_001 + 300_000, 64..64 + 2 * 64 * 2000, 3..2 * 64 * 4000 + 5];
+        for range in spans.into_iter().chain([1000..1000 + 4000 * 50, 7..7 + 64 * 1000, 64..64 + 100_000, 5..5 + 64 * 2000 + 63]) {
             let reduced = reduce_with(range.clone(), &time, &value, &extremes, 4000);
             assert_eq!(reduced, by_samples(range.clone(), &values, 4000), "{range:?}");
-            assert!(reduced.len() <= 4000 + 4);
+            assert!(reduced.len() <= 4000 + 4, "{range:?}: {} points", reduced.len());
             assert!(reduced.windows(2).all(|w| w[0].0 < w[1].0));
             // Every spike in the range survives.
             for spike in range.clone().filter(|i| i % 77_777 == 3) {
                 assert!(reduced.contains(&(time(spike), values[spike])), "{range:?}: spike at {spike}");
             }
         }
-        // A span too short for blocks is read sample by sample, as before.
-        let short = 1000..1000 + 4000 * 50;
+        // A span too short for blocks of two columns at most is read sample by sample.
+        let short = 1000..1000 + 64 * 1000 - 1;
+        assert!(reads_every_sample(&short, &extremes, 4000) && !reads_every_sample(&(1000..1000 + 64 * 1000), &extremes, 4000));
         let points = short.clone().map(|i| (time(i), values[i])).filter(|p| p.1.is_finite());
         assert_eq!(reduce_with(short.clone(), &time, &value, &extremes, 4000), super::super::decimate_stream(points, short.len(), 4000));
     }
