@@ -7,12 +7,13 @@ import init, { runJob } from './pkg/attitude_lab.js';
 
 const ready = init();
 
-self.onmessage = async ({ data: job }) => {
+// Each job comes with a port of its own, on which its answer goes back.
+self.onmessage = async ({ data: { job }, ports: [reply] }) => {
   try {
     await ready;
     const answer = runJob(job);
-    postMessage({ answer }, [answer.buffer]);
+    reply.postMessage({ answer }, [answer.buffer]);
   } catch (error) {
-    postMessage({ error: error instanceof Error ? error.message : String(error) });
+    reply.postMessage({ error: error instanceof Error ? error.message : String(error) });
   }
 };

@@ -32,45 +32,62 @@ const spawnHelper = () => {
 spawnHelper();
 
 /**
- * Sends `job` (bytes from Session.analyse) to the helper; answers a promise
- * of its answer, or of null when it failed (the method then runs here).
+ * Sends `job` (bytes from Session.analyse) to the helper, with a channel of
+ * its own for the answer, so an answer can only reach the analysis that
+ * asked for it. Answers `{answer, abandon}`: the promise of the answer, or of
+ * null when the helper failed (the method then runs here), and a function
+ * that drops the job (the helper is replaced, its work for nothing).
  */
 function runElsewhere(job) {
   const current = helper;
   const recycle = job.byteLength > RECYCLE_BYTES;
+  const { port1, port2 } = new MessageChannel();
+  let finish;
   const answer = new Promise((resolve) => {
-    const done = (value) => {
-      current.onmessage = null;
-      current.onerror = null;
-      if (recycle || value === null) {
-        current.terminate();
-        spawnHelper();
-      }
+    const failed = (event) => {
+      console.warn(`The second worker failed; this one runs its method: ${event.message ?? 'unknown error'}`);
+      finish(null);
+    };
+    finish = (value) => {
+      if (!finish) return;
+      finish = null;
+      port1.close();
+      current.removeEventListener('error', failed);
+      if (recycle || value === null) replace(current);
       resolve(value);
     };
-    current.onmessage = ({ data }) => {
+    port1.onmessage = ({ data }) => {
       if (data.error !== undefined) console.warn(`The second worker failed; this one runs its method: ${data.error}`);
-      done(data.answer ?? null);
+      finish?.(data.answer ?? null);
     };
-    current.onerror = (event) => {
-      console.warn(`The second worker failed; this one runs its method: ${event.message ?? 'unknown error'}`);
-      done(null);
-    };
+    current.addEventListener('error', failed);
   });
-  current.postMessage(job, [job.buffer]);
-  return answer;
+  current.postMessage({ job }, [job.buffer, port2]);
+  return { answer, abandon: () => finish?.(null) };
+}
+
+/** Puts a fresh helper in place of `old` (if it is still the one in use). */
+function replace(old) {
+  old.terminate();
+  if (helper === old) spawnHelper();
 }
 
 /** Analyses, handing the offline method to the helper while the rest runs here. */
 async function analyse() {
   const report = (stage, fraction) => postMessage({ progress: { stage, fraction } });
-  let answer = null;
-  const waiting = session.analyse(report, (job) => {
-    if (!helper) return false;
-    answer = runElsewhere(job);
-    return true;
-  });
-  if (waiting) session.finishAnalysis(await answer, report);
+  let handed = null;
+  let waiting;
+  try {
+    waiting = session.analyse(report, (job) => {
+      if (!helper) return false;
+      handed = runElsewhere(job);
+      return true;
+    });
+  } catch (error) {
+    handed?.abandon();
+    throw error;
+  }
+  if (waiting) session.finishAnalysis(await handed.answer, report);
 }
 
 /**
