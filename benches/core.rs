@@ -49,13 +49,10 @@ fn main() {
     // Each method on its own, over the calibrated body series.
     let analysis = analyze(&motion.capture, Some(&rest.capture), &Settings::default()).unwrap();
     let corrected = &analysis.corrected;
-    let windows = rest_windows(&corrected.body, &RestDetection::default());
-    let inputs = Inputs {
-        body: &corrected.body,
-        references: corrected.references(),
-        nominal_interval_s: median_interval_s(&corrected.body),
-        rest_windows: &windows,
-    };
+    let body = corrected.calibrated_body(&motion.capture).unwrap();
+    let windows = rest_windows(&body, &RestDetection::default());
+    let inputs =
+        Inputs { body: &body, references: corrected.references(), nominal_interval_s: median_interval_s(&body), rest_windows: &windows };
     for &method in Method::all() {
         let ms = median_ms(3, || {
             method.run(&inputs, &Default::default());
@@ -63,8 +60,8 @@ fn main() {
         println!("method {:<23} {ms:8.1} ms  ({:.0} ns/sample)", method.key(), ms * 1e6 / rows as f64);
     }
     let calibration_ms = median_ms(5, || {
-        MagnetometerCalibration::default().fit(&corrected.body.magnetometer).ok();
-        rest_windows(&corrected.body, &RestDetection::default());
+        MagnetometerCalibration::default().fit(&body.magnetometer).ok();
+        rest_windows(&body, &RestDetection::default());
     });
     println!("calibration (fit, rest windows) {calibration_ms:7.1} ms");
     let truth =

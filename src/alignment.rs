@@ -97,11 +97,18 @@ struct SensorVectors {
     reference_magnetometer: Vector3<f64>,
 }
 
+/// The samples of a capture of `len` samples that the check scores: at most
+/// [`SCORE_SAMPLES`], evenly spaced, from the first.
+pub fn scored_samples(len: usize) -> Vec<usize> {
+    (0..len).step_by(len.div_ceil(SCORE_SAMPLES).max(1)).collect()
+}
+
 /// Scores the configured maps and searches all pairs of signed permutations.
 ///
-/// `gyroscope_attitude` is the strapdown attitude (one per sample, starting
-/// at the identity over `reference_window`), `hard_iron_body` the
-/// magnetometer offset in gauss in the body frame of the configured map.
+/// `gyroscope_attitude` is the strapdown attitude at each of the
+/// [`scored_samples`] (starting at the identity over `reference_window`),
+/// `hard_iron_body` the magnetometer offset in gauss in the body frame of
+/// the configured map.
 pub fn check_alignment(
     capture: &Capture,
     sensor: &SensorModel,
@@ -115,13 +122,13 @@ pub fn check_alignment(
     let accelerometer_at = |i: usize| capture.samples.at(i).accelerometer / sensor.accelerometer_lsb_per_g;
     let magnetometer_at = |i: usize| capture.samples.at(i).magnetometer / sensor.magnetometer_lsb_per_gauss - hard_iron_sensor;
     let window = reference_window.start.min(capture.len())..reference_window.end.min(capture.len());
-    let indices: Vec<usize> = (0..capture.len()).step_by(capture.len().div_ceil(SCORE_SAMPLES).max(1)).collect();
+    let indices = scored_samples(capture.len());
     let vectors = SensorVectors {
         reference_accelerometer: mean_over(&window.clone().map(accelerometer_at).collect::<Vec<_>>(), 0..window.len()),
         reference_magnetometer: mean_over(&window.clone().map(magnetometer_at).collect::<Vec<_>>(), 0..window.len()),
         accelerometer: indices.iter().map(|&i| accelerometer_at(i)).collect(),
         magnetometer: indices.iter().map(|&i| magnetometer_at(i)).collect(),
-        gyroscope: indices.iter().map(|&i| gyroscope_attitude[i].to_rotation_matrix().into_inner()).collect(),
+        gyroscope: gyroscope_attitude.iter().map(|q| q.to_rotation_matrix().into_inner()).collect(),
         indices,
     };
     // Positions into the scored samples: all of them, and an evenly spaced subset for the search.

@@ -65,7 +65,9 @@ pub fn analyze(capture: &Capture, calibration: Option<&Capture>, settings: &Sett
 /// preset's samples (120) and what reading the angles and comparing them
 /// holds for a while (60); and the smoother's gains (340) when it keeps them
 /// all (up to 2^18 samples). Measured: 1 000 000 samples with every method
-/// take 584 MB of a page's memory, and this says 582 MB.
+/// take 521 MB of a page's memory, and this says 582 MB: the body-frame
+/// series is freed once the methods have run, before the peak, but counting
+/// it keeps the estimate on the safe side of what the page can hold.
 pub fn estimated_bytes(samples: usize, settings: &Settings) -> usize {
     use crate::estimators::Method;
     let chosen: Vec<Method> = if settings.corrected.only.is_empty() { Method::all().to_vec() } else { settings.corrected.only.clone() };
@@ -142,10 +144,15 @@ impl Waiting {
         self.corrected.handed_off()
     }
 
-    /// The whole analysis, with `answer` the handed-off method's estimate
-    /// (see [`corrected::Waiting::finish`]).
-    pub fn finish(self, answer: Option<crate::estimators::handoff::Message>, progress: &mut dyn FnMut(&str, f64)) -> Result<Analysis> {
-        Ok(Analysis { settings: self.settings, report: self.report, corrected: self.corrected.finish(answer, progress)? })
+    /// The whole analysis of `capture` (the one [`start`] was given), with
+    /// `answer` the handed-off method's estimate (see [`corrected::Waiting::finish`]).
+    pub fn finish(
+        self,
+        capture: &Capture,
+        answer: Option<crate::estimators::handoff::Message>,
+        progress: &mut dyn FnMut(&str, f64),
+    ) -> Result<Analysis> {
+        Ok(Analysis { settings: self.settings, report: self.report, corrected: self.corrected.finish(capture, answer, progress)? })
     }
 }
 

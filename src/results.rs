@@ -49,7 +49,7 @@ pub fn corrected_csv(analysis: &CorrectedAnalysis) -> String {
     let run: Vec<Method> = analysis.methods.iter().map(|m| m.method).collect();
     let mut text = corrected_columns(&run).join(",");
     text.push('\n');
-    for (i, t) in analysis.body.time_s.iter().enumerate() {
+    for (i, t) in analysis.time_s.iter().enumerate() {
         let _ = write!(text, "{t}");
         for result in &analysis.methods {
             let q = &result.attitudes[i];

@@ -812,7 +812,7 @@ impl Workspace {
             self.waiting = Some(waiting);
             return Ok(true);
         }
-        self.cached = Some(waiting.finish(None, progress)?);
+        self.cached = Some(waiting.finish(capture, None, progress)?);
         Ok(false)
     }
 
@@ -826,7 +826,7 @@ impl Workspace {
         progress: &mut dyn FnMut(&str, f64),
     ) -> Result<()> {
         if let Some(waiting) = self.waiting.take() {
-            self.cached = Some(waiting.finish(answer, progress)?);
+            self.cached = Some(waiting.finish(self.selected_capture()?, answer, progress)?);
         }
         Ok(())
     }
@@ -1008,7 +1008,7 @@ impl Workspace {
         let methods = self.board_methods();
         let cursor = self.cursor;
         let corrected = &self.analysis()?.corrected;
-        let t = &corrected.body.time_s;
+        let t = &corrected.time_s;
         let time_s = cursor.or_else(|| t.first().copied()).unwrap_or(0.0);
         let near = plot::indices_in(t.len(), |i| t[i], Some((time_s, time_s)));
         let index = near.min_by(|&a, &b| (t[a] - time_s).abs().total_cmp(&(t[b] - time_s).abs()));

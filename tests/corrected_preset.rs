@@ -150,7 +150,7 @@ fn gimbal_lock_is_flagged_only_around_the_90_degree_pitch_swings() {
     let flagged: Vec<f64> = strapdown
         .attitudes
         .iter()
-        .zip(&analysis.body.time_s)
+        .zip(&analysis.time_s)
         .filter(|(q, _)| EulerAngles::from_quaternion(q, EulerSequence::default()).pitch.to_degrees().abs() >= 90.0 - margin)
         .map(|(_, &t)| t)
         .collect();
@@ -286,4 +286,43 @@ fn progress_names_every_stage_in_order() {
     let reading = heard.iter().position(|h| h.0.starts_with("angles and comparisons: ")).expect("a reading stage");
     assert!(reading > check && heard[reading].1 >= 0.9, "{heard:?}");
     assert!(heard.last().is_some_and(|h| h.0.starts_with("angles and comparisons: ")), "{heard:?}");
+}
+
+#[test]
+fn the_calibrated_series_computed_again_is_the_one_the_methods_ran_on() {
+    use attitude_lab::calibration::rest_windows_at;
+    use attitude_lab::estimators::{median_interval_s, Inputs};
+    let lab = simulate_lab(2, &SimulatorSettings::default());
+    let settings = CorrectedSettings::default();
+    let analysis = analyze(&lab[3].capture, Some(&lab[0].capture), &settings).unwrap();
+    let body = analysis.calibrated_body(&lab[3].capture).unwrap();
+    assert_eq!(body.time_s, analysis.time_s);
+    let interval_s = median_interval_s(&body);
+    let windows = rest_windows_at(&body, &settings.rest, interval_s);
+    let inputs = Inputs { body: &body, references: analysis.references(), nominal_interval_s: interval_s, rest_windows: &windows };
+    for method in [Method::best(), Method::triad(), Method::strapdown()] {
+        let estimate = method.run(&inputs, &settings.methods);
+        assert_eq!(estimate.attitudes, *analysis.method(method).attitudes, "{}", method.key());
+    }
+}
+
+#[test]
+fn a_method_run_keeping_some_samples_keeps_its_attitudes_there() {
+    use attitude_lab::calibration::rest_windows_at;
+    use attitude_lab::estimators::{median_interval_s, Inputs};
+    let lab = simulate_lab(4, &SimulatorSettings::default());
+    let settings = CorrectedSettings::default();
+    let analysis = analyze(&lab[3].capture, Some(&lab[0].capture), &settings).unwrap();
+    let body = analysis.calibrated_body(&lab[3].capture).unwrap();
+    let interval_s = median_interval_s(&body);
+    let windows = rest_windows_at(&body, &settings.rest, interval_s);
+    assert!(!windows.is_empty(), "the methods that use rest windows get some");
+    let inputs = Inputs { body: &body, references: analysis.references(), nominal_interval_s: interval_s, rest_windows: &windows };
+    let samples: Vec<usize> = [0, 1, 2, 17, 500, body.len() - 1].into();
+    for &method in Method::all() {
+        let all = method.run(&inputs, &settings.methods).attitudes;
+        let kept = method.run_keeping(&inputs, &settings.methods, &samples);
+        assert_eq!(kept, samples.iter().map(|&i| all[i]).collect::<Vec<_>>(), "{}", method.key());
+    }
+    assert!(Method::strapdown().run_keeping(&inputs, &settings.methods, &[]).is_empty());
 }

@@ -45,7 +45,7 @@ fn the_smoother_run_elsewhere_gives_the_analysis_run_here() {
     assert_eq!(waiting.handed_off(), Some(jobs[0].0));
     let answer = run_job(&jobs[0].1).unwrap();
     let (length, mut source) = message(&answer);
-    let elsewhere = waiting.finish(Some(Message { source: &mut source, length }), &mut |_, _| {}).unwrap();
+    let elsewhere = waiting.finish(&lab[3].capture, Some(Message { source: &mut source, length }), &mut |_, _| {}).unwrap();
     assert_eq!(elsewhere, here);
 
     // And the setting mattered: at its default the smoother's attitudes differ.
@@ -60,13 +60,13 @@ fn without_an_answer_or_with_a_broken_one_the_method_runs_here() {
     let here = analyze(&lab[3].capture, Some(&lab[0].capture), &settings).unwrap();
 
     let (waiting, _) = started(&settings);
-    assert_eq!(waiting.finish(None, &mut |_, _| {}).unwrap(), here);
+    assert_eq!(waiting.finish(&lab[3].capture, None, &mut |_, _| {}).unwrap(), here);
 
     let (waiting, jobs) = started(&settings);
     let answer = run_job(&jobs[0].1).unwrap();
     let cut = &answer[..answer.len() - 5];
     let (length, mut source) = message(cut);
-    let mended = waiting.finish(Some(Message { source: &mut source, length }), &mut |_, _| {}).unwrap();
+    let mended = waiting.finish(&lab[3].capture, Some(Message { source: &mut source, length }), &mut |_, _| {}).unwrap();
     assert_eq!(mended.methods, here.methods);
     assert_eq!(mended.comparisons, here.comparisons);
     let note = mended.notes.iter().find(|n| n.contains("unreadable")).expect("a note on the broken answer");
@@ -75,8 +75,9 @@ fn without_an_answer_or_with_a_broken_one_the_method_runs_here() {
 
 #[test]
 fn an_estimate_for_another_capture_is_refused() {
+    let lab = lab();
     let (waiting, jobs) = started(&CorrectedSettings::default());
-    let samples = waiting.finish(None, &mut |_, _| {}).unwrap().body.len();
+    let samples = waiting.finish(&lab[3].capture, None, &mut |_, _| {}).unwrap().time_s.len();
     let answer = run_job(&jobs[0].1).unwrap();
     let (length, mut source) = message(&answer);
     let error = read_estimate(Message { source: &mut source, length }, samples + 1).unwrap_err().to_string();
@@ -135,7 +136,7 @@ fn a_change_while_waiting_forgets_the_started_analysis() {
         workspace.add(simulated.capture);
     }
     let here = workspace.analysis().unwrap().clone();
-    assert_eq!(here.corrected.body.len(), samples, "the motion capture is analysed");
+    assert_eq!(here.corrected.time_s.len(), samples, "the motion capture is analysed");
     workspace.set_setting("smoother.gyroscope_noise", "0.008").unwrap();
 
     let mut jobs = Vec::new();

@@ -291,7 +291,7 @@ fn a_zoomed_time_chart_draws_every_sample_of_its_range_and_the_range_is_shared()
     let panels = workspace.panels(Chart::Comparison, workspace.view()).unwrap();
     let analysis = workspace.analysis().unwrap().corrected.clone();
     let line = panels[2].lines.iter().find(|l| l.label == Method::triad().label()).unwrap();
-    let yaw: Vec<(f64, f64)> = (first..=last).map(|i| (analysis.body.time_s[i], angles_deg(&analysis, Method::triad(), i)[2])).collect();
+    let yaw: Vec<(f64, f64)> = (first..=last).map(|i| (analysis.time_s[i], angles_deg(&analysis, Method::triad(), i)[2])).collect();
     assert_eq!(line.points, yaw);
 
     // Drawn, each panel spans exactly the range, its lines cut at the frame.
@@ -432,7 +432,7 @@ fn the_board_view_shows_the_chosen_methods_at_the_cursor() {
     workspace.set_setting("cursor", "8.0").unwrap();
     let svg = draw(&mut workspace);
     let analysis = workspace.analysis().unwrap().corrected.clone();
-    let t = &analysis.body.time_s;
+    let t = &analysis.time_s;
     let k = (0..t.len()).min_by(|&a, &b| (t[a] - 8.0).abs().total_cmp(&(t[b] - 8.0).abs())).unwrap();
     for method in [Method::best(), Method::triad()] {
         let [roll, ..] = angles_deg(&analysis, method, k);

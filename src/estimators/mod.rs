@@ -161,6 +161,10 @@ pub fn run_online(estimator: &mut dyn Estimator, body: &BodySeries) -> Estimate 
             estimate.bias.push(bias);
         }
         if let Some(a) = estimator.angles() {
+            if angles.is_empty() {
+                // All of them at once, rather than growing (and copying) by halves.
+                angles.reserve_exact(n);
+            }
             angles.push(a);
         }
     }

@@ -550,11 +550,12 @@ mod tests {
     fn recomputing_the_gains_by_segments_gives_the_same_numbers() {
         let motion = simulate(Scenario::Motion, 3, &SimulatorSettings { samples: 3000, ..Default::default() });
         let analysis = analyze(&motion.capture, None, &CorrectedSettings { check_alignment: false, ..Default::default() }).unwrap();
-        let windows = crate::calibration::rest_windows(&analysis.body, &Default::default());
+        let body = analysis.calibrated_body(&motion.capture).unwrap();
+        let windows = crate::calibration::rest_windows(&body, &Default::default());
         let smoother = Smoother::new(SmootherSettings::default(), analysis.references());
-        let whole = smoother.run_in_segments(&analysis.body, &windows, usize::MAX);
+        let whole = smoother.run_in_segments(&body, &windows, usize::MAX);
         for segment in [1, 7, 256, 1000, 2999] {
-            let parts = smoother.run_in_segments(&analysis.body, &windows, segment);
+            let parts = smoother.run_in_segments(&body, &windows, segment);
             assert_eq!(parts.attitudes, whole.attitudes, "segment {segment}");
             assert_eq!(parts.bias, whole.bias, "segment {segment}");
             assert_eq!(parts.flags, whole.flags, "segment {segment}");

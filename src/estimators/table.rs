@@ -275,15 +275,44 @@ impl Method {
         }
     }
 
-    /// Runs it over a whole series.
-    pub fn run(self, inputs: &Inputs, settings: &MethodSettings) -> Estimate {
-        let context = Context {
+    /// Runs it over a whole series, keeping only its attitudes at `samples`
+    /// (indices in rising order): the same attitudes as [`Method::run`]'s
+    /// there, without holding one per sample. An offline method runs whole.
+    pub fn run_keeping(self, inputs: &Inputs, settings: &MethodSettings, samples: &[usize]) -> Vec<UnitQuaternion<f64>> {
+        let context = self.context(inputs, settings);
+        let Run::Online(start) = self.0.run else {
+            let attitudes = self.run(inputs, settings).attitudes;
+            return samples.iter().filter_map(|&i| attitudes.get(i).copied()).collect();
+        };
+        let mut estimator = start(&context);
+        let mut wanted = samples.iter().peekable();
+        let mut kept = Vec::with_capacity(samples.len());
+        for (i, sample) in super::samples(inputs.body).enumerate() {
+            if wanted.peek().is_none() {
+                break;
+            }
+            estimator.update(&sample);
+            while wanted.next_if(|&&w| w == i).is_some() {
+                kept.push(estimator.attitude());
+            }
+        }
+        kept
+    }
+
+    /// What it starts from over `inputs`.
+    fn context<'a>(self, inputs: &Inputs<'a>, settings: &'a MethodSettings) -> Context<'a> {
+        Context {
             references: inputs.references,
             nominal_interval_s: inputs.nominal_interval_s,
             rest_windows: inputs.rest_windows,
             settings,
             key: self.key(),
-        };
+        }
+    }
+
+    /// Runs it over a whole series.
+    pub fn run(self, inputs: &Inputs, settings: &MethodSettings) -> Estimate {
+        let context = self.context(inputs, settings);
         match self.0.run {
             Run::Online(start) => run_online(start(&context).as_mut(), inputs.body),
             Run::Offline(run) => run(&context, inputs.body),

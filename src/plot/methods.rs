@@ -31,7 +31,7 @@ pub fn draw_method<DB: DrawingBackend>(
 pub(super) fn angle_points(analysis: &CorrectedAnalysis, method: Method, range: Option<TimeRange>) -> [Vec<(f64, f64)>; 3] {
     let result = analysis.method(method);
     let sequence = analysis.settings.euler_sequence;
-    let t = &analysis.body.time_s;
+    let t = &analysis.time_s;
     let indices = indices_in(t.len().min(result.attitudes.len()), |i| t[i], range);
     let extremes = &result.reading.extremes;
     let degrees = |i: usize| result.angles(i, sequence).map_or([f64::NAN; 3], |angles| angles.degrees());
@@ -103,7 +103,7 @@ pub fn draw_truth_errors<DB: DrawingBackend>(
 
 /// The panel of a method's error against a truth file over `range`.
 pub fn truth_error_panel(analysis: &CorrectedAnalysis, method: Method, score: &Score, range: Option<TimeRange>) -> Panel {
-    let t = &analysis.body.time_s;
+    let t = &analysis.time_s;
     let mut shading = method_shading(analysis.method(method));
     shading.retain(|s| s.label != "near gimbal lock");
     let count = t.len().min(score.errors_deg.len()).min(score.heading_deg.len());

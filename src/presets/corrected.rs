@@ -139,8 +139,10 @@ pub struct CorrectedAnalysis {
     pub capture_name: String,
     /// The settings used.
     pub settings: CorrectedSettings,
-    /// The calibrated body-frame data: bias and hard iron removed.
-    pub body: BodySeries,
+    /// The time of each sample, in s. The calibrated body-frame series the
+    /// methods ran on (bias and hard iron removed) is not kept: nothing after
+    /// the methods needs it (see [`CorrectedAnalysis::calibrated_body`]).
+    pub time_s: Vec<f64>,
     /// The gyroscope bias removed, in rad/s, body frame.
     pub gyroscope_bias: Vector3<f64>,
     /// Where the bias came from.
@@ -191,6 +193,16 @@ impl CorrectedAnalysis {
         self.methods.first().map_or_else(Method::best, |m| m.method)
     }
 
+    /// The calibrated body-frame series the methods ran on, computed again
+    /// from `capture` (the capture analysed) with the bias and the
+    /// magnetometer calibration the analysis found: the same numbers, for
+    /// a benchmark or a test that runs a method on its own.
+    pub fn calibrated_body(&self, capture: &Capture) -> Result<BodySeries> {
+        let mut body = BodySeries::from_capture(capture, &self.settings.sensor, &self.settings.maps)?;
+        calibrate(&mut body, &self.gyroscope_bias, &self.magnetometer);
+        Ok(body)
+    }
+
     /// The reference frame the methods share.
     pub fn references(&self) -> References {
         References {
@@ -216,7 +228,7 @@ pub fn analyze_with_progress(
     settings: &CorrectedSettings,
     progress: &mut dyn FnMut(&str, f64),
 ) -> Result<CorrectedAnalysis> {
-    start(capture, calibration, settings, None, progress)?.finish(None, progress)
+    start(capture, calibration, settings, None, progress)?.finish(capture, None, progress)
 }
 
 /// Where [`start`] may run an offline method meanwhile: given the method and
@@ -230,7 +242,8 @@ pub type HandOff<'a> = &'a mut dyn FnMut(Method, Vec<u8>) -> bool;
 pub struct Waiting {
     capture_name: String,
     settings: CorrectedSettings,
-    body: BodySeries,
+    /// The time of each sample, in s.
+    time_s: Vec<f64>,
     interval_s: f64,
     windows: Vec<Range<usize>>,
     gyroscope_bias: Vector3<f64>,
@@ -267,12 +280,8 @@ pub fn start(
     let windows = rest_windows_at(&body, &settings.rest, interval_s);
 
     let (gyroscope_bias, bias_source) = gyroscope_bias(&body, interval_s, &windows, calibration, settings, &mut notes)?;
-    body.gyroscope.iter_mut().for_each(|w| *w -= gyroscope_bias);
-
     let magnetometer = settings.magnetometer.fit(&body.magnetometer);
-    if let Ok(fit) = &magnetometer {
-        body.magnetometer.iter_mut().for_each(|m| *m = fit.apply(m));
-    }
+    calibrate(&mut body, &gyroscope_bias, &magnetometer);
 
     let reference = reference_vectors(capture, &body, &windows, settings, &mut notes)?;
 
@@ -311,24 +320,22 @@ pub fn start(
     let estimates: Vec<(Method, Option<Estimate>)> =
         to_run.iter().map(|&m| (m, if Some(m) == handed { None } else { ran.next() })).collect();
 
-    // The alignment check compares TRIAD with strapdown, run for it if not chosen.
-    let run_for_the_check;
-    let strapdown_attitudes: &[UnitQuaternion<f64>] = match estimates.iter().find(|(m, _)| *m == Method::strapdown()) {
-        Some((_, Some(estimate))) => &estimate.attitudes,
-        _ if settings.check_alignment => {
-            run_for_the_check = Method::strapdown().run(&inputs, &settings.methods).attitudes;
-            &run_for_the_check
-        }
-        _ => &[],
-    };
     progress("alignment check", 0.8);
     let alignment = settings.check_alignment.then(|| {
+        // It compares TRIAD with strapdown at the samples it scores: strapdown's
+        // attitudes there, from its run or, when it was not chosen, from a run
+        // that keeps only those.
+        let scored = crate::alignment::scored_samples(body.len());
+        let strapdown_attitudes: Vec<UnitQuaternion<f64>> = match estimates.iter().find(|(m, _)| *m == Method::strapdown()) {
+            Some((_, Some(estimate))) => scored.iter().map(|&i| estimate.attitudes[i]).collect(),
+            _ => Method::strapdown().run_keeping(&inputs, &settings.methods, &scored),
+        };
         check_alignment(
             capture,
             &settings.sensor,
             &settings.maps,
             magnetometer.as_ref().ok().map(|fit| fit.hard_iron),
-            strapdown_attitudes,
+            &strapdown_attitudes,
             &body.gyroscope,
             reference.window.clone(),
         )
@@ -337,10 +344,16 @@ pub fn start(
         progress(&format!("{} (in a second worker)", method.label()), 0.85);
     }
 
+    // The series' sensor data is done with once the methods have run (and
+    // is most of what it holds): only its times are kept. A method handed
+    // off and run here after all reads it again from the capture.
+    let BodySeries { time_s, accelerometer, magnetometer: field, gyroscope } = body;
+    drop((accelerometer, field, gyroscope));
+
     Ok(Waiting {
         capture_name: capture.name.clone(),
         settings: settings.clone(),
-        body,
+        time_s,
         interval_s,
         windows,
         gyroscope_bias,
@@ -360,20 +373,21 @@ impl Waiting {
         self.estimates.iter().find(|(_, e)| e.is_none()).map(|(m, _)| *m)
     }
 
-    /// The whole analysis, with `answer` the handed-off method's estimate as
-    /// the other worker gave it back. Without an answer (the other worker
-    /// failed), or with one that cannot be read (then a note says so), the
-    /// method runs here: the same result either way.
-    pub fn finish(mut self, mut answer: Option<handoff::Message>, progress: &mut dyn FnMut(&str, f64)) -> Result<CorrectedAnalysis> {
+    /// The whole analysis of `capture` (the capture [`start`] was given),
+    /// with `answer` the handed-off method's estimate as the other worker
+    /// gave it back. Without an answer (the other worker failed), or with one
+    /// that cannot be read (then a note says so), the method runs here on the
+    /// calibrated series read again from `capture`: the same result either way.
+    pub fn finish(
+        mut self,
+        capture: &Capture,
+        mut answer: Option<handoff::Message>,
+        progress: &mut dyn FnMut(&str, f64),
+    ) -> Result<CorrectedAnalysis> {
         let settings = &self.settings;
-        let references = References {
-            up: self.reference.accelerometer,
-            field: self.reference.magnetometer,
-            up_magnitude_g: self.reference.accelerometer_magnitude,
-        };
-        let inputs = Inputs { body: &self.body, references, nominal_interval_s: self.interval_s, rest_windows: &self.windows };
+        let samples = self.time_s.len();
         for (method, estimate) in self.estimates.iter_mut().filter(|(_, e)| e.is_none()) {
-            let read = answer.take().map(|message| handoff::read_estimate(message, inputs.body.len()));
+            let read = answer.take().map(|message| handoff::read_estimate(message, samples));
             *estimate = Some(match read {
                 Some(Ok(estimate)) => estimate,
                 unread => {
@@ -381,10 +395,19 @@ impl Waiting {
                         self.notes.push(format!("{error}; {} ran in this one instead.", method.label()));
                     }
                     progress(method.label(), 0.85);
+                    let mut body = BodySeries::from_capture(capture, &settings.sensor, &settings.maps)?;
+                    calibrate(&mut body, &self.gyroscope_bias, &self.magnetometer);
+                    let references = References {
+                        up: self.reference.accelerometer,
+                        field: self.reference.magnetometer,
+                        up_magnitude_g: self.reference.accelerometer_magnitude,
+                    };
+                    let inputs = Inputs { body: &body, references, nominal_interval_s: self.interval_s, rest_windows: &self.windows };
                     method.run(&inputs, &settings.methods)
                 }
             });
         }
+        let time_s = self.time_s;
 
         // The results in the order chosen; a twin shares its method's series.
         let mut methods: Vec<MethodResult> = Vec::with_capacity(self.chosen.len());
@@ -403,7 +426,7 @@ impl Waiting {
                 own_angles,
                 reading: angles::SequenceReading::default(),
                 other_reading: None,
-                flag_spans: flag_spans(&self.body.time_s, &estimate.flags),
+                flag_spans: flag_spans(&time_s, &estimate.flags),
                 flags: estimate.flags,
                 bias: estimate.bias,
             });
@@ -411,10 +434,9 @@ impl Waiting {
 
         let margin = settings.gimbal_lock_margin_deg.to_radians();
         let vertical = &self.reference.accelerometer;
-        let (readings, comparisons) =
-            read_in(settings.euler_sequence, &methods, &self.body.time_s, margin, vertical, None, &mut |stage, done| {
-                progress(stage, 0.9 + 0.1 * done)
-            });
+        let (readings, comparisons) = read_in(settings.euler_sequence, &methods, &time_s, margin, vertical, None, &mut |stage, done| {
+            progress(stage, 0.9 + 0.1 * done)
+        });
         for (result, reading) in methods.iter_mut().zip(readings) {
             result.reading = reading;
         }
@@ -422,7 +444,7 @@ impl Waiting {
         Ok(CorrectedAnalysis {
             capture_name: self.capture_name,
             settings: self.settings,
-            body: self.body,
+            time_s,
             gyroscope_bias: self.gyroscope_bias,
             bias_source: self.bias_source,
             magnetometer: self.magnetometer,
@@ -433,6 +455,15 @@ impl Waiting {
             alignment: self.alignment,
             notes: self.notes,
         })
+    }
+}
+
+/// Removes the gyroscope bias (rad/s) from `body` and applies the
+/// magnetometer calibration, when there is one: the calibrated series.
+fn calibrate(body: &mut BodySeries, gyroscope_bias: &Vector3<f64>, magnetometer: &std::result::Result<MagnetometerFit, String>) {
+    body.gyroscope.iter_mut().for_each(|w| *w -= gyroscope_bias);
+    if let Ok(fit) = magnetometer {
+        body.magnetometer.iter_mut().for_each(|m| *m = fit.apply(m));
     }
 }
 
@@ -598,7 +629,7 @@ impl CorrectedAnalysis {
         let Some(state) = ahead.as_mut() else { return false };
         let margin = self.settings.gimbal_lock_margin_deg.to_radians();
         if let Some(&i) = state.reading.distinct.get(state.read.len()) {
-            state.read.push(state.reading.one(i, &self.methods, &self.body.time_s, margin, None));
+            state.read.push(state.reading.one(i, &self.methods, &self.time_s, margin, None));
         }
         if state.read.len() < state.reading.distinct.len() {
             return true;
@@ -631,7 +662,7 @@ pub fn with_sequence(mut analysis: CorrectedAnalysis, sequence: EulerSequence, p
         None => read_in(
             sequence,
             &analysis.methods,
-            &analysis.body.time_s,
+            &analysis.time_s,
             analysis.settings.gimbal_lock_margin_deg.to_radians(),
             &analysis.reference.accelerometer,
             Some(&analysis.comparisons),
