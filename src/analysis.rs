@@ -129,13 +129,18 @@ pub fn start(
     // The report preset after the other methods, while the handed-off one still runs.
     let report = run_report
         .then(|| {
-            progress("report preset", 0.9);
+            progress("report preset", 0.85);
             report::analyze(capture, calibration, &settings.report)
         })
         .transpose();
     // The report preset's error first, as when both run at once.
     let report = report?;
-    Ok(Waiting { settings: settings.clone(), report, corrected: corrected? })
+    let corrected = corrected?;
+    // What is left to wait for, while it waits.
+    if let Some(method) = corrected.handed_off() {
+        progress(&format!("{} (in a second worker)", method.label()), 0.9);
+    }
+    Ok(Waiting { settings: settings.clone(), report, corrected })
 }
 
 impl Waiting {

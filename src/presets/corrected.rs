@@ -340,9 +340,6 @@ pub fn start(
             reference.window.clone(),
         )
     });
-    if let Some(method) = handed {
-        progress(&format!("{} (in a second worker)", method.label()), 0.85);
-    }
 
     // The series' sensor data is done with once the methods have run (and
     // is most of what it holds): only its times are kept. A method handed
@@ -394,7 +391,7 @@ impl Waiting {
                     if let Some(Err(error)) = unread {
                         self.notes.push(format!("{error}; {} ran in this one instead.", method.label()));
                     }
-                    progress(method.label(), 0.85);
+                    progress(method.label(), 0.9);
                     let mut body = BodySeries::from_capture(capture, &settings.sensor, &settings.maps)?;
                     calibrate(&mut body, &self.gyroscope_bias, &self.magnetometer);
                     let references = References {
