@@ -73,17 +73,37 @@ pub struct AngleStats {
     pub max_deg: f64,
 }
 
-impl AngleStats {
-    /// Statistics of angles given in rad (the vector is reused for the
-    /// degrees; the quantiles are found by selection, O(n)).
-    pub fn from_radians(mut angles: Vec<f64>) -> AngleStats {
-        angles.iter_mut().for_each(|a| *a = a.to_degrees());
-        let n = angles.len().max(1) as f64;
-        let mean_deg = stats::mean(&angles);
-        let rms_deg = (angles.iter().map(|d| d * d).sum::<f64>() / n).sqrt();
-        let max_deg = stats::min_max(&angles).1;
-        let [median_deg, p95_deg] = stats::percentiles_in_place(&mut angles, [50.0, 95.0]);
-        AngleStats { mean_deg, rms_deg, median_deg, p95_deg, max_deg }
+/// Angles given in rad, gathered in degrees for [`AngleStats`]: their sum,
+/// sum of squares and largest kept as they come, so that finishing reads
+/// them again only to find the quantiles (by selection, O(n)).
+#[derive(Debug)]
+struct AngleSeries {
+    degrees: Vec<f64>,
+    sum: f64,
+    squares: f64,
+    max: f64,
+}
+
+impl AngleSeries {
+    fn with_capacity(samples: usize) -> Self {
+        AngleSeries { degrees: Vec::with_capacity(samples), sum: 0.0, squares: 0.0, max: f64::NEG_INFINITY }
+    }
+
+    fn push(&mut self, radians: f64) {
+        let degrees = radians.to_degrees();
+        self.sum += degrees;
+        self.squares += degrees * degrees;
+        self.max = self.max.max(degrees);
+        self.degrees.push(degrees);
+    }
+
+    fn finish(mut self) -> AngleStats {
+        if self.degrees.is_empty() {
+            return AngleStats::default();
+        }
+        let n = self.degrees.len() as f64;
+        let [median_deg, p95_deg] = stats::percentiles_in_place(&mut self.degrees, [50.0, 95.0]);
+        AngleStats { mean_deg: self.sum / n, rms_deg: (self.squares / n).sqrt(), median_deg, p95_deg, max_deg: self.max }
     }
 }
 
@@ -163,9 +183,9 @@ pub fn compare_series(
 pub(crate) struct ComparisonSums<'a> {
     axes: [AxisSums; 3],
     vertical: Option<&'a Unit<Vector3<f64>>>,
-    totals: Vec<f64>,
-    headings: Vec<f64>,
-    inclinations: Vec<f64>,
+    totals: AngleSeries,
+    headings: AngleSeries,
+    inclinations: AngleSeries,
 }
 
 impl<'a> ComparisonSums<'a> {
@@ -175,9 +195,9 @@ impl<'a> ComparisonSums<'a> {
         ComparisonSums {
             axes: [AxisSums::default(); 3],
             vertical,
-            totals: Vec::with_capacity(room),
-            headings: Vec::with_capacity(room),
-            inclinations: Vec::with_capacity(room),
+            totals: AngleSeries::with_capacity(room),
+            headings: AngleSeries::with_capacity(room),
+            inclinations: AngleSeries::with_capacity(room),
         }
     }
 
@@ -205,9 +225,9 @@ impl<'a> ComparisonSums<'a> {
     pub(crate) fn finish(self) -> AttitudeComparison {
         AttitudeComparison {
             axes: self.axes.map(AxisSums::finish),
-            total: AngleStats::from_radians(self.totals),
-            heading: AngleStats::from_radians(self.headings),
-            inclination: AngleStats::from_radians(self.inclinations),
+            total: self.totals.finish(),
+            heading: self.headings.finish(),
+            inclination: self.inclinations.finish(),
         }
     }
 }
@@ -239,6 +259,27 @@ impl AxisSums {
 mod tests {
     use super::*;
     use approx::assert_relative_eq;
+
+    #[test]
+    fn angle_statistics_kept_as_they_come_match_a_sorted_copy() {
+        // Angles in rad, spread and with repeats; their degrees sorted give
+        // every statistic independently.
+        let radians: Vec<f64> = (0..10_001).map(|i| ((i * 7919) % 1000) as f64 * 1e-3 + (i % 3) as f64 * 0.5).collect();
+        let mut series = AngleSeries::with_capacity(radians.len());
+        radians.iter().for_each(|&r| series.push(r));
+        let stats = series.finish();
+        let mut degrees: Vec<f64> = radians.iter().map(|r| r.to_degrees()).collect();
+        let n = degrees.len() as f64;
+        // The same additions in the same order: equal to the bit.
+        assert_eq!(stats.mean_deg, degrees.iter().sum::<f64>() / n);
+        assert_eq!(stats.rms_deg, (degrees.iter().map(|d| d * d).sum::<f64>() / n).sqrt());
+        degrees.sort_by(f64::total_cmp);
+        assert_eq!(stats.max_deg, degrees[degrees.len() - 1]);
+        // 10 001 values: the median is the 5001st, the 95th percentile the 9501st.
+        assert_eq!(stats.median_deg, degrees[5000]);
+        assert_eq!(stats.p95_deg, degrees[9500]);
+        assert_eq!(AngleSeries::with_capacity(0).finish(), AngleStats::default());
+    }
 
     #[test]
     fn wrapping_keeps_the_short_way_round() {
