@@ -185,7 +185,7 @@ test('removing a big capture gives its memory back', async () => {
   await page.close();
 });
 
-test('a display-only change redraws only the charts that show it', async () => {
+test('a display-only change redraws only the charts that show it, and another Euler sequence, read ahead, reads nothing', async () => {
   const page = await harness.browser.newPage({ viewport: { width: 1280, height: 800 } });
   await page.goto(harness.base);
   await page.waitForSelector('body[data-ready]');
@@ -197,11 +197,20 @@ test('a display-only change redraws only the charts that show it', async () => {
   const after = await stamps();
   const redrawn = Object.keys(before).filter((key) => before[key] !== after[key]);
   assert.deepEqual(redrawn, ['comparison']);
-  // A change of what the methods compute redraws every one of their charts.
+  // Another Euler sequence redraws every chart of the methods' angles. The
+  // page has read it ahead while idle, so the switch reads no angles.
+  await page.waitForFunction(() => document.body.dataset.readAhead === document.body.dataset.ready);
+  await page.evaluate(() => {
+    window.__statuses = [];
+    const status = document.getElementById('status');
+    new MutationObserver(() => window.__statuses.push(status.textContent)).observe(status, { childList: true, characterData: true, subtree: true });
+  });
   ready = await readyCount(page);
   await page.selectOption('select[name="euler"]', '1-2-3');
   await waitForRefresh(page, ready);
   const recomputed = await stamps();
   assert.ok(Object.keys(after).filter((key) => key.startsWith('method-')).every((key) => recomputed[key] !== after[key]));
+  const statuses = await page.evaluate(() => window.__statuses);
+  assert.ok(statuses.length > 0 && !statuses.some((s) => s.includes('angles and comparisons')), statuses.join(' | '));
   await page.close();
 });
