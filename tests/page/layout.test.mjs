@@ -214,3 +214,43 @@ test('a display-only change redraws only the charts that show it, and another Eu
   assert.ok(statuses.length > 0 && !statuses.some((s) => s.includes('angles and comparisons')), statuses.join(' | '));
   await page.close();
 });
+
+test('an analysis that fails after handing the smoother off leaves the next one right', async () => {
+  const page = await harness.browser.newPage({ viewport: { width: 1280, height: 800 }, acceptDownloads: true });
+  await page.goto(harness.base);
+  await page.waitForSelector('body[data-ready]');
+  const metrics = () => page.$$eval('table[data-table="metrics"] tbody tr', (rows) => rows.map((r) => [...r.cells].map((c) => c.textContent)));
+  const drop = (name, text) => page.evaluate(([name, text]) => {
+    const transfer = new DataTransfer();
+    transfer.items.add(new File([text], name, { type: 'text/csv' }));
+    document.getElementById('drop-zone').dispatchEvent(new DragEvent('drop', { dataTransfer: transfer, bubbles: true, cancelable: true }));
+  }, [name, text]);
+  // Two captures of the same length, long enough that the smoother is still
+  // running in the second worker when the next analysis starts: the motion
+  // capture repeated, and the same rows backwards with the magnetometer
+  // reading zero on its second line (the corrected preset takes it and
+  // hands its smoother off; the report preset refuses it right after).
+  const download = page.waitForEvent('download');
+  await page.click('button[aria-label="download sim_motion.csv"]');
+  const lines = readFileSync(await (await download).path(), 'utf8').trim().split('\n');
+  const rows = Array.from({ length: 300000 }, (_, i) => lines[i % lines.length]);
+  let ready = await readyCount(page);
+  await drop('long.csv', rows.join('\n'));
+  await waitForRefresh(page, ready);
+  const expected = await metrics();
+  assert.ok(expected.length > 3, 'the comparisons with the smoother');
+  const backwards = rows.slice().reverse();
+  const fields = backwards[1].split(',');
+  fields.splice(3, 3, '0', '0', '0');
+  backwards[1] = fields.join(',');
+  await drop('backwards.csv', backwards.join('\n'));
+  await page.waitForFunction(() => document.getElementById('status').textContent.includes('The analysis failed'));
+  assert.match(await page.textContent('#status'), /backwards\.csv: line 2, column 4 \(mx\): the magnetometer reads \(0, 0, 0\)/);
+  // At once back to the first: its own smoother, not the one the failed
+  // analysis handed off (which is as long, and answers first).
+  ready = await readyCount(page);
+  await page.click('input[aria-label="analyse long.csv"]');
+  await waitForRefresh(page, ready);
+  assert.deepEqual(await metrics(), expected);
+  await page.close();
+});
