@@ -46,7 +46,7 @@ function runElsewhere(job) {
   const answer = new Promise((resolve) => {
     const failed = (event) => {
       console.warn(`The second worker failed; this one runs its method: ${event.message ?? 'unknown error'}`);
-      finish(null);
+      finish?.(null);
     };
     finish = (value) => {
       if (!finish) return;
@@ -87,7 +87,8 @@ async function analyse() {
     handed?.abandon();
     throw error;
   }
-  if (waiting) session.finishAnalysis(await handed.answer, report);
+  // A wait always follows a job handed off; without one, the method would run here.
+  if (waiting) session.finishAnalysis(handed ? await handed.answer : null, report);
 }
 
 /**
