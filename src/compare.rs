@@ -180,21 +180,22 @@ pub fn compare_series(
 /// errors as running sums, and the rotation errors (total, heading and
 /// inclination, split about `vertical`) kept for their quantiles, when a
 /// vertical is given (else left at zero).
-pub(crate) struct ComparisonSums<'a> {
+#[derive(Debug)]
+pub(crate) struct ComparisonSums {
     axes: [AxisSums; 3],
-    vertical: Option<&'a Unit<Vector3<f64>>>,
+    vertical: Option<Unit<Vector3<f64>>>,
     totals: AngleSeries,
     headings: AngleSeries,
     inclinations: AngleSeries,
 }
 
-impl<'a> ComparisonSums<'a> {
+impl ComparisonSums {
     /// Room for `samples` samples.
-    pub(crate) fn with_capacity(samples: usize, vertical: Option<&'a Unit<Vector3<f64>>>) -> Self {
+    pub(crate) fn with_capacity(samples: usize, vertical: Option<&Unit<Vector3<f64>>>) -> Self {
         let room = if vertical.is_some() { samples } else { 0 };
         ComparisonSums {
             axes: [AxisSums::default(); 3],
-            vertical,
+            vertical: vertical.copied(),
             totals: AngleSeries::with_capacity(room),
             headings: AngleSeries::with_capacity(room),
             inclinations: AngleSeries::with_capacity(room),
@@ -214,7 +215,7 @@ impl<'a> ComparisonSums<'a> {
         for (axis, sums) in self.axes.iter_mut().enumerate() {
             sums.add(wrap_degrees(ea[axis] - eb[axis]));
         }
-        if let Some(vertical) = self.vertical {
+        if let Some(vertical) = &self.vertical {
             let (total, heading, inclination) = error_angles(estimate, reference, vertical);
             self.totals.push(total);
             self.headings.push(heading);

@@ -832,8 +832,9 @@ impl Workspace {
     }
 
     /// Reads a little more of the analysis in the other Euler sequence, for
-    /// a page to call while it is idle: each call reads one method's angles
-    /// (see [`crate::presets::corrected::CorrectedAnalysis::read_ahead`]),
+    /// a page to call while it is idle: each call reads a run of samples of
+    /// one method's angles (see
+    /// [`crate::presets::corrected::CorrectedAnalysis::read_ahead`]),
     /// so that switching to it later costs only the drawing. Answers whether
     /// there is more to read; with no analysis at hand there is none.
     pub fn read_ahead(&mut self) -> bool {
@@ -841,7 +842,7 @@ impl Workspace {
             return false;
         }
         match self.cached.as_mut() {
-            Some(analysis) => analysis.corrected.read_ahead(&mut self.ahead),
+            Some(analysis) => analysis.corrected.read_ahead(&mut self.ahead, crate::presets::corrected::READ_AHEAD_SAMPLES),
             None => false,
         }
     }

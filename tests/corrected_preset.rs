@@ -326,3 +326,28 @@ fn a_method_run_keeping_some_samples_keeps_its_attitudes_there() {
     }
     assert!(Method::strapdown().run_keeping(&inputs, &settings.methods, &[]).is_empty());
 }
+
+#[test]
+fn the_other_sequence_read_ahead_in_short_steps_is_what_a_switch_reads() {
+    use attitude_lab::presets::corrected::with_sequence;
+    let lab = simulate_lab(6, &SimulatorSettings::default());
+    let analysis = analyze(&lab[3].capture, Some(&lab[0].capture), &CorrectedSettings::default()).unwrap();
+    let switched = with_sequence(analysis.clone(), EulerSequence::XyzRollPitchYaw, &mut |_, _| {});
+
+    // Steps of 100 samples: not whole blocks, so each reads the blocks up to it.
+    let mut ahead = analysis;
+    let mut state = None;
+    let mut steps = 0;
+    while ahead.read_ahead(&mut state, 100) {
+        steps += 1;
+        assert!(steps < 1000, "read ahead without end");
+    }
+    let n = ahead.time_s.len();
+    let distinct = ahead.methods.iter().filter(|m| m.method.info().same_as.is_none()).count();
+    // The reference's angles 100 at a time, then each method's a block-rounded 100.
+    assert!(steps + 1 >= n.div_ceil(100) + distinct * n.div_ceil(128), "{steps} steps for {n} samples");
+    let mut heard = Vec::new();
+    let swapped = with_sequence(ahead, EulerSequence::XyzRollPitchYaw, &mut |stage, _| heard.push(stage.to_string()));
+    assert!(heard.is_empty(), "{heard:?}");
+    assert_eq!(swapped, switched);
+}

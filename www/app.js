@@ -244,9 +244,9 @@ async function refresh() {
 
 /**
  * While nothing else is asked of it, the worker reads the analysis in the
- * other Euler sequence, one method at a time, so that switching to it later
- * only draws. A newer refresh or redraw stops it; each step is short (about
- * 0.2 s at a million rows), so an input waits for one at most.
+ * other Euler sequence, a run of samples at a time, so that switching to it
+ * later only draws. A newer refresh or redraw stops it; each step is short
+ * (15 to 30 ms), so an input waits for one at most.
  */
 async function readAhead(mine) {
   try {

@@ -41,13 +41,33 @@ impl BlockExtremes {
         extremes
     }
 
+    /// None yet, with room for the blocks of `count` samples (see
+    /// [`BlockExtremes::extend_channels`]).
+    pub fn with_room(count: usize) -> BlockExtremes {
+        BlockExtremes { blocks: Vec::with_capacity(count.div_ceil(BLOCK)) }
+    }
+
     /// The extremes of `N` series read together, `values(i)` giving sample
     /// `i` of each: one pass over the samples (a capture's nine channels
     /// are read once, not nine times).
-    pub fn of_channels<const N: usize>(count: usize, mut values: impl FnMut(usize) -> [f64; N]) -> [BlockExtremes; N] {
-        let blocks = count.div_ceil(BLOCK);
-        let mut all: [BlockExtremes; N] = std::array::from_fn(|_| BlockExtremes { blocks: Vec::with_capacity(blocks) });
-        for block in 0..blocks {
+    pub fn of_channels<const N: usize>(count: usize, values: impl FnMut(usize) -> [f64; N]) -> [BlockExtremes; N] {
+        let mut all: [BlockExtremes; N] = std::array::from_fn(|_| BlockExtremes::with_room(count));
+        BlockExtremes::extend_channels(&mut all, count, count, values);
+        all
+    }
+
+    /// [`BlockExtremes::of_channels`] a run of blocks at a time: adds to
+    /// `all` the blocks from where they end up to the one that holds sample
+    /// `until` (whole blocks, the last of `count` samples cut short), so that
+    /// a long pass can stop and go on later with the same result.
+    pub fn extend_channels<const N: usize>(
+        all: &mut [BlockExtremes; N],
+        count: usize,
+        until: usize,
+        mut values: impl FnMut(usize) -> [f64; N],
+    ) {
+        let start = all.first().map_or(0, |e| e.blocks.len());
+        for block in start..until.min(count).div_ceil(BLOCK) {
             let mut extremes = [Block { low: NONE, high: NONE, low_value: f64::INFINITY, high_value: f64::NEG_INFINITY }; N];
             for i in block * BLOCK..((block + 1) * BLOCK).min(count) {
                 for (e, v) in extremes.iter_mut().zip(values(i)) {
@@ -65,7 +85,6 @@ impl BlockExtremes {
                 series.blocks.push(e);
             }
         }
-        all
     }
 
     /// How many samples it summarises at most.

@@ -44,8 +44,31 @@ pub struct Reference {
 impl Reference {
     /// The reference method's attitudes (shared with its result), read in `sequence`.
     pub fn new(attitudes: Arc<Vec<UnitQuaternion<f64>>>, sequence: EulerSequence) -> Reference {
-        let angles = attitudes.iter().map(|q| EulerAngles::from_quaternion(q, sequence)).collect();
-        Reference { attitudes, angles, sequence }
+        let mut reference = Reference::begin(attitudes, sequence);
+        reference.extend(usize::MAX);
+        reference
+    }
+
+    /// [`Reference::new`] with no angle read yet: [`Reference::extend`] reads them.
+    pub fn begin(attitudes: Arc<Vec<UnitQuaternion<f64>>>, sequence: EulerSequence) -> Reference {
+        Reference { angles: Vec::with_capacity(attitudes.len()), attitudes, sequence }
+    }
+
+    /// Reads the angles up to sample `until` (or the last).
+    pub fn extend(&mut self, until: usize) {
+        let (sequence, start) = (self.sequence, self.angles.len());
+        let end = until.min(self.attitudes.len()).max(start);
+        self.angles.extend(self.attitudes[start..end].iter().map(|q| EulerAngles::from_quaternion(q, sequence)));
+    }
+
+    /// Whether every angle is read.
+    pub fn is_complete(&self) -> bool {
+        self.angles.len() == self.attitudes.len()
+    }
+
+    /// How many angles are read.
+    pub fn read_so_far(&self) -> usize {
+        self.angles.len()
     }
 
     /// The sequence its angles are read in.
@@ -64,7 +87,9 @@ impl Reference {
         margin_rad: f64,
         with_itself: Option<Option<&Unit<Vector3<f64>>>>,
     ) -> (SequenceReading, Option<AttitudeComparison>) {
-        read_angles(&self.attitudes, |i| self.angles[i], own_angles, time_s, margin_rad, with_itself.map(|vertical| (self, vertical)))
+        let mut pass = Pass::itself(self, with_itself);
+        pass.read_itself(usize::MAX, self, margin_rad);
+        pass.finish(own_angles, time_s)
     }
 }
 
@@ -84,39 +109,104 @@ pub fn read(
     sequence: EulerSequence,
     reference: Option<(&Reference, Option<&Unit<Vector3<f64>>>)>,
 ) -> (SequenceReading, Option<AttitudeComparison>) {
-    read_angles(attitudes, |i| EulerAngles::from_quaternion(&attitudes[i], sequence), own_angles, time_s, margin_rad, reference)
+    let mut pass = Pass::new(attitudes.len(), reference);
+    pass.read(usize::MAX, attitudes, sequence, margin_rad, reference.map(|(r, _)| r));
+    pass.finish(own_angles, time_s)
 }
 
-/// [`read`] with `angle(i)` the attitude `i`'s Euler angles.
-fn read_angles(
-    attitudes: &[UnitQuaternion<f64>],
-    angle: impl Fn(usize) -> EulerAngles,
-    own_angles: Option<&[EulerAngles]>,
-    time_s: &[f64],
-    margin_rad: f64,
-    reference: Option<(&Reference, Option<&Unit<Vector3<f64>>>)>,
-) -> (SequenceReading, Option<AttitudeComparison>) {
-    let n = attitudes.len();
-    let mut locked = Vec::with_capacity(n);
-    let compared = reference.map(|(reference, _)| n.min(reference.attitudes.len())).unwrap_or(0);
-    let mut sums = reference.map(|(_, vertical)| ComparisonSums::with_capacity(compared, vertical));
-    let extremes = BlockExtremes::of_channels(n, |i| {
-        let angles = angle(i);
-        locked.push(angles.near_gimbal_lock(margin_rad));
-        if let (Some(sums), Some((reference, _))) = (sums.as_mut(), reference.filter(|_| i < compared)) {
-            sums.add(&attitudes[i], &angles, &reference.attitudes[i], &reference.angles[i]);
+/// One method's reading under way, so that a long one can be read a run of
+/// whole blocks at a time (see [`Pass::read`]) and give what [`read`] gives.
+#[derive(Debug)]
+pub struct Pass {
+    count: usize,
+    /// The samples compared with the reference: those both have.
+    compared: usize,
+    locked: Vec<bool>,
+    sums: Option<ComparisonSums>,
+    extremes: [BlockExtremes; 3],
+}
+
+impl Pass {
+    /// A pass over `count` samples, compared with `reference` (rotation
+    /// errors about the vertical when it is given) when there is one.
+    pub fn new(count: usize, reference: Option<(&Reference, Option<&Unit<Vector3<f64>>>)>) -> Pass {
+        let compared = reference.map_or(0, |(r, _)| count.min(r.attitudes.len()));
+        Pass {
+            count,
+            compared,
+            locked: Vec::with_capacity(count),
+            sums: reference.map(|(_, vertical)| ComparisonSums::with_capacity(compared, vertical)),
+            extremes: std::array::from_fn(|_| BlockExtremes::with_room(count)),
         }
-        angles.degrees()
-    });
-    // A method's own angles are charted, not its attitudes' Euler angles.
-    let extremes = match own_angles {
-        Some(own) => BlockExtremes::of_channels(own.len(), |i| own[i].degrees()),
-        None => extremes,
-    };
-    let reading = SequenceReading {
-        extremes: Arc::new(extremes),
-        gimbal_spans: Arc::new(spans(time_s, &locked)),
-        gimbal_samples: locked.iter().filter(|&&f| f).count(),
-    };
-    (reading, sums.map(ComparisonSums::finish))
+    }
+
+    /// A pass over the reference method itself, compared with itself when
+    /// `with_itself` (see [`Reference::read_itself`]).
+    pub fn itself(reference: &Reference, with_itself: Option<Option<&Unit<Vector3<f64>>>>) -> Pass {
+        Pass::new(reference.attitudes.len(), with_itself.map(|vertical| (reference, vertical)))
+    }
+
+    /// Whether every sample is read.
+    pub fn is_complete(&self) -> bool {
+        self.locked.len() >= self.count
+    }
+
+    /// How many samples are read.
+    pub fn read_so_far(&self) -> usize {
+        self.locked.len()
+    }
+
+    /// Reads `attitudes` in `sequence` up to the block that holds sample
+    /// `until` (the reference's angles read that far already).
+    pub fn read(
+        &mut self,
+        until: usize,
+        attitudes: &[UnitQuaternion<f64>],
+        sequence: EulerSequence,
+        margin_rad: f64,
+        reference: Option<&Reference>,
+    ) {
+        self.advance(until, attitudes, |i| EulerAngles::from_quaternion(&attitudes[i], sequence), margin_rad, reference);
+    }
+
+    /// [`Pass::read`] of the reference method itself, whose angles it has.
+    pub fn read_itself(&mut self, until: usize, reference: &Reference, margin_rad: f64) {
+        self.advance(until, &reference.attitudes, |i| reference.angles[i], margin_rad, Some(reference));
+    }
+
+    fn advance(
+        &mut self,
+        until: usize,
+        attitudes: &[UnitQuaternion<f64>],
+        angle: impl Fn(usize) -> EulerAngles,
+        margin_rad: f64,
+        reference: Option<&Reference>,
+    ) {
+        let (locked, sums, compared) = (&mut self.locked, &mut self.sums, self.compared);
+        BlockExtremes::extend_channels(&mut self.extremes, self.count, until, |i| {
+            let angles = angle(i);
+            locked.push(angles.near_gimbal_lock(margin_rad));
+            if let (Some(sums), Some(reference)) = (sums.as_mut(), reference.filter(|_| i < compared)) {
+                sums.add(&attitudes[i], &angles, &reference.attitudes[i], &reference.angles[i]);
+            }
+            angles.degrees()
+        });
+    }
+
+    /// The reading and comparison, once every sample is read: the chart's
+    /// extremes of the method's own angles (rad) when it has them, else of
+    /// its attitudes' angles; the gimbal lock spans over `time_s`.
+    pub fn finish(self, own_angles: Option<&[EulerAngles]>, time_s: &[f64]) -> (SequenceReading, Option<AttitudeComparison>) {
+        // A method's own angles are charted, not its attitudes' Euler angles.
+        let extremes = match own_angles {
+            Some(own) => BlockExtremes::of_channels(own.len(), |i| own[i].degrees()),
+            None => self.extremes,
+        };
+        let reading = SequenceReading {
+            extremes: Arc::new(extremes),
+            gimbal_spans: Arc::new(spans(time_s, &self.locked)),
+            gimbal_samples: self.locked.iter().filter(|&&f| f).count(),
+        };
+        (reading, self.sums.map(ComparisonSums::finish))
+    }
 }

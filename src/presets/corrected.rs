@@ -517,12 +517,19 @@ struct Reading {
 
 impl Reading {
     fn new(sequence: EulerSequence, methods: &[MethodResult]) -> Option<Reading> {
+        let mut reading = Reading::begin(sequence, methods)?;
+        reading.reference.extend(usize::MAX);
+        Some(reading)
+    }
+
+    /// [`Reading::new`] with none of the reference's angles read yet.
+    fn begin(sequence: EulerSequence, methods: &[MethodResult]) -> Option<Reading> {
         let first = methods.first()?;
         let keys: Vec<Method> = methods.iter().map(|m| m.method).collect();
         let twin = |i: usize| twin_among(keys[..i].iter().copied(), keys[i]);
         let distinct = (0..methods.len()).filter(|&i| twin(i).is_none()).collect();
         let first_twinned = (1..methods.len()).any(|i| twin(i) == Some(0));
-        let reference = angles::Reference::new(first.attitudes.clone(), sequence);
+        let reference = angles::Reference::begin(first.attitudes.clone(), sequence);
         Some(Reading { keys, distinct, first_twinned, reference })
     }
 
@@ -540,15 +547,38 @@ impl Reading {
         margin_rad: f64,
         about: Option<&Unit<Vector3<f64>>>,
     ) -> (angles::SequenceReading, Option<AttitudeComparison>) {
-        let result = &methods[i];
-        let own = result.own_angles.as_ref().map(|own| own.as_slice());
+        let mut pass = self.pass(i, methods, about);
+        self.advance(&mut pass, i, methods, usize::MAX, margin_rad);
+        Self::finish(pass, i, methods, time_s)
+    }
+
+    /// Method `i`'s pass, not begun (see [`Reading::one`]).
+    fn pass(&self, i: usize, methods: &[MethodResult], about: Option<&Unit<Vector3<f64>>>) -> angles::Pass {
+        if i == 0 {
+            angles::Pass::itself(&self.reference, self.first_twinned.then_some(about))
+        } else {
+            angles::Pass::new(methods[i].attitudes.len(), Some((&self.reference, about)))
+        }
+    }
+
+    /// Method `i`'s pass read up to the block that holds sample `until`.
+    fn advance(&self, pass: &mut angles::Pass, i: usize, methods: &[MethodResult], until: usize, margin_rad: f64) {
         if i == 0 {
             // Its angles are read already.
-            self.reference.read_itself(own, time_s, margin_rad, self.first_twinned.then_some(about))
+            pass.read_itself(until, &self.reference, margin_rad);
         } else {
-            let sequence = self.reference.sequence();
-            angles::read(&result.attitudes, own, time_s, margin_rad, sequence, Some((&self.reference, about)))
+            pass.read(until, &methods[i].attitudes, self.reference.sequence(), margin_rad, Some(&self.reference));
         }
+    }
+
+    /// Method `i`'s reading and comparison from its pass, read whole.
+    fn finish(
+        pass: angles::Pass,
+        i: usize,
+        methods: &[MethodResult],
+        time_s: &[f64],
+    ) -> (angles::SequenceReading, Option<AttitudeComparison>) {
+        pass.finish(methods[i].own_angles.as_ref().map(|own| own.as_slice()), time_s)
     }
 
     /// Every method's reading and the comparisons, from the distinct
@@ -588,23 +618,33 @@ impl Reading {
     }
 }
 
-/// The other Euler sequence read ahead, one method at a time, while the page
-/// is idle: once done, switching to it costs only the drawing. See
+/// The other Euler sequence read ahead while the page is idle, a run of
+/// samples at a time: once done, switching to it costs only the drawing. See
 /// [`CorrectedAnalysis::read_ahead`].
 #[derive(Debug)]
 pub struct ReadAhead {
     reading: Reading,
+    /// The distinct methods read, in order.
     read: Vec<(angles::SequenceReading, Option<AttitudeComparison>)>,
+    /// The next one's pass, under way.
+    current: Option<angles::Pass>,
 }
 
+/// Samples a step of [`CorrectedAnalysis::read_ahead`] reads in a page:
+/// about 20 ms of its time, so that an input waits for no longer.
+pub const READ_AHEAD_SAMPLES: usize = 1 << 17;
+
 impl CorrectedAnalysis {
-    /// Reads one more method's angles in the other Euler sequence (the one
-    /// not in the settings), as [`with_sequence`] would read them, keeping
-    /// the work so far in `ahead`; the last one stores the other sequence's
-    /// readings and comparisons, so [`with_sequence`] only swaps them in.
-    /// Answers whether there is more to read. `ahead` must be this
-    /// analysis's (the workspace forgets it with the analysis).
-    pub fn read_ahead(&mut self, ahead: &mut Option<ReadAhead>) -> bool {
+    /// Reads a little more of the analysis in the other Euler sequence (the
+    /// one not in the settings), as [`with_sequence`] would read it: the
+    /// reference's angles, then each method's, `step` samples at a time (in
+    /// whole blocks; a page takes [`READ_AHEAD_SAMPLES`]), keeping the work
+    /// so far in `ahead`. The last step
+    /// stores the other sequence's readings and comparisons, so
+    /// [`with_sequence`] only swaps them in. Answers whether there is more
+    /// to read. `ahead` must be this analysis's (the workspace forgets it
+    /// with the analysis).
+    pub fn read_ahead(&mut self, ahead: &mut Option<ReadAhead>, step: usize) -> bool {
         if self.other_comparisons.is_some() {
             *ahead = None;
             return false;
@@ -618,17 +658,27 @@ impl CorrectedAnalysis {
             *ahead = None;
         }
         if ahead.is_none() {
-            let Some(reading) = Reading::new(sequence, &self.methods) else { return false };
-            *ahead = Some(ReadAhead { reading, read: Vec::new() });
-            // Reading the reference's angles is a step of its own.
-            return true;
+            let Some(reading) = Reading::begin(sequence, &self.methods) else { return false };
+            *ahead = Some(ReadAhead { reading, read: Vec::new(), current: None });
         }
         let Some(state) = ahead.as_mut() else { return false };
+        let ReadAhead { reading, read, current } = state;
         let margin = self.settings.gimbal_lock_margin_deg.to_radians();
-        if let Some(&i) = state.reading.distinct.get(state.read.len()) {
-            state.read.push(state.reading.one(i, &self.methods, &self.time_s, margin, None));
+        if !reading.reference.is_complete() {
+            reading.reference.extend(reading.reference.read_so_far() + step.max(1));
+            return true;
         }
-        if state.read.len() < state.reading.distinct.len() {
+        if let Some(&i) = reading.distinct.get(read.len()) {
+            let pass = current.get_or_insert_with(|| reading.pass(i, &self.methods, None));
+            reading.advance(pass, i, &self.methods, pass.read_so_far() + step.max(1), margin);
+            if !pass.is_complete() {
+                return true;
+            }
+            if let Some(pass) = current.take() {
+                read.push(Reading::finish(pass, i, &self.methods, &self.time_s));
+            }
+        }
+        if read.len() < reading.distinct.len() {
             return true;
         }
         let Some(state) = ahead.take() else { return false };
