@@ -7,7 +7,7 @@ mod common;
 use approx::assert_relative_eq;
 use attitude_lab::attitude::{EulerAngles, EulerSequence};
 use attitude_lab::compare::compare_attitudes;
-use attitude_lab::presets::corrected::{analyze, BiasSource, CorrectedSettings, Method};
+use attitude_lab::presets::corrected::{analyze, BiasSource, CorrectedAnalysis, CorrectedSettings, Method};
 use attitude_lab::sensor::AxisMaps;
 use attitude_lab::simulate::{simulate, simulate_lab, BoardErrors, Scenario, SimulatorSettings};
 use nalgebra::Vector3;
@@ -288,36 +288,53 @@ fn progress_names_every_stage_in_order() {
     assert!(heard.last().is_some_and(|h| h.0.starts_with("angles and comparisons: ")), "{heard:?}");
 }
 
+/// The lab's simulated motion capture analysed with the default settings,
+/// its calibrated series computed again, and the rest windows and nominal
+/// interval the methods ran with.
+struct AnalysedAgain {
+    analysis: CorrectedAnalysis,
+    body: attitude_lab::sensor::BodySeries,
+    windows: Vec<std::ops::Range<usize>>,
+    interval_s: f64,
+}
+
+impl AnalysedAgain {
+    fn new(seed: u64) -> Self {
+        let lab = simulate_lab(seed, &SimulatorSettings::default());
+        let analysis = analyze(&lab[3].capture, Some(&lab[0].capture), &CorrectedSettings::default()).unwrap();
+        let body = analysis.calibrated_body(&lab[3].capture).unwrap();
+        let interval_s = attitude_lab::estimators::median_interval_s(&body);
+        let windows = attitude_lab::calibration::rest_windows_at(&body, &CorrectedSettings::default().rest, interval_s);
+        AnalysedAgain { analysis, body, windows, interval_s }
+    }
+
+    /// What the methods ran over, from the series computed again.
+    fn inputs(&self) -> attitude_lab::estimators::Inputs<'_> {
+        attitude_lab::estimators::Inputs {
+            body: &self.body,
+            references: self.analysis.references(),
+            nominal_interval_s: self.interval_s,
+            rest_windows: &self.windows,
+        }
+    }
+}
+
 #[test]
 fn the_calibrated_series_computed_again_is_the_one_the_methods_ran_on() {
-    use attitude_lab::calibration::rest_windows_at;
-    use attitude_lab::estimators::{median_interval_s, Inputs};
-    let lab = simulate_lab(2, &SimulatorSettings::default());
+    let again = AnalysedAgain::new(2);
+    assert_eq!(again.body.time_s, again.analysis.time_s);
     let settings = CorrectedSettings::default();
-    let analysis = analyze(&lab[3].capture, Some(&lab[0].capture), &settings).unwrap();
-    let body = analysis.calibrated_body(&lab[3].capture).unwrap();
-    assert_eq!(body.time_s, analysis.time_s);
-    let interval_s = median_interval_s(&body);
-    let windows = rest_windows_at(&body, &settings.rest, interval_s);
-    let inputs = Inputs { body: &body, references: analysis.references(), nominal_interval_s: interval_s, rest_windows: &windows };
     for method in [Method::best(), Method::triad(), Method::strapdown()] {
-        let estimate = method.run(&inputs, &settings.methods);
-        assert_eq!(estimate.attitudes, *analysis.method(method).attitudes, "{}", method.key());
+        let estimate = method.run(&again.inputs(), &settings.methods);
+        assert_eq!(estimate.attitudes, *again.analysis.method(method).attitudes, "{}", method.key());
     }
 }
 
 #[test]
 fn a_method_run_keeping_some_samples_keeps_its_attitudes_there() {
-    use attitude_lab::calibration::rest_windows_at;
-    use attitude_lab::estimators::{median_interval_s, Inputs};
-    let lab = simulate_lab(4, &SimulatorSettings::default());
-    let settings = CorrectedSettings::default();
-    let analysis = analyze(&lab[3].capture, Some(&lab[0].capture), &settings).unwrap();
-    let body = analysis.calibrated_body(&lab[3].capture).unwrap();
-    let interval_s = median_interval_s(&body);
-    let windows = rest_windows_at(&body, &settings.rest, interval_s);
-    assert!(!windows.is_empty(), "the methods that use rest windows get some");
-    let inputs = Inputs { body: &body, references: analysis.references(), nominal_interval_s: interval_s, rest_windows: &windows };
+    let again = AnalysedAgain::new(4);
+    assert!(!again.windows.is_empty(), "the methods that use rest windows get some");
+    let (settings, inputs, body) = (CorrectedSettings::default(), again.inputs(), &again.body);
     let samples: Vec<usize> = [0, 1, 2, 17, 500, body.len() - 1].into();
     for &method in Method::all() {
         let all = method.run(&inputs, &settings.methods).attitudes;
