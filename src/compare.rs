@@ -23,8 +23,9 @@ pub fn relative_error(estimate: &[f64], reference: &[f64]) -> RelativeError {
 
 /// [`relative_error`] over `(estimate, reference)` pairs as they come.
 pub fn relative_error_of(pairs: impl Iterator<Item = (f64, f64)>) -> RelativeError {
-    let errors: Vec<f64> = pairs.map(|(x, b)| if b == 0.0 { 0.0 } else { (x - b).abs() / b.abs() }).collect();
-    RelativeError { mean: stats::mean(&errors), mode: stats::matlab_mode(&errors).unwrap_or(0.0) }
+    let mut errors: Vec<f64> = pairs.map(|(x, b)| if b == 0.0 { 0.0 } else { (x - b).abs() / b.abs() }).collect();
+    let mean = stats::mean(&errors);
+    RelativeError { mean, mode: stats::matlab_mode_in_place(&mut errors).unwrap_or(0.0) }
 }
 
 /// An angle in degrees wrapped to (−180, 180].

@@ -161,8 +161,12 @@ pub fn min_max(values: &[f64]) -> (f64, f64) {
 /// (−0 and 0 end up side by side and count as one value, as in MATLAB),
 /// then one pass over the runs.
 pub fn matlab_mode(values: &[f64]) -> Option<f64> {
-    let mut sorted = values.to_vec();
-    radsort::sort(&mut sorted);
+    matlab_mode_in_place(&mut values.to_vec())
+}
+
+/// [`matlab_mode`] sorting `values` themselves rather than a copy.
+pub fn matlab_mode_in_place(sorted: &mut [f64]) -> Option<f64> {
+    radsort::sort(sorted);
     let mut best: Option<(f64, usize)> = None;
     let mut i = 0;
     while i < sorted.len() {
