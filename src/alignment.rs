@@ -98,7 +98,7 @@ struct SensorVectors {
 }
 
 /// The samples of a capture of `len` samples that the check scores: at most
-/// [`SCORE_SAMPLES`], evenly spaced, from the first.
+/// 20 000, evenly spaced, from the first.
 pub fn scored_samples(len: usize) -> Vec<usize> {
     (0..len).step_by(len.div_ceil(SCORE_SAMPLES).max(1)).collect()
 }

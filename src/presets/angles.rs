@@ -75,47 +75,17 @@ impl Reference {
     pub fn sequence(&self) -> EulerSequence {
         self.sequence
     }
-
-    /// The reference method's own reading (its angles are already read),
-    /// compared with itself when `with_itself` (for a method sharing its
-    /// series; the rotation errors about the vertical it holds, if any);
-    /// see [`read`].
-    pub fn read_itself(
-        &self,
-        own_angles: Option<&[EulerAngles]>,
-        time_s: &[f64],
-        margin_rad: f64,
-        with_itself: Option<Option<&Unit<Vector3<f64>>>>,
-    ) -> (SequenceReading, Option<AttitudeComparison>) {
-        let mut pass = Pass::itself(self, with_itself);
-        pass.read_itself(usize::MAX, self, margin_rad);
-        pass.finish(own_angles, time_s)
-    }
 }
 
-/// One method's angles read in `sequence`: `attitudes` at `time_s`, with
-/// its own angles (rad) when it has them; compared with `reference` (in
-/// the same sequence) when given. The comparison's rotation errors (total,
-/// heading and inclination, split about `vertical`) are computed when
-/// `vertical` is given, else left at zero: they do not depend on the
+/// One method's attitudes read in one sequence, in one pass over the
+/// samples that can stop and go on (a run of whole blocks at a time, see
+/// [`Pass::read`]): the chart's extremes per block (of the method's own
+/// angles when it has them), the gimbal lock (a pitch within the margin of
+/// ±90°), and the comparison with the reference method (in the same
+/// sequence) when there is one. The comparison's rotation errors (total,
+/// heading and inclination, split about the vertical) are computed when the
+/// vertical is given, else left at zero: they do not depend on the
 /// sequence, so a caller that has them already keeps its own.
-/// Gimbal lock is a pitch within `margin_rad` of ±90°. One pass over the
-/// samples.
-pub fn read(
-    attitudes: &[UnitQuaternion<f64>],
-    own_angles: Option<&[EulerAngles]>,
-    time_s: &[f64],
-    margin_rad: f64,
-    sequence: EulerSequence,
-    reference: Option<(&Reference, Option<&Unit<Vector3<f64>>>)>,
-) -> (SequenceReading, Option<AttitudeComparison>) {
-    let mut pass = Pass::new(attitudes.len(), reference);
-    pass.read(usize::MAX, attitudes, sequence, margin_rad, reference.map(|(r, _)| r));
-    pass.finish(own_angles, time_s)
-}
-
-/// One method's reading under way, so that a long one can be read a run of
-/// whole blocks at a time (see [`Pass::read`]) and give what [`read`] gives.
 #[derive(Debug)]
 pub struct Pass {
     count: usize,
@@ -124,12 +94,15 @@ pub struct Pass {
     locked: Vec<bool>,
     sums: Option<ComparisonSums>,
     extremes: [BlockExtremes; 3],
+    /// The method's own angles (rad), when it has them.
+    own: Option<Arc<Vec<EulerAngles>>>,
 }
 
 impl Pass {
-    /// A pass over `count` samples, compared with `reference` (rotation
-    /// errors about the vertical when it is given) when there is one.
-    pub fn new(count: usize, reference: Option<(&Reference, Option<&Unit<Vector3<f64>>>)>) -> Pass {
+    /// A pass over `count` samples of a method with `own` angles (rad) or
+    /// none, compared with `reference` (rotation errors about the vertical
+    /// when it is given) when there is one.
+    pub fn new(count: usize, reference: Option<(&Reference, Option<&Unit<Vector3<f64>>>)>, own: Option<Arc<Vec<EulerAngles>>>) -> Pass {
         let compared = reference.map_or(0, |(r, _)| count.min(r.attitudes.len()));
         Pass {
             count,
@@ -137,13 +110,20 @@ impl Pass {
             locked: Vec::with_capacity(count),
             sums: reference.map(|(_, vertical)| ComparisonSums::with_capacity(compared, vertical)),
             extremes: std::array::from_fn(|_| BlockExtremes::with_room(count)),
+            own,
         }
     }
 
-    /// A pass over the reference method itself, compared with itself when
-    /// `with_itself` (see [`Reference::read_itself`]).
-    pub fn itself(reference: &Reference, with_itself: Option<Option<&Unit<Vector3<f64>>>>) -> Pass {
-        Pass::new(reference.attitudes.len(), with_itself.map(|vertical| (reference, vertical)))
+    /// A pass over the reference method itself (with `own` angles or none),
+    /// compared with itself when `with_itself`: for a method sharing its
+    /// series, the rotation errors about the vertical it holds, if any.
+    pub fn itself(reference: &Reference, with_itself: Option<Option<&Unit<Vector3<f64>>>>, own: Option<Arc<Vec<EulerAngles>>>) -> Pass {
+        Pass::new(reference.attitudes.len(), with_itself.map(|vertical| (reference, vertical)), own)
+    }
+
+    /// The own angles read in the same pass: those of every sample.
+    fn own_in_pass(&self) -> Option<&[EulerAngles]> {
+        self.own.as_deref().map(Vec::as_slice).filter(|own| own.len() == self.count)
     }
 
     /// Whether every sample is read.
@@ -182,6 +162,8 @@ impl Pass {
         margin_rad: f64,
         reference: Option<&Reference>,
     ) {
+        let own = self.own.clone();
+        let own = own.as_deref().map(Vec::as_slice).filter(|own| own.len() == self.count);
         let (locked, sums, compared) = (&mut self.locked, &mut self.sums, self.compared);
         BlockExtremes::extend_channels(&mut self.extremes, self.count, until, |i| {
             let angles = angle(i);
@@ -189,18 +171,18 @@ impl Pass {
             if let (Some(sums), Some(reference)) = (sums.as_mut(), reference.filter(|_| i < compared)) {
                 sums.add(&attitudes[i], &angles, &reference.attitudes[i], &reference.angles[i]);
             }
-            angles.degrees()
+            // A method's own angles are charted, not its attitudes' Euler angles.
+            own.map_or_else(|| angles.degrees(), |own| own[i].degrees())
         });
     }
 
-    /// The reading and comparison, once every sample is read: the chart's
-    /// extremes of the method's own angles (rad) when it has them, else of
-    /// its attitudes' angles; the gimbal lock spans over `time_s`.
-    pub fn finish(self, own_angles: Option<&[EulerAngles]>, time_s: &[f64]) -> (SequenceReading, Option<AttitudeComparison>) {
-        // A method's own angles are charted, not its attitudes' Euler angles.
-        let extremes = match own_angles {
-            Some(own) => BlockExtremes::of_channels(own.len(), |i| own[i].degrees()),
-            None => self.extremes,
+    /// The reading and comparison, once every sample is read, the gimbal
+    /// lock spans over `time_s`.
+    pub fn finish(self, time_s: &[f64]) -> (SequenceReading, Option<AttitudeComparison>) {
+        // Own angles not one a sample are charted from a pass of their own.
+        let extremes = match (&self.own, self.own_in_pass()) {
+            (Some(own), None) => BlockExtremes::of_channels(own.len(), |i| own[i].degrees()),
+            _ => self.extremes,
         };
         let reading = SequenceReading {
             extremes: Arc::new(extremes),

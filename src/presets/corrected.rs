@@ -549,15 +549,16 @@ impl Reading {
     ) -> (angles::SequenceReading, Option<AttitudeComparison>) {
         let mut pass = self.pass(i, methods, about);
         self.advance(&mut pass, i, methods, usize::MAX, margin_rad);
-        Self::finish(pass, i, methods, time_s)
+        pass.finish(time_s)
     }
 
     /// Method `i`'s pass, not begun (see [`Reading::one`]).
     fn pass(&self, i: usize, methods: &[MethodResult], about: Option<&Unit<Vector3<f64>>>) -> angles::Pass {
+        let own = methods[i].own_angles.clone();
         if i == 0 {
-            angles::Pass::itself(&self.reference, self.first_twinned.then_some(about))
+            angles::Pass::itself(&self.reference, self.first_twinned.then_some(about), own)
         } else {
-            angles::Pass::new(methods[i].attitudes.len(), Some((&self.reference, about)))
+            angles::Pass::new(methods[i].attitudes.len(), Some((&self.reference, about)), own)
         }
     }
 
@@ -569,16 +570,6 @@ impl Reading {
         } else {
             pass.read(until, &methods[i].attitudes, self.reference.sequence(), margin_rad, Some(&self.reference));
         }
-    }
-
-    /// Method `i`'s reading and comparison from its pass, read whole.
-    fn finish(
-        pass: angles::Pass,
-        i: usize,
-        methods: &[MethodResult],
-        time_s: &[f64],
-    ) -> (angles::SequenceReading, Option<AttitudeComparison>) {
-        pass.finish(methods[i].own_angles.as_ref().map(|own| own.as_slice()), time_s)
     }
 
     /// Every method's reading and the comparisons, from the distinct
@@ -675,7 +666,7 @@ impl CorrectedAnalysis {
                 return true;
             }
             if let Some(pass) = current.take() {
-                read.push(Reading::finish(pass, i, &self.methods, &self.time_s));
+                read.push(pass.finish(&self.time_s));
             }
         }
         if read.len() < reading.distinct.len() {
