@@ -246,7 +246,7 @@ async function refresh() {
  * While nothing else is asked of it, the worker reads the analysis in the
  * other Euler sequence, a run of samples at a time, so that switching to it
  * later only draws. A newer refresh or redraw stops it; each step is short
- * (15 to 30 ms), so an input waits for one at most.
+ * (about 10 ms), so an input waits for one at most.
  */
 async function readAhead(mine) {
   try {
