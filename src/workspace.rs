@@ -67,15 +67,13 @@ pub fn guess_role(capture: &Capture, model: &SensorModel) -> Role {
         let mut values: Vec<f64> = capture.samples.iter().step_by(step).map(|s| s.gyroscope[axis]).collect();
         *median = crate::stats::median_in_place(&mut values);
     }
-    let peak = capture
-        .samples
-        .iter()
-        .map(|s| {
-            let d = s.gyroscope - nalgebra::Vector3::from(medians);
-            d.norm() / model.gyroscope_lsb_per_deg_s
-        })
-        .fold(0.0, f64::max);
-    if peak >= MIN_PEAK_RATE_DEG_S {
+    // Moving as soon as one sample turns fast enough: a motion capture is
+    // told from its first turn, not from a pass over all of it.
+    let moving = capture.samples.iter().any(|s| {
+        let d = s.gyroscope - nalgebra::Vector3::from(medians);
+        d.norm() / model.gyroscope_lsb_per_deg_s >= MIN_PEAK_RATE_DEG_S
+    });
+    if moving {
         return Role::Motion;
     }
     let name = capture.name.to_ascii_lowercase();
