@@ -5,10 +5,11 @@
 //! one pass per method reads each attitude in the chosen sequence and keeps
 //! what the charts and tables show of them — the lowest and highest angle
 //! per block of samples, the gimbal-lock spans, and the errors against the
-//! reference method. The other sequence is read the same way the first time
-//! it is asked for and then kept beside it, so going back and forth costs
-//! nothing; a chart or an export reads the angles of the samples it shows
-//! from the attitudes.
+//! reference method. The other sequence is read the same way, while the
+//! page is idle or the first time it is asked for, and then kept beside it,
+//! so going back and forth costs nothing; a chart or an export reads the
+//! angles of the samples it shows from the attitudes. A pass can stop after
+//! any block and go on later, so reading ahead never holds the page up.
 
 use std::sync::Arc;
 
@@ -42,14 +43,8 @@ pub struct Reference {
 }
 
 impl Reference {
-    /// The reference method's attitudes (shared with its result), read in `sequence`.
-    pub fn new(attitudes: Arc<Vec<UnitQuaternion<f64>>>, sequence: EulerSequence) -> Reference {
-        let mut reference = Reference::begin(attitudes, sequence);
-        reference.extend(usize::MAX);
-        reference
-    }
-
-    /// [`Reference::new`] with no angle read yet: [`Reference::extend`] reads them.
+    /// The reference method's attitudes (shared with its result), to be
+    /// read in `sequence`: none is read yet, [`Reference::extend`] reads them.
     pub fn begin(attitudes: Arc<Vec<UnitQuaternion<f64>>>, sequence: EulerSequence) -> Reference {
         Reference { angles: Vec::with_capacity(attitudes.len()), attitudes, sequence }
     }
