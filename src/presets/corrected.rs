@@ -622,7 +622,7 @@ pub struct ReadAhead {
 }
 
 /// Samples a step of [`CorrectedAnalysis::read_ahead`] reads in a page:
-/// about 20 ms of its time, so that an input waits for no longer.
+/// about 10 ms of its time, so that an input waits for no longer.
 pub const READ_AHEAD_SAMPLES: usize = 1 << 17;
 
 impl CorrectedAnalysis {
@@ -630,11 +630,10 @@ impl CorrectedAnalysis {
     /// one not in the settings), as [`with_sequence`] would read it: the
     /// reference's angles, then each method's, `step` samples at a time (in
     /// whole blocks; a page takes [`READ_AHEAD_SAMPLES`]), keeping the work
-    /// so far in `ahead`. The last step
-    /// stores the other sequence's readings and comparisons, so
-    /// [`with_sequence`] only swaps them in. Answers whether there is more
-    /// to read. `ahead` must be this analysis's (the workspace forgets it
-    /// with the analysis).
+    /// so far in `ahead`. The last step stores the other sequence's readings
+    /// and comparisons, so [`with_sequence`] only swaps them in. Answers
+    /// whether there is more to read. `ahead` must be this analysis's (the
+    /// workspace forgets it with the analysis).
     pub fn read_ahead(&mut self, ahead: &mut Option<ReadAhead>, step: usize) -> bool {
         if self.other_comparisons.is_some() {
             *ahead = None;
