@@ -198,18 +198,19 @@ impl CorrectedAnalysis {
     /// magnetometer calibration the analysis found: the same numbers, for
     /// a benchmark or a test that runs a method on its own.
     pub fn calibrated_body(&self, capture: &Capture) -> Result<BodySeries> {
-        let mut body = BodySeries::from_capture(capture, &self.settings.sensor, &self.settings.maps)?;
-        calibrate(&mut body, &self.gyroscope_bias, &self.magnetometer);
-        Ok(body)
+        calibrated_body(capture, &self.settings, &self.gyroscope_bias, &self.magnetometer)
     }
 
     /// The reference frame the methods share.
     pub fn references(&self) -> References {
-        References {
-            up: self.reference.accelerometer,
-            field: self.reference.magnetometer,
-            up_magnitude_g: self.reference.accelerometer_magnitude,
-        }
+        self.reference.references()
+    }
+}
+
+impl ReferenceVectors {
+    /// The reference frame these vectors give the methods.
+    pub fn references(&self) -> References {
+        References { up: self.accelerometer, field: self.magnetometer, up_magnitude_g: self.accelerometer_magnitude }
     }
 }
 
@@ -296,8 +297,7 @@ pub fn start(
             TRIAD_MIN_ANGLE_DEG
         ));
     }
-    let references =
-        References { up: reference.accelerometer, field: reference.magnetometer, up_magnitude_g: reference.accelerometer_magnitude };
+    let references = reference.references();
 
     let inputs = Inputs { body: &body, references, nominal_interval_s: interval_s, rest_windows: &windows };
     let chosen: Vec<Method> = Method::all().iter().copied().filter(|m| settings.only.is_empty() || settings.only.contains(m)).collect();
@@ -392,13 +392,8 @@ impl Waiting {
                         self.notes.push(format!("{error}; {} ran in this one instead.", method.label()));
                     }
                     progress(method.label(), 0.9);
-                    let mut body = BodySeries::from_capture(capture, &settings.sensor, &settings.maps)?;
-                    calibrate(&mut body, &self.gyroscope_bias, &self.magnetometer);
-                    let references = References {
-                        up: self.reference.accelerometer,
-                        field: self.reference.magnetometer,
-                        up_magnitude_g: self.reference.accelerometer_magnitude,
-                    };
+                    let body = calibrated_body(capture, settings, &self.gyroscope_bias, &self.magnetometer)?;
+                    let references = self.reference.references();
                     let inputs = Inputs { body: &body, references, nominal_interval_s: self.interval_s, rest_windows: &self.windows };
                     method.run(&inputs, &settings.methods)
                 }
@@ -453,6 +448,19 @@ impl Waiting {
             notes: self.notes,
         })
     }
+}
+
+/// `capture`'s body-frame series calibrated with the bias and the
+/// magnetometer calibration an analysis found.
+fn calibrated_body(
+    capture: &Capture,
+    settings: &CorrectedSettings,
+    gyroscope_bias: &Vector3<f64>,
+    magnetometer: &std::result::Result<MagnetometerFit, String>,
+) -> Result<BodySeries> {
+    let mut body = BodySeries::from_capture(capture, &settings.sensor, &settings.maps)?;
+    calibrate(&mut body, gyroscope_bias, magnetometer);
+    Ok(body)
 }
 
 /// Removes the gyroscope bias (rad/s) from `body` and applies the
