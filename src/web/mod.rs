@@ -37,6 +37,14 @@ fn draw_on<T>(canvas: &OffscreenCanvas, scale: f64, draw: impl FnOnce(&Area, &Ch
     Ok(drawn)
 }
 
+/// `progress(stage, fraction)` as the core's progress callback.
+fn reporter(progress: &js_sys::Function) -> impl FnMut(&str, f64) + '_ {
+    |stage: &str, fraction: f64| {
+        // The page's progress display failing must not stop the analysis.
+        let _ = progress.call2(&JsValue::NULL, &JsValue::from_str(stage), &JsValue::from_f64(fraction));
+    }
+}
+
 /// A JS byte array read from the start, copied into wasm memory only as
 /// far as each read asks.
 struct JsBytes {
@@ -498,13 +506,10 @@ impl Session {
     /// waits for that job's answer, for [`Session::finish_analysis`].
     ///
     /// ```js
-    /// const waiting = session.analyse(report, (job) => { helper.postMessage(job, [job.buffer]); return true; });
+    /// const waiting = session.analyse(report, (job) => { handed = runElsewhere(job); return true; });
     /// ```
     pub fn analyse(&mut self, progress: &js_sys::Function, hand_off: Option<js_sys::Function>) -> Result<bool, JsError> {
-        let mut report = |stage: &str, fraction: f64| {
-            // The page's progress display failing must not stop the analysis.
-            let _ = progress.call2(&JsValue::NULL, &JsValue::from_str(stage), &JsValue::from_f64(fraction));
-        };
+        let mut report = reporter(progress);
         let Some(hand_off) = hand_off else {
             return self.workspace.analysis_with_progress(&mut report).map(|_| false).map_err(js_error);
         };
@@ -524,9 +529,7 @@ impl Session {
     /// ```
     #[wasm_bindgen(js_name = finishAnalysis)]
     pub fn finish_analysis(&mut self, answer: Option<js_sys::Uint8Array>, progress: &js_sys::Function) -> Result<(), JsError> {
-        let mut report = |stage: &str, fraction: f64| {
-            let _ = progress.call2(&JsValue::NULL, &JsValue::from_str(stage), &JsValue::from_f64(fraction));
-        };
+        let mut report = reporter(progress);
         // Read a block at a time as the reader asks (64 KB for the per-sample parts).
         let mut source = answer.map(|bytes| (bytes.length() as usize, JsBytes { bytes, at: 0 }));
         let message = source.as_mut().map(|(length, source)| crate::estimators::handoff::Message { source, length: *length });
