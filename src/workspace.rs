@@ -508,6 +508,11 @@ impl Workspace {
         }
     }
 
+    /// The capture of [`Workspace::calibration`], if any.
+    fn calibration_capture(&self) -> Option<&Capture> {
+        self.calibration().and_then(|i| self.captures.get(i)).map(|c| &c.capture)
+    }
+
     /// The settings.
     pub fn settings(&self) -> &Settings {
         &self.settings
@@ -782,7 +787,7 @@ impl Workspace {
         if self.cached.is_none() {
             let capture = self.selected_capture()?;
             self.check_budget(capture)?;
-            let calibration = self.calibration().and_then(|i| self.captures.get(i)).map(|c| &c.capture);
+            let calibration = self.calibration_capture();
             self.cached = Some(analysis::analyze_with_progress(capture, calibration, &self.settings, progress)?);
         }
         self.cached.as_ref().ok_or_else(|| Error::Analysis("the analysis is unavailable".to_string()))
@@ -804,7 +809,7 @@ impl Workspace {
         }
         let capture = self.selected_capture()?;
         self.check_budget(capture)?;
-        let calibration = self.calibration().and_then(|i| self.captures.get(i)).map(|c| &c.capture);
+        let calibration = self.calibration_capture();
         let waiting = analysis::start(capture, calibration, &self.settings, hand_off, progress)?;
         if waiting.handed_off().is_some() {
             self.waiting = Some(waiting);
@@ -1077,7 +1082,7 @@ impl Workspace {
     pub fn summary(&mut self) -> Result<String> {
         self.analysis()?;
         let capture = self.selected_capture()?;
-        let calibration = self.calibration().and_then(|i| self.captures.get(i)).map(|c| &c.capture);
+        let calibration = self.calibration_capture();
         let analysis = self.cached.as_ref().ok_or_else(|| Error::Analysis("the analysis is unavailable".to_string()))?;
         Ok(analysis.summary(capture, calibration))
     }
