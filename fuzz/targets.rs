@@ -15,7 +15,8 @@ pub fn capture_parser(data: &[u8]) {
         assert_eq!(capture.samples.len(), capture.lines.len());
         assert!(capture.time_s.iter().all(|t| t.is_finite()));
         assert!(capture.time_s.windows(2).all(|w| w[1] >= w[0]));
-        assert!(capture.lines.windows(2).all(|w| w[1] > w[0]));
+        let lines: Vec<u64> = capture.lines.iter().collect();
+        assert!(lines.windows(2).all(|w| w[1] > w[0]));
     }
 }
 

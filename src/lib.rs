@@ -53,5 +53,10 @@ pub mod workspace;
 
 pub use error::{Error, Result};
 
+/// A per-sample series shared, not copied, between the stages that read it:
+/// a capture's times are its body series' and its analysis' times, and the
+/// quaternion view of TRIAD is TRIAD's attitudes.
+pub type Shared<T> = std::sync::Arc<Vec<T>>;
+
 #[cfg(target_arch = "wasm32")]
 pub mod web;

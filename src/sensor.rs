@@ -208,8 +208,8 @@ impl AxisMaps {
 /// A capture in physical units in the body frame.
 #[derive(Debug, Clone, PartialEq)]
 pub struct BodySeries {
-    /// Time of each sample, in s.
-    pub time_s: Vec<f64>,
+    /// Time of each sample, in s: the capture's, shared rather than copied.
+    pub time_s: crate::Shared<f64>,
     /// Specific force in g, body frame.
     pub accelerometer: Vec<Vector3<f64>>,
     /// Magnetic field in gauss, body frame.

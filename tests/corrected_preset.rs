@@ -150,7 +150,7 @@ fn gimbal_lock_is_flagged_only_around_the_90_degree_pitch_swings() {
     let flagged: Vec<f64> = strapdown
         .attitudes
         .iter()
-        .zip(&analysis.time_s)
+        .zip(analysis.time_s.iter())
         .filter(|(q, _)| EulerAngles::from_quaternion(q, EulerSequence::default()).pitch.to_degrees().abs() >= 90.0 - margin)
         .map(|(_, &t)| t)
         .collect();
@@ -246,7 +246,7 @@ fn samples_with_the_two_vectors_nearly_parallel_are_flagged_not_fatal() {
     });
     let analysis = analyze(&capture, Some(&lab[0].capture), &CorrectedSettings::default()).unwrap();
     let note = analysis.notes.iter().find(|n| n.contains("TRIAD cannot separate")).expect("a note on the parallel vectors");
-    assert!(note.starts_with("100 samples") && note.contains(&format!("line {}", capture.lines[400])), "{note}");
+    assert!(note.starts_with("100 samples") && note.contains(&format!("line {}", capture.lines.at(400))), "{note}");
     let verdict = attitude_lab::tables::alignment_table(analysis.alignment.as_ref().unwrap(), &analysis).note.unwrap();
     assert!(verdict.contains("TRIAD cannot separate"), "{verdict}");
     // TRIAD holds across them.
@@ -260,7 +260,7 @@ fn a_calibration_capture_sampled_differently_is_questioned_in_the_notes() {
     let same = analyze(&lab[3].capture, Some(&lab[0].capture), &CorrectedSettings::default()).unwrap();
     assert!(!same.notes.iter().any(|n| n.contains("different boards")), "{:?}", same.notes);
     let mut other = lab[0].capture.clone();
-    other.time_s.iter_mut().for_each(|t| *t *= 0.6);
+    std::sync::Arc::make_mut(&mut other.time_s).iter_mut().for_each(|t| *t *= 0.6);
     let questioned = analyze(&lab[3].capture, Some(&other), &CorrectedSettings::default()).unwrap();
     assert!(questioned.notes.iter().any(|n| n.contains("different boards")), "{:?}", questioned.notes);
 }

@@ -28,8 +28,8 @@ fn lab_format_reads_counts_and_running_time() {
     // Integer counts, as the chips give them, are kept in 16 bits.
     assert!(capture.samples.is_compact());
     assert_eq!(capture.time_column, TimeColumn::Interval);
-    assert_eq!(capture.time_s, vec![0.005, 0.010, 0.042]);
-    assert_eq!(capture.lines, vec![1, 2, 3]);
+    assert_eq!(*capture.time_s, vec![0.005, 0.010, 0.042]);
+    assert_eq!(capture.lines.iter().collect::<Vec<u64>>(), [1, 2, 3]);
     assert!(capture.header.is_none());
 }
 
@@ -63,7 +63,7 @@ fn header_and_comments_are_kept() {
     let capture = detect(text.as_bytes()).unwrap();
     assert_eq!(capture.comments, vec![" attitude-lab stream v1 rate=30Hz".to_string()]);
     assert_eq!(capture.header.as_ref().unwrap()[9], "dt");
-    assert_eq!(capture.lines, vec![3]);
+    assert_eq!(capture.lines.iter().collect::<Vec<u64>>(), [3]);
 }
 
 #[test]
@@ -103,7 +103,7 @@ fn timestamps_are_detected_and_can_be_forced() {
         "0,0,256,300,0,-100,0,0,0,1000\n0,0,256,300,0,-100,0,0,0,1033\n0,0,256,300,0,-100,0,0,0,1066\n0,0,256,300,0,-100,0,0,0,1100\n";
     let capture = detect(text.as_bytes()).unwrap();
     assert_eq!(capture.time_column, TimeColumn::Timestamp);
-    assert_eq!(capture.time_s, vec![1.0, 1.033, 1.066, 1.1]);
+    assert_eq!(*capture.time_s, vec![1.0, 1.033, 1.066, 1.1]);
     assert_relative_eq!(capture.duration_s(), 0.1, epsilon = 1e-12);
 
     let forced = parse("test.csv", text.as_bytes(), ParseOptions { time_column: Some(TimeColumn::Interval) }).unwrap();
@@ -111,7 +111,7 @@ fn timestamps_are_detected_and_can_be_forced() {
     assert_relative_eq!(forced.time_s[3], 4.199, epsilon = 1e-12);
 
     let lab_forced = parse("test.csv", LAB.as_bytes(), ParseOptions { time_column: Some(TimeColumn::Timestamp) }).unwrap();
-    assert_eq!(lab_forced.time_s, vec![0.005, 0.005, 0.032]);
+    assert_eq!(*lab_forced.time_s, vec![0.005, 0.005, 0.032]);
 }
 
 #[test]

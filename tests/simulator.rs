@@ -99,7 +99,7 @@ fn the_motion_turns_about_90_degrees_about_y_then_z_then_x() {
     let peak_about = |axis: Vector3<f64>, from: f64, to: f64| {
         truth
             .iter()
-            .zip(&simulated.capture.time_s)
+            .zip(simulated.capture.time_s.iter())
             .filter(|(_, t)| (from..to).contains(*t))
             .map(|(q, _)| q.scaled_axis().dot(&axis).to_degrees())
             .fold(0.0f64, |m, a| if a.abs() > m.abs() { a } else { m })

@@ -126,7 +126,7 @@ mod tests {
     /// At rest at 30 Hz, with a shake from `shake.start` to `shake.end` and a
     /// gap of `gap_s` after sample 100.
     fn series(n: usize, shake: Range<usize>, gap_s: f64) -> BodySeries {
-        let time_s = (0..n).map(|i| i as f64 / 30.0 + if i > 100 { gap_s } else { 0.0 }).collect();
+        let time_s = (0..n).map(|i| i as f64 / 30.0 + if i > 100 { gap_s } else { 0.0 }).collect::<Vec<f64>>().into();
         let gyroscope = (0..n)
             .map(|i| {
                 if shake.contains(&i) {

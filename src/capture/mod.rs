@@ -4,11 +4,13 @@
 //! them, the time of each sample in seconds, and where each sample came from
 //! in the file, so that later errors can still name a line.
 
+mod lines;
 pub(crate) mod parse;
 mod samples;
 mod time;
 mod write;
 
+pub use lines::LineNumbers;
 pub use parse::{parse, ParseOptions};
 pub use samples::Samples;
 pub use time::{Gap, TimeColumn, TimingDiagnostics, MAX_GAP_FACTOR, MAX_INTERVAL_S, MIN_GAP_S};
@@ -41,11 +43,12 @@ pub struct Capture {
     pub samples: Samples,
     /// Time of each sample in s: the running sum of the intervals, or the
     /// timestamp; it never steps back (a step back is read as one median interval).
-    pub time_s: Vec<f64>,
+    /// Shared with the series and analyses made from the capture.
+    pub time_s: crate::Shared<f64>,
     /// How the time column was read.
     pub time_column: TimeColumn,
     /// The 1-based file line of each sample.
-    pub lines: Vec<u64>,
+    pub lines: LineNumbers,
     /// The header row, when the file had one.
     pub header: Option<Vec<String>>,
     /// Comment lines (starting with `#`), without the `#`, in file order.

@@ -1,7 +1,7 @@
 //! Parsing capture files (bytes → [`Capture`]): one record per line, read
 //! at memory speed on the common path.
 
-use super::{limits, Capture, Samples, TimeColumn, Warning, FIELD_NAMES, MAX_GAP_FACTOR, MAX_INTERVAL_S, MIN_GAP_S};
+use super::{limits, Capture, LineNumbers, Samples, TimeColumn, Warning, FIELD_NAMES, MAX_GAP_FACTOR, MAX_INTERVAL_S, MIN_GAP_S};
 use crate::error::{Error, Location, Result};
 
 /// How to read a capture file. The default detects everything.
@@ -29,7 +29,7 @@ const UTF8_BOM: &[u8] = b"\xEF\xBB\xBF";
 /// let capture = parse("bench.csv", b"-26,-18,278,308,-8,-139,-42,39,6,5\n-25,-9,281,308,-8,-139,-41,39,7,32\n", ParseOptions::default()).unwrap();
 /// assert_eq!(capture.len(), 2);
 /// assert_eq!(capture.time_column, TimeColumn::Interval);
-/// assert_eq!(capture.time_s, vec![0.005, 0.037]);
+/// assert_eq!(*capture.time_s, vec![0.005, 0.037]);
 /// ```
 pub fn parse(name: &str, bytes: &[u8], options: ParseOptions) -> Result<Capture> {
     let bytes = bytes.strip_prefix(UTF8_BOM).unwrap_or(bytes);
@@ -51,7 +51,7 @@ pub fn parse(name: &str, bytes: &[u8], options: ParseOptions) -> Result<Capture>
         // A saturated axis is no reading: hold the last good field.
         let held = i.checked_sub(1).map(|previous| samples.at(previous).magnetometer);
         let what = if held.is_some() { "the previous sample's field is used instead" } else { "no earlier field to hold: left as read" };
-        warnings.push(Warning { line: lines[i], message: format!("the HMC5883L reported an overflow (−4096 counts): {what}") });
+        warnings.push(Warning { line: lines.at(i), message: format!("the HMC5883L reported an overflow (−4096 counts): {what}") });
         if let Some(held) = held {
             let mut sample = samples.at(i);
             sample.magnetometer = held;
@@ -67,15 +67,15 @@ pub fn parse(name: &str, bytes: &[u8], options: ParseOptions) -> Result<Capture>
     }
 
     let time_column = options.time_column.unwrap_or_else(|| TimeColumn::detect(samples.time_values()));
-    let time_s = sample_times(name, samples.time_values(), &lines, time_column, &mut warnings)?;
+    let time_s = sample_times(name, &samples, &lines, time_column, &mut warnings)?;
 
-    Ok(Capture { name: name.to_string(), samples, time_s, time_column, lines, header, comments, warnings })
+    Ok(Capture { name: name.to_string(), samples, time_s: time_s.into(), time_column, lines, header, comments, warnings })
 }
 
 /// The records of a file, in file order.
 struct Lines {
     samples: Samples,
-    lines: Vec<u64>,
+    lines: LineNumbers,
     comments: Vec<String>,
     header: Option<Vec<String>>,
     /// The positions (into `samples`) of the samples with a magnetometer overflow, in order.
@@ -111,7 +111,7 @@ fn read_lines(name: &str, bytes: &[u8], delimiter: u8, decimal_comma: bool) -> R
                 let offset = front.samples.len();
                 front.overflows.extend(back.overflows.iter().map(|&i| offset + i));
                 front.samples.extend_from(&back.samples);
-                front.lines.extend_from_slice(&back.lines);
+                front.lines.extend_from(&back.lines);
                 front.comments.extend(back.comments);
                 return Ok(front);
             }
@@ -139,7 +139,7 @@ fn read_chunk(
 ) -> Result<Lines> {
     let mut samples = Samples::with_capacity(capacity);
     let mut overflows = Vec::new();
-    let mut lines: Vec<u64> = Vec::with_capacity(capacity);
+    let mut lines = LineNumbers::new();
     let mut comments = Vec::new();
     let mut header = None;
     let mut start = 0;
@@ -355,24 +355,25 @@ pub(crate) fn check_range(column: usize, value: f64, written: &str) -> std::resu
 /// unobserved: each is read as one median interval and reported by line, so
 /// that one bad value cannot stretch the capture or empty the windows
 /// around it. A capture whose time never advances is refused.
-fn sample_times(name: &str, values: &[f64], lines: &[u64], kind: TimeColumn, warnings: &mut Vec<Warning>) -> Result<Vec<f64>> {
-    let location = |i: usize| Location { file: name.to_string(), line: lines[i], column: Some(10), field: Some("dt") };
+fn sample_times(name: &str, samples: &Samples, lines: &LineNumbers, kind: TimeColumn, warnings: &mut Vec<Warning>) -> Result<Vec<f64>> {
+    let value = |i: usize| samples.time_value(i);
+    let location = |i: usize| Location { file: name.to_string(), line: lines.at(i), column: Some(10), field: Some("dt") };
     // Intervals in ms, the first sample's own (its dt, or 0 for a timestamp).
     if kind == TimeColumn::Interval {
-        if let Some(i) = values.iter().position(|&interval| interval < 0.0) {
+        if let Some(i) = samples.time_values().position(|interval| interval < 0.0) {
             return Err(Error::Parse {
                 location: location(i),
-                message: format!("expected an interval of 0 ms or more since the previous sample, found {}", values[i]),
+                message: format!("expected an interval of 0 ms or more since the previous sample, found {}", value(i)),
             });
         }
     }
     let interval = |i: usize| match kind {
-        TimeColumn::Interval => values[i],
+        TimeColumn::Interval => value(i),
         TimeColumn::Timestamp if i == 0 => 0.0,
-        TimeColumn::Timestamp => values[i] - values[i - 1],
+        TimeColumn::Timestamp => value(i) - value(i - 1),
     };
-    let mut steps: Vec<f64> = (1..values.len()).map(interval).filter(|d| *d > 0.0).collect();
-    if steps.is_empty() && values.len() > 1 {
+    let mut steps: Vec<f64> = (1..samples.len()).map(interval).filter(|d| *d > 0.0).collect();
+    if steps.is_empty() && samples.len() > 1 {
         return Err(Error::Capture {
             file: name.to_string(),
             message: format!("no usable time: the {} column never advances (every interval is 0 ms)", kind.name()),
@@ -391,9 +392,9 @@ fn sample_times(name: &str, values: &[f64], lines: &[u64], kind: TimeColumn, war
             ),
         });
     }
-    let mut times = Vec::with_capacity(values.len());
-    let mut elapsed_ms = if kind == TimeColumn::Timestamp { values[0] } else { 0.0 };
-    for (i, &line) in lines.iter().enumerate().take(values.len()) {
+    let mut times = Vec::with_capacity(samples.len());
+    let mut elapsed_ms = if kind == TimeColumn::Timestamp { value(0) } else { 0.0 };
+    for (i, line) in lines.iter().enumerate().take(samples.len()) {
         let interval = interval(i);
         let read = if i > 0 && interval < 0.0 {
             warnings.push(Warning {

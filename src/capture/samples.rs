@@ -6,7 +6,9 @@
 //! instead of 72, which a million-row capture feels in memory and in every
 //! pass over it. A capture with any other value (a count written with
 //! decimals) keeps every count as `f64`, so nothing read is ever rounded.
-//! Either way a sample reads back as the [`RawSample`] that was stored.
+//! The time column likewise: whole milliseconds from 0 to 2³² − 1 (every
+//! value of the board's `millis()`) are kept as `u32`, anything else as
+//! `f64`. Either way a sample reads back as the [`RawSample`] that was stored.
 
 use nalgebra::Vector3;
 
@@ -17,7 +19,62 @@ use super::RawSample;
 pub struct Samples {
     counts: Counts,
     /// The time column as written, one per sample.
-    time_values: Vec<f64>,
+    times: Times,
+}
+
+#[derive(Debug, Clone)]
+enum Times {
+    /// Each a whole number of ms that a `u32` holds.
+    Whole(Vec<u32>),
+    /// As read, where one of them is not.
+    Values(Vec<f64>),
+}
+
+impl Default for Times {
+    fn default() -> Self {
+        Times::Whole(Vec::new())
+    }
+}
+
+impl Times {
+    fn len(&self) -> usize {
+        match self {
+            Times::Whole(all) => all.len(),
+            Times::Values(all) => all.len(),
+        }
+    }
+
+    fn at(&self, index: usize) -> f64 {
+        match self {
+            Times::Whole(all) => f64::from(all[index]),
+            Times::Values(all) => all[index],
+        }
+    }
+
+    /// Stores `value` at `index`, or at the end for `None`, widening
+    /// every value to `f64` first when it is not whole.
+    fn put(&mut self, index: Option<usize>, value: f64) {
+        // The cast saturates (and NaN gives 0), so the round trip tells.
+        let whole = value as u32;
+        let is_whole = f64::from(whole) == value && !(value == 0.0 && value.is_sign_negative());
+        if let (Times::Whole(all), false) = (&*self, is_whole) {
+            let mut values = Vec::with_capacity(all.capacity());
+            values.extend(all.iter().map(|&v| f64::from(v)));
+            *self = Times::Values(values);
+        }
+        match self {
+            Times::Whole(all) => place(all, index, whole),
+            Times::Values(all) => place(all, index, value),
+        }
+    }
+}
+
+/// Writes `value` at `index`, or pushes it for `None`.
+fn place<T>(all: &mut Vec<T>, index: Option<usize>, value: T) {
+    match index {
+        Some(index) => all[index] = value,
+        None => all.push(value),
+    }
 }
 
 #[derive(Debug, Clone)]
@@ -65,17 +122,17 @@ fn from_channels(values: [f64; 9], time_value: f64) -> RawSample {
 impl Samples {
     /// No samples, with room for `capacity`.
     pub fn with_capacity(capacity: usize) -> Samples {
-        Samples { counts: Counts::Integers(Vec::with_capacity(capacity)), time_values: Vec::with_capacity(capacity) }
+        Samples { counts: Counts::Integers(Vec::with_capacity(capacity)), times: Times::Whole(Vec::with_capacity(capacity)) }
     }
 
     /// Number of samples.
     pub fn len(&self) -> usize {
-        self.time_values.len()
+        self.times.len()
     }
 
     /// Whether there are none.
     pub fn is_empty(&self) -> bool {
-        self.time_values.is_empty()
+        self.len() == 0
     }
 
     /// Whether the counts are kept as 16-bit integers (every one an integer).
@@ -83,18 +140,28 @@ impl Samples {
         matches!(self.counts, Counts::Integers(_))
     }
 
+    /// Whether the time column is kept as 32-bit whole milliseconds.
+    pub fn has_whole_times(&self) -> bool {
+        matches!(self.times, Times::Whole(_))
+    }
+
     /// Sample `index`. Panics when `index >= len()`, as indexing does.
     pub fn at(&self, index: usize) -> RawSample {
-        let time_value = self.time_values[index];
+        let time_value = self.times.at(index);
         match &self.counts {
             Counts::Integers(counts) => from_channels(counts[index].map(f64::from), time_value),
             Counts::Values(values) => from_channels(values[index], time_value),
         }
     }
 
+    /// The time column as written at sample `index`. Panics when `index >= len()`.
+    pub fn time_value(&self, index: usize) -> f64 {
+        self.times.at(index)
+    }
+
     /// The time column as written, one value per sample.
-    pub fn time_values(&self) -> &[f64] {
-        &self.time_values
+    pub fn time_values(&self) -> impl ExactSizeIterator<Item = f64> + Clone + '_ {
+        (0..self.len()).map(|index| self.times.at(index))
     }
 
     /// Every sample, in order.
@@ -113,30 +180,24 @@ impl Samples {
             Counts::Integers(all) => all.push(counts),
             Counts::Values(all) => all.push(counts.map(f64::from)),
         }
-        self.time_values.push(time_value);
+        self.times.put(None, time_value);
     }
 
     /// Adds a sample given as its nine counts (file order) and time value.
     pub fn push_values(&mut self, values: [f64; 9], time_value: f64) {
         self.put(None, values);
-        self.time_values.push(time_value);
+        self.times.put(None, time_value);
     }
 
     /// Replaces sample `index`. Panics when `index >= len()`.
     pub fn set(&mut self, index: usize, sample: RawSample) {
         self.put(Some(index), channels(&sample));
-        self.time_values[index] = sample.time_value;
+        self.times.put(Some(index), sample.time_value);
     }
 
     /// Stores nine counts at `index`, or at the end for `None`: as integers
     /// while they all are, else as read (every count from then on).
     fn put(&mut self, index: Option<usize>, values: [f64; 9]) {
-        fn place<T>(all: &mut Vec<T>, index: Option<usize>, value: T) {
-            match index {
-                Some(index) => all[index] = value,
-                None => all.push(value),
-            }
-        }
         let integers = as_integers(&values);
         if integers.is_none() {
             self.widen();
@@ -171,7 +232,12 @@ impl Samples {
                 }
             }
         }
-        self.time_values.extend_from_slice(&other.time_values);
+        match (&mut self.times, &other.times) {
+            (Times::Whole(all), Times::Whole(more)) => all.extend_from_slice(more),
+            (Times::Values(all), Times::Values(more)) => all.extend_from_slice(more),
+            (Times::Values(all), Times::Whole(more)) => all.extend(more.iter().map(|&v| f64::from(v))),
+            (Times::Whole(_), Times::Values(more)) => more.iter().for_each(|&value| self.times.put(None, value)),
+        }
     }
 
     /// Keeps every count as `f64` from now on.
@@ -218,7 +284,31 @@ mod tests {
         assert!(samples.is_compact());
         assert_eq!(samples.at(0), a);
         assert_eq!(samples.at(1), b);
-        assert_eq!(samples.time_values(), &[5.0, 1.7e12]);
+        assert_eq!(samples.time_values().collect::<Vec<_>>(), [5.0, 1.7e12]);
+        // 1.7e12 ms does not fit 32 bits.
+        assert!(!samples.has_whole_times());
+    }
+
+    #[test]
+    fn whole_millisecond_times_are_kept_compact_and_any_other_keeps_every_time_as_read() {
+        let at = |time_value| sample([1.0; 9], time_value);
+        let whole: Samples = [at(0.0), at(5.0), at(4_294_967_295.0)].into_iter().collect();
+        assert!(whole.has_whole_times());
+        assert_eq!(whole.time_values().collect::<Vec<_>>(), [0.0, 5.0, 4_294_967_295.0]);
+        for odd in [4_294_967_296.0, -1.0, 2.5, -0.0, f64::NAN, f64::INFINITY] {
+            let mut samples = whole.clone();
+            samples.push(at(odd));
+            assert!(!samples.has_whole_times(), "{odd}");
+            assert_eq!(samples.time_value(3).to_bits(), odd.to_bits());
+            assert_eq!(samples.time_values().take(3).collect::<Vec<_>>(), [0.0, 5.0, 4_294_967_295.0]);
+            let mut set = whole.clone();
+            set.set(1, at(odd));
+            assert_eq!(set.time_value(1).to_bits(), odd.to_bits());
+            let mut joined = whole.clone();
+            joined.extend_from(&[at(odd)].into_iter().collect());
+            let bits = |samples: &Samples| samples.time_values().map(f64::to_bits).collect::<Vec<_>>();
+            assert_eq!(bits(&joined), bits(&samples));
+        }
     }
 
     #[test]

@@ -23,19 +23,23 @@ impl TimeColumn {
     /// two tests. A timestamp column passes both even with a few steps back
     /// (a glitch, reported when the times are read) and many repeats (a
     /// millisecond clock read twice).
-    pub fn detect(values: &[f64]) -> TimeColumn {
-        if values.len() < 3 {
-            return TimeColumn::Interval;
-        }
-        let (mut increasing, mut decreasing) = (0usize, 0usize);
-        for w in values.windows(2) {
-            if w[1] > w[0] {
+    pub fn detect(values: impl IntoIterator<Item = f64>) -> TimeColumn {
+        let mut values = values.into_iter();
+        let Some(mut previous) = values.next() else { return TimeColumn::Interval };
+        let (mut increasing, mut decreasing, mut steps) = (0usize, 0usize, 0usize);
+        for value in values {
+            if value > previous {
                 increasing += 1;
-            } else if w[1] < w[0] {
+            } else if value < previous {
                 decreasing += 1;
             }
+            steps += 1;
+            previous = value;
         }
-        let steps = (values.len() - 1) as f64;
+        if steps < 2 {
+            return TimeColumn::Interval;
+        }
+        let steps = steps as f64;
         if increasing as f64 >= 0.6 * steps && (decreasing as f64) <= (0.01 * steps).max(1.0) {
             TimeColumn::Timestamp
         } else {
@@ -116,7 +120,7 @@ pub struct TimingDiagnostics {
 
 impl TimingDiagnostics {
     /// Computes the statistics from sample times in s and their file lines.
-    pub fn from_times(time_s: &[f64], lines: &[u64]) -> TimingDiagnostics {
+    pub fn from_times(time_s: &[f64], lines: &super::LineNumbers) -> TimingDiagnostics {
         // In ms, rounded to the nanosecond so that whole-ms intervals read back
         // whole (ties to even: one instruction in wasm, a library call otherwise).
         let intervals: Vec<f64> = time_s.windows(2).map(|w| ((w[1] - w[0]) * 1e9).round_ties_even() / 1e6).collect();
@@ -141,7 +145,7 @@ impl TimingDiagnostics {
             .iter()
             .enumerate()
             .filter(|(_, &interval)| interval > 3.0 * median)
-            .map(|(i, &interval_ms)| Gap { index: i + 1, line: lines.get(i + 1).copied().unwrap_or(0), interval_ms })
+            .map(|(i, &interval_ms)| Gap { index: i + 1, line: lines.get(i + 1).unwrap_or(0), interval_ms })
             .collect();
         TimingDiagnostics {
             samples: time_s.len(),
@@ -161,23 +165,23 @@ mod tests {
 
     #[test]
     fn jittery_intervals_are_intervals() {
-        assert_eq!(TimeColumn::detect(&[5.0, 33.0, 32.0, 34.0, 33.0]), TimeColumn::Interval);
+        assert_eq!(TimeColumn::detect([5.0, 33.0, 32.0, 34.0, 33.0]), TimeColumn::Interval);
     }
 
     #[test]
     fn constant_intervals_are_intervals() {
-        assert_eq!(TimeColumn::detect(&[33.0; 10]), TimeColumn::Interval);
+        assert_eq!(TimeColumn::detect([33.0; 10]), TimeColumn::Interval);
     }
 
     #[test]
     fn increasing_values_are_timestamps() {
-        assert_eq!(TimeColumn::detect(&[1000.0, 1033.0, 1066.0, 1099.0]), TimeColumn::Timestamp);
+        assert_eq!(TimeColumn::detect([1000.0, 1033.0, 1066.0, 1099.0]), TimeColumn::Timestamp);
     }
 
     #[test]
     fn gaps_are_intervals_over_three_medians() {
         let times = [0.0, 0.033, 0.066, 0.300, 0.333];
-        let diagnostics = TimingDiagnostics::from_times(&times, &[1, 2, 3, 4, 5]);
+        let diagnostics = TimingDiagnostics::from_times(&times, &(1..=5).collect());
         assert_eq!(diagnostics.gaps.len(), 1);
         assert_eq!(diagnostics.gaps[0].line, 4);
         approx::assert_relative_eq!(diagnostics.gaps[0].interval_ms, 234.0, epsilon = 1e-9);

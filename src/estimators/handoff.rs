@@ -106,7 +106,7 @@ pub fn run_job(bytes: &[u8]) -> Result<Vec<u8>> {
     if let Some(window) = rest_windows.iter().find(|w| w.start > w.end || w.end > n) {
         return Err(input.error(&format!("rest window {}..{} is outside the {n} samples", window.start, window.end)));
     }
-    let body = BodySeries { time_s, accelerometer, magnetometer, gyroscope };
+    let body = BodySeries { time_s: time_s.into(), accelerometer, magnetometer, gyroscope };
     let inputs = Inputs { body: &body, references, nominal_interval_s, rest_windows: &rest_windows };
     Ok(estimate_bytes(&method.run(&inputs, &settings)))
 }

@@ -102,9 +102,7 @@ pub struct ReferenceVectors {
     pub at_rest: bool,
 }
 
-/// A per-sample series shared, not copied, between results that are the
-/// same (the quaternion view of TRIAD is TRIAD's attitudes).
-pub type Shared<T> = std::sync::Arc<Vec<T>>;
+pub use crate::Shared;
 
 /// One method's attitude series.
 #[derive(Debug, Clone, PartialEq)]
@@ -142,7 +140,8 @@ pub struct CorrectedAnalysis {
     /// The time of each sample, in s. The calibrated body-frame series the
     /// methods ran on (bias and hard iron removed) is not kept: nothing after
     /// the methods needs it (see [`CorrectedAnalysis::calibrated_body`]).
-    pub time_s: Vec<f64>,
+    /// The capture's own times, shared.
+    pub time_s: Shared<f64>,
     /// The gyroscope bias removed, in rad/s, body frame.
     pub gyroscope_bias: Vector3<f64>,
     /// Where the bias came from.
@@ -243,8 +242,8 @@ pub type HandOff<'a> = &'a mut dyn FnMut(Method, Vec<u8>) -> bool;
 pub struct Waiting {
     capture_name: String,
     settings: CorrectedSettings,
-    /// The time of each sample, in s.
-    time_s: Vec<f64>,
+    /// The time of each sample, in s (the capture's, shared).
+    time_s: Shared<f64>,
     interval_s: f64,
     windows: Vec<Range<usize>>,
     gyroscope_bias: Vector3<f64>,
@@ -293,7 +292,7 @@ pub fn start(
         notes.push(format!(
             "{} samples, the first on line {}, have the accelerometer within {}° of the magnetometer (or one of them zero): TRIAD cannot separate the two directions there and holds its last good attitude.",
             degenerate.len(),
-            capture.lines[first],
+            capture.lines.at(first),
             TRIAD_MIN_ANGLE_DEG
         ));
     }

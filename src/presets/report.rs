@@ -32,7 +32,7 @@ fn scaled(capture: &Capture, i: usize, sensor: &SensorModel) -> Result<[Vector3<
     let magnitude = sample.magnetometer.norm();
     if magnitude == 0.0 {
         return Err(Error::Parse {
-            location: Location { file: capture.name.clone(), line: capture.lines[i], column: Some(4), field: Some("mx") },
+            location: Location { file: capture.name.clone(), line: capture.lines.at(i), column: Some(4), field: Some("mx") },
             message: "the magnetometer reads (0, 0, 0), which cannot be normalised".to_string(),
         });
     }
@@ -149,7 +149,8 @@ pub fn analyze(capture: &Capture, calibration: Option<&Capture>, settings: &Repo
         let rotation = report_triad_rows(&accelerometer, &magnetometer).map(|body| body * reference).ok_or_else(|| {
             Error::Analysis(format!(
                 "{}: line {}: the accelerometer and magnetometer are parallel, so TRIAD is undefined",
-                capture.name, capture.lines[i]
+                capture.name,
+                capture.lines.at(i)
             ))
         })?;
 

@@ -190,7 +190,7 @@ pub fn simulate(scenario: Scenario, seed: u64, settings: &SimulatorSettings) -> 
     let capture = Capture {
         name: scenario.file_name().to_string(),
         samples,
-        time_s,
+        time_s: time_s.into(),
         time_column: TimeColumn::Interval,
         lines: (1..=n as u64).collect(),
         header: None,
