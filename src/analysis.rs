@@ -185,4 +185,13 @@ impl Analysis {
             Preset::Corrected => results::corrected_csv(&self.corrected),
         }
     }
+
+    /// [`Analysis::results_csv`], written to `out` as it is formatted.
+    pub fn write_results_csv(&self, out: &mut (dyn std::io::Write + Send)) -> std::io::Result<()> {
+        match (self.settings.preset, &self.report) {
+            (Preset::Report, Some(report)) => results::write_report_csv(report, out),
+            (Preset::Report, None) => Ok(()),
+            (Preset::Corrected, _) => results::write_corrected_csv(&self.corrected, out),
+        }
+    }
 }

@@ -277,19 +277,24 @@ fn read_capture(path: &str, options: ParseOptions) -> Result<Capture> {
     Ok(capture)
 }
 
-/// Writes `text` to `path` as a whole or not at all: into a temporary file
-/// beside it, then renamed over it, so a full disk or a crash never leaves a
-/// cut file and an existing file is replaced only by a complete one. Refuses
-/// to write over any of `inputs`.
-fn write_file(path: &Path, text: &str, inputs: &[&str]) -> Result<()> {
+/// Writes what `write` writes to `path` as a whole or not at all: into a
+/// temporary file beside it (as it is written, through a buffer), then
+/// renamed over it, so a full disk or a crash never leaves a cut file and an
+/// existing file is replaced only by a complete one. Refuses to write over
+/// any of `inputs`.
+fn write_file_with(
+    path: &Path,
+    inputs: &[&str],
+    write: impl FnOnce(&mut (dyn std::io::Write + Send)) -> std::io::Result<()>,
+) -> Result<()> {
     let io = |error: std::io::Error| Error::Io { path: path.display().to_string(), message: error.to_string() };
     check_output(path, inputs)?;
     let name = path.file_name().ok_or_else(|| Error::setting("--out", format!("{} is not a file name", path.display())))?;
     let temporary = path.with_file_name(format!(".{}.{}.partial", name.to_string_lossy(), std::process::id()));
     let written = (|| -> std::io::Result<()> {
-        use std::io::Write;
-        let mut file = std::fs::File::create(&temporary)?;
-        file.write_all(text.as_bytes())?;
+        let mut file = std::io::BufWriter::with_capacity(1 << 20, std::fs::File::create(&temporary)?);
+        write(&mut file)?;
+        let file = file.into_inner().map_err(std::io::IntoInnerError::into_error)?;
         file.sync_all()?;
         std::fs::rename(&temporary, path)
     })();
@@ -298,6 +303,11 @@ fn write_file(path: &Path, text: &str, inputs: &[&str]) -> Result<()> {
         return Err(io(error));
     }
     Ok(())
+}
+
+/// [`write_file_with`] for a text made whole beforehand.
+fn write_file(path: &Path, text: &str, inputs: &[&str]) -> Result<()> {
+    write_file_with(path, inputs, |out| out.write_all(text.as_bytes()))
 }
 
 /// Refuses an output that is one of the inputs.
@@ -363,7 +373,7 @@ fn run_analyze(arguments: &[String]) -> std::result::Result<(), Failure> {
     let analysis = analyze(&capture, calibration.as_ref(), &settings)?;
     print!("{}", analysis.summary(&capture, calibration.as_ref()));
     if let Some(out) = options.get("out") {
-        write_file(Path::new(out), &analysis.results_csv(), &inputs)?;
+        write_file_with(Path::new(out), &inputs, |file| analysis.write_results_csv(file))?;
         println!("\nwrote {} results to {out}", settings.preset);
     }
     Ok(())
