@@ -152,6 +152,11 @@ pub enum Effect {
     /// cursor, the board's methods, the live method): nothing is recomputed,
     /// and only the charts whose stamps changed need drawing again.
     Display,
+    /// The angles only (another Euler sequence, with an analysis at hand):
+    /// the attitudes stand, the angles and what follows from them are read
+    /// again when next asked for (or were read ahead), and the tables and
+    /// the charts whose stamps changed need showing again; nothing else does.
+    Angles,
     /// The analysis: what follows from the setting is computed again when
     /// next asked for.
     Analysis,
@@ -608,12 +613,13 @@ impl Workspace {
         let mut same = settings.clone();
         same.corrected.euler_sequence = self.settings.corrected.euler_sequence;
         if same == self.settings && self.cached.is_some() {
-            if settings != self.settings {
-                self.settings = settings;
-                self.sequence_revision = next_revision();
-                self.reangle = true;
+            if settings == self.settings {
+                return Ok(Effect::Display);
             }
-            return Ok(Effect::Analysis);
+            self.settings = settings;
+            self.sequence_revision = next_revision();
+            self.reangle = true;
+            return Ok(Effect::Angles);
         }
         self.settings = settings;
         self.invalidate();

@@ -507,7 +507,7 @@ fn display_settings_say_so_and_recompute_nothing() {
     let displayed = stamps(&workspace);
     let unchanged = [Chart::Sensors, Chart::Interference, Chart::Allan];
     let drawn: Vec<String> = unchanged.iter().map(|&chart| svg(&mut workspace, chart)).collect();
-    assert_eq!(workspace.set_setting("euler", "1-2-3").unwrap(), Effect::Analysis);
+    assert_eq!(workspace.set_setting("euler", "1-2-3").unwrap(), Effect::Angles);
     for ((key, old), (_, new)) in displayed.iter().zip(stamps(&workspace)) {
         let chart: Chart = key.parse().unwrap();
         assert_eq!(old != &new, !unchanged.contains(&chart), "{key}");

@@ -40,6 +40,9 @@ const session = startSession({ onProgress: ({ stage, fraction }) => showProgress
 
 /** The charts on the page: `key → {canvas, time, cursor}` (see Session.charts). */
 let shownCharts = new Map();
+/** The sections that hold a chart, and the preset shown (both as the last refresh found them). */
+let chartSections = new Set();
+let preset = '';
 
 /**
  * Draws chart `key` unless its canvas already shows what it would draw at
@@ -144,6 +147,12 @@ function fileStem() {
   return analysed ? analysed.name.replace(/\.[^.]*$/, '') : 'attitude-lab';
 }
 
+/** What the status says once the page shows an analysis. */
+function analysedStatus() {
+  const analysed = captures.find((c) => c.analysed);
+  return `Analysed ${analysed.name} (${preset} preset); ${captures.length} captures loaded.`;
+}
+
 /** Re-renders everything from the session; a newer call cancels an older one. */
 async function refresh() {
   const mine = ++generation;
@@ -164,6 +173,8 @@ async function refresh() {
   ]);
   if (stale()) return;
   captures = list;
+  preset = settings.preset;
+  chartSections = new Set(charts.map((c) => c.section));
   renderSettings($('settings'), settings, methods, captures, calibrationChoice);
   renderLiveMethods($('live-method'), methods, settings.liveMethod);
   renderCaptures($('capture-list').tBodies[0], captures, captureActions);
@@ -177,7 +188,7 @@ async function refresh() {
   }
 
   // Sections with a chart show now; those with only tables when the tables come.
-  let places = layoutSections($('results'), $('sections'), sections, new Set(charts.map((c) => c.section)));
+  let places = layoutSections($('results'), $('sections'), sections, chartSections);
   const canvases = new Map();
   for (const { key } of sections) {
     const inSection = charts.filter((c) => c.section === key);
@@ -233,8 +244,7 @@ async function refresh() {
     if (stale()) return;
   }
   progress.hidden = true;
-  const analysed = captures.find((c) => c.analysed);
-  setStatus(`Analysed ${analysed.name} (${settings.preset} preset); ${captures.length} captures loaded.`);
+  setStatus(analysedStatus());
   // The settings live in the address too, so a link reopens this view.
   await rememberAddress();
   document.body.dataset.memory = String(await session.memoryBytes());
@@ -260,19 +270,40 @@ async function readAhead(mine) {
 /**
  * After a change of what the charts show only (the core says which): the
  * charts whose stamps changed are drawn again, and nothing else is asked
- * for. While a refresh runs, or when the charts themselves change, it is a
- * refresh.
+ * for. After a change of the angles only (another Euler sequence), the
+ * tables are shown again first (the analysis reads the angles if they were
+ * not read ahead). While a refresh runs, or when the charts themselves
+ * change, it is a refresh.
  */
-async function redrawDisplay() {
+async function redrawDisplay({ tables = false } = {}) {
   const { ready, started } = document.body.dataset;
   // The stamps name the charts there are now: other charts, a refresh.
-  const stamps = ready === started ? await session.chartStamps() : null;
-  if (!stamps || Object.keys(stamps).join(',') !== [...shownCharts.keys()].join(',')) {
+  const known = ready === started ? await session.chartStamps() : null;
+  if (!known || Object.keys(known).join(',') !== [...shownCharts.keys()].join(',')) {
     refresh();
     return;
   }
   const mine = ++generation;
   document.body.dataset.started = String(mine);
+  let stamps = known;
+  if (tables) {
+    try {
+      await session.analyse();
+      if (mine !== generation) return;
+      const [sections, shown] = await Promise.all([session.sections(), session.tables()]);
+      if (mine !== generation) return;
+      const places = layoutSections($('results'), $('sections'), sections, new Set([...chartSections, ...shown.map((t) => t.section)]));
+      for (const { key } of sections) renderTables(places.tables.get(key), shown.filter((t) => t.section === key));
+      // The angles' charts have new stamps once read.
+      stamps = await session.chartStamps();
+    } catch {
+      // A refresh says what failed.
+      if (mine === generation) refresh();
+      return;
+    }
+    progress.hidden = true;
+    setStatus(analysedStatus());
+  }
   for (const key of shownCharts.keys()) {
     if (mine !== generation) return;
     if (!(await drawChart(key, mine, stamps[key]))) return;
@@ -292,6 +323,7 @@ async function act(change) {
     setStatus(errorText(error), 'error');
   }
   if (effect === 'display') redrawDisplay();
+  else if (effect === 'angles') redrawDisplay({ tables: true });
   else refresh();
 }
 

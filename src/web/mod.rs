@@ -352,7 +352,10 @@ impl Session {
     /// Sets one setting from a control's text (see the core's
     /// `Workspace::set_setting` for the names); a refused value changes
     /// nothing. Answers `'display'` when only what the charts show changed
-    /// (redraw the charts whose stamps changed), else `'analysis'`.
+    /// (redraw the charts whose stamps changed), `'angles'` when only the
+    /// angles did (another Euler sequence with an analysis at hand: show the
+    /// tables again and redraw the charts whose stamps changed), else
+    /// `'analysis'`.
     ///
     /// ```js
     /// if (session.setSetting('euler', '1-2-3') === 'analysis') rerunEverything();
@@ -362,6 +365,7 @@ impl Session {
         let effect = self.workspace.set_setting(name, value).map_err(js_error)?;
         Ok(match effect {
             Effect::Display => "display",
+            Effect::Angles => "angles",
             Effect::Analysis => "analysis",
         }
         .to_string())
