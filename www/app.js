@@ -322,6 +322,11 @@ async function act(change) {
   } catch (error) {
     setStatus(errorText(error), 'error');
   }
+  follow(effect);
+}
+
+/** Shows again what a change touched, as the core's effect for it says. */
+function follow(effect) {
   if (effect === 'display') redrawDisplay();
   else if (effect === 'angles') redrawDisplay({ tables: true });
   else refresh();
@@ -385,8 +390,7 @@ function wire() {
     } catch (error) {
       $('settings-error').textContent = errorText(error);
     }
-    if (effect === 'display') redrawDisplay();
-    else refresh();
+    follow(effect);
   });
   $('export-results').addEventListener('click', async () => {
     try {
