@@ -186,12 +186,23 @@ impl Analysis {
         }
     }
 
-    /// [`Analysis::results_csv`], written to `out` as it is formatted.
-    pub fn write_results_csv(&self, out: &mut (dyn std::io::Write + Send)) -> std::io::Result<()> {
+    /// How many rows [`Analysis::results_csv`] has after its header.
+    pub fn results_rows(&self) -> usize {
         match (self.settings.preset, &self.report) {
-            (Preset::Report, Some(report)) => results::write_report_csv(report, out),
+            (Preset::Report, Some(report)) => report.samples.len(),
+            (Preset::Report, None) => 0,
+            (Preset::Corrected, _) => self.corrected.time_s.len(),
+        }
+    }
+
+    /// Rows `rows` of [`Analysis::results_csv`] (the header first when they
+    /// start at 0), written to `out` as they are formatted: the whole file
+    /// for `0..results_rows()`, or a part of it.
+    pub fn write_results_csv(&self, rows: std::ops::Range<usize>, out: &mut (dyn std::io::Write + Send)) -> std::io::Result<()> {
+        match (self.settings.preset, &self.report) {
+            (Preset::Report, Some(report)) => results::write_report_csv(report, rows, out),
             (Preset::Report, None) => Ok(()),
-            (Preset::Corrected, _) => results::write_corrected_csv(&self.corrected, out),
+            (Preset::Corrected, _) => results::write_corrected_csv(&self.corrected, rows, out),
         }
     }
 }

@@ -373,7 +373,7 @@ fn run_analyze(arguments: &[String]) -> std::result::Result<(), Failure> {
     let analysis = analyze(&capture, calibration.as_ref(), &settings)?;
     print!("{}", analysis.summary(&capture, calibration.as_ref()));
     if let Some(out) = options.get("out") {
-        write_file_with(Path::new(out), &inputs, |file| analysis.write_results_csv(file))?;
+        write_file_with(Path::new(out), &inputs, |file| analysis.write_results_csv(0..analysis.results_rows(), file))?;
         println!("\nwrote {} results to {out}", settings.preset);
     }
     Ok(())

@@ -5,6 +5,7 @@
 //! threads format alternate blocks (formatting numbers is most of the work).
 
 use std::io::{self, Write as _};
+use std::ops::Range;
 
 use crate::presets::corrected::{CorrectedAnalysis, Method};
 use crate::presets::report::{ReportAnalysis, REPORT_COLUMNS};
@@ -15,13 +16,14 @@ const BLOCK_ROWS: usize = 4096;
 /// The report preset's results: `t_s,triad_theta_deg,…,quat_q4`, the report's
 /// own angle names and quaternion components (not converted to degrees).
 pub fn report_csv(analysis: &ReportAnalysis) -> String {
-    as_text(|out| write_report_csv(analysis, out))
+    as_text(|out| write_report_csv(analysis, 0..analysis.samples.len(), out))
 }
 
-/// [`report_csv`], written to `out` as it is formatted.
-pub fn write_report_csv(analysis: &ReportAnalysis, out: &mut (dyn io::Write + Send)) -> io::Result<()> {
+/// Rows `rows` of [`report_csv`] (the header first when they start at 0),
+/// written to `out` as they are formatted.
+pub fn write_report_csv(analysis: &ReportAnalysis, rows: Range<usize>, out: &mut (dyn io::Write + Send)) -> io::Result<()> {
     let header = REPORT_COLUMNS.join(",");
-    write_rows(out, &header, analysis.samples.len(), &|i, text| {
+    write_rows(out, &header, rows.start..rows.end.min(analysis.samples.len()), &|i, text| {
         let s = &analysis.samples[i];
         let mut digits = ryu::Buffer::new();
         push_number(text, &mut digits, s.time_s);
@@ -49,14 +51,15 @@ pub fn corrected_columns(methods: &[Method]) -> Vec<String> {
 
 /// The corrected preset's results, one row per sample.
 pub fn corrected_csv(analysis: &CorrectedAnalysis) -> String {
-    as_text(|out| write_corrected_csv(analysis, out))
+    as_text(|out| write_corrected_csv(analysis, 0..analysis.time_s.len(), out))
 }
 
-/// [`corrected_csv`], written to `out` as it is formatted.
-pub fn write_corrected_csv(analysis: &CorrectedAnalysis, out: &mut (dyn io::Write + Send)) -> io::Result<()> {
+/// Rows `rows` of [`corrected_csv`] (the header first when they start at
+/// 0), written to `out` as they are formatted.
+pub fn write_corrected_csv(analysis: &CorrectedAnalysis, rows: Range<usize>, out: &mut (dyn io::Write + Send)) -> io::Result<()> {
     let run: Vec<Method> = analysis.methods.iter().map(|m| m.method).collect();
     let header = corrected_columns(&run).join(",");
-    write_rows(out, &header, analysis.time_s.len(), &|i, text| {
+    write_rows(out, &header, rows.start..rows.end.min(analysis.time_s.len()), &|i, text| {
         let mut digits = ryu::Buffer::new();
         push_number(text, &mut digits, analysis.time_s[i]);
         for result in &analysis.methods {
@@ -145,17 +148,25 @@ fn as_text(write: impl FnOnce(&mut (dyn io::Write + Send)) -> io::Result<()>) ->
     String::from_utf8(bytes).unwrap_or_else(|error| String::from_utf8_lossy(error.as_bytes()).into_owned())
 }
 
-/// Writes `header`, then each of `rows` rows as `row` formats it (a whole
-/// line), in order, a block at a time.
-fn write_rows(out: &mut (dyn io::Write + Send), header: &str, rows: usize, row: &(dyn Fn(usize, &mut Vec<u8>) + Sync)) -> io::Result<()> {
-    out.write_all(header.as_bytes())?;
-    out.write_all(b"\n")?;
+/// Writes `header` when `rows` start at 0, then each of `rows` as `row`
+/// formats it (a whole line), in order, a block at a time.
+fn write_rows(
+    out: &mut (dyn io::Write + Send),
+    header: &str,
+    rows: Range<usize>,
+    row: &(dyn Fn(usize, &mut Vec<u8>) + Sync),
+) -> io::Result<()> {
+    if rows.start == 0 {
+        out.write_all(header.as_bytes())?;
+        out.write_all(b"\n")?;
+    }
     let block = |k: usize| {
         let mut text = Vec::new();
-        (k * BLOCK_ROWS..((k + 1) * BLOCK_ROWS).min(rows)).for_each(|i| row(i, &mut text));
+        let first = rows.start + k * BLOCK_ROWS;
+        (first..(first + BLOCK_ROWS).min(rows.end)).for_each(|i| row(i, &mut text));
         text
     };
-    let blocks = rows.div_ceil(BLOCK_ROWS);
+    let blocks = rows.len().div_ceil(BLOCK_ROWS);
     #[cfg(not(target_arch = "wasm32"))]
     {
         // A second thread formats the odd blocks, at most two ahead; this
@@ -237,9 +248,15 @@ mod tests {
     fn rows_come_out_whole_and_in_order_across_blocks() {
         for rows in [0, 1, BLOCK_ROWS - 1, BLOCK_ROWS, 2 * BLOCK_ROWS + 1, 5 * BLOCK_ROWS + 17] {
             let mut out = Vec::new();
-            write_rows(&mut out, "i,square", rows, &numbered).unwrap();
+            write_rows(&mut out, "i,square", 0..rows, &numbered).unwrap();
             let expected: String = std::iter::once("i,square\n".to_string()).chain((0..rows).map(|i| format!("{i},{}\n", i * i))).collect();
             assert!(out == expected.as_bytes(), "{rows} rows");
+            // In parts, the header only with the first: the same file.
+            let mut parts = Vec::new();
+            for start in (0..rows.max(1)).step_by(BLOCK_ROWS + 7) {
+                write_rows(&mut parts, "i,square", start..(start + BLOCK_ROWS + 7).min(rows), &numbered).unwrap();
+            }
+            assert!(parts == expected.as_bytes(), "{rows} rows in parts");
         }
     }
 
@@ -266,7 +283,7 @@ mod tests {
     #[test]
     fn a_failing_writer_stops_the_rows_with_its_error() {
         for left in [0, 5, 40_000, 200_000] {
-            let error = write_rows(&mut Full { left }, "i,square", 20 * BLOCK_ROWS, &numbered).unwrap_err();
+            let error = write_rows(&mut Full { left }, "i,square", 0..20 * BLOCK_ROWS, &numbered).unwrap_err();
             assert_eq!(error.to_string(), "disk full", "after {left} bytes");
         }
     }

@@ -145,6 +145,10 @@ pub enum Added {
     Truth(usize),
 }
 
+/// Rows of the results file in each of [`Workspace::results_csv_part`]'s
+/// parts: a few MB of text each, even with every method.
+pub const RESULTS_PART_ROWS: usize = 1 << 14;
+
 /// What a setting changed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Effect {
@@ -1096,10 +1100,32 @@ impl Workspace {
     /// The selected capture's per-sample results of the current preset, as
     /// CSV, and a file name for them.
     pub fn results_csv(&mut self) -> Result<(String, String)> {
-        let name = self.selected_capture()?.name.clone();
-        let stem = name.rsplit_once('.').map_or(name.as_str(), |(stem, _)| stem).to_string();
-        let preset = self.settings.preset;
-        Ok((format!("{stem}_{preset}_results.csv"), self.analysis()?.results_csv()))
+        Ok((self.results_name()?, self.analysis()?.results_csv()))
+    }
+
+    /// A file name for the selected capture's results of the current preset.
+    pub fn results_name(&self) -> Result<String> {
+        let name = &self.selected_capture()?.name;
+        let stem = name.rsplit_once('.').map_or(name.as_str(), |(stem, _)| stem);
+        Ok(format!("{stem}_{}_results.csv", self.settings.preset))
+    }
+
+    /// Part `part` of [`Workspace::results_csv`]'s text, as bytes: the
+    /// header with the first part, then [`RESULTS_PART_ROWS`] rows a part;
+    /// `None` past the last. A page gathers the parts into one file without
+    /// ever holding the text as one string: a browser's strings stop at
+    /// about 512 M characters, which a million rows of every method pass.
+    pub fn results_csv_part(&mut self, part: usize) -> Result<Option<Vec<u8>>> {
+        let analysis = self.analysis()?;
+        let start = part.saturating_mul(RESULTS_PART_ROWS);
+        if part > 0 && start >= analysis.results_rows() {
+            return Ok(None);
+        }
+        let mut bytes = Vec::new();
+        analysis
+            .write_results_csv(start..start.saturating_add(RESULTS_PART_ROWS), &mut bytes)
+            .map_err(|error| Error::Analysis(format!("the results could not be written: {error}")))?;
+        Ok(Some(bytes))
     }
 
     /// Starts a new live stream (after connecting), with the current sensor

@@ -28,6 +28,17 @@ fn sample() -> Session {
     session
 }
 
+/// The results file, its parts gathered as the page gathers them.
+fn results_text(session: &mut Session) -> String {
+    let mut bytes = Vec::new();
+    let mut part = 0;
+    while let Some(piece) = session.results_csv_part(part).unwrap() {
+        bytes.extend(piece.to_vec());
+        part += 1;
+    }
+    String::from_utf8(bytes).unwrap()
+}
+
 /// An offscreen canvas, as the page's worker draws on.
 fn canvas(width: u32, height: u32) -> OffscreenCanvas {
     OffscreenCanvas::new(width, height).unwrap()
@@ -192,11 +203,12 @@ fn tables_and_exports() {
     assert_eq!(first.get(0).as_string().unwrap(), "θ (theta)");
     assert!(first.get(1).as_string().unwrap().parse::<f64>().is_ok());
 
-    let results = session.results_csv().unwrap();
-    assert_eq!(text(&results, "name"), "sim_motion_corrected_results.csv");
+    assert_eq!(session.results_name().unwrap(), "sim_motion_corrected_results.csv");
+    let results = results_text(&mut session);
     let best = attitude_lab::estimators::Method::best().key();
-    assert!(text(&results, "text").starts_with(&format!("t_s,{best}_qw,")));
-    assert_eq!(text(&results, "text").lines().count(), 1001);
+    assert!(results.starts_with(&format!("t_s,{best}_qw,")));
+    assert_eq!(results.lines().count(), 1001);
+    assert!(session.results_csv_part(1).unwrap().is_none(), "1000 rows are one part");
     let capture = session.capture_csv(0).unwrap();
     assert_eq!(capture.lines().count(), 1000);
     assert!(capture.lines().next().unwrap().ends_with(",5"));
@@ -339,7 +351,7 @@ fn time_charts_draw_for_the_range_set_and_read_out_with_units() {
 #[wasm_bindgen_test]
 fn an_analysis_handing_the_smoother_to_another_worker_gives_the_same_results() {
     use wasm_bindgen::closure::Closure;
-    let expected = text(&sample().results_csv().unwrap(), "text");
+    let expected = results_text(&mut sample());
 
     let stages = js_sys::Array::new();
     let progress = Closure::<dyn Fn(String, f64)>::new({
@@ -367,7 +379,7 @@ fn an_analysis_handing_the_smoother_to_another_worker_gives_the_same_results() {
     let job = js_sys::Uint8Array::from(jobs.get(0));
     let answer = attitude_lab::web::run_job(&job.to_vec()).unwrap();
     session.finish_analysis(Some(js_sys::Uint8Array::from(&answer[..])), progress).unwrap();
-    assert_eq!(text(&session.results_csv().unwrap(), "text"), expected);
+    assert_eq!(results_text(&mut session), expected);
     let heard: Vec<String> = stages.iter().filter_map(|s| s.as_string()).collect();
     assert!(heard.iter().any(|s| s == "Smoother (offline) (in a second worker)"), "{heard:?}");
     // Nothing waits any more: analysing again computes nothing.
@@ -378,7 +390,7 @@ fn an_analysis_handing_the_smoother_to_another_worker_gives_the_same_results() {
     let mut session = sample();
     assert!(session.analyse(progress, Some(keep)).unwrap());
     session.finish_analysis(None, progress).unwrap();
-    assert_eq!(text(&session.results_csv().unwrap(), "text"), expected);
+    assert_eq!(results_text(&mut session), expected);
     // A broken job is an error, not a result.
     assert!(message(attitude_lab::web::run_job(b"attitude-lab method job 1\n").unwrap_err()).contains("ends before the method"));
 }

@@ -216,6 +216,29 @@ fn results_are_named_after_the_capture_and_preset() {
 }
 
 #[test]
+fn the_results_in_parts_are_the_whole_file_for_either_preset() {
+    use attitude_lab::workspace::RESULTS_PART_ROWS;
+    // More rows than two parts hold, and the lab's rest capture for the report preset.
+    let settings = SimulatorSettings { samples: 2 * RESULTS_PART_ROWS + 100, ..SimulatorSettings::default() };
+    let mut workspace = Workspace::new();
+    for simulated in simulate_lab(3, &settings) {
+        workspace.add(simulated.capture);
+    }
+    for preset in ["corrected", "report"] {
+        workspace.set_setting("preset", preset).unwrap();
+        let (_, whole) = workspace.results_csv().unwrap();
+        let mut parts = Vec::new();
+        while let Some(part) = workspace.results_csv_part(parts.len()).unwrap() {
+            parts.push(part);
+        }
+        assert_eq!(parts.len(), 3, "{preset}");
+        assert!(String::from_utf8(parts[0].clone()).unwrap().starts_with("t_s,"), "{preset}: the header comes first");
+        assert_eq!(String::from_utf8(parts.concat()).unwrap(), whole, "{preset}");
+        assert_eq!(whole.lines().count(), settings.samples + 1, "{preset}");
+    }
+}
+
+#[test]
 fn a_saved_workspace_loads_back_to_the_same_tables_and_settings() {
     use attitude_lab::saved::{load, save};
     let mut workspace = Workspace::new();

@@ -3,7 +3,7 @@
 
 import { renderCaptures, showFileError } from './captures.js';
 import { layoutCharts } from './charts.js';
-import { canvasDataUrl, saveText } from './download.js';
+import { canvasDataUrl, saveBlob, saveText } from './download.js';
 import { readFiles, setupFileDrop } from './files.js';
 import { setupLive } from './live.js';
 import { setupNavigation } from './navigate.js';
@@ -394,8 +394,16 @@ function wire() {
   });
   $('export-results').addEventListener('click', async () => {
     try {
-      const { name, text } = await session.resultsCsv();
-      saveText(name, text);
+      // In parts, gathered into one file: a million rows are more text
+      // than one string holds, and each part is a short task for the worker.
+      const name = await session.resultsName();
+      const parts = [];
+      for (let part; (part = await session.resultsCsvPart(parts.length)); ) {
+        parts.push(part);
+        setStatus(`Writing ${name}: ${parts.length} parts…`, 'busy');
+      }
+      saveBlob(name, new Blob(parts, { type: 'text/csv;charset=utf-8' }));
+      setStatus(`Wrote ${name}.`);
     } catch (error) {
       setStatus(errorText(error), 'error');
     }

@@ -599,16 +599,30 @@ impl Session {
         crate::report::lab_report_html(&mut self.workspace, &images).map_err(js_error)
     }
 
-    /// The analysed capture's per-sample results for the current preset as
-    /// `{name, text}` (CSV, units in the header).
+    /// A file name for the analysed capture's per-sample results of the
+    /// current preset (see `resultsCsvPart`).
     ///
     /// ```js
-    /// const { name, text } = session.resultsCsv();
+    /// const name = session.resultsName();
     /// ```
-    #[wasm_bindgen(js_name = resultsCsv)]
-    pub fn results_csv(&mut self) -> Result<JsValue, JsError> {
-        let (name, text) = self.workspace.results_csv().map_err(js_error)?;
-        Ok(object(&[("name", name.into()), ("text", text.into())]))
+    #[wasm_bindgen(js_name = resultsName)]
+    pub fn results_name(&self) -> Result<String, JsError> {
+        self.workspace.results_name().map_err(js_error)
+    }
+
+    /// Part `part` (from 0) of the analysed capture's per-sample results for
+    /// the current preset, CSV bytes with units in the header; `null` past
+    /// the last. The parts in order are the file: a million rows are more
+    /// text than one browser string holds.
+    ///
+    /// ```js
+    /// const parts = [];
+    /// for (let part; (part = session.resultsCsvPart(parts.length)); ) parts.push(part);
+    /// const file = new Blob(parts, { type: 'text/csv' });
+    /// ```
+    #[wasm_bindgen(js_name = resultsCsvPart)]
+    pub fn results_csv_part(&mut self, part: usize) -> Result<Option<js_sys::Uint8Array>, JsError> {
+        Ok(self.workspace.results_csv_part(part).map_err(js_error)?.map(|bytes| js_sys::Uint8Array::from(&bytes[..])))
     }
 
     /// Capture `index` in the lab's file format.
