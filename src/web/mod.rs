@@ -107,10 +107,12 @@ impl Session {
         first
     }
 
-    /// Reads a simulated capture of `rows` rows as a dropped file is read,
-    /// and forgets it. A browser compiles a wasm function fully only after
-    /// it has run a while; a page that calls this while it waits for a file
-    /// reads the first big one at full speed.
+    /// Reads a simulated capture of `rows` rows as a dropped file is read
+    /// and first shown (its timing, the raw sensors chart's lines), in a
+    /// workspace of its own, and forgets it. A browser compiles a wasm
+    /// function fully only after it has run a while; a page that calls this
+    /// while it waits for a file reads and shows the first big one at full
+    /// speed.
     ///
     /// ```js
     /// session.warmUp(20000);
@@ -119,7 +121,12 @@ impl Session {
     pub fn warm_up(&self, rows: usize) -> Result<(), JsError> {
         let settings = SimulatorSettings { samples: rows, ..SimulatorSettings::default() };
         let text = simulate(Scenario::Motion, 1, &settings).lab_format();
-        parse("warm-up.csv", text.as_bytes(), ParseOptions::default()).map(drop).map_err(js_error)
+        let mut scratch = Workspace::new();
+        scratch.add_file("warm-up.csv", text.as_bytes(), ParseOptions::default()).map_err(js_error)?;
+        for loaded in scratch.captures() {
+            let _ = loaded.timing();
+        }
+        scratch.panels(Chart::Sensors, None).map(drop).map_err(js_error)
     }
 
     /// Parses a capture file and adds it; returns its index. A file that does
