@@ -179,15 +179,12 @@ impl Analysis {
 
     /// The per-sample results of the settings' preset, as CSV.
     pub fn results_csv(&self) -> String {
-        match self.settings.preset {
-            // The report preset always runs when it is the one exported.
-            Preset::Report => self.report.as_ref().map(results::report_csv).unwrap_or_default(),
-            Preset::Corrected => results::corrected_csv(&self.corrected),
-        }
+        results::as_text(|out| self.write_results_csv(0..self.results_rows(), out))
     }
 
     /// How many rows [`Analysis::results_csv`] has after its header.
     pub fn results_rows(&self) -> usize {
+        // The report preset always runs when it is the one exported.
         match (self.settings.preset, &self.report) {
             (Preset::Report, Some(report)) => report.samples.len(),
             (Preset::Report, None) => 0,

@@ -13,14 +13,10 @@ use crate::presets::report::{ReportAnalysis, REPORT_COLUMNS};
 /// Rows formatted at a time: a few MB of text even with every method.
 const BLOCK_ROWS: usize = 4096;
 
-/// The report preset's results: `t_s,triad_theta_deg,…,quat_q4`, the report's
-/// own angle names and quaternion components (not converted to degrees).
-pub fn report_csv(analysis: &ReportAnalysis) -> String {
-    as_text(|out| write_report_csv(analysis, 0..analysis.samples.len(), out))
-}
-
-/// Rows `rows` of [`report_csv`] (the header first when they start at 0),
-/// written to `out` as they are formatted.
+/// Rows `rows` of the report preset's results (the header first when they
+/// start at 0), written to `out` as they are formatted:
+/// `t_s,triad_theta_deg,…,quat_q4`, the report's own angle names and
+/// quaternion components (not converted to degrees), a row per sample.
 pub fn write_report_csv(analysis: &ReportAnalysis, rows: Range<usize>, out: &mut (dyn io::Write + Send)) -> io::Result<()> {
     let header = REPORT_COLUMNS.join(",");
     write_rows(out, &header, rows.start..rows.end.min(analysis.samples.len()), &|i, text| {
@@ -49,13 +45,9 @@ pub fn corrected_columns(methods: &[Method]) -> Vec<String> {
     columns
 }
 
-/// The corrected preset's results, one row per sample.
-pub fn corrected_csv(analysis: &CorrectedAnalysis) -> String {
-    as_text(|out| write_corrected_csv(analysis, 0..analysis.time_s.len(), out))
-}
-
-/// Rows `rows` of [`corrected_csv`] (the header first when they start at
-/// 0), written to `out` as they are formatted.
+/// Rows `rows` of the corrected preset's results (the header first when
+/// they start at 0, see [`corrected_columns`]), written to `out` as they
+/// are formatted, a row per sample.
 pub fn write_corrected_csv(analysis: &CorrectedAnalysis, rows: Range<usize>, out: &mut (dyn io::Write + Send)) -> io::Result<()> {
     let run: Vec<Method> = analysis.methods.iter().map(|m| m.method).collect();
     let header = corrected_columns(&run).join(",");
@@ -86,9 +78,6 @@ fn push_number(text: &mut Vec<u8>, digits: &mut ryu::Buffer, value: f64) {
         let _ = write!(text, "{value}");
         return;
     }
-    // With one, `[-]d[.ddd]e±k`: its digits, gathered without the point,
-    // make the value with a point `point` places in (none or negative:
-    // zeros come before them).
     let shortest = digits.format_finite(value).as_bytes();
     // Without an exponent, ryu's layout is already `{}`'s but for a whole
     // number's `.0`.
@@ -96,6 +85,9 @@ fn push_number(text: &mut Vec<u8>, digits: &mut ryu::Buffer, value: f64) {
         text.extend_from_slice(shortest.strip_suffix(b".0").unwrap_or(shortest));
         return;
     }
+    // With one, `[-]d[.ddd]e±k`: its digits, gathered without the point,
+    // make the value with a point `point` places in (none or negative:
+    // zeros come before them).
     let (negative, shortest) = match shortest.split_first() {
         Some((b'-', rest)) => (true, rest),
         _ => (false, shortest),
@@ -141,7 +133,7 @@ fn push_number(text: &mut Vec<u8>, digits: &mut ryu::Buffer, value: f64) {
 }
 
 /// What a writer given to `write` wrote, as text (it writes only text).
-fn as_text(write: impl FnOnce(&mut (dyn io::Write + Send)) -> io::Result<()>) -> String {
+pub(crate) fn as_text(write: impl FnOnce(&mut (dyn io::Write + Send)) -> io::Result<()>) -> String {
     let mut bytes = Vec::new();
     // Writing to memory cannot fail.
     let _ = write(&mut bytes);
