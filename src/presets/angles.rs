@@ -93,6 +93,12 @@ pub struct Pass {
     own: Option<Arc<Vec<EulerAngles>>>,
 }
 
+/// `own` angles when there is one a sample of `count`: those a pass reads
+/// as it goes (others are charted from a pass of their own).
+fn own_in_pass(own: &Option<Arc<Vec<EulerAngles>>>, count: usize) -> Option<&[EulerAngles]> {
+    own.as_deref().map(Vec::as_slice).filter(|own| own.len() == count)
+}
+
 impl Pass {
     /// A pass over `count` samples of a method with `own` angles (rad) or
     /// none, compared with `reference` (rotation errors about the vertical
@@ -114,11 +120,6 @@ impl Pass {
     /// series, the rotation errors about the vertical it holds, if any.
     pub fn itself(reference: &Reference, with_itself: Option<Option<&Unit<Vector3<f64>>>>, own: Option<Arc<Vec<EulerAngles>>>) -> Pass {
         Pass::new(reference.attitudes.len(), with_itself.map(|vertical| (reference, vertical)), own)
-    }
-
-    /// The own angles read in the same pass: those of every sample.
-    fn own_in_pass(&self) -> Option<&[EulerAngles]> {
-        self.own.as_deref().map(Vec::as_slice).filter(|own| own.len() == self.count)
     }
 
     /// Whether every sample is read.
@@ -157,10 +158,9 @@ impl Pass {
         margin_rad: f64,
         reference: Option<&Reference>,
     ) {
-        let own = self.own.clone();
-        let own = own.as_deref().map(Vec::as_slice).filter(|own| own.len() == self.count);
-        let (locked, sums, compared) = (&mut self.locked, &mut self.sums, self.compared);
-        BlockExtremes::extend_channels(&mut self.extremes, self.count, until, |i| {
+        let Pass { count, compared, locked, sums, extremes, own } = self;
+        let (count, compared, own) = (*count, *compared, own_in_pass(own, *count));
+        BlockExtremes::extend_channels(extremes, count, until, |i| {
             let angles = angle(i);
             locked.push(angles.near_gimbal_lock(margin_rad));
             if let (Some(sums), Some(reference)) = (sums.as_mut(), reference.filter(|_| i < compared)) {
@@ -175,7 +175,7 @@ impl Pass {
     /// lock spans over `time_s`.
     pub fn finish(self, time_s: &[f64]) -> (SequenceReading, Option<AttitudeComparison>) {
         // Own angles not one a sample are charted from a pass of their own.
-        let extremes = match (&self.own, self.own_in_pass()) {
+        let extremes = match (&self.own, own_in_pass(&self.own, self.count)) {
             (Some(own), None) => BlockExtremes::of_channels(own.len(), |i| own[i].degrees()),
             _ => self.extremes,
         };
