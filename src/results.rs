@@ -55,7 +55,7 @@ pub fn write_corrected_csv(analysis: &CorrectedAnalysis, rows: Range<usize>, out
         let mut digits = ryu::Buffer::new();
         push_number(text, &mut digits, analysis.time_s[i]);
         for result in &analysis.methods {
-            let q = &result.attitudes[i];
+            let q = result.attitudes.at(i);
             let [roll, pitch, yaw] = result.angles(i, analysis.settings.euler_sequence).unwrap_or_default().degrees();
             for value in [q.w, q.i, q.j, q.k, roll, pitch, yaw] {
                 text.push(b',');

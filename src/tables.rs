@@ -424,7 +424,7 @@ fn heading_change(capture: &Capture, model: &SensorModel, settings: &CorrectedSe
         .method(Method::triad())
         .attitudes
         .iter()
-        .map(|q| heading_inclination(q, &UnitQuaternion::identity(), &vertical).0.to_degrees())
+        .map(|q| heading_inclination(&q, &UnitQuaternion::identity(), &vertical).0.to_degrees())
         .collect())
 }
 

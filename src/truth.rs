@@ -18,6 +18,7 @@
 
 use nalgebra::{Quaternion, Unit, UnitQuaternion, Vector3};
 
+use crate::attitude::Attitudes;
 use crate::capture::parse::quote;
 use crate::compare::heading_inclination;
 use crate::error::{Error, Location, Result};
@@ -129,7 +130,7 @@ pub fn parse_truth(name: &str, bytes: &[u8]) -> Result<Truth> {
 /// Scores `estimate` (body → its reference frame, one per row) against
 /// `truth`; `up` is the vertical in the estimate's reference frame, for the
 /// heading / inclination split.
-pub fn score(estimate: &[UnitQuaternion<f64>], truth: &Truth, up: &Unit<Vector3<f64>>) -> Result<Score> {
+pub fn score(estimate: &Attitudes, truth: &Truth, up: &Unit<Vector3<f64>>) -> Result<Score> {
     if estimate.len() != truth.attitudes.len() {
         return Err(Error::Analysis(format!(
             "{}: {} truth rows for {} capture rows; the truth needs one row per capture row",
@@ -143,7 +144,7 @@ pub fn score(estimate: &[UnitQuaternion<f64>], truth: &Truth, up: &Unit<Vector3<
         .iter()
         .position(Option::is_some)
         .ok_or_else(|| Error::Analysis(format!("{}: no row has a finite truth quaternion", truth.name)))?;
-    let (truth_start, estimate_start) = (truth.attitudes[start].unwrap_or_default(), estimate[start]);
+    let (truth_start, estimate_start) = (truth.attitudes[start].unwrap_or_default(), estimate.at(start));
     // The vertical in the frame both are re-based to (the body at `start`).
     let vertical = Unit::new_normalize(estimate_start.inverse() * up.into_inner());
     let mut errors_deg = vec![f64::NAN; estimate.len()];
@@ -208,7 +209,7 @@ mod tests {
         let truth: Vec<UnitQuaternion<f64>> = (0..100).map(|k| UnitQuaternion::from_euler_angles(0.01 * k as f64, 0.2, 0.0)).collect();
         let offset = UnitQuaternion::from_euler_angles(0.5, -1.0, 2.0);
         let estimate: Vec<UnitQuaternion<f64>> = truth.iter().map(|q| offset * q).collect();
-        let score = score(&estimate, &truth_of(&truth), &z_up()).unwrap();
+        let score = score(&estimate.into(), &truth_of(&truth), &z_up()).unwrap();
         assert!(score.rmse_deg < 1e-6, "{}", score.rmse_deg);
         // A 3° heading error (about the estimate's vertical) from row 1 on.
         let yawed: Vec<UnitQuaternion<f64>> = truth
@@ -216,7 +217,7 @@ mod tests {
             .enumerate()
             .map(|(k, q)| if k == 0 { *q } else { UnitQuaternion::from_axis_angle(&Vector3::z_axis(), 3f64.to_radians()) * q })
             .collect();
-        let score = super::score(&yawed, &truth_of(&truth), &z_up()).unwrap();
+        let score = super::score(&yawed.into(), &truth_of(&truth), &z_up()).unwrap();
         assert_relative_eq!(score.max_deg, 3.0, epsilon = 1e-9);
         assert_relative_eq!(score.heading_rmse_deg, score.rmse_deg, epsilon = 1e-6);
         assert!(score.inclination_rmse_deg < 1e-6);

@@ -1032,7 +1032,7 @@ impl Workspace {
             .iter()
             .filter_map(|&method| {
                 let result = corrected.try_method(method)?;
-                let attitude = *result.attitudes.get(index)?;
+                let attitude = result.attitudes.get(index)?;
                 let angles = result.angles(index, corrected.settings.euler_sequence)?.degrees();
                 let names = method.info().angle_names;
                 let detail = format!(

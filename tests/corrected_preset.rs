@@ -44,7 +44,7 @@ fn every_method_stays_within_its_error_bound_against_truth() {
         let truth = motion.truth_from_start();
         let vertical = analysis.reference.accelerometer;
         for &method in Method::all() {
-            let error = compare_attitudes(&analysis.method(method).attitudes, &truth, Default::default(), &vertical).total;
+            let error = compare_attitudes(&analysis.method(method).attitudes.to_vec(), &truth, Default::default(), &vertical).total;
             let (rms, p95, max) = match method.key() {
                 "triad" | "quat" => (4.0, 6.5, 10.0),
                 "strapdown" | "trapz" => (1.2, 2.5, 2.5),
@@ -80,8 +80,9 @@ fn without_a_bias_estimate_the_complementary_filter_holds_where_strapdown_drifts
     let analysis = analyze(&lab[3].capture, None, &settings).unwrap();
     assert_eq!(analysis.bias_source, BiasSource::None);
     let truth = lab[3].truth_from_start();
-    let error =
-        |method| compare_attitudes(&analysis.method(method).attitudes, &truth, Default::default(), &analysis.reference.accelerometer).total;
+    let error = |method| {
+        compare_attitudes(&analysis.method(method).attitudes.to_vec(), &truth, Default::default(), &analysis.reference.accelerometer).total
+    };
     let (strapdown, filter) = (error(method("strapdown")), error(method("complementary")));
     // Strapdown drifts by about 4 °/s × 33 s; the filter's proportional part
     // alone would hold bias/gain = 20°, and its integral term learns the bias.
@@ -95,8 +96,8 @@ fn a_perfect_board_gives_triad_and_strapdown_within_integration_error() {
     let analysis = analyze(&simulated.capture, None, &CorrectedSettings::default()).unwrap();
     let truth = simulated.truth_from_start();
     let vertical = analysis.reference.accelerometer;
-    let triad = compare_attitudes(&analysis.method(method("triad")).attitudes, &truth, Default::default(), &vertical);
-    let strapdown = compare_attitudes(&analysis.method(method("strapdown")).attitudes, &truth, Default::default(), &vertical);
+    let triad = compare_attitudes(&analysis.method(method("triad")).attitudes.to_vec(), &truth, Default::default(), &vertical);
+    let strapdown = compare_attitudes(&analysis.method(method("strapdown")).attitudes.to_vec(), &truth, Default::default(), &vertical);
     // TRIAD only errs by the reference window catching the first instant of motion.
     assert!(triad.total.max_deg < 0.01, "{:?}", triad.total);
     // The trapezoid-average rate at 30 Hz on 70 °/s half-cosine swings.
@@ -250,7 +251,7 @@ fn samples_with_the_two_vectors_nearly_parallel_are_flagged_not_fatal() {
     let verdict = attitude_lab::tables::alignment_table(analysis.alignment.as_ref().unwrap(), &analysis).note.unwrap();
     assert!(verdict.contains("TRIAD cannot separate"), "{verdict}");
     // TRIAD holds across them.
-    let triad = &analysis.method(method("triad")).attitudes;
+    let triad = analysis.method(method("triad")).attitudes.to_vec();
     assert!(triad[400..500].iter().all(|q| q.angle_to(&triad[399]) < 1e-12));
 }
 
@@ -326,8 +327,40 @@ fn the_calibrated_series_computed_again_is_the_one_the_methods_ran_on() {
     let settings = CorrectedSettings::default();
     for method in [Method::best(), Method::triad(), Method::strapdown()] {
         let estimate = method.run(&again.inputs(), &settings.methods);
-        assert_eq!(estimate.attitudes, *again.analysis.method(method).attitudes, "{}", method.key());
+        assert_eq!(estimate.attitudes, again.analysis.method(method).attitudes, "{}", method.key());
     }
+}
+
+#[test]
+fn every_method_handed_off_gives_the_estimate_run_here_in_its_own_form() {
+    use attitude_lab::attitude::Attitudes;
+    use attitude_lab::estimators::handoff::{job, read_estimate, run_job, Message};
+    use attitude_lab::estimators::{samples, Estimator, Trapezoid};
+    let again = AnalysedAgain::new(3);
+    let (settings, inputs) = (CorrectedSettings::default(), again.inputs());
+    let read = |answer: &[u8]| read_estimate(Message { source: &mut &answer[..], length: answer.len() }, again.body.len());
+    for &method in Method::all() {
+        let answer = run_job(&job(method, &inputs, &settings.methods)).unwrap();
+        assert_eq!(read(&answer).unwrap(), method.run(&inputs, &settings.methods), "{}", method.key());
+    }
+    // The trapezoid keeps its own angles, and its attitudes read from them
+    // are the ones it gives sample by sample.
+    let trapezoid = Method::all().iter().copied().find(|m| m.key() == "trapz").unwrap().run(&inputs, &settings.methods);
+    let Attitudes::FromAngles(angles) = &trapezoid.attitudes else { panic!("the trapezoid keeps its angles") };
+    let mut stepped = Trapezoid::default();
+    for (i, sample) in samples(&again.body).enumerate() {
+        stepped.update(&sample);
+        let own = stepped.angles().unwrap();
+        assert_eq!([angles[i].roll, angles[i].pitch, angles[i].yaw], [own.x, own.y, own.z]);
+        assert_eq!(trapezoid.attitudes.at(i), stepped.attitude(), "sample {i}");
+    }
+    // An answer whose attitudes are in neither form is refused.
+    let mut answer = run_job(&job(Method::triad(), &inputs, &settings.methods)).unwrap();
+    let form_at = b"attitude-lab estimate 2\n".len() + 24;
+    assert_eq!(answer[form_at..form_at + 8], 0u64.to_le_bytes());
+    answer[form_at] = 7;
+    let error = read(&answer).unwrap_err().to_string();
+    assert!(error.contains("its attitudes' form (7) is neither quaternions (0) nor angles (1)"), "{error}");
 }
 
 #[test]
@@ -339,7 +372,7 @@ fn a_method_run_keeping_some_samples_keeps_its_attitudes_there() {
     for &method in Method::all() {
         let all = method.run(&inputs, &settings.methods).attitudes;
         let kept = method.run_keeping(&inputs, &settings.methods, &samples);
-        assert_eq!(kept, samples.iter().map(|&i| all[i]).collect::<Vec<_>>(), "{}", method.key());
+        assert_eq!(kept, samples.iter().map(|&i| all.at(i)).collect::<Vec<_>>(), "{}", method.key());
     }
     assert!(Method::strapdown().run_keeping(&inputs, &settings.methods, &[]).is_empty());
 }

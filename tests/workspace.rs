@@ -17,9 +17,9 @@ fn angles_deg(
     k: usize,
 ) -> [f64; 3] {
     let result = analysis.method(method);
-    match &result.own_angles {
+    match result.attitudes.own_angles() {
         Some(own) => own[k].degrees(),
-        None => attitude_lab::attitude::EulerAngles::from_quaternion(&result.attitudes[k], analysis.settings.euler_sequence).degrees(),
+        None => attitude_lab::attitude::EulerAngles::from_quaternion(&result.attitudes.at(k), analysis.settings.euler_sequence).degrees(),
     }
 }
 
@@ -566,12 +566,12 @@ fn a_new_euler_sequence_reads_the_same_attitudes_again_and_equals_a_fresh_analys
         let mut changed = sample();
         let first_sequence = if sequence == "1-2-3" { "3-2-1" } else { "1-2-3" };
         changed.set_setting("euler", first_sequence).unwrap();
-        let attitudes = std::sync::Arc::clone(&changed.analysis().unwrap().corrected.methods[0].attitudes);
+        let attitudes = changed.analysis().unwrap().corrected.methods[0].attitudes.clone();
         let stamp = changed.chart_stamp(Chart::Comparison);
         changed.set_setting("euler", sequence).unwrap();
         assert_ne!(changed.chart_stamp(Chart::Comparison), stamp, "the charts must be drawn again");
         // The attitudes were not computed again: the very same series.
-        assert!(std::sync::Arc::ptr_eq(&attitudes, &changed.analysis().unwrap().corrected.methods[0].attitudes));
+        assert!(attitudes.shares(&changed.analysis().unwrap().corrected.methods[0].attitudes));
         let mut fresh = sample();
         fresh.set_setting("euler", sequence).unwrap();
         // Everything a fresh analysis holds, to the bit, and every table; the

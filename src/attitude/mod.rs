@@ -7,8 +7,10 @@
 
 mod euler;
 mod integrate;
+mod series;
 mod triad;
 
 pub use euler::{EulerAngles, EulerSequence};
 pub use integrate::{strapdown, trapezoid_per_axis};
+pub use series::{from_own_angles, Attitudes};
 pub use triad::{triad, triad_frame, triad_to};

@@ -17,11 +17,11 @@
 //!           rest windows (u64 count, each: u64 start, u64 end),
 //!           n (u64), time (n f64, s), accelerometer (3n f64, g),
 //!           magnetometer (3n f64, gauss), gyroscope (3n f64, rad/s)
-//! estimate: "attitude-lab estimate 1\n", n, flags count, bias count,
-//!           angles count (u64 each; angles: u64::MAX when there are none),
-//!           attitudes (4n f64: w, i, j, k), flags (one byte each: rest 1,
-//!           magnetic disturbance 2, accelerometer rejected 4),
-//!           bias (3 f64 each, rad/s), angles (3 f64 each, rad)
+//! estimate: "attitude-lab estimate 2\n", n, flags count, bias count,
+//!           form (u64 each; form: 0 quaternions, 1 the method's own angles),
+//!           attitudes (4n f64: w, i, j, k) or own angles (3n f64: roll,
+//!           pitch, yaw, rad), flags (one byte each: rest 1, magnetic
+//!           disturbance 2, accelerometer rejected 4), bias (3 f64 each, rad/s)
 //! ```
 //!
 //! Each side checks what it reads, so a broken message is an error that
@@ -33,13 +33,16 @@ use std::ops::Range;
 use nalgebra::{Quaternion, Unit, UnitQuaternion, Vector3};
 
 use super::{Estimate, Flags, Inputs, Method, MethodSettings, References};
+use crate::attitude::{Attitudes, EulerAngles};
 use crate::error::{Error, Result};
 use crate::sensor::BodySeries;
+use crate::Shared;
 
 const JOB: &[u8] = b"attitude-lab method job 1\n";
-const ESTIMATE: &[u8] = b"attitude-lab estimate 1\n";
-/// The angles count of an estimate without angles.
-const NO_ANGLES: u64 = u64::MAX;
+const ESTIMATE: &[u8] = b"attitude-lab estimate 2\n";
+/// The form of an estimate's attitudes: quaternions, or the method's own angles.
+const QUATERNIONS: u64 = 0;
+const OWN_ANGLES: u64 = 1;
 
 /// `method` over `inputs` with the user's `settings`, as a job for
 /// [`run_job`]. Only the method's own settings go with it.
@@ -114,21 +117,27 @@ pub fn run_job(bytes: &[u8]) -> Result<Vec<u8>> {
 /// An estimate as bytes (see the module's layout).
 fn estimate_bytes(estimate: &Estimate) -> Vec<u8> {
     let n = estimate.attitudes.len();
-    let angles = estimate.angles.as_deref();
     let mut out = Writer(Vec::with_capacity(ESTIMATE.len() + 32 + 32 * n + estimate.flags.len() + 24 * estimate.bias.len()));
     out.bytes(ESTIMATE);
     out.u64(n as u64);
     out.u64(estimate.flags.len() as u64);
     out.u64(estimate.bias.len() as u64);
-    out.u64(angles.map_or(NO_ANGLES, |a| a.len() as u64));
-    for q in &estimate.attitudes {
-        [q.w, q.i, q.j, q.k].into_iter().for_each(|c| out.f64(c));
+    match &estimate.attitudes {
+        Attitudes::Quaternions(quaternions) => {
+            out.u64(QUATERNIONS);
+            for q in quaternions.iter() {
+                [q.w, q.i, q.j, q.k].into_iter().for_each(|c| out.f64(c));
+            }
+        }
+        Attitudes::FromAngles(angles) => {
+            out.u64(OWN_ANGLES);
+            angles.iter().for_each(|a| out.vector(&Vector3::new(a.roll, a.pitch, a.yaw)));
+        }
     }
     out.0.extend(
         estimate.flags.iter().map(|f| u8::from(f.rest) | u8::from(f.magnetic_disturbance) << 1 | u8::from(f.accelerometer_rejected) << 2),
     );
     estimate.bias.iter().for_each(|b| out.vector(b));
-    angles.unwrap_or_default().iter().for_each(|a| out.vector(a));
     out.0
 }
 
@@ -146,30 +155,39 @@ pub struct Message<'a> {
 pub fn read_estimate(message: Message, samples: usize) -> Result<Estimate> {
     let mut input = Reader::new(message.source, message.length, "estimate");
     input.magic(ESTIMATE)?;
-    let n = input.count("the attitude count", 32)?;
+    let n = input.count("the attitude count", 24)?;
     let flag_count = input.count("the flag count", 1)?;
     let bias_count = input.count("the bias count", 24)?;
-    let angle_count = match input.u64("the angles count")? {
-        NO_ANGLES => None,
-        count => Some(usize::try_from(count).map_err(|_| input.error("the angles count is too large"))?),
-    };
-    if n != samples || [flag_count, bias_count, angle_count.unwrap_or(n)].iter().any(|&c| c != 0 && c != n) {
+    let form = input.u64("the attitudes' form")?;
+    if n != samples || [flag_count, bias_count].iter().any(|&c| c != 0 && c != n) {
         return Err(input.error(&format!("it holds {n} attitudes, {flag_count} flags, {bias_count} biases for {samples} samples")));
     }
-    let mut attitudes = Vec::with_capacity(n);
-    input.each::<32>(n, "the attitudes", |c| {
-        let [w, i, j, k] = [0, 8, 16, 24].map(|at| f64_at(c, at));
-        // As computed: a unit quaternion, not normalized again (which could change its last bit).
-        attitudes.push(UnitQuaternion::new_unchecked(Quaternion::new(w, i, j, k)));
-    })?;
+    let attitudes = match form {
+        QUATERNIONS => {
+            let mut attitudes = Vec::with_capacity(n);
+            input.each::<32>(n, "the attitudes", |c| {
+                let [w, i, j, k] = [0, 8, 16, 24].map(|at| f64_at(c, at));
+                // As computed: a unit quaternion, not normalized again (which could change its last bit).
+                attitudes.push(UnitQuaternion::new_unchecked(Quaternion::new(w, i, j, k)));
+            })?;
+            Attitudes::from(attitudes)
+        }
+        OWN_ANGLES => {
+            let mut angles = Vec::with_capacity(n);
+            input.each::<24>(n, "the angles", |c| {
+                angles.push(EulerAngles { roll: f64_at(c, 0), pitch: f64_at(c, 8), yaw: f64_at(c, 16) })
+            })?;
+            Attitudes::FromAngles(Shared::new(angles))
+        }
+        other => return Err(input.error(&format!("its attitudes' form ({other}) is neither quaternions (0) nor angles (1)"))),
+    };
     let mut flags = Vec::with_capacity(flag_count);
     input.each::<1>(flag_count, "the flags", |&[b]| {
         flags.push(Flags { rest: b & 1 != 0, magnetic_disturbance: b & 2 != 0, accelerometer_rejected: b & 4 != 0 });
     })?;
     let bias = input.vectors("the biases", bias_count)?;
-    let angles = angle_count.map(|count| input.vectors("the angles", count)).transpose()?;
     input.end()?;
-    Ok(Estimate { attitudes, flags, bias, angles })
+    Ok(Estimate { attitudes, flags, bias })
 }
 
 /// The little-endian f64 at byte `at` of `bytes`.

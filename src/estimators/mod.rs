@@ -37,7 +37,9 @@ pub use vqf::{Vqf, VqfSettings};
 
 use nalgebra::{Unit, UnitQuaternion, Vector3};
 
+use crate::attitude::{Attitudes, EulerAngles};
 use crate::sensor::BodySeries;
+use crate::Shared;
 
 /// One sample of the three sensors in the body frame.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -111,7 +113,10 @@ pub trait Estimator {
         Vector3::zeros()
     }
     /// Angles the method reports directly instead of its attitude's Euler
-    /// angles (roll, pitch, yaw in rad): only the per-axis trapezoid.
+    /// angles (roll, pitch, yaw in rad): only the per-axis trapezoid. A
+    /// method that has them at its first update has them at every one, and
+    /// its attitude is composed from them ([`crate::attitude::from_own_angles`]):
+    /// the batch form keeps only the angles (see [`Attitudes`]).
     fn angles(&self) -> Option<Vector3<f64>> {
         None
     }
@@ -120,15 +125,14 @@ pub trait Estimator {
 /// A method's output over a whole capture.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Estimate {
-    /// Attitude body → reference at every sample.
-    pub attitudes: Vec<UnitQuaternion<f64>>,
+    /// Attitude body → reference at every sample (for a method with angles
+    /// of its own, those angles, see [`Estimator::angles`]).
+    pub attitudes: Attitudes,
     /// Flags at every sample; empty when the method never raised one.
     pub flags: Vec<Flags>,
     /// Gyroscope-bias estimate at every sample, in rad/s; empty when the
     /// method estimates none.
     pub bias: Vec<Vector3<f64>>,
-    /// Per-axis angles (rad), for methods that report them (see [`Estimator::angles`]).
-    pub angles: Option<Vec<Vector3<f64>>>,
 }
 
 /// The samples of a body series, with intervals from its times.
@@ -141,43 +145,72 @@ pub fn samples(body: &BodySeries) -> impl Iterator<Item = Sample> + '_ {
     })
 }
 
+/// What [`run_online`] keeps of the attitudes as it goes.
+enum Kept {
+    Quaternions(Vec<UnitQuaternion<f64>>),
+    Angles(Vec<EulerAngles>),
+}
+
 /// Runs a per-sample estimator over a whole series: the batch form.
 pub fn run_online(estimator: &mut dyn Estimator, body: &BodySeries) -> Estimate {
     let n = body.len();
-    let mut estimate = Estimate { attitudes: Vec::with_capacity(n), flags: Vec::new(), bias: Vec::new(), angles: None };
-    let mut angles = Vec::new();
+    let (mut flags, mut bias) = (Vec::new(), Vec::new());
+    let mut kept: Option<Kept> = None;
     for (i, sample) in samples(body).enumerate() {
         estimator.update(&sample);
-        estimate.attitudes.push(estimator.attitude());
-        // Flags and bias are kept from the first sample that has any, so a
-        // method without them costs no memory for them.
-        let (flags, bias) = (estimator.flags(), estimator.bias());
-        if !estimate.flags.is_empty() || flags != Flags::default() {
-            estimate.flags.resize(i, Flags::default());
-            estimate.flags.push(flags);
-        }
-        if !estimate.bias.is_empty() || bias != Vector3::zeros() {
-            estimate.bias.resize(i, Vector3::zeros());
-            estimate.bias.push(bias);
-        }
-        if let Some(a) = estimator.angles() {
-            if angles.is_empty() {
-                // All of them at once, rather than growing (and copying) by halves.
-                angles.reserve_exact(n);
+        let own = estimator.angles().map(|a| EulerAngles { roll: a.x, pitch: a.y, yaw: a.z });
+        match (
+            kept.get_or_insert_with(|| {
+                if own.is_some() {
+                    Kept::Angles(Vec::with_capacity(n))
+                } else {
+                    Kept::Quaternions(Vec::with_capacity(n))
+                }
+            }),
+            own,
+        ) {
+            (Kept::Angles(angles), Some(own)) => angles.push(own),
+            (Kept::Quaternions(quaternions), _) => quaternions.push(estimator.attitude()),
+            // Angles that stop coming (no method does so): the attitudes
+            // from then on as quaternions, those before composed from theirs.
+            (Kept::Angles(angles), None) => {
+                let mut quaternions: Vec<UnitQuaternion<f64>> = Vec::with_capacity(n);
+                quaternions.extend(angles.iter().map(crate::attitude::from_own_angles));
+                quaternions.push(estimator.attitude());
+                kept = Some(Kept::Quaternions(quaternions));
             }
-            angles.push(a);
+        }
+        // Flags and bias are kept from the first sample that has any, so a
+        // method without them costs no memory for them; then room for all
+        // of them at once, rather than growing (and copying) by halves.
+        let (now_flags, now_bias) = (estimator.flags(), estimator.bias());
+        if !flags.is_empty() || now_flags != Flags::default() {
+            if flags.is_empty() {
+                flags.reserve_exact(n);
+            }
+            flags.resize(i, Flags::default());
+            flags.push(now_flags);
+        }
+        if !bias.is_empty() || now_bias != Vector3::zeros() {
+            if bias.is_empty() {
+                bias.reserve_exact(n);
+            }
+            bias.resize(i, Vector3::zeros());
+            bias.push(now_bias);
         }
     }
-    if !estimate.flags.is_empty() {
-        estimate.flags.resize(n, Flags::default());
+    if !flags.is_empty() {
+        flags.resize(n, Flags::default());
     }
-    if !estimate.bias.is_empty() {
-        estimate.bias.resize(n, Vector3::zeros());
+    if !bias.is_empty() {
+        bias.resize(n, Vector3::zeros());
     }
-    if angles.len() == n && n > 0 {
-        estimate.angles = Some(angles);
-    }
-    estimate
+    let attitudes = match kept {
+        Some(Kept::Angles(angles)) => Attitudes::FromAngles(Shared::new(angles)),
+        Some(Kept::Quaternions(quaternions)) => Attitudes::from(quaternions),
+        None => Attitudes::default(),
+    };
+    Estimate { attitudes, flags, bias }
 }
 
 /// The median sample interval of a series, in s (0.01 when it has none):

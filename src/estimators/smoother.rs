@@ -248,7 +248,7 @@ impl Smoother {
                 biases[sample] += error.fixed_rows::<3>(3);
             }
         }
-        Estimate { attitudes, flags, bias: biases, angles: None }
+        Estimate { attitudes: attitudes.into(), flags, bias: biases }
     }
 
     /// One sample of the forward filter: predicts `filter` to sample `k`

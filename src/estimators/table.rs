@@ -282,7 +282,7 @@ impl Method {
         let context = self.context(inputs, settings);
         let Run::Online(start) = self.0.run else {
             let attitudes = self.run(inputs, settings).attitudes;
-            return samples.iter().filter_map(|&i| attitudes.get(i).copied()).collect();
+            return samples.iter().filter_map(|&i| attitudes.get(i)).collect();
         };
         let mut estimator = start(&context);
         let mut wanted = samples.iter().peekable();

@@ -24,7 +24,7 @@ impl Estimator for Trapezoid {
     }
 
     fn attitude(&self) -> UnitQuaternion<f64> {
-        UnitQuaternion::from_euler_angles(self.angles.x, self.angles.y, self.angles.z)
+        crate::attitude::from_own_angles(&crate::attitude::EulerAngles { roll: self.angles.x, pitch: self.angles.y, yaw: self.angles.z })
     }
 
     fn angles(&self) -> Option<Vector3<f64>> {

@@ -15,7 +15,7 @@ use std::sync::Arc;
 
 use nalgebra::{Unit, UnitQuaternion, Vector3};
 
-use crate::attitude::{EulerAngles, EulerSequence};
+use crate::attitude::{Attitudes, EulerAngles, EulerSequence};
 use crate::compare::{AttitudeComparison, ComparisonSums};
 use crate::plot::{spans, BlockExtremes, TimeRange};
 
@@ -37,7 +37,7 @@ pub struct SequenceReading {
 /// computed once for every comparison in it.
 #[derive(Debug)]
 pub struct Reference {
-    attitudes: Arc<Vec<UnitQuaternion<f64>>>,
+    attitudes: Attitudes,
     angles: Vec<EulerAngles>,
     sequence: EulerSequence,
 }
@@ -45,7 +45,7 @@ pub struct Reference {
 impl Reference {
     /// The reference method's attitudes (shared with its result), to be
     /// read in `sequence`: none is read yet, [`Reference::extend`] reads them.
-    pub fn begin(attitudes: Arc<Vec<UnitQuaternion<f64>>>, sequence: EulerSequence) -> Reference {
+    pub fn begin(attitudes: Attitudes, sequence: EulerSequence) -> Reference {
         Reference { angles: Vec::with_capacity(attitudes.len()), attitudes, sequence }
     }
 
@@ -53,7 +53,7 @@ impl Reference {
     pub fn extend(&mut self, until: usize) {
         let (sequence, start) = (self.sequence, self.angles.len());
         let end = until.min(self.attitudes.len()).max(start);
-        self.angles.extend(self.attitudes[start..end].iter().map(|q| EulerAngles::from_quaternion(q, sequence)));
+        self.angles.extend((start..end).map(|i| EulerAngles::from_quaternion(&self.attitudes.at(i), sequence)));
     }
 
     /// Whether every angle is read.
@@ -134,37 +134,33 @@ impl Pass {
 
     /// Reads `attitudes` in `sequence` up to the block that holds sample
     /// `until` (the reference's angles read that far already).
-    pub fn read(
-        &mut self,
-        until: usize,
-        attitudes: &[UnitQuaternion<f64>],
-        sequence: EulerSequence,
-        margin_rad: f64,
-        reference: Option<&Reference>,
-    ) {
-        self.advance(until, attitudes, |i| EulerAngles::from_quaternion(&attitudes[i], sequence), margin_rad, reference);
+    pub fn read(&mut self, until: usize, attitudes: &Attitudes, sequence: EulerSequence, margin_rad: f64, reference: Option<&Reference>) {
+        self.advance(until, |i| attitudes.at(i), |q, _| EulerAngles::from_quaternion(q, sequence), margin_rad, reference);
     }
 
     /// [`Pass::read`] of the reference method itself, whose angles it has.
     pub fn read_itself(&mut self, until: usize, reference: &Reference, margin_rad: f64) {
-        self.advance(until, &reference.attitudes, |i| reference.angles[i], margin_rad, Some(reference));
+        self.advance(until, |i| reference.attitudes.at(i), |_, i| reference.angles[i], margin_rad, Some(reference));
     }
 
+    /// [`Pass::read`] with each sample's attitude and its Euler angles
+    /// (from the attitude or from the sample) given.
     fn advance(
         &mut self,
         until: usize,
-        attitudes: &[UnitQuaternion<f64>],
-        angle: impl Fn(usize) -> EulerAngles,
+        attitude: impl Fn(usize) -> UnitQuaternion<f64>,
+        angle: impl Fn(&UnitQuaternion<f64>, usize) -> EulerAngles,
         margin_rad: f64,
         reference: Option<&Reference>,
     ) {
         let Pass { count, compared, locked, sums, extremes, own } = self;
         let (count, compared, own) = (*count, *compared, own_in_pass(own, *count));
         BlockExtremes::extend_channels(extremes, count, until, |i| {
-            let angles = angle(i);
+            let q = attitude(i);
+            let angles = angle(&q, i);
             locked.push(angles.near_gimbal_lock(margin_rad));
             if let (Some(sums), Some(reference)) = (sums.as_mut(), reference.filter(|_| i < compared)) {
-                sums.add(&attitudes[i], &angles, &reference.attitudes[i], &reference.angles[i]);
+                sums.add(&q, &angles, &reference.attitudes.at(i), &reference.angles[i]);
             }
             // A method's own angles are charted, not its attitudes' Euler angles.
             own.map_or_else(|| angles.degrees(), |own| own[i].degrees())

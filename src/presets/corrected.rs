@@ -9,7 +9,7 @@ use nalgebra::{Unit, UnitQuaternion, Vector3};
 
 use super::angles;
 use crate::alignment::{check_alignment, AlignmentCheck};
-use crate::attitude::{EulerAngles, EulerSequence};
+use crate::attitude::{Attitudes, EulerAngles, EulerSequence};
 use crate::calibration::{mean_over, rest_windows_at, MagnetometerCalibration, MagnetometerFit, RestDetection};
 use crate::capture::Capture;
 use crate::compare::AttitudeComparison;
@@ -109,12 +109,11 @@ pub use crate::Shared;
 pub struct MethodResult {
     /// Which method.
     pub method: Method,
-    /// Attitude body → reference at every sample.
-    pub attitudes: Shared<UnitQuaternion<f64>>,
-    /// The method's own angles, in rad, where they do not follow from its
-    /// attitudes (the trapezoid's per-axis angles); `None` for the others,
-    /// whose angles are their attitudes' Euler angles (see [`MethodResult::angles`]).
-    pub own_angles: Option<Shared<EulerAngles>>,
+    /// Attitude body → reference at every sample; for the trapezoid, its
+    /// per-axis angles (rad), which its attitudes are composed from and its
+    /// charts show (the others' angles are their attitudes' Euler angles,
+    /// see [`MethodResult::angles`]).
+    pub attitudes: Attitudes,
     /// What the charts and tables show of its angles (extremes per block,
     /// gimbal lock) in the settings' Euler sequence.
     pub reading: angles::SequenceReading,
@@ -167,9 +166,9 @@ impl MethodResult {
     /// Its angles at sample `index`, in rad: its own where it has them,
     /// else its attitude's Euler angles in `sequence`. `None` past the end.
     pub fn angles(&self, index: usize, sequence: EulerSequence) -> Option<EulerAngles> {
-        match &self.own_angles {
+        match self.attitudes.own_angles() {
             Some(own) => own.get(index).copied(),
-            None => self.attitudes.get(index).map(|q| EulerAngles::from_quaternion(q, sequence)),
+            None => self.attitudes.get(index).map(|q| EulerAngles::from_quaternion(&q, sequence)),
         }
     }
 }
@@ -326,7 +325,7 @@ pub fn start(
         // that keeps only those.
         let scored = crate::alignment::scored_samples(body.len());
         let strapdown_attitudes: Vec<UnitQuaternion<f64>> = match estimates.iter().find(|(m, _)| *m == Method::strapdown()) {
-            Some((_, Some(estimate))) => scored.iter().map(|&i| estimate.attitudes[i]).collect(),
+            Some((_, Some(estimate))) => scored.iter().map(|&i| estimate.attitudes.at(i)).collect(),
             _ => Method::strapdown().run_keeping(&inputs, &settings.methods, &scored),
         };
         check_alignment(
@@ -409,12 +408,9 @@ impl Waiting {
                 continue;
             }
             let Some(estimate) = estimates.next() else { break };
-            let own_angles =
-                estimate.angles.map(|own| Shared::new(own.into_iter().map(|a| EulerAngles { roll: a.x, pitch: a.y, yaw: a.z }).collect()));
             methods.push(MethodResult {
                 method,
-                attitudes: Shared::new(estimate.attitudes),
-                own_angles,
+                attitudes: estimate.attitudes,
                 reading: angles::SequenceReading::default(),
                 other_reading: None,
                 flag_spans: flag_spans(&time_s, &estimate.flags),
@@ -561,7 +557,7 @@ impl Reading {
 
     /// Method `i`'s pass, not begun (see [`Reading::one`]).
     fn pass(&self, i: usize, methods: &[MethodResult], about: Option<&Unit<Vector3<f64>>>) -> angles::Pass {
-        let own = methods[i].own_angles.clone();
+        let own = methods[i].attitudes.own_angles().cloned();
         if i == 0 {
             angles::Pass::itself(&self.reference, self.first_twinned.then_some(about), own)
         } else {
