@@ -356,7 +356,7 @@ fn every_method_handed_off_gives_the_estimate_run_here_in_its_own_form() {
     }
     // An answer whose attitudes are in neither form is refused.
     let mut answer = run_job(&job(Method::triad(), &inputs, &settings.methods)).unwrap();
-    let form_at = b"attitude-lab estimate 2\n".len() + 24;
+    let form_at = b"attitude-lab estimate 3\n".len() + 16;
     assert_eq!(answer[form_at..form_at + 8], 0u64.to_le_bytes());
     answer[form_at] = 7;
     let error = read(&answer).unwrap_err().to_string();

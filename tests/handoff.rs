@@ -70,7 +70,7 @@ fn without_an_answer_or_with_a_broken_one_the_method_runs_here() {
     assert_eq!(mended.methods, here.methods);
     assert_eq!(mended.comparisons, here.comparisons);
     let note = mended.notes.iter().find(|n| n.contains("unreadable")).expect("a note on the broken answer");
-    assert!(note.contains("ends before the biases") && note.contains("Smoother (offline) ran in this one instead"), "{note}");
+    assert!(note.contains("ends before the flags") && note.contains("Smoother (offline) ran in this one instead"), "{note}");
 }
 
 #[test]

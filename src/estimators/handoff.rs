@@ -17,11 +17,11 @@
 //!           rest windows (u64 count, each: u64 start, u64 end),
 //!           n (u64), time (n f64, s), accelerometer (3n f64, g),
 //!           magnetometer (3n f64, gauss), gyroscope (3n f64, rad/s)
-//! estimate: "attitude-lab estimate 2\n", n, flags count, bias count,
+//! estimate: "attitude-lab estimate 3\n", n, flags count,
 //!           form (u64 each; form: 0 quaternions, 1 the method's own angles),
 //!           attitudes (4n f64: w, i, j, k) or own angles (3n f64: roll,
 //!           pitch, yaw, rad), flags (one byte each: rest 1, magnetic
-//!           disturbance 2, accelerometer rejected 4), bias (3 f64 each, rad/s)
+//!           disturbance 2, accelerometer rejected 4)
 //! ```
 //!
 //! Each side checks what it reads, so a broken message is an error that
@@ -39,7 +39,7 @@ use crate::sensor::BodySeries;
 use crate::Shared;
 
 const JOB: &[u8] = b"attitude-lab method job 1\n";
-const ESTIMATE: &[u8] = b"attitude-lab estimate 2\n";
+const ESTIMATE: &[u8] = b"attitude-lab estimate 3\n";
 /// The form of an estimate's attitudes: quaternions, or the method's own angles.
 const QUATERNIONS: u64 = 0;
 const OWN_ANGLES: u64 = 1;
@@ -117,11 +117,10 @@ pub fn run_job(bytes: &[u8]) -> Result<Vec<u8>> {
 /// An estimate as bytes (see the module's layout).
 fn estimate_bytes(estimate: &Estimate) -> Vec<u8> {
     let n = estimate.attitudes.len();
-    let mut out = Writer(Vec::with_capacity(ESTIMATE.len() + 32 + 32 * n + estimate.flags.len() + 24 * estimate.bias.len()));
+    let mut out = Writer(Vec::with_capacity(ESTIMATE.len() + 24 + 32 * n + estimate.flags.len()));
     out.bytes(ESTIMATE);
     out.u64(n as u64);
     out.u64(estimate.flags.len() as u64);
-    out.u64(estimate.bias.len() as u64);
     match &estimate.attitudes {
         Attitudes::Quaternions(quaternions) => {
             out.u64(QUATERNIONS);
@@ -137,7 +136,6 @@ fn estimate_bytes(estimate: &Estimate) -> Vec<u8> {
     out.0.extend(
         estimate.flags.iter().map(|f| u8::from(f.rest) | u8::from(f.magnetic_disturbance) << 1 | u8::from(f.accelerometer_rejected) << 2),
     );
-    estimate.bias.iter().for_each(|b| out.vector(b));
     out.0
 }
 
@@ -157,10 +155,9 @@ pub fn read_estimate(message: Message, samples: usize) -> Result<Estimate> {
     input.magic(ESTIMATE)?;
     let n = input.count("the attitude count", 24)?;
     let flag_count = input.count("the flag count", 1)?;
-    let bias_count = input.count("the bias count", 24)?;
     let form = input.u64("the attitudes' form")?;
-    if n != samples || [flag_count, bias_count].iter().any(|&c| c != 0 && c != n) {
-        return Err(input.error(&format!("it holds {n} attitudes, {flag_count} flags, {bias_count} biases for {samples} samples")));
+    if n != samples || (flag_count != 0 && flag_count != n) {
+        return Err(input.error(&format!("it holds {n} attitudes, {flag_count} flags for {samples} samples")));
     }
     let attitudes = match form {
         QUATERNIONS => {
@@ -185,9 +182,8 @@ pub fn read_estimate(message: Message, samples: usize) -> Result<Estimate> {
     input.each::<1>(flag_count, "the flags", |&[b]| {
         flags.push(Flags { rest: b & 1 != 0, magnetic_disturbance: b & 2 != 0, accelerometer_rejected: b & 4 != 0 });
     })?;
-    let bias = input.vectors("the biases", bias_count)?;
     input.end()?;
-    Ok(Estimate { attitudes, flags, bias })
+    Ok(Estimate { attitudes, flags })
 }
 
 /// The little-endian f64 at byte `at` of `bytes`.

@@ -129,10 +129,10 @@ pub struct Estimate {
     /// of its own, those angles, see [`Estimator::angles`]).
     pub attitudes: Attitudes,
     /// Flags at every sample; empty when the method never raised one.
+    /// (A method's gyroscope-bias estimate is read sample by sample, from
+    /// [`Estimator::bias`]: nothing shows it per sample, and keeping it
+    /// would cost 24 B a sample.)
     pub flags: Vec<Flags>,
-    /// Gyroscope-bias estimate at every sample, in rad/s; empty when the
-    /// method estimates none.
-    pub bias: Vec<Vector3<f64>>,
 }
 
 /// The samples of a body series, with intervals from its times.
@@ -154,7 +154,7 @@ enum Kept {
 /// Runs a per-sample estimator over a whole series: the batch form.
 pub fn run_online(estimator: &mut dyn Estimator, body: &BodySeries) -> Estimate {
     let n = body.len();
-    let (mut flags, mut bias) = (Vec::new(), Vec::new());
+    let mut flags = Vec::new();
     let mut kept: Option<Kept> = None;
     for (i, sample) in samples(body).enumerate() {
         estimator.update(&sample);
@@ -180,37 +180,27 @@ pub fn run_online(estimator: &mut dyn Estimator, body: &BodySeries) -> Estimate 
                 kept = Some(Kept::Quaternions(quaternions));
             }
         }
-        // Flags and bias are kept from the first sample that has any, so a
-        // method without them costs no memory for them; then room for all
-        // of them at once, rather than growing (and copying) by halves.
-        let (now_flags, now_bias) = (estimator.flags(), estimator.bias());
-        if !flags.is_empty() || now_flags != Flags::default() {
+        // Flags are kept from the first sample that has any, so a method
+        // without them costs no memory for them; then room for all of them
+        // at once, rather than growing (and copying) by halves.
+        let now = estimator.flags();
+        if !flags.is_empty() || now != Flags::default() {
             if flags.is_empty() {
                 flags.reserve_exact(n);
             }
             flags.resize(i, Flags::default());
-            flags.push(now_flags);
-        }
-        if !bias.is_empty() || now_bias != Vector3::zeros() {
-            if bias.is_empty() {
-                bias.reserve_exact(n);
-            }
-            bias.resize(i, Vector3::zeros());
-            bias.push(now_bias);
+            flags.push(now);
         }
     }
     if !flags.is_empty() {
         flags.resize(n, Flags::default());
-    }
-    if !bias.is_empty() {
-        bias.resize(n, Vector3::zeros());
     }
     let attitudes = match kept {
         Some(Kept::Angles(angles)) => Attitudes::FromAngles(Shared::new(angles)),
         Some(Kept::Quaternions(quaternions)) => Attitudes::from(quaternions),
         None => Attitudes::default(),
     };
-    Estimate { attitudes, flags, bias }
+    Estimate { attitudes, flags }
 }
 
 /// The median sample interval of a series, in s (0.01 when it has none):

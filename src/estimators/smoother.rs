@@ -212,7 +212,6 @@ impl Smoother {
         // same numbers), so memory stays bounded: a gain is 288 bytes.
         let segment = segment.clamp(1, n);
         let mut attitudes = Vec::with_capacity(n);
-        let mut biases = Vec::with_capacity(n);
         let mut flags = Vec::with_capacity(n);
         let mut checkpoints = Vec::with_capacity(n.div_ceil(segment));
         let mut steps: Vec<Step> = Vec::with_capacity(segment);
@@ -223,7 +222,6 @@ impl Smoother {
             let (flag, step) = self.step(&pass, k, &mut filter, segment == n);
             steps.extend(step);
             attitudes.push(filter.attitude);
-            biases.push(filter.bias);
             flags.push(flag);
         }
 
@@ -245,10 +243,9 @@ impl Smoother {
                 let sample = start.max(1) + offset - 1;
                 error = step.gain * (error + step.correction);
                 attitudes[sample] = apply(&attitudes[sample], &error);
-                biases[sample] += error.fixed_rows::<3>(3);
             }
         }
-        Estimate { attitudes: attitudes.into(), flags, bias: biases }
+        Estimate { attitudes: attitudes.into(), flags }
     }
 
     /// One sample of the forward filter: predicts `filter` to sample `k`
@@ -557,7 +554,6 @@ mod tests {
         for segment in [1, 7, 256, 1000, 2999] {
             let parts = smoother.run_in_segments(&body, &windows, segment);
             assert_eq!(parts.attitudes, whole.attitudes, "segment {segment}");
-            assert_eq!(parts.bias, whole.bias, "segment {segment}");
             assert_eq!(parts.flags, whole.flags, "segment {segment}");
         }
     }

@@ -124,9 +124,6 @@ pub struct MethodResult {
     pub flag_spans: std::sync::Arc<[Vec<crate::plot::TimeRange>; 3]>,
     /// What the method noticed at each sample; empty when it never raised a flag.
     pub flags: Vec<Flags>,
-    /// Its gyroscope-bias estimate at each sample, in rad/s (on top of the
-    /// preset's); empty when it estimates none.
-    pub bias: Vec<Vector3<f64>>,
 }
 
 /// The corrected preset's analysis of one capture.
@@ -415,7 +412,6 @@ impl Waiting {
                 other_reading: None,
                 flag_spans: flag_spans(&time_s, &estimate.flags),
                 flags: estimate.flags,
-                bias: estimate.bias,
             });
         }
 
