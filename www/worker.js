@@ -91,20 +91,42 @@ async function analyse() {
   if (waiting) session.finishAnalysis(handed ? await handed.answer : null, report);
 }
 
+// One canvas per chart, kept from one drawing to the next: a canvas made
+// afresh for every drawing cost the browser more than drawing a small chart
+// did (another Euler sequence, ten charts, took about a fifth less time with
+// them kept). Each drawing sets every style it uses, and handing the bitmap
+// over leaves the canvas blank.
+const canvases = new Map();
+
 /**
- * A chart drawn at `width`×`height` device pixels: `{bitmap, frames}`, its
- * ImageBitmap and where its panels lie (see Session.drawChart).
+ * Chart `key` drawn by `draw` at `width`×`height` device pixels:
+ * `{bitmap, frames}`, its ImageBitmap and where its panels lie (see
+ * Session.drawChart).
  */
-function bitmap(draw, width, height, ratio) {
-  const canvas = new OffscreenCanvas(Math.max(1, width), Math.max(1, height));
-  const frames = draw(canvas, ratio) ?? [];
-  return { bitmap: canvas.transferToImageBitmap(), frames };
+function bitmap(key, draw, width, height, ratio) {
+  const [w, h] = [Math.max(1, width), Math.max(1, height)];
+  let canvas = canvases.get(key);
+  if (!canvas) {
+    canvas = new OffscreenCanvas(w, h);
+    canvases.set(key, canvas);
+  } else if (canvas.width !== w || canvas.height !== h) {
+    canvas.width = w;
+    canvas.height = h;
+  }
+  try {
+    const frames = draw(canvas, ratio) ?? [];
+    return { bitmap: canvas.transferToImageBitmap(), frames };
+  } catch (error) {
+    // A drawing that failed half-way may have left its canvas in any state.
+    canvases.delete(key);
+    throw error;
+  }
 }
 
 // Calls that need the worker's side: canvases and progress messages.
 const local = {
-  drawChart: (key, width, height, ratio) => bitmap((canvas, r) => session.drawChart(key, canvas, r), width, height, ratio),
-  liveDraw: (key, width, height, ratio) => bitmap((canvas, r) => session.liveDraw(key, canvas, r), width, height, ratio),
+  drawChart: (key, width, height, ratio) => bitmap(`chart ${key}`, (canvas, r) => session.drawChart(key, canvas, r), width, height, ratio),
+  liveDraw: (key, width, height, ratio) => bitmap(`live ${key}`, (canvas, r) => session.liveDraw(key, canvas, r), width, height, ratio),
   analyse,
 };
 
