@@ -78,7 +78,7 @@ print(sorted(times)[1])
   return run.status === 0 ? Number(run.stdout.trim()) : null;
 }
 
-/** Drop → first chart, drop → every chart, longest main-thread task, wasm memory, redraw after a display change, zoom. */
+/** Drop → first chart (the raw sensors), drop → TRIAD's chart, drop → every chart, longest main-thread task, wasm memory, redraw after a display change, zoom. */
 async function page(browser, base, file) {
   const tab = await browser.newPage({ viewport: { width: 1280, height: 800 } });
   await tab.goto(base);
@@ -98,6 +98,7 @@ async function page(browser, base, file) {
       if (!window.__load.dropped) return;
       for (const { target, attributeName } of changes) {
         if (target.dataset.chart === 'sensors') window.__load.first ??= performance.now();
+        if (target.dataset.chart === 'method-triad') window.__load.triad ??= performance.now();
         if (target === document.body && attributeName === 'data-ready') window.__load.done = performance.now();
         if (target === document.body && attributeName === 'data-read-ahead') window.__load.ahead = performance.now();
       }
@@ -117,6 +118,7 @@ async function page(browser, base, file) {
   const analysedDriver = seconds(start);
   const load = await tab.evaluate(() => window.__load);
   const firstChart = (load.first - load.dropped) / 1000;
+  const triadChart = (load.triad - load.dropped) / 1000;
   const analysed = (load.done - load.dropped) / 1000;
   const longestMs = await tab.evaluate(() => window.__longest);
   const memoryMb = Number(await tab.evaluate(() => document.body.dataset.memory)) / 2 ** 20;
@@ -172,7 +174,7 @@ async function page(browser, base, file) {
   const zoomFirst = (zoomMarks.chart - zoomMarks.input) / 1000;
   const zoom = (zoomMarks.view - zoomMarks.input) / 1000;
   await tab.close();
-  return { firstChart, analysed, longestMs, memoryMb, readAhead, redraw, sequence, sequenceBack, zoom, zoomFirst, firstChartDriver, analysedDriver };
+  return { firstChart, triadChart, analysed, longestMs, memoryMb, readAhead, redraw, sequence, sequenceBack, zoom, zoomFirst, firstChartDriver, analysedDriver };
 }
 
 const harness = await startHarness();
@@ -192,7 +194,7 @@ try {
     console.log(`${n} rows (${mb.toFixed(1)} MB): anchor ${anchorS.toFixed(3)} s, VQF batch ${vqfS?.toFixed(3) ?? '–'} s; ` +
       `CLI --methods triad,quat,trapz ${lean.wall.toFixed(3)} s (${(anchorS / lean.wall).toFixed(1)}× the anchor's speed, ${lean.peakMb?.toFixed(0) ?? '?'} MB); ` +
       `CLI every method ${full.wall.toFixed(2)} s (${full.peakMb?.toFixed(0) ?? '?'} MB); ` +
-      `page: first chart ${shown.firstChart.toFixed(2)} s (${shown.firstChartDriver.toFixed(2)} s with the driver's upload), all ${shown.analysed.toFixed(2)} s (${shown.analysedDriver.toFixed(2)} s) ` +
+      `page: first chart ${shown.firstChart.toFixed(2)} s (${shown.firstChartDriver.toFixed(2)} s with the driver's upload), TRIAD's chart ${shown.triadChart.toFixed(2)} s, all ${shown.analysed.toFixed(2)} s (${shown.analysedDriver.toFixed(2)} s) ` +
       `(${((anchorS + (vqfS ?? 0)) / shown.analysed).toFixed(2)}× anchor + VQF), longest main-thread task ${shown.longestMs.toFixed(0)} ms, ` +
       `wasm memory ${shown.memoryMb.toFixed(0)} MB, other sequence read ahead in ${shown.readAhead.toFixed(2)} s, redraw after a display change ${(shown.redraw * 1000).toFixed(0)} ms, ` +
       `another Euler sequence ${(shown.sequence * 1000).toFixed(0)} ms (and back ${(shown.sequenceBack * 1000).toFixed(0)} ms), ` +
@@ -202,10 +204,10 @@ try {
   await harness.close();
 }
 
-console.log('\n| rows | anchor (s) | VQF batch (s) | CLI, 3 methods (s) | ratio | CLI peak (MB) | CLI, all methods (s) | peak (MB) | page first chart (s) | page all (s) | longest task (ms) | wasm (MB) | read ahead (s) | redraw (ms) | Euler sequence (ms) | and back (ms) | zoom: that chart (ms) | zoom: every chart (ms) |');
-console.log('|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|');
+console.log('\n| rows | anchor (s) | VQF batch (s) | CLI, 3 methods (s) | ratio | CLI peak (MB) | CLI, all methods (s) | peak (MB) | page first chart (s) | TRIAD chart (s) | page all (s) | longest task (ms) | wasm (MB) | read ahead (s) | redraw (ms) | Euler sequence (ms) | and back (ms) | zoom: that chart (ms) | zoom: every chart (ms) |');
+console.log('|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|');
 for (const r of rows) {
   console.log(`| ${r.n} | ${r.anchorS.toFixed(3)} | ${r.vqfS?.toFixed(3) ?? '–'} | ${r.lean.wall.toFixed(3)} | ${(r.anchorS / r.lean.wall).toFixed(1)}× | ${r.lean.peakMb?.toFixed(0) ?? '–'} | ` +
-    `${r.full.wall.toFixed(2)} | ${r.full.peakMb?.toFixed(0) ?? '–'} | ${r.shown.firstChart.toFixed(2)} | ${r.shown.analysed.toFixed(2)} | ${r.shown.longestMs.toFixed(0)} | ${r.shown.memoryMb.toFixed(0)} | ${r.shown.readAhead.toFixed(2)} | ${(r.shown.redraw * 1000).toFixed(0)} | ` +
+    `${r.full.wall.toFixed(2)} | ${r.full.peakMb?.toFixed(0) ?? '–'} | ${r.shown.firstChart.toFixed(2)} | ${r.shown.triadChart.toFixed(2)} | ${r.shown.analysed.toFixed(2)} | ${r.shown.longestMs.toFixed(0)} | ${r.shown.memoryMb.toFixed(0)} | ${r.shown.readAhead.toFixed(2)} | ${(r.shown.redraw * 1000).toFixed(0)} | ` +
     `${(r.shown.sequence * 1000).toFixed(0)} | ${(r.shown.sequenceBack * 1000).toFixed(0)} | ${(r.shown.zoomFirst * 1000).toFixed(0)} | ${(r.shown.zoom * 1000).toFixed(0)} |`);
 }

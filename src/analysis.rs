@@ -126,8 +126,65 @@ pub fn start(
     hand_off: corrected::HandOff,
     progress: &mut dyn FnMut(&str, f64),
 ) -> Result<Waiting> {
+    match begin(capture, calibration, settings, hand_off, None, progress) {
+        Ok(begun) => begun.go_on(capture, calibration, progress),
+        // The report preset's error first, as when both run at once.
+        Err(error) => finish_start(capture, calibration, settings.clone(), Err(error), progress),
+    }
+}
+
+/// [`start`] up to the corrected preset's methods, with `first` run alone
+/// (see [`corrected::begin`]), for a page to show its chart first.
+#[derive(Debug)]
+pub struct Begun {
+    settings: Settings,
+    corrected: corrected::Begun,
+}
+
+/// Begins [`start`]: the corrected preset's calibration, its hand-off and
+/// `first` (see [`corrected::begin`]). [`Begun::go_on`] does the rest.
+pub fn begin(
+    capture: &Capture,
+    calibration: Option<&Capture>,
+    settings: &Settings,
+    hand_off: corrected::HandOff,
+    first: Option<corrected::Method>,
+    progress: &mut dyn FnMut(&str, f64),
+) -> Result<Begun> {
+    let corrected = corrected::begin(capture, calibration, &settings.corrected, Some(hand_off), first, progress)?;
+    Ok(Begun { settings: settings.clone(), corrected })
+}
+
+impl Begun {
+    /// The method handed off, if one was.
+    pub fn handed_off(&self) -> Option<corrected::Method> {
+        self.corrected.handed_off()
+    }
+
+    /// The first method's chart as the whole analysis will draw it (see [`corrected::Begun::preview`]).
+    pub fn preview(&self) -> Option<corrected::CorrectedAnalysis> {
+        self.corrected.preview()
+    }
+
+    /// The other methods, the alignment check and the report preset, with
+    /// `capture` and `calibration` those [`begin`] was given.
+    pub fn go_on(self, capture: &Capture, calibration: Option<&Capture>, progress: &mut dyn FnMut(&str, f64)) -> Result<Waiting> {
+        let settings = self.settings;
+        let corrected = self.corrected.go_on(capture, progress);
+        finish_start(capture, calibration, settings, corrected, progress)
+    }
+}
+
+/// The report preset (when run) after the corrected preset's methods, and
+/// what both make a [`Waiting`] of.
+fn finish_start(
+    capture: &Capture,
+    calibration: Option<&Capture>,
+    settings: Settings,
+    corrected: Result<corrected::Waiting>,
+    progress: &mut dyn FnMut(&str, f64),
+) -> Result<Waiting> {
     let run_report = settings.run_report || settings.preset == Preset::Report;
-    let corrected = corrected::start(capture, calibration, &settings.corrected, Some(hand_off), progress);
     // The report preset after the other methods, while the handed-off one still runs.
     let report = run_report
         .then(|| {
@@ -142,7 +199,7 @@ pub fn start(
     if let Some(method) = corrected.handed_off() {
         progress(&format!("{} (in a second worker)", method.label()), 0.9);
     }
-    Ok(Waiting { settings: settings.clone(), report, corrected })
+    Ok(Waiting { settings, report, corrected })
 }
 
 impl Waiting {

@@ -327,6 +327,11 @@ pub struct Workspace {
     reangle: bool,
     /// The analysis started with a method handed off, until its answer comes.
     waiting: Option<analysis::Waiting>,
+    /// The analysis begun with TRIAD alone (see [`Workspace::begin_analysis`]),
+    /// until [`Workspace::start_analysis`] goes on with it.
+    begun: Option<analysis::Begun>,
+    /// TRIAD's result from `begun`, for its charts meanwhile.
+    preview: Option<crate::presets::corrected::CorrectedAnalysis>,
     /// The cached analysis's other Euler sequence, as far as it is read ahead.
     ahead: Option<crate::presets::corrected::ReadAhead>,
 }
@@ -745,6 +750,8 @@ impl Workspace {
         self.reangle = false;
         self.cached = None;
         self.waiting = None;
+        self.begun = None;
+        self.preview = None;
         self.ahead = None;
         self.cached_scores = None;
         self.cached_allan = None;
@@ -795,10 +802,17 @@ impl Workspace {
         }
         self.reangle_cached(progress);
         if self.cached.is_none() {
+            // Begun already: go on with it (a method handed off then runs here).
+            let begun = self.begun.take();
+            self.preview = None;
             let capture = self.selected_capture()?;
             self.check_budget(capture)?;
             let calibration = self.calibration_capture();
-            self.cached = Some(analysis::analyze_with_progress(capture, calibration, &self.settings, progress)?);
+            let analysed = match begun {
+                Some(begun) => begun.go_on(capture, calibration, progress)?.finish(capture, None, progress)?,
+                None => analysis::analyze_with_progress(capture, calibration, &self.settings, progress)?,
+            };
+            self.cached = Some(analysed);
         }
         self.cached.as_ref().ok_or_else(|| Error::Analysis("the analysis is unavailable".to_string()))
     }
@@ -817,16 +831,51 @@ impl Workspace {
         if self.cached.is_some() {
             return Ok(false);
         }
+        let begun = self.begun.take();
+        self.preview = None;
         let capture = self.selected_capture()?;
         self.check_budget(capture)?;
         let calibration = self.calibration_capture();
-        let waiting = analysis::start(capture, calibration, &self.settings, hand_off, progress)?;
+        let waiting = match begun {
+            // Its method was handed off when it began (if one was).
+            Some(begun) => begun.go_on(capture, calibration, progress)?,
+            None => analysis::start(capture, calibration, &self.settings, hand_off, progress)?,
+        };
         if waiting.handed_off().is_some() {
             self.waiting = Some(waiting);
             return Ok(true);
         }
         self.cached = Some(waiting.finish(capture, None, progress)?);
         Ok(false)
+    }
+
+    /// Begins the analysis if a change needs it, for a page to show TRIAD's
+    /// charts (its own and its twin's) before the other methods have run:
+    /// calibration, the offline method offered to `hand_off` (see
+    /// [`Workspace::start_analysis`]), and TRIAD alone, which takes a
+    /// fraction of the time the others do. [`Workspace::start_analysis`]
+    /// then goes on with the rest; the result is the same as without this
+    /// step. Answers the charts that can be drawn now: none when an analysis
+    /// is at hand or under way, or TRIAD is not chosen, or not charted.
+    pub fn begin_analysis(
+        &mut self,
+        hand_off: crate::presets::corrected::HandOff,
+        progress: &mut dyn FnMut(&str, f64),
+    ) -> Result<Vec<Chart>> {
+        if self.cached.is_some() || self.waiting.is_some() {
+            return Ok(Vec::new());
+        }
+        if self.begun.is_none() {
+            let capture = self.selected_capture()?;
+            self.check_budget(capture)?;
+            let calibration = self.calibration_capture();
+            let begun = analysis::begin(capture, calibration, &self.settings, hand_off, Some(Method::triad()), progress)?;
+            self.preview = begun.preview();
+            self.begun = Some(begun);
+        }
+        let charted = self.charts();
+        let early = self.preview.iter().flat_map(|preview| preview.methods.iter().map(|m| Chart::Method(m.method)));
+        Ok(early.filter(|chart| charted.contains(chart)).collect())
     }
 
     /// Finishes the analysis [`Workspace::start_analysis`] left waiting, with
@@ -990,7 +1039,15 @@ impl Workspace {
                 let loaded = self.selected_loaded()?;
                 plot::sensor_panels(&loaded.capture, &model, range, Some(loaded.sensor_extremes())).to_vec()
             }
-            Chart::Method(method) => vec![plot::method_panel(&self.analysis()?.corrected, method, range)],
+            Chart::Method(method) => {
+                // Before the analysis, TRIAD's chart from what it began with.
+                let early =
+                    self.preview.as_ref().filter(|p| self.cached.is_none() && self.waiting.is_none() && p.try_method(method).is_some());
+                match early {
+                    Some(preview) => vec![plot::method_panel(preview, method, range)],
+                    None => vec![plot::method_panel(&self.analysis()?.corrected, method, range)],
+                }
+            }
             Chart::ReportMethod(method) => vec![plot::report_method_panel(self.report()?, method, range)],
             Chart::Comparison => {
                 let shown = self.shown_methods();

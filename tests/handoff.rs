@@ -165,3 +165,83 @@ fn a_change_while_waiting_forgets_the_started_analysis() {
     assert!(!workspace.start_analysis(&mut refuse, &mut |_, _| {}).unwrap());
     assert_eq!(workspace.analysis().unwrap().corrected, here.corrected);
 }
+
+#[test]
+fn an_analysis_begun_with_triad_alone_draws_its_charts_first_and_ends_as_one_run_at_once() {
+    use attitude_lab::plot::ChartStyle;
+    use attitude_lab::workspace::Chart;
+    use plotters::prelude::*;
+    let svg = |workspace: &mut Workspace, chart: Chart| {
+        let mut text = String::new();
+        {
+            let area = SVGBackend::with_string(&mut text, (640, 300)).into_drawing_area();
+            workspace.draw(chart, &area, &ChartStyle::default()).unwrap();
+        }
+        text
+    };
+    let fresh = || {
+        let mut workspace = Workspace::new();
+        for simulated in lab() {
+            workspace.add(simulated.capture);
+        }
+        workspace
+    };
+    let mut whole = fresh();
+    let here = whole.analysis().unwrap().clone();
+    let triad = Chart::Method(Method::triad());
+    let quat = Chart::Method("quat".parse().unwrap());
+    let (triad_chart, quat_chart) = (svg(&mut whole, triad), svg(&mut whole, quat));
+
+    // Begun: the smoother handed off, TRIAD run, and its charts (its own and
+    // its twin's) drawn as the whole analysis draws them.
+    let mut workspace = fresh();
+    let mut jobs = Vec::new();
+    let mut hand_off = |method: Method, job: Vec<u8>| {
+        jobs.push((method, job));
+        true
+    };
+    let mut stages = Vec::new();
+    let early = workspace.begin_analysis(&mut hand_off, &mut |stage, _| stages.push(stage.to_string())).unwrap();
+    assert_eq!(early, [triad, quat]);
+    assert_eq!(stages, ["calibration", Method::triad().label()]);
+    assert_eq!(jobs.len(), 1);
+    assert_eq!(jobs[0].0, Method::best());
+    assert_eq!(svg(&mut workspace, triad), triad_chart);
+    assert_eq!(svg(&mut workspace, quat), quat_chart);
+    // Asked again, nothing more is run or handed off.
+    assert_eq!(workspace.begin_analysis(&mut |_, _| panic!("handed off twice"), &mut |_, _| {}).unwrap(), [triad, quat]);
+    // Going on: the other methods here, the smoother's answer from its job.
+    assert!(workspace.start_analysis(&mut |_, _| panic!("handed off twice"), &mut |_, _| {}).unwrap());
+    let answer = run_job(&jobs[0].1).unwrap();
+    let (length, mut source) = message(&answer);
+    workspace.finish_analysis(Some(Message { source: &mut source, length }), &mut |_, _| {}).unwrap();
+    assert_eq!(*workspace.analysis().unwrap(), here);
+    // Nothing more to begin with an analysis at hand.
+    assert!(workspace.begin_analysis(&mut |_, _| true, &mut |_, _| {}).unwrap().is_empty());
+
+    // Begun, then asked for whole: it goes on here, the smoother too.
+    let mut workspace = fresh();
+    workspace.begin_analysis(&mut |_, _| true, &mut |_, _| {}).unwrap();
+    assert_eq!(*workspace.analysis().unwrap(), here);
+
+    // A change after it began forgets it: the charts are the new settings'.
+    let mut workspace = fresh();
+    workspace.begin_analysis(&mut |_, _| true, &mut |_, _| {}).unwrap();
+    workspace.set_setting("accelerometer-map", "x,y,z").unwrap();
+    let changed = svg(&mut workspace, triad);
+    let mut other = fresh();
+    other.set_setting("accelerometer-map", "x,y,z").unwrap();
+    assert_eq!(changed, svg(&mut other, triad));
+    assert_ne!(changed, triad_chart);
+
+    // The report preset charts no corrected method: nothing to draw first,
+    // and the analysis goes on as it began.
+    let mut workspace = fresh();
+    workspace.set_setting("preset", "report").unwrap();
+    let report = workspace.analysis().unwrap().clone();
+    let mut workspace = fresh();
+    workspace.set_setting("preset", "report").unwrap();
+    assert!(workspace.begin_analysis(&mut |_, _| false, &mut |_, _| {}).unwrap().is_empty());
+    assert!(!workspace.start_analysis(&mut |_, _| false, &mut |_, _| {}).unwrap());
+    assert_eq!(*workspace.analysis().unwrap(), report);
+}

@@ -386,6 +386,19 @@ fn an_analysis_handing_the_smoother_to_another_worker_gives_the_same_results() {
     assert!(!session.analyse(progress, Some(keep.clone())).unwrap());
     assert_eq!(jobs.length(), 1);
 
+    // Begun with TRIAD alone (its charts can be drawn now, the job handed
+    // off once), then gone on with: the same results.
+    let mut session = sample();
+    let early: Vec<String> = session.analyse_first(progress, Some(keep.clone())).unwrap().iter().filter_map(|k| k.as_string()).collect();
+    assert_eq!(early, ["method-triad", "method-quat"]);
+    assert_eq!(jobs.length(), 2);
+    assert!(session.analyse(progress, Some(keep.clone())).unwrap());
+    assert_eq!(jobs.length(), 2);
+    let job = js_sys::Uint8Array::from(jobs.get(1));
+    let answer = attitude_lab::web::run_job(&job.to_vec()).unwrap();
+    session.finish_analysis(Some(js_sys::Uint8Array::from(&answer[..])), progress).unwrap();
+    assert_eq!(results_text(&mut session), expected);
+
     // The second worker failed: the smoother runs here.
     let mut session = sample();
     assert!(session.analyse(progress, Some(keep)).unwrap());

@@ -219,6 +219,19 @@ async function refresh() {
   // The raw sensors need no analysis: they are shown first.
   if (canvases.has('sensors') && !(await draw('sensors'))) return;
   if (stale()) return;
+  // Then TRIAD's charts, from an analysis begun with TRIAD alone (the
+  // analysis below goes on with it, and says what failed if it did).
+  let early = [];
+  try {
+    early = await session.analyseFirst();
+  } catch {
+    early = [];
+  }
+  for (const key of early) {
+    if (stale()) return;
+    if (canvases.has(key) && !(await draw(key))) return;
+  }
+  if (stale()) return;
 
   let tables;
   try {

@@ -72,23 +72,47 @@ function replace(old) {
   if (helper === old) spawnHelper();
 }
 
-/** Analyses, handing the offline method to the helper while the rest runs here. */
-async function analyse() {
-  const report = (stage, fraction) => postMessage({ progress: { stage, fraction } });
-  let handed = null;
-  let waiting;
+const report = (stage, fraction) => postMessage({ progress: { stage, fraction } });
+
+// The job handed to the helper, from the call that handed it until the
+// analysis reads its answer: an analysis begun (analyseFirst) hands it off,
+// the next call (analyse) goes on with the same analysis.
+let handed = null;
+
+/** Hands `job` to the helper, dropping one handed before: a new job means a new analysis. */
+function offer(job) {
+  if (!helper) return false;
+  handed?.abandon();
+  handed = runElsewhere(job);
+  return true;
+}
+
+/** Begins the analysis (TRIAD alone, its method handed off): the charts that can be drawn now. */
+function analyseFirst() {
   try {
-    waiting = session.analyse(report, (job) => {
-      if (!helper) return false;
-      handed = runElsewhere(job);
-      return true;
-    });
+    return session.analyseFirst(report, offer);
   } catch (error) {
     handed?.abandon();
+    handed = null;
     throw error;
   }
+}
+
+/** Analyses, handing the offline method to the helper while the rest runs here. */
+async function analyse() {
+  let waiting;
+  try {
+    waiting = session.analyse(report, offer);
+  } catch (error) {
+    handed?.abandon();
+    handed = null;
+    throw error;
+  }
+  const mine = handed;
+  handed = null;
   // A wait always follows a job handed off; without one, the method would run here.
-  if (waiting) session.finishAnalysis(handed ? await handed.answer : null, report);
+  if (waiting) session.finishAnalysis(mine ? await mine.answer : null, report);
+  else mine?.abandon();
 }
 
 // One canvas per chart, kept from one drawing to the next: a canvas made
@@ -127,6 +151,7 @@ function bitmap(key, draw, width, height, ratio) {
 const local = {
   drawChart: (key, width, height, ratio) => bitmap(`chart ${key}`, (canvas, r) => session.drawChart(key, canvas, r), width, height, ratio),
   liveDraw: (key, width, height, ratio) => bitmap(`live ${key}`, (canvas, r) => session.liveDraw(key, canvas, r), width, height, ratio),
+  analyseFirst,
   analyse,
 };
 

@@ -267,6 +267,47 @@ pub fn start(
     hand_off: Option<HandOff>,
     progress: &mut dyn FnMut(&str, f64),
 ) -> Result<Waiting> {
+    begin(capture, calibration, settings, hand_off, None, progress)?.go_on(capture, progress)
+}
+
+/// The corrected analysis begun (see [`begin`]): calibrated, the reference
+/// frame found, the offline method handed off if it was, and a first
+/// method run, whose chart a page can show before the others have run.
+#[derive(Debug)]
+pub struct Begun {
+    capture_name: String,
+    settings: CorrectedSettings,
+    /// The calibrated body-frame series the methods run on.
+    body: BodySeries,
+    interval_s: f64,
+    windows: Vec<Range<usize>>,
+    gyroscope_bias: Vector3<f64>,
+    bias_source: BiasSource,
+    magnetometer: std::result::Result<MagnetometerFit, String>,
+    reference: ReferenceVectors,
+    notes: Vec<String>,
+    /// The methods chosen, in table order.
+    chosen: Vec<Method>,
+    /// Those that run (a twin shares its method's result), in table order.
+    to_run: Vec<Method>,
+    /// The one handed off, if one was.
+    handed: Option<Method>,
+    /// The first method's estimate, when one was asked for and runs here.
+    first: Option<(Method, Estimate)>,
+}
+
+/// [`start`] up to the methods: calibration, the reference frame and the
+/// hand-off, then `first` alone (when it is chosen, runs and is not
+/// handed off), for a page to show its chart while [`Begun::go_on`] runs
+/// the others. The result is the same either way.
+pub fn begin(
+    capture: &Capture,
+    calibration: Option<&Capture>,
+    settings: &CorrectedSettings,
+    hand_off: Option<HandOff>,
+    first: Option<Method>,
+    progress: &mut dyn FnMut(&str, f64),
+) -> Result<Begun> {
     progress("calibration", 0.0);
     let mut notes = Vec::new();
     let mut body = BodySeries::from_capture(capture, &settings.sensor, &settings.maps)?;
@@ -307,45 +348,14 @@ pub fn start(
         let method = to_run.iter().copied().find(|m| !m.is_online())?;
         hand_off(method, handoff::job(method, &inputs, &settings.methods)).then_some(method)
     });
-    let here: Vec<Method> = to_run.iter().copied().filter(|&m| Some(m) != handed).collect();
-    let mut ran = each(&here, |&method: &Method| method.run(&inputs, &settings.methods), &mut |done, method: &Method| {
-        progress(method.label(), 0.1 + 0.7 * done as f64 / here.len() as f64)
-    })
-    .into_iter();
-    let estimates: Vec<(Method, Option<Estimate>)> =
-        to_run.iter().map(|&m| (m, if Some(m) == handed { None } else { ran.next() })).collect();
-
-    progress("alignment check", 0.8);
-    let alignment = settings.check_alignment.then(|| {
-        // It compares TRIAD with strapdown at the samples it scores: strapdown's
-        // attitudes there, from its run or, when it was not chosen, from a run
-        // that keeps only those.
-        let scored = crate::alignment::scored_samples(body.len());
-        let strapdown_attitudes: Vec<UnitQuaternion<f64>> = match estimates.iter().find(|(m, _)| *m == Method::strapdown()) {
-            Some((_, Some(estimate))) => scored.iter().map(|&i| estimate.attitudes.at(i)).collect(),
-            _ => Method::strapdown().run_keeping(&inputs, &settings.methods, &scored),
-        };
-        check_alignment(
-            capture,
-            &settings.sensor,
-            &settings.maps,
-            magnetometer.as_ref().ok().map(|fit| fit.hard_iron),
-            &strapdown_attitudes,
-            &body.gyroscope,
-            reference.window.clone(),
-        )
+    let first = first.filter(|m| to_run.contains(m) && Some(*m) != handed).map(|method| {
+        progress(method.label(), 0.1);
+        (method, method.run(&inputs, &settings.methods))
     });
-
-    // The series' sensor data is done with once the methods have run (and
-    // is most of what it holds): only its times are kept. A method handed
-    // off and run here after all reads it again from the capture.
-    let BodySeries { time_s, accelerometer, magnetometer: field, gyroscope } = body;
-    drop((accelerometer, field, gyroscope));
-
-    Ok(Waiting {
+    Ok(Begun {
         capture_name: capture.name.clone(),
         settings: settings.clone(),
-        time_s,
+        body,
         interval_s,
         windows,
         gyroscope_bias,
@@ -354,9 +364,135 @@ pub fn start(
         reference,
         notes,
         chosen,
-        estimates,
-        alignment,
+        to_run,
+        handed,
+        first,
     })
+}
+
+impl Begun {
+    /// The method handed off, if one was.
+    pub fn handed_off(&self) -> Option<Method> {
+        self.handed
+    }
+
+    /// The first method's result alone (and its twin's, when chosen), read
+    /// in the settings' Euler sequence, as an analysis without comparisons
+    /// or alignment check: its chart is the one the whole analysis draws.
+    /// `None` when no first method ran.
+    pub fn preview(&self) -> Option<CorrectedAnalysis> {
+        let (method, estimate) = self.first.as_ref()?;
+        let time_s = &self.body.time_s;
+        let settings = &self.settings;
+        let mut result = method_result(*method, estimate.clone(), time_s);
+        let mut pass = angles::Pass::new(result.attitudes.len(), None, result.attitudes.own_angles().cloned());
+        let margin = settings.gimbal_lock_margin_deg.to_radians();
+        pass.read(usize::MAX, &result.attitudes, settings.euler_sequence, margin, None);
+        result.reading = pass.finish(time_s).0;
+        let mut methods = vec![result];
+        for &twin in self.chosen.iter().filter(|&&m| twin_among([*method], m).is_some()) {
+            methods.push(MethodResult { method: twin, ..methods[0].clone() });
+        }
+        Some(CorrectedAnalysis {
+            capture_name: self.capture_name.clone(),
+            settings: settings.clone(),
+            time_s: time_s.clone(),
+            gyroscope_bias: self.gyroscope_bias,
+            bias_source: self.bias_source.clone(),
+            magnetometer: self.magnetometer.clone(),
+            reference: self.reference.clone(),
+            methods,
+            comparisons: Vec::new(),
+            other_comparisons: None,
+            alignment: None,
+            notes: self.notes.clone(),
+        })
+    }
+
+    /// The other methods and the alignment check (`capture` the one
+    /// [`begin`] was given): what [`Waiting::finish`] completes.
+    pub fn go_on(self, capture: &Capture, progress: &mut dyn FnMut(&str, f64)) -> Result<Waiting> {
+        let Begun {
+            capture_name,
+            settings,
+            body,
+            interval_s,
+            windows,
+            gyroscope_bias,
+            bias_source,
+            magnetometer,
+            reference,
+            notes,
+            chosen,
+            to_run,
+            handed,
+            mut first,
+        } = self;
+        let settings = &settings;
+        let inputs = Inputs { body: &body, references: reference.references(), nominal_interval_s: interval_s, rest_windows: &windows };
+        let ran_first = first.as_ref().map(|(m, _)| *m);
+        let here: Vec<Method> = to_run.iter().copied().filter(|&m| Some(m) != handed && Some(m) != ran_first).collect();
+        let mut ran = each(&here, |&method: &Method| method.run(&inputs, &settings.methods), &mut |done, method: &Method| {
+            progress(method.label(), 0.1 + 0.7 * done as f64 / here.len() as f64)
+        })
+        .into_iter();
+        let estimates: Vec<(Method, Option<Estimate>)> = to_run
+            .iter()
+            .map(|&m| {
+                let estimate = if Some(m) == handed {
+                    None
+                } else if Some(m) == ran_first {
+                    first.take().map(|(_, e)| e)
+                } else {
+                    ran.next()
+                };
+                (m, estimate)
+            })
+            .collect();
+
+        progress("alignment check", 0.8);
+        let alignment = settings.check_alignment.then(|| {
+            // It compares TRIAD with strapdown at the samples it scores: strapdown's
+            // attitudes there, from its run or, when it was not chosen, from a run
+            // that keeps only those.
+            let scored = crate::alignment::scored_samples(body.len());
+            let strapdown_attitudes: Vec<UnitQuaternion<f64>> = match estimates.iter().find(|(m, _)| *m == Method::strapdown()) {
+                Some((_, Some(estimate))) => scored.iter().map(|&i| estimate.attitudes.at(i)).collect(),
+                _ => Method::strapdown().run_keeping(&inputs, &settings.methods, &scored),
+            };
+            check_alignment(
+                capture,
+                &settings.sensor,
+                &settings.maps,
+                magnetometer.as_ref().ok().map(|fit| fit.hard_iron),
+                &strapdown_attitudes,
+                &body.gyroscope,
+                reference.window.clone(),
+            )
+        });
+
+        // The series' sensor data is done with once the methods have run (and
+        // is most of what it holds): only its times are kept. A method handed
+        // off and run here after all reads it again from the capture.
+        let BodySeries { time_s, accelerometer, magnetometer: field, gyroscope } = body;
+        drop((accelerometer, field, gyroscope));
+
+        Ok(Waiting {
+            capture_name,
+            settings: settings.clone(),
+            time_s,
+            interval_s,
+            windows,
+            gyroscope_bias,
+            bias_source,
+            magnetometer,
+            reference,
+            notes,
+            chosen,
+            estimates,
+            alignment,
+        })
+    }
 }
 
 impl Waiting {
@@ -405,14 +541,7 @@ impl Waiting {
                 continue;
             }
             let Some(estimate) = estimates.next() else { break };
-            methods.push(MethodResult {
-                method,
-                attitudes: estimate.attitudes,
-                reading: angles::SequenceReading::default(),
-                other_reading: None,
-                flag_spans: flag_spans(&time_s, &estimate.flags),
-                flags: estimate.flags,
-            });
+            methods.push(method_result(method, estimate, &time_s));
         }
 
         let margin = settings.gimbal_lock_margin_deg.to_radians();
@@ -469,6 +598,18 @@ fn calibrate(body: &mut BodySeries, gyroscope_bias: &Vector3<f64>, magnetometer:
 fn twin_among(earlier: impl IntoIterator<Item = Method>, method: Method) -> Option<usize> {
     let key = method.info().same_as?;
     earlier.into_iter().position(|m| m.key() == key)
+}
+
+/// `method`'s result from its `estimate` over `time_s`, not yet read as angles.
+fn method_result(method: Method, estimate: Estimate, time_s: &[f64]) -> MethodResult {
+    MethodResult {
+        method,
+        attitudes: estimate.attitudes,
+        reading: angles::SequenceReading::default(),
+        other_reading: None,
+        flag_spans: flag_spans(time_s, &estimate.flags),
+        flags: estimate.flags,
+    }
 }
 
 /// The time spans (s) of each flag a method raised: rest, magnetic

@@ -531,6 +531,27 @@ impl Session {
         self.workspace.start_analysis(&mut offer, &mut report).map_err(js_error)
     }
 
+    /// Begins the analysis, for TRIAD's charts before the rest (see
+    /// [`crate::workspace::Workspace::begin_analysis`]): calibration, the
+    /// offline method offered to `hand_off` as [`Session::analyse`] offers
+    /// it, and TRIAD alone. Answers the keys of the charts that can be
+    /// drawn now; [`Session::analyse`] then goes on with the rest.
+    ///
+    /// ```js
+    /// for (const key of session.analyseFirst(report, handOff)) draw(key);
+    /// ```
+    #[wasm_bindgen(js_name = analyseFirst)]
+    pub fn analyse_first(&mut self, progress: &js_sys::Function, hand_off: Option<js_sys::Function>) -> Result<js_sys::Array, JsError> {
+        let mut report = reporter(progress);
+        let mut offer = |_: Method, job: Vec<u8>| {
+            let Some(hand_off) = &hand_off else { return false };
+            let job = js_sys::Uint8Array::from(&job[..]);
+            hand_off.call1(&JsValue::NULL, &job).is_ok_and(|taken| taken.is_truthy())
+        };
+        let charts = self.workspace.begin_analysis(&mut offer, &mut report).map_err(js_error)?;
+        Ok(array(charts.iter().map(|chart| JsValue::from(chart.key()))))
+    }
+
     /// Finishes the analysis [`Session::analyse`] left waiting, with
     /// `answer` what [`run_job`] answered in the other worker, or nothing
     /// when that worker failed (the method then runs here).

@@ -274,8 +274,22 @@ test('a 100,000-row capture is analysed and drawn, the smoother in a second work
     window.__statuses = [];
     const status = document.getElementById('status');
     new MutationObserver(() => window.__statuses.push(status.textContent)).observe(status, { childList: true, characterData: true, subtree: true });
+    // Each chart drawn, in order, among the statuses.
+    window.__events = [];
+    new MutationObserver((changes) => {
+      for (const { target } of changes) window.__events.push(`drawn ${target.dataset.chart}`);
+    }).observe(document.getElementById('results'), { attributes: true, subtree: true, attributeFilter: ['data-stamp'] });
+    new MutationObserver(() => window.__events.push(status.textContent)).observe(status, { childList: true, characterData: true, subtree: true });
   });
   await dropFiles(page, [{ name: 'long_motion.csv', text: big }]);
+  // The raw sensors first, then TRIAD's charts while the other methods run
+  // (before the smoother's angles are read), each drawn once.
+  const events = await page.evaluate(() => window.__events);
+  const drawn = events.filter((e) => e.startsWith('drawn ')).map((e) => e.slice(6));
+  assert.deepEqual(drawn.slice(0, 3), ['sensors', 'method-triad', 'method-quat'], events.join(' | '));
+  assert.equal(drawn.filter((key) => key === 'method-triad').length, 1, events.join(' | '));
+  assert.ok(events.indexOf('drawn method-triad') < events.indexOf('Analysing: angles and comparisons: Smoother (offline)…'), events.join(' | '));
+  assert.ok(events.indexOf('drawn method-triad') < events.indexOf('drawn method-smoother'), events.join(' | '));
   assert.match(await page.textContent('#status'), /Analysed long_motion\.csv/);
   // The smoother ran in the second worker while this one ran the rest.
   const statuses = await page.evaluate(() => window.__statuses);
