@@ -231,15 +231,11 @@ pub fn analyze_with_progress(
 /// its job (see [`crate::estimators::handoff`]), it answers whether it took it.
 pub type HandOff<'a> = &'a mut dyn FnMut(Method, Vec<u8>) -> bool;
 
-/// The corrected analysis, all but what [`Waiting::finish`] adds: the
-/// estimate of a method handed off (if one was), every method's angles and
-/// the comparisons, which need the reference method's attitudes.
-#[derive(Debug)]
-pub struct Waiting {
+/// What calibration found, which each later stage of an analysis carries.
+#[derive(Debug, Clone)]
+struct Calibrated {
     capture_name: String,
     settings: CorrectedSettings,
-    /// The time of each sample, in s (the capture's, shared).
-    time_s: Shared<f64>,
     interval_s: f64,
     windows: Vec<Range<usize>>,
     gyroscope_bias: Vector3<f64>,
@@ -247,6 +243,47 @@ pub struct Waiting {
     magnetometer: std::result::Result<MagnetometerFit, String>,
     reference: ReferenceVectors,
     notes: Vec<String>,
+}
+
+impl Calibrated {
+    /// The analysis of `methods` over `time_s` with these findings.
+    fn analysis(
+        self,
+        time_s: Shared<f64>,
+        methods: Vec<MethodResult>,
+        comparisons: Vec<(Method, AttitudeComparison)>,
+        alignment: Option<AlignmentCheck>,
+    ) -> CorrectedAnalysis {
+        CorrectedAnalysis {
+            capture_name: self.capture_name,
+            settings: self.settings,
+            time_s,
+            gyroscope_bias: self.gyroscope_bias,
+            bias_source: self.bias_source,
+            magnetometer: self.magnetometer,
+            reference: self.reference,
+            methods,
+            comparisons,
+            other_comparisons: None,
+            alignment,
+            notes: self.notes,
+        }
+    }
+
+    /// What the methods run on: `body` with these findings.
+    fn inputs<'a>(&'a self, body: &'a BodySeries) -> Inputs<'a> {
+        Inputs { body, references: self.reference.references(), nominal_interval_s: self.interval_s, rest_windows: &self.windows }
+    }
+}
+
+/// The corrected analysis, all but what [`Waiting::finish`] adds: the
+/// estimate of a method handed off (if one was), every method's angles and
+/// the comparisons, which need the reference method's attitudes.
+#[derive(Debug)]
+pub struct Waiting {
+    calibrated: Calibrated,
+    /// The time of each sample, in s (the capture's, shared).
+    time_s: Shared<f64>,
     /// The methods chosen, in table order.
     chosen: Vec<Method>,
     /// The methods run (a twin shares its method's result), with their
@@ -275,17 +312,9 @@ pub fn start(
 /// method run, whose chart a page can show before the others have run.
 #[derive(Debug)]
 pub struct Begun {
-    capture_name: String,
-    settings: CorrectedSettings,
+    calibrated: Calibrated,
     /// The calibrated body-frame series the methods run on.
     body: BodySeries,
-    interval_s: f64,
-    windows: Vec<Range<usize>>,
-    gyroscope_bias: Vector3<f64>,
-    bias_source: BiasSource,
-    magnetometer: std::result::Result<MagnetometerFit, String>,
-    reference: ReferenceVectors,
-    notes: Vec<String>,
     /// The methods chosen, in table order.
     chosen: Vec<Method>,
     /// Those that run (a twin shares its method's result), in table order.
@@ -353,16 +382,18 @@ pub fn begin(
         (method, method.run(&inputs, &settings.methods))
     });
     Ok(Begun {
-        capture_name: capture.name.clone(),
-        settings: settings.clone(),
+        calibrated: Calibrated {
+            capture_name: capture.name.clone(),
+            settings: settings.clone(),
+            interval_s,
+            windows,
+            gyroscope_bias,
+            bias_source,
+            magnetometer,
+            reference,
+            notes,
+        },
         body,
-        interval_s,
-        windows,
-        gyroscope_bias,
-        bias_source,
-        magnetometer,
-        reference,
-        notes,
         chosen,
         to_run,
         handed,
@@ -383,7 +414,7 @@ impl Begun {
     pub fn preview(&self) -> Option<CorrectedAnalysis> {
         let (method, estimate) = self.first.as_ref()?;
         let time_s = &self.body.time_s;
-        let settings = &self.settings;
+        let settings = &self.calibrated.settings;
         let mut result = method_result(*method, estimate.clone(), time_s);
         let mut pass = angles::Pass::new(result.attitudes.len(), None, result.attitudes.own_angles().cloned());
         let margin = settings.gimbal_lock_margin_deg.to_radians();
@@ -393,56 +424,30 @@ impl Begun {
         for &twin in self.chosen.iter().filter(|&&m| twin_among([*method], m).is_some()) {
             methods.push(MethodResult { method: twin, ..methods[0].clone() });
         }
-        Some(CorrectedAnalysis {
-            capture_name: self.capture_name.clone(),
-            settings: settings.clone(),
-            time_s: time_s.clone(),
-            gyroscope_bias: self.gyroscope_bias,
-            bias_source: self.bias_source.clone(),
-            magnetometer: self.magnetometer.clone(),
-            reference: self.reference.clone(),
-            methods,
-            comparisons: Vec::new(),
-            other_comparisons: None,
-            alignment: None,
-            notes: self.notes.clone(),
-        })
+        Some(self.calibrated.clone().analysis(time_s.clone(), methods, Vec::new(), None))
     }
 
     /// The other methods and the alignment check (`capture` the one
     /// [`begin`] was given): what [`Waiting::finish`] completes.
-    pub fn go_on(self, capture: &Capture, progress: &mut dyn FnMut(&str, f64)) -> Result<Waiting> {
-        let Begun {
-            capture_name,
-            settings,
-            body,
-            interval_s,
-            windows,
-            gyroscope_bias,
-            bias_source,
-            magnetometer,
-            reference,
-            notes,
-            chosen,
-            to_run,
-            handed,
-            mut first,
-        } = self;
-        let settings = &settings;
-        let inputs = Inputs { body: &body, references: reference.references(), nominal_interval_s: interval_s, rest_windows: &windows };
-        let ran_first = first.as_ref().map(|(m, _)| *m);
-        let here: Vec<Method> = to_run.iter().copied().filter(|&m| Some(m) != handed && Some(m) != ran_first).collect();
+    pub fn go_on(mut self, capture: &Capture, progress: &mut dyn FnMut(&str, f64)) -> Result<Waiting> {
+        let settings = &self.calibrated.settings;
+        let (body, handed) = (&self.body, self.handed);
+        let inputs = self.calibrated.inputs(body);
+        let ran_first = self.first.as_ref().map(|(m, _)| *m);
+        let here: Vec<Method> = self.to_run.iter().copied().filter(|&m| Some(m) != handed && Some(m) != ran_first).collect();
         let mut ran = each(&here, |&method: &Method| method.run(&inputs, &settings.methods), &mut |done, method: &Method| {
             progress(method.label(), 0.1 + 0.7 * done as f64 / here.len() as f64)
         })
         .into_iter();
-        let estimates: Vec<(Method, Option<Estimate>)> = to_run
+        let mut first = self.first.take().map(|(_, e)| e);
+        let estimates: Vec<(Method, Option<Estimate>)> = self
+            .to_run
             .iter()
             .map(|&m| {
                 let estimate = if Some(m) == handed {
                     None
                 } else if Some(m) == ran_first {
-                    first.take().map(|(_, e)| e)
+                    first.take()
                 } else {
                     ran.next()
                 };
@@ -464,34 +469,20 @@ impl Begun {
                 capture,
                 &settings.sensor,
                 &settings.maps,
-                magnetometer.as_ref().ok().map(|fit| fit.hard_iron),
+                self.calibrated.magnetometer.as_ref().ok().map(|fit| fit.hard_iron),
                 &strapdown_attitudes,
                 &body.gyroscope,
-                reference.window.clone(),
+                self.calibrated.reference.window.clone(),
             )
         });
 
         // The series' sensor data is done with once the methods have run (and
         // is most of what it holds): only its times are kept. A method handed
         // off and run here after all reads it again from the capture.
-        let BodySeries { time_s, accelerometer, magnetometer: field, gyroscope } = body;
+        let BodySeries { time_s, accelerometer, magnetometer: field, gyroscope } = self.body;
         drop((accelerometer, field, gyroscope));
 
-        Ok(Waiting {
-            capture_name,
-            settings: settings.clone(),
-            time_s,
-            interval_s,
-            windows,
-            gyroscope_bias,
-            bias_source,
-            magnetometer,
-            reference,
-            notes,
-            chosen,
-            estimates,
-            alignment,
-        })
+        Ok(Waiting { calibrated: self.calibrated, time_s, chosen: self.chosen, estimates, alignment })
     }
 }
 
@@ -512,7 +503,7 @@ impl Waiting {
         mut answer: Option<handoff::Message>,
         progress: &mut dyn FnMut(&str, f64),
     ) -> Result<CorrectedAnalysis> {
-        let settings = &self.settings;
+        let calibrated = &mut self.calibrated;
         let samples = self.time_s.len();
         for (method, estimate) in self.estimates.iter_mut().filter(|(_, e)| e.is_none()) {
             let read = answer.take().map(|message| handoff::read_estimate(message, samples));
@@ -520,13 +511,11 @@ impl Waiting {
                 Some(Ok(estimate)) => estimate,
                 unread => {
                     if let Some(Err(error)) = unread {
-                        self.notes.push(format!("{error}; {} ran in this one instead.", method.label()));
+                        calibrated.notes.push(format!("{error}; {} ran in this one instead.", method.label()));
                     }
                     progress(method.label(), 0.9);
-                    let body = calibrated_body(capture, settings, &self.gyroscope_bias, &self.magnetometer)?;
-                    let references = self.reference.references();
-                    let inputs = Inputs { body: &body, references, nominal_interval_s: self.interval_s, rest_windows: &self.windows };
-                    method.run(&inputs, &settings.methods)
+                    let body = calibrated_body(capture, &calibrated.settings, &calibrated.gyroscope_bias, &calibrated.magnetometer)?;
+                    method.run(&calibrated.inputs(&body), &calibrated.settings.methods)
                 }
             });
         }
@@ -544,8 +533,9 @@ impl Waiting {
             methods.push(method_result(method, estimate, &time_s));
         }
 
+        let settings = &self.calibrated.settings;
         let margin = settings.gimbal_lock_margin_deg.to_radians();
-        let vertical = &self.reference.accelerometer;
+        let vertical = &self.calibrated.reference.accelerometer;
         let (readings, comparisons) = read_in(settings.euler_sequence, &methods, &time_s, margin, vertical, None, &mut |stage, done| {
             progress(stage, 0.9 + 0.1 * done)
         });
@@ -553,20 +543,7 @@ impl Waiting {
             result.reading = reading;
         }
 
-        Ok(CorrectedAnalysis {
-            capture_name: self.capture_name,
-            settings: self.settings,
-            time_s,
-            gyroscope_bias: self.gyroscope_bias,
-            bias_source: self.bias_source,
-            magnetometer: self.magnetometer,
-            reference: self.reference,
-            methods,
-            comparisons,
-            other_comparisons: None,
-            alignment: self.alignment,
-            notes: self.notes,
-        })
+        Ok(self.calibrated.analysis(time_s, methods, comparisons, self.alignment))
     }
 }
 
