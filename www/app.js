@@ -229,7 +229,8 @@ async function refresh() {
   }
   for (const key of early) {
     if (stale()) return;
-    if (canvases.has(key) && !(await draw(key))) return;
+    // One that fails says so, and is drawn again with the rest.
+    if (canvases.has(key)) await draw(key);
   }
   if (stale()) return;
 

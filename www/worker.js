@@ -117,9 +117,9 @@ async function analyse() {
 
 // One canvas per chart, kept from one drawing to the next: a canvas made
 // afresh for every drawing cost the browser more than drawing a small chart
-// did (another Euler sequence, ten charts, took about a fifth less time with
-// them kept). Each drawing sets every style it uses, and handing the bitmap
-// over leaves the canvas blank.
+// did (another Euler sequence, ten charts, took a tenth less time at a
+// million rows with them kept, more on smaller captures). Each drawing sets
+// every style it uses, and handing the bitmap over leaves the canvas blank.
 const canvases = new Map();
 
 /**
