@@ -108,8 +108,9 @@ impl Session {
     }
 
     /// Reads a simulated capture of `rows` rows as a dropped file is read
-    /// and first shown (its timing, the raw sensors chart's lines), in a
-    /// workspace of its own, and forgets it. A browser compiles a wasm
+    /// and first shown (its timing, the raw sensors chart's lines, then the
+    /// analysis begun up to TRIAD's chart), in a workspace of its own, and
+    /// forgets it. A browser compiles a wasm
     /// function fully only after it has run a while; a page that calls this
     /// while it waits for a file reads and shows the first big one at full
     /// speed.
@@ -126,7 +127,11 @@ impl Session {
         for loaded in scratch.captures() {
             let _ = loaded.timing();
         }
-        scratch.panels(Chart::Sensors, None).map(drop).map_err(js_error)
+        scratch.panels(Chart::Sensors, None).map(drop).map_err(js_error)?;
+        // And what comes before TRIAD's chart: calibration, the smoother's
+        // job (built, then refused), TRIAD and its reading.
+        scratch.begin_analysis(&mut |_, _| false, &mut |_, _| {}).map(drop).map_err(js_error)?;
+        scratch.panels(Chart::Method(Method::triad()), None).map(drop).map_err(js_error)
     }
 
     /// Parses a capture file and adds it; returns its index. A file that does
