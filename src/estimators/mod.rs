@@ -212,3 +212,56 @@ pub fn median_interval_s(body: &BodySeries) -> f64 {
     }
     crate::stats::median_in_place(&mut intervals)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The trapezoid for its first `for_samples` updates, then without angles of its own.
+    struct AnglesThatStop {
+        trapezoid: Trapezoid,
+        updates: usize,
+        for_samples: usize,
+    }
+
+    impl Estimator for AnglesThatStop {
+        fn update(&mut self, sample: &Sample) {
+            self.trapezoid.update(sample);
+            self.updates += 1;
+        }
+        fn attitude(&self) -> UnitQuaternion<f64> {
+            self.trapezoid.attitude()
+        }
+        fn angles(&self) -> Option<Vector3<f64>> {
+            self.trapezoid.angles().filter(|_| self.updates <= self.for_samples)
+        }
+    }
+
+    #[test]
+    fn the_batch_form_keeps_own_angles_or_quaternions_and_the_same_attitudes_either_way() {
+        let n = 40;
+        let rate = |k: usize| Vector3::new(0.3, -0.2 * (k as f64 / 5.0).sin(), 0.5);
+        let body = BodySeries {
+            time_s: Shared::new((0..n).map(|k| 0.01 * k as f64).collect()),
+            accelerometer: vec![Vector3::z(); n],
+            magnetometer: vec![Vector3::x(); n],
+            gyroscope: (0..n).map(rate).collect(),
+        };
+        // Sample by sample, the attitudes as the method gives them.
+        let mut stepped = Trapezoid::default();
+        let expected: Vec<UnitQuaternion<f64>> = samples(&body)
+            .map(|s| {
+                stepped.update(&s);
+                stepped.attitude()
+            })
+            .collect();
+        let kept = run_online(&mut Trapezoid::default(), &body);
+        assert!(matches!(kept.attitudes, Attitudes::FromAngles(_)));
+        assert_eq!(kept.attitudes.to_vec(), expected);
+        // Angles that stop coming: quaternions from then on, the same attitudes.
+        let stopping = run_online(&mut AnglesThatStop { trapezoid: Trapezoid::default(), updates: 0, for_samples: 17 }, &body);
+        assert!(matches!(stopping.attitudes, Attitudes::Quaternions(_)));
+        assert_eq!(stopping.attitudes.to_vec(), expected);
+        assert!(stopping.flags.is_empty() && kept.flags.is_empty());
+    }
+}
