@@ -362,9 +362,19 @@ pub fn begin(
             TRIAD_MIN_ANGLE_DEG
         ));
     }
-    let references = reference.references();
+    let calibrated = Calibrated {
+        capture_name: capture.name.clone(),
+        settings: settings.clone(),
+        interval_s,
+        windows,
+        gyroscope_bias,
+        bias_source,
+        magnetometer,
+        reference,
+        notes,
+    };
 
-    let inputs = Inputs { body: &body, references, nominal_interval_s: interval_s, rest_windows: &windows };
+    let inputs = calibrated.inputs(&body);
     let chosen: Vec<Method> = Method::all().iter().copied().filter(|m| settings.only.is_empty() || settings.only.contains(m)).collect();
     if chosen.is_empty() {
         return Err(Error::setting("methods", "choose at least one method"));
@@ -381,24 +391,7 @@ pub fn begin(
         progress(method.label(), 0.1);
         (method, method.run(&inputs, &settings.methods))
     });
-    Ok(Begun {
-        calibrated: Calibrated {
-            capture_name: capture.name.clone(),
-            settings: settings.clone(),
-            interval_s,
-            windows,
-            gyroscope_bias,
-            bias_source,
-            magnetometer,
-            reference,
-            notes,
-        },
-        body,
-        chosen,
-        to_run,
-        handed,
-        first,
-    })
+    Ok(Begun { calibrated, body, chosen, to_run, handed, first })
 }
 
 impl Begun {
