@@ -797,22 +797,19 @@ impl Workspace {
     /// for a method handed off (see [`Workspace::start_analysis`]) is
     /// finished here, that method run here.
     pub fn analysis_with_progress(&mut self, progress: &mut dyn FnMut(&str, f64)) -> Result<&Analysis> {
+        if self.begun.is_some() {
+            // Begun already: go on with it (a method handed off then runs here).
+            self.start_analysis(&mut |_, _| false, progress)?;
+        }
         if self.waiting.is_some() {
             self.finish_analysis(None, progress)?;
         }
         self.reangle_cached(progress);
         if self.cached.is_none() {
-            // Begun already: go on with it (a method handed off then runs here).
-            let begun = self.begun.take();
-            self.preview = None;
             let capture = self.selected_capture()?;
             self.check_budget(capture)?;
             let calibration = self.calibration_capture();
-            let analysed = match begun {
-                Some(begun) => begun.go_on(capture, calibration, progress)?.finish(capture, None, progress)?,
-                None => analysis::analyze_with_progress(capture, calibration, &self.settings, progress)?,
-            };
-            self.cached = Some(analysed);
+            self.cached = Some(analysis::analyze_with_progress(capture, calibration, &self.settings, progress)?);
         }
         self.cached.as_ref().ok_or_else(|| Error::Analysis("the analysis is unavailable".to_string()))
     }
