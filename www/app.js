@@ -221,12 +221,7 @@ async function refresh() {
   if (stale()) return;
   // Then TRIAD's charts, from an analysis begun with TRIAD alone (the
   // analysis below goes on with it, and says what failed if it did).
-  let early = [];
-  try {
-    early = await session.analyseFirst();
-  } catch {
-    early = [];
-  }
+  const early = await session.analyseFirst().catch(() => []);
   for (const key of early) {
     if (stale()) return;
     // One that fails says so, and is drawn again with the rest.

@@ -37,6 +37,12 @@ fn draw_on<T>(canvas: &OffscreenCanvas, scale: f64, draw: impl FnOnce(&Area, &Ch
     Ok(drawn)
 }
 
+/// Whether `hand_off` (the page's, if it gave one) took `job`, handed to it as a JS byte array.
+fn offered(hand_off: Option<&js_sys::Function>, job: &[u8]) -> bool {
+    let Some(hand_off) = hand_off else { return false };
+    hand_off.call1(&JsValue::NULL, &js_sys::Uint8Array::from(job)).is_ok_and(|taken| taken.is_truthy())
+}
+
 /// `progress(stage, fraction)` as the core's progress callback.
 fn reporter(progress: &js_sys::Function) -> impl FnMut(&str, f64) + '_ {
     |stage: &str, fraction: f64| {
@@ -110,10 +116,9 @@ impl Session {
     /// Reads a simulated capture of `rows` rows as a dropped file is read
     /// and first shown (its timing, the raw sensors chart's lines, then the
     /// analysis begun up to TRIAD's chart), in a workspace of its own, and
-    /// forgets it. A browser compiles a wasm
-    /// function fully only after it has run a while; a page that calls this
-    /// while it waits for a file reads and shows the first big one at full
-    /// speed.
+    /// forgets it. A browser compiles a wasm function fully only after it
+    /// has run a while; a page that calls this while it waits for a file
+    /// reads and shows the first big one at full speed.
     ///
     /// ```js
     /// session.warmUp(20000);
@@ -529,11 +534,7 @@ impl Session {
         let Some(hand_off) = hand_off else {
             return self.workspace.analysis_with_progress(&mut report).map(|_| false).map_err(js_error);
         };
-        let mut offer = |_: Method, job: Vec<u8>| {
-            let job = js_sys::Uint8Array::from(&job[..]);
-            hand_off.call1(&JsValue::NULL, &job).is_ok_and(|taken| taken.is_truthy())
-        };
-        self.workspace.start_analysis(&mut offer, &mut report).map_err(js_error)
+        self.workspace.start_analysis(&mut |_, job| offered(Some(&hand_off), &job), &mut report).map_err(js_error)
     }
 
     /// Begins the analysis, for TRIAD's charts before the rest (see
@@ -548,12 +549,7 @@ impl Session {
     #[wasm_bindgen(js_name = analyseFirst)]
     pub fn analyse_first(&mut self, progress: &js_sys::Function, hand_off: Option<js_sys::Function>) -> Result<js_sys::Array, JsError> {
         let mut report = reporter(progress);
-        let mut offer = |_: Method, job: Vec<u8>| {
-            let Some(hand_off) = &hand_off else { return false };
-            let job = js_sys::Uint8Array::from(&job[..]);
-            hand_off.call1(&JsValue::NULL, &job).is_ok_and(|taken| taken.is_truthy())
-        };
-        let charts = self.workspace.begin_analysis(&mut offer, &mut report).map_err(js_error)?;
+        let charts = self.workspace.begin_analysis(&mut |_, job| offered(hand_off.as_ref(), &job), &mut report).map_err(js_error)?;
         Ok(array(charts.iter().map(|chart| JsValue::from(chart.key()))))
     }
 
