@@ -371,14 +371,17 @@ fn an_analysis_handing_the_smoother_to_another_worker_gives_the_same_results() {
     });
     let keep: js_sys::Function = keep.as_ref().unchecked_ref::<js_sys::Function>().clone();
 
-    // The job run as the second worker runs it, and its answer read back
+    // Job `k` run as the second worker runs it, and its answer read back
     // from a JS byte array.
+    let answer_job = |session: &mut Session, k: u32| {
+        let job = js_sys::Uint8Array::from(jobs.get(k));
+        let answer = attitude_lab::web::run_job(&job.to_vec()).unwrap();
+        session.finish_analysis(Some(js_sys::Uint8Array::from(&answer[..])), progress).unwrap();
+    };
     let mut session = sample();
     assert!(session.analyse(progress, Some(keep.clone())).unwrap());
     assert_eq!(jobs.length(), 1);
-    let job = js_sys::Uint8Array::from(jobs.get(0));
-    let answer = attitude_lab::web::run_job(&job.to_vec()).unwrap();
-    session.finish_analysis(Some(js_sys::Uint8Array::from(&answer[..])), progress).unwrap();
+    answer_job(&mut session, 0);
     assert_eq!(results_text(&mut session), expected);
     let heard: Vec<String> = stages.iter().filter_map(|s| s.as_string()).collect();
     assert!(heard.iter().any(|s| s == "Smoother (offline) (in a second worker)"), "{heard:?}");
@@ -394,9 +397,7 @@ fn an_analysis_handing_the_smoother_to_another_worker_gives_the_same_results() {
     assert_eq!(jobs.length(), 2);
     assert!(session.analyse(progress, Some(keep.clone())).unwrap());
     assert_eq!(jobs.length(), 2);
-    let job = js_sys::Uint8Array::from(jobs.get(1));
-    let answer = attitude_lab::web::run_job(&job.to_vec()).unwrap();
-    session.finish_analysis(Some(js_sys::Uint8Array::from(&answer[..])), progress).unwrap();
+    answer_job(&mut session, 1);
     assert_eq!(results_text(&mut session), expected);
 
     // The second worker failed: the smoother runs here.
