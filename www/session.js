@@ -72,9 +72,8 @@ export async function drawInto(session, canvas, key, method = 'drawChart') {
   const { bitmap, frames } = await session[method](key, width, height, ratio);
   if (canvas.width !== width) canvas.width = width;
   if (canvas.height !== height) canvas.height = height;
-  const context = canvas.getContext('2d');
-  context.clearRect(0, 0, width, height);
-  context.drawImage(bitmap, 0, 0);
-  bitmap.close();
+  // Shown as it is, not copied: a 2D canvas would copy the bitmap in
+  // (drawImage) and again when the page is painted, on the main thread.
+  canvas.getContext('bitmaprenderer').transferFromImageBitmap(bitmap);
   return frames;
 }

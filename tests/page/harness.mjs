@@ -83,7 +83,10 @@ export const readyCount = (page) => page.evaluate(() => Number(document.body.dat
 /** Non-white pixels of every chart canvas, by chart key. */
 export function canvasInk(page) {
   return page.evaluate(() => Object.fromEntries([...document.querySelectorAll('canvas[data-chart]')].map((canvas) => {
-    const { data } = canvas.getContext('2d').getImageData(0, 0, canvas.width, canvas.height);
+    // The page shows bitmaps (a bitmaprenderer context): read them through a copy.
+    const copy = new OffscreenCanvas(canvas.width, canvas.height).getContext('2d');
+    copy.drawImage(canvas, 0, 0);
+    const { data } = copy.getImageData(0, 0, canvas.width, canvas.height);
     let ink = 0;
     for (let i = 0; i < data.length; i += 4) if (data[i] < 250 || data[i + 1] < 250 || data[i + 2] < 250) ink += 1;
     return [canvas.dataset.chart, { ink, width: canvas.width, cssWidth: canvas.clientWidth }];

@@ -75,13 +75,7 @@ test('on a high-density screen every canvas has device pixels, with text and lin
   }
   // The same chart at twice the pixels holds about four times the ink: the
   // drawing scaled with the ratio rather than shrinking into a corner.
-  const ink = await page.evaluate(() => {
-    const canvas = document.querySelector('canvas[data-chart="comparison"]');
-    const { data } = canvas.getContext('2d').getImageData(0, 0, canvas.width, canvas.height);
-    let count = 0;
-    for (let i = 0; i < data.length; i += 4) if (data[i] < 250 || data[i + 1] < 250 || data[i + 2] < 250) count += 1;
-    return count;
-  });
+  const ink = (await canvasInk(page)).comparison.ink;
   const single = await openPage();
   const inkAtOne = (await canvasInk(single.page)).comparison.ink;
   assert.ok(ink > 2.5 * inkAtOne && ink < 6 * inkAtOne, `${ink} inked pixels at 2×, ${inkAtOne} at 1×`);

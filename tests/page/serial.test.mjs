@@ -158,7 +158,10 @@ function assertContiguousRun(recorded) {
 async function inkHash(page, id) {
   return page.evaluate((canvasId) => {
     const canvas = document.getElementById(canvasId);
-    const { data } = canvas.getContext('2d').getImageData(0, 0, canvas.width, canvas.height);
+    // The page shows bitmaps (a bitmaprenderer context): read them through a copy.
+    const copy = new OffscreenCanvas(canvas.width, canvas.height).getContext('2d');
+    copy.drawImage(canvas, 0, 0);
+    const { data } = copy.getImageData(0, 0, canvas.width, canvas.height);
     let hash = 0;
     for (let i = 0; i < data.length; i += 97) hash = (hash * 31 + data[i]) | 0;
     return hash;
