@@ -70,6 +70,24 @@ async function drawChart(key, mine = generation, known = undefined) {
   }
 }
 
+/**
+ * Draws the charts `keys` in order with `draw(key)`, the next one already
+ * asked for while one is shown: the worker then goes from chart to chart
+ * without waiting on the page (which may be painting). `waiting(i)` hears
+ * which one is awaited. Stops when one fails or `going()` turns false;
+ * answers whether all were drawn.
+ */
+async function drawInOrder(keys, draw, { going = () => true, waiting = () => {} } = {}) {
+  let next = keys.length > 0 ? draw(keys[0]) : null;
+  for (let i = 0; i < keys.length; i++) {
+    const current = next;
+    next = i + 1 < keys.length && going() ? draw(keys[i + 1]) : null;
+    waiting(i);
+    if (!(await current) || !going()) return false;
+  }
+  return true;
+}
+
 /** Runs `job` now, or once more after the run in flight: calls that come meanwhile merge into one. */
 function coalesced(job) {
   let running = false;
@@ -110,10 +128,10 @@ const redrawTimeCharts = coalesced(async () => {
   const range = JSON.stringify(navigation.range());
   const charts = [...shownCharts].filter(([, chart]) => chart.time);
   charts.sort(([, a], [, b]) => Number(onScreen(b.canvas)) - Number(onScreen(a.canvas)));
-  for (const [key] of charts) {
-    if (JSON.stringify(navigation.range()) !== range) return;
-    await drawChart(key);
-  }
+  const going = () => JSON.stringify(navigation.range()) === range;
+  // One that fails says so; the others are drawn all the same.
+  await drawInOrder(charts.map(([key]) => key), async (key) => (await drawChart(key), true), { going });
+  if (!going()) return;
   document.body.dataset.view = range;
   await rememberAddress();
 });
@@ -222,11 +240,8 @@ async function refresh() {
   // Then TRIAD's charts, from an analysis begun with TRIAD alone (the
   // analysis below goes on with it, and says what failed if it did).
   const early = await session.analyseFirst().catch(() => []);
-  for (const key of early) {
-    if (stale()) return;
-    // One that fails says so, and is drawn again with the rest.
-    if (canvases.has(key)) await draw(key);
-  }
+  // One that fails says so, and is drawn again with the rest.
+  await drawInOrder(early.filter((key) => canvases.has(key)), async (key) => (await draw(key), true), { going: () => !stale() });
   if (stale()) return;
 
   let tables;
@@ -247,11 +262,11 @@ async function refresh() {
 
   const rest = [...canvases.keys()].filter((key) => key !== 'sensors');
   const stamps = await session.chartStamps();
-  for (const [i, key] of rest.entries()) {
-    showProgress(`drawing ${title.get(key)}`, i / rest.length);
-    if (!(await drawChart(key, mine, stamps[key]))) return;
-    if (stale()) return;
-  }
+  const drawn = await drawInOrder(rest, (key) => drawChart(key, mine, stamps[key]), {
+    going: () => !stale(),
+    waiting: (i) => showProgress(`drawing ${title.get(rest[i])}`, i / rest.length),
+  });
+  if (!drawn) return;
   progress.hidden = true;
   setStatus(analysedStatus());
   // The settings live in the address too, so a link reopens this view.
@@ -313,11 +328,7 @@ async function redrawDisplay({ tables = false } = {}) {
     progress.hidden = true;
     setStatus(analysedStatus());
   }
-  for (const key of shownCharts.keys()) {
-    if (mine !== generation) return;
-    if (!(await drawChart(key, mine, stamps[key]))) return;
-  }
-  if (mine !== generation) return;
+  if (!(await drawInOrder([...shownCharts.keys()], (key) => drawChart(key, mine, stamps[key]), { going: () => mine === generation }))) return;
   await rememberAddress();
   document.body.dataset.ready = String(mine);
   readAhead(mine);
