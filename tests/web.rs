@@ -79,11 +79,29 @@ fn the_sample_loads_four_captures_with_roles() {
 }
 
 #[wasm_bindgen_test]
-fn warming_up_the_reader_leaves_the_workspace_as_it_was() {
+fn warming_up_leaves_the_workspace_as_it_was_and_offers_one_job_that_runs() {
+    use wasm_bindgen::closure::Closure;
     let session = sample();
     let before = session.save_workspace();
-    session.warm_up(2000).unwrap();
+    session.warm_up(2000, None).unwrap();
     assert_eq!(session.capture_count(), 4);
+    assert_eq!(session.save_workspace(), before);
+
+    // With a second worker: the offline method's job over the warm-up's
+    // rows is offered once, and it runs there.
+    let jobs = js_sys::Array::new();
+    let keep = Closure::<dyn Fn(js_sys::Uint8Array) -> bool>::new({
+        let jobs = jobs.clone();
+        move |job: js_sys::Uint8Array| {
+            jobs.push(&job);
+            true
+        }
+    });
+    session.warm_up(2000, Some(keep.as_ref().unchecked_ref::<js_sys::Function>().clone())).unwrap();
+    assert_eq!(jobs.length(), 1);
+    let answer = attitude_lab::web::run_job(&js_sys::Uint8Array::from(jobs.get(0)).to_vec()).unwrap();
+    let message = attitude_lab::estimators::handoff::Message { source: &mut &answer[..], length: answer.len() };
+    assert_eq!(attitude_lab::estimators::handoff::read_estimate(message, 2000).unwrap().attitudes.len(), 2000);
     assert_eq!(session.save_workspace(), before);
 }
 

@@ -504,9 +504,9 @@ async function main() {
   await session.loadSample(1);
   await applyAddress();
   await refresh();
-  // While the page waits for a file: the browser compiles the reader (and
-  // what shows a capture first) fully once it has run a while, so the first
-  // big file is read and shown at full speed.
+  // While the page waits for a file: the browser compiles the reader, the
+  // analysis and the second worker's method fully once they have run a
+  // while, so the first big file is read, analysed and shown at full speed.
   session.warmUp(WARM_UP_ROWS).catch(() => {});
 }
 

@@ -149,6 +149,8 @@ function bitmap(key, draw, width, height, ratio) {
 
 // Calls that need the worker's side: canvases and progress messages.
 const local = {
+  // The helper runs the warm-up's offline method too; its answer is dropped.
+  warmUp: (rows) => session.warmUp(rows, helper ? (job) => (runElsewhere(job), true) : undefined),
   drawChart: (key, width, height, ratio) => bitmap(`chart ${key}`, (canvas, r) => session.drawChart(key, canvas, r), width, height, ratio),
   liveDraw: (key, width, height, ratio) => bitmap(`live ${key}`, (canvas, r) => session.liveDraw(key, canvas, r), width, height, ratio),
   analyseFirst,

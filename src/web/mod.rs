@@ -114,17 +114,21 @@ impl Session {
     }
 
     /// Reads a simulated capture of `rows` rows as a dropped file is read
-    /// and first shown (its timing, the raw sensors chart's lines, then the
-    /// analysis begun up to TRIAD's chart), in a workspace of its own, and
-    /// forgets it. A browser compiles a wasm function fully only after it
-    /// has run a while; a page that calls this while it waits for a file
-    /// reads and shows the first big one at full speed.
+    /// and shown (its timing, the raw sensors chart's lines, the analysis
+    /// with TRIAD's chart first, the tables and every time chart's lines),
+    /// in a workspace of its own, and forgets it. The offline method's job
+    /// is offered to `handOff` as an analysis offers it (to the page's
+    /// second worker), and run here as well: its answer is not awaited. A
+    /// browser compiles a wasm function fully only after it has run a
+    /// while, and a long pass called once runs on its first, slower code
+    /// throughout; a page that calls this while it waits for a file reads,
+    /// analyses and shows the first big one at full speed.
     ///
     /// ```js
-    /// session.warmUp(20000);
+    /// session.warmUp(20000, (job) => { helper.postMessage({ job }); return true; });
     /// ```
     #[wasm_bindgen(js_name = warmUp)]
-    pub fn warm_up(&self, rows: usize) -> Result<(), JsError> {
+    pub fn warm_up(&self, rows: usize, hand_off: Option<js_sys::Function>) -> Result<(), JsError> {
         let settings = SimulatorSettings { samples: rows, ..SimulatorSettings::default() };
         let text = simulate(Scenario::Motion, 1, &settings).lab_format();
         let mut scratch = Workspace::new();
@@ -133,10 +137,16 @@ impl Session {
             let _ = loaded.timing();
         }
         scratch.panels(Chart::Sensors, None).map(drop).map_err(js_error)?;
-        // And what comes before TRIAD's chart: calibration, the smoother's
-        // job (built, then refused), TRIAD and its reading.
-        scratch.begin_analysis(&mut |_, _| false, &mut |_, _| {}).map(drop).map_err(js_error)?;
-        scratch.panels(Chart::Method(Method::triad()), None).map(drop).map_err(js_error)
+        let mut offer = |_: Method, job: Vec<u8>| offered(hand_off.as_ref(), &job);
+        scratch.begin_analysis(&mut offer, &mut |_, _| {}).map(drop).map_err(js_error)?;
+        scratch.panels(Chart::Method(Method::triad()), None).map(drop).map_err(js_error)?;
+        // The rest, the method handed off run here too.
+        scratch.analysis().map(drop).map_err(js_error)?;
+        scratch.tables().map(drop).map_err(js_error)?;
+        for chart in scratch.charts().into_iter().filter(|chart| chart.is_time()) {
+            scratch.panels(chart, None).map(drop).map_err(js_error)?;
+        }
+        Ok(())
     }
 
     /// Parses a capture file and adds it; returns its index. A file that does
