@@ -2,6 +2,7 @@
 #![cfg(target_arch = "wasm32")]
 
 use attitude_lab::web::Session;
+use wasm_bindgen::closure::Closure;
 use wasm_bindgen::{JsCast, JsValue};
 use wasm_bindgen_test::*;
 use web_sys::{OffscreenCanvas, OffscreenCanvasRenderingContext2d};
@@ -40,6 +41,20 @@ fn results_text(session: &mut Session) -> String {
 }
 
 /// An offscreen canvas, as the page's worker draws on.
+/// A hand-off that takes every job offered (as the page's second worker
+/// would), and the jobs it took.
+fn job_keeper() -> (js_sys::Array, Closure<dyn Fn(js_sys::Uint8Array) -> bool>) {
+    let jobs = js_sys::Array::new();
+    let keep = Closure::<dyn Fn(js_sys::Uint8Array) -> bool>::new({
+        let jobs = jobs.clone();
+        move |job: js_sys::Uint8Array| {
+            jobs.push(&job);
+            true
+        }
+    });
+    (jobs, keep)
+}
+
 fn canvas(width: u32, height: u32) -> OffscreenCanvas {
     OffscreenCanvas::new(width, height).unwrap()
 }
@@ -80,7 +95,6 @@ fn the_sample_loads_four_captures_with_roles() {
 
 #[wasm_bindgen_test]
 fn warming_up_leaves_the_workspace_as_it_was_and_offers_one_job_that_runs() {
-    use wasm_bindgen::closure::Closure;
     let session = sample();
     let before = session.save_workspace();
     session.warm_up(2000, None).unwrap();
@@ -89,14 +103,7 @@ fn warming_up_leaves_the_workspace_as_it_was_and_offers_one_job_that_runs() {
 
     // With a second worker: the offline method's job over the warm-up's
     // rows is offered once, and it runs there.
-    let jobs = js_sys::Array::new();
-    let keep = Closure::<dyn Fn(js_sys::Uint8Array) -> bool>::new({
-        let jobs = jobs.clone();
-        move |job: js_sys::Uint8Array| {
-            jobs.push(&job);
-            true
-        }
-    });
+    let (jobs, keep) = job_keeper();
     session.warm_up(2000, Some(keep.as_ref().unchecked_ref::<js_sys::Function>().clone())).unwrap();
     assert_eq!(jobs.length(), 1);
     let answer = attitude_lab::web::run_job(&js_sys::Uint8Array::from(jobs.get(0)).to_vec()).unwrap();
@@ -368,7 +375,6 @@ fn time_charts_draw_for_the_range_set_and_read_out_with_units() {
 
 #[wasm_bindgen_test]
 fn an_analysis_handing_the_smoother_to_another_worker_gives_the_same_results() {
-    use wasm_bindgen::closure::Closure;
     let expected = results_text(&mut sample());
 
     let stages = js_sys::Array::new();
@@ -379,14 +385,7 @@ fn an_analysis_handing_the_smoother_to_another_worker_gives_the_same_results() {
         }
     });
     let progress: &js_sys::Function = progress.as_ref().unchecked_ref();
-    let jobs = js_sys::Array::new();
-    let keep = Closure::<dyn Fn(js_sys::Uint8Array) -> bool>::new({
-        let jobs = jobs.clone();
-        move |job: js_sys::Uint8Array| {
-            jobs.push(&job);
-            true
-        }
-    });
+    let (jobs, keep) = job_keeper();
     let keep: js_sys::Function = keep.as_ref().unchecked_ref::<js_sys::Function>().clone();
 
     // Job `k` run as the second worker runs it, and its answer read back
