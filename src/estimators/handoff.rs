@@ -69,9 +69,9 @@ pub fn job(method: Method, inputs: &Inputs, settings: &MethodSettings) -> Vec<u8
         out.u64(window.end as u64);
     }
     out.u64(n as u64);
-    body.time_s.iter().for_each(|&t| out.f64(t));
+    out.f64s(&body.time_s);
     for series in [&body.accelerometer, &body.magnetometer, &body.gyroscope] {
-        series.iter().for_each(|v| out.vector(v));
+        out.vectors(series);
     }
     out.0
 }
@@ -124,13 +124,11 @@ fn estimate_bytes(estimate: &Estimate) -> Vec<u8> {
     match &estimate.attitudes {
         Attitudes::Quaternions(quaternions) => {
             out.u64(QUATERNIONS);
-            for q in quaternions.iter() {
-                [q.w, q.i, q.j, q.k].into_iter().for_each(|c| out.f64(c));
-            }
+            out.items(quaternions, |q| [q.w, q.i, q.j, q.k]);
         }
         Attitudes::FromAngles(angles) => {
             out.u64(OWN_ANGLES);
-            angles.iter().for_each(|a| out.vector(&Vector3::new(a.roll, a.pitch, a.yaw)));
+            out.items(angles, |a| [a.roll, a.pitch, a.yaw]);
         }
     }
     out.0.extend(
@@ -214,6 +212,24 @@ impl Writer {
     }
     fn vector(&mut self, v: &Vector3<f64>) {
         [v.x, v.y, v.z].into_iter().for_each(|c| self.f64(c));
+    }
+    /// `N` values of each item, the room for all made at once and each
+    /// written in place (a million samples' series, several times faster
+    /// than a value at a time).
+    fn items<T, const N: usize>(&mut self, items: &[T], values: impl Fn(&T) -> [f64; N]) {
+        let start = self.0.len();
+        self.0.resize(start + 8 * N * items.len(), 0);
+        for (slot, item) in self.0[start..].chunks_exact_mut(8 * N).zip(items) {
+            for (bytes, value) in slot.chunks_exact_mut(8).zip(values(item)) {
+                bytes.copy_from_slice(&value.to_le_bytes());
+            }
+        }
+    }
+    fn f64s(&mut self, values: &[f64]) {
+        self.items(values, |&v| [v]);
+    }
+    fn vectors(&mut self, vectors: &[Vector3<f64>]) {
+        self.items(vectors, |v| [v.x, v.y, v.z]);
     }
 }
 
