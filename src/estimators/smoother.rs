@@ -414,19 +414,24 @@ mod blocks {
     /// A 6×6 gain, state by measurement.
     pub type Gain = SMatrix<f64, 6, 3>;
 
+    // Blocks are copied element by element (`from_fn`): a view's
+    // `into_owned` and `Matrix6::zeros` go through a generic iterator that
+    // the wasm build did not inline (an eighth of the smoother's time there).
+
     /// `P = [[A, B], [Bᵀ, C]]`: (A, B, C).
     fn split(p: &Matrix6) -> (Matrix3, Matrix3, Matrix3) {
-        (p.fixed_view::<3, 3>(0, 0).into_owned(), p.fixed_view::<3, 3>(0, 3).into_owned(), p.fixed_view::<3, 3>(3, 3).into_owned())
+        let block = |row: usize, column: usize| Matrix3::from_fn(|i, j| p[(row + i, column + j)]);
+        (block(0, 0), block(0, 3), block(3, 3))
     }
 
     /// `[[a, b], [c, d]]`.
     fn join(a: &Matrix3, b: &Matrix3, c: &Matrix3, d: &Matrix3) -> Matrix6 {
-        let mut p = Matrix6::zeros();
-        p.fixed_view_mut::<3, 3>(0, 0).copy_from(a);
-        p.fixed_view_mut::<3, 3>(0, 3).copy_from(b);
-        p.fixed_view_mut::<3, 3>(3, 0).copy_from(c);
-        p.fixed_view_mut::<3, 3>(3, 3).copy_from(d);
-        p
+        Matrix6::from_fn(|i, j| match (i < 3, j < 3) {
+            (true, true) => a[(i, j)],
+            (true, false) => b[(i, j - 3)],
+            (false, true) => c[(i - 3, j)],
+            (false, false) => d[(i - 3, j - 3)],
+        })
     }
 
     /// `F P` for `F = [[R, −Δt·I], [0, I]]`.
