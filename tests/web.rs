@@ -40,7 +40,6 @@ fn results_text(session: &mut Session) -> String {
     String::from_utf8(bytes).unwrap()
 }
 
-/// An offscreen canvas, as the page's worker draws on.
 /// A hand-off that takes every job offered (as the page's second worker
 /// would), and the jobs it took.
 fn job_keeper() -> (js_sys::Array, Closure<dyn Fn(js_sys::Uint8Array) -> bool>) {
@@ -55,6 +54,7 @@ fn job_keeper() -> (js_sys::Array, Closure<dyn Fn(js_sys::Uint8Array) -> bool>) 
     (jobs, keep)
 }
 
+/// An offscreen canvas, as the page's worker draws on.
 fn canvas(width: u32, height: u32) -> OffscreenCanvas {
     OffscreenCanvas::new(width, height).unwrap()
 }

@@ -213,9 +213,8 @@ impl Writer {
     fn vector(&mut self, v: &Vector3<f64>) {
         [v.x, v.y, v.z].into_iter().for_each(|c| self.f64(c));
     }
-    /// `N` values of each item, the room for all made at once and each
-    /// written in place (a million samples' series, several times faster
-    /// than a value at a time).
+    /// `N` values of each item: the room for all made at once, then each
+    /// value written in place rather than appended one at a time.
     fn items<T, const N: usize>(&mut self, items: &[T], values: impl Fn(&T) -> [f64; N]) {
         let start = self.0.len();
         self.0.resize(start + 8 * N * items.len(), 0);
