@@ -147,7 +147,7 @@ function bitmap(key, draw, width, height, ratio) {
   }
 }
 
-// Calls that need the worker's side: canvases and progress messages.
+// Calls that need the worker's side: canvases, progress messages, the helper.
 const local = {
   // The helper runs the warm-up's offline method too; its answer is dropped.
   warmUp: (rows) => session.warmUp(rows, helper ? (job) => (runElsewhere(job), true) : undefined),
