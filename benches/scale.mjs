@@ -1,6 +1,8 @@
 // The scale benchmark: the CLI and the page on generated captures of 1e4,
 // 1e5 and 1e6 rows, each next to the pandas + numpy anchor and the authors'
 // VQF run in the same minute, and the ratios. Not a test: it prints figures.
+// The page is measured twice a size: the file dropped as soon as the page is
+// ready (while it still warms up), and dropped two seconds after its warm-up.
 //
 //   cargo build --release && bash .ci/build-web
 //   node benches/scale.mjs [--python PYTHON] [--sizes 10000,100000,1000000]
@@ -78,11 +80,22 @@ print(sorted(times)[1])
   return run.status === 0 ? Number(run.stdout.trim()) : null;
 }
 
-/** Drop → first chart (the raw sensors), drop → TRIAD's chart, drop → every chart, longest main-thread task, wasm memory, redraw after a display change, zoom. */
-async function page(browser, base, file) {
+/**
+ * Drop → first chart (the raw sensors), drop → TRIAD's chart, drop → every
+ * chart, longest main-thread task, wasm memory, redraw after a display
+ * change, zoom. The file is dropped as soon as the page is ready, while it
+ * still warms up; with `warmed`, two seconds after its warm-up has ended (as
+ * a user's file would come), and only the drop's figures are taken.
+ */
+async function page(browser, base, file, { warmed = false } = {}) {
   const tab = await browser.newPage({ viewport: { width: 1280, height: 800 } });
   await tab.goto(base);
   await tab.waitForSelector('body[data-ready]');
+  if (warmed) {
+    await tab.waitForSelector('body[data-warm]', { timeout: 600000 });
+    // And the browser's compiling of what the warm-up ran.
+    await tab.waitForTimeout(2000);
+  }
   await tab.evaluate(() => {
     window.__longest = 0;
     new PerformanceObserver((list) => {
@@ -120,6 +133,10 @@ async function page(browser, base, file) {
   const firstChart = (load.first - load.dropped) / 1000;
   const triadChart = (load.triad - load.dropped) / 1000;
   const analysed = (load.done - load.dropped) / 1000;
+  if (warmed) {
+    await tab.close();
+    return { firstChart, triadChart, analysed };
+  }
   const longestMs = await tab.evaluate(() => window.__longest);
   const memoryMb = Number(await tab.evaluate(() => document.body.dataset.memory)) / 2 ** 20;
   // The interactions below are measured once the page has read the other
@@ -190,7 +207,8 @@ try {
     const lean = timeCommand(cli, ['analyze', file, '--methods', 'triad,quat,trapz']);
     const full = timeCommand(cli, ['analyze', file], 1);
     const shown = await page(harness.browser, harness.base, file);
-    rows.push({ n, mb, anchorS, vqfS, lean, full, shown });
+    const warm = await page(harness.browser, harness.base, file, { warmed: true });
+    rows.push({ n, mb, anchorS, vqfS, lean, full, shown, warm });
     console.log(`${n} rows (${mb.toFixed(1)} MB): anchor ${anchorS.toFixed(3)} s, VQF batch ${vqfS?.toFixed(3) ?? '–'} s; ` +
       `CLI --methods triad,quat,trapz ${lean.wall.toFixed(3)} s (${(anchorS / lean.wall).toFixed(1)}× the anchor's speed, ${lean.peakMb?.toFixed(0) ?? '?'} MB); ` +
       `CLI every method ${full.wall.toFixed(2)} s (${full.peakMb?.toFixed(0) ?? '?'} MB); ` +
@@ -198,16 +216,19 @@ try {
       `(${((anchorS + (vqfS ?? 0)) / shown.analysed).toFixed(2)}× anchor + VQF), longest main-thread task ${shown.longestMs.toFixed(0)} ms, ` +
       `wasm memory ${shown.memoryMb.toFixed(0)} MB, other sequence read ahead in ${shown.readAhead.toFixed(2)} s, redraw after a display change ${(shown.redraw * 1000).toFixed(0)} ms, ` +
       `another Euler sequence ${(shown.sequence * 1000).toFixed(0)} ms (and back ${(shown.sequenceBack * 1000).toFixed(0)} ms), ` +
-      `zoom to half: that chart ${(shown.zoomFirst * 1000).toFixed(0)} ms, every time chart ${(shown.zoom * 1000).toFixed(0)} ms`);
+      `zoom to half: that chart ${(shown.zoomFirst * 1000).toFixed(0)} ms, every time chart ${(shown.zoom * 1000).toFixed(0)} ms; ` +
+      `dropped once warmed up: first chart ${warm.firstChart.toFixed(2)} s, TRIAD's chart ${warm.triadChart.toFixed(2)} s, all ${warm.analysed.toFixed(2)} s ` +
+      `(${((anchorS + (vqfS ?? 0)) / warm.analysed).toFixed(2)}× anchor + VQF)`);
   }
 } finally {
   await harness.close();
 }
 
-console.log('\n| rows | anchor (s) | VQF batch (s) | CLI, 3 methods (s) | ratio | CLI peak (MB) | CLI, all methods (s) | peak (MB) | page first chart (s) | TRIAD chart (s) | page all (s) | longest task (ms) | wasm (MB) | read ahead (s) | redraw (ms) | Euler sequence (ms) | and back (ms) | zoom: that chart (ms) | zoom: every chart (ms) |');
-console.log('|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|');
+console.log('\n| rows | anchor (s) | VQF batch (s) | CLI, 3 methods (s) | ratio | CLI peak (MB) | CLI, all methods (s) | peak (MB) | page first chart (s) | TRIAD chart (s) | page all (s) | longest task (ms) | wasm (MB) | read ahead (s) | redraw (ms) | Euler sequence (ms) | and back (ms) | zoom: that chart (ms) | zoom: every chart (ms) | warmed: first chart (s) | warmed: TRIAD chart (s) | warmed: all (s) |');
+console.log('|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|');
 for (const r of rows) {
   console.log(`| ${r.n} | ${r.anchorS.toFixed(3)} | ${r.vqfS?.toFixed(3) ?? '–'} | ${r.lean.wall.toFixed(3)} | ${(r.anchorS / r.lean.wall).toFixed(1)}× | ${r.lean.peakMb?.toFixed(0) ?? '–'} | ` +
     `${r.full.wall.toFixed(2)} | ${r.full.peakMb?.toFixed(0) ?? '–'} | ${r.shown.firstChart.toFixed(2)} | ${r.shown.triadChart.toFixed(2)} | ${r.shown.analysed.toFixed(2)} | ${r.shown.longestMs.toFixed(0)} | ${r.shown.memoryMb.toFixed(0)} | ${r.shown.readAhead.toFixed(2)} | ${(r.shown.redraw * 1000).toFixed(0)} | ` +
-    `${(r.shown.sequence * 1000).toFixed(0)} | ${(r.shown.sequenceBack * 1000).toFixed(0)} | ${(r.shown.zoomFirst * 1000).toFixed(0)} | ${(r.shown.zoom * 1000).toFixed(0)} |`);
+    `${(r.shown.sequence * 1000).toFixed(0)} | ${(r.shown.sequenceBack * 1000).toFixed(0)} | ${(r.shown.zoomFirst * 1000).toFixed(0)} | ${(r.shown.zoom * 1000).toFixed(0)} | ` +
+    `${r.warm.firstChart.toFixed(2)} | ${r.warm.triadChart.toFixed(2)} | ${r.warm.analysed.toFixed(2)} |`);
 }

@@ -507,7 +507,8 @@ async function main() {
   // While the page waits for a file: the browser compiles the reader, the
   // analysis and the second worker's method fully once they have run a
   // while, so the first big file is read, analysed and shown at full speed.
-  session.warmUp(WARM_UP_ROWS).catch(() => {});
+  // `data-warm` says it has ended (the scale benchmark drops a file after it too).
+  session.warmUp(WARM_UP_ROWS).catch(() => {}).finally(() => { document.body.dataset.warm = 'true'; });
 }
 
 main().catch((error) => setStatus(`The analysis module failed to load: ${errorText(error)}`, 'error'));
