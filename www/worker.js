@@ -87,13 +87,18 @@ function offer(job) {
   return true;
 }
 
+/** Drops the job handed off, if there is one: its analysis failed. */
+function dropHanded() {
+  handed?.abandon();
+  handed = null;
+}
+
 /** Begins the analysis (TRIAD alone, its method handed off): the charts that can be drawn now. */
 function analyseFirst() {
   try {
     return session.analyseFirst(report, offer);
   } catch (error) {
-    handed?.abandon();
-    handed = null;
+    dropHanded();
     throw error;
   }
 }
@@ -104,8 +109,7 @@ async function analyse() {
   try {
     waiting = session.analyse(report, offer);
   } catch (error) {
-    handed?.abandon();
-    handed = null;
+    dropHanded();
     throw error;
   }
   const mine = handed;
