@@ -20,10 +20,10 @@ const BLOCK_ROWS: usize = 4096;
 pub fn write_report_csv(analysis: &ReportAnalysis, rows: Range<usize>, out: &mut (dyn io::Write + Send)) -> io::Result<()> {
     let header = REPORT_COLUMNS.join(",");
     write_rows(out, &header, rows.start..rows.end.min(analysis.samples.len()), &|i, text| {
-        let s = &analysis.samples[i];
+        let s = &analysis.samples;
         let mut digits = ryu::Buffer::new();
-        push_number(text, &mut digits, s.time_s);
-        for &value in s.triad_deg.iter().chain(&s.trapezoid_deg).chain(&s.quaternion) {
+        push_number(text, &mut digits, analysis.time_s[i]);
+        for &value in s.triad_deg[i].iter().chain(&s.trapezoid_deg[i]).chain(&s.quaternion[i]) {
             text.push(b',');
             push_number(text, &mut digits, value);
         }

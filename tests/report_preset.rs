@@ -60,19 +60,21 @@ fn rest_capture_rows_1_and_500_match_method() {
         ),
     ];
     for (row, values) in expected {
-        let sample = &analysis.samples[row];
+        let (samples, triad, trapezoid, quaternion) =
+            (&analysis.samples, analysis.samples.triad_deg[row], analysis.samples.trapezoid_deg[row], analysis.samples.quaternion[row]);
+        assert_eq!(samples.len(), analysis.time_s.len());
         let actual = [
-            sample.time_s,
-            sample.triad_deg[0],
-            sample.triad_deg[1],
-            sample.triad_deg[2],
-            sample.trapezoid_deg[0],
-            sample.trapezoid_deg[1],
-            sample.trapezoid_deg[2],
-            sample.quaternion[0],
-            sample.quaternion[1],
-            sample.quaternion[2],
-            sample.quaternion[3],
+            analysis.time_s[row],
+            triad[0],
+            triad[1],
+            triad[2],
+            trapezoid[0],
+            trapezoid[1],
+            trapezoid[2],
+            quaternion[0],
+            quaternion[1],
+            quaternion[2],
+            quaternion[3],
         ];
         for (a, e) in actual.iter().zip(values) {
             assert_relative_eq!(*a, e, max_relative = 1e-6, epsilon = 1e-12);
@@ -85,6 +87,6 @@ fn rest_capture_acos_argument_leaves_its_domain_in_about_half_the_rows() {
     let Some(capture) = common::real_capture("data_parada.txt") else { return };
     let analysis = analyze(&capture, None, &ReportSettings::default()).unwrap();
     // Outside [−1, 1] below −1 the report keeps q4 = 0 exactly.
-    let outside = analysis.samples.iter().filter(|s| s.quaternion[3] == 0.0).count();
+    let outside = analysis.samples.quaternion.iter().filter(|q| q[3] == 0.0).count();
     assert!((300..=700).contains(&outside), "{outside} rows had c < −1");
 }

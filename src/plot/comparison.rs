@@ -75,9 +75,9 @@ pub fn draw_report_comparison<DB: DrawingBackend>(
 
 /// The report comparison's three panels over `range`.
 pub fn report_comparison_panels(analysis: &ReportAnalysis, range: Option<TimeRange>) -> Vec<Panel> {
-    let samples = &analysis.samples;
-    let indices = indices_in(samples.len(), |i| samples[i].time_s, range);
-    let time = |i: usize| samples[i].time_s;
+    let (samples, t) = (&analysis.samples, &analysis.time_s);
+    let indices = indices_in(samples.len(), |i| t[i], range);
+    let time = |i: usize| t[i];
     let locked = report_gimbal_spans(analysis, 10.0);
     ["theta", "phi", "psi"]
         .iter()
@@ -88,10 +88,10 @@ pub fn report_comparison_panels(analysis: &ReportAnalysis, range: Option<TimeRan
             y_label: format!("{angle} (°)"),
             unit: "°".to_string(),
             lines: vec![
-                Line::over("TRIAD", REPORT_COLORS[0], indices.clone(), time, |i| samples[i].triad_deg[k]),
-                Line::over("trapezoid", REPORT_COLORS[1], indices.clone(), time, |i| samples[i].trapezoid_deg[k]),
+                Line::over("TRIAD", REPORT_COLORS[0], indices.clone(), time, |i| samples.triad_deg[i][k]),
+                Line::over("trapezoid", REPORT_COLORS[1], indices.clone(), time, |i| samples.trapezoid_deg[i][k]),
                 Line::over(format!("rad2deg(q{})", k + 1), REPORT_COLORS[2], indices.clone(), time, |i| {
-                    samples[i].quaternion[k].to_degrees()
+                    samples.quaternion[i][k].to_degrees()
                 }),
             ],
             shading: vec![Shading::gimbal_lock(locked.clone())],

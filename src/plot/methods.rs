@@ -136,9 +136,8 @@ pub enum ReportMethod {
 
 /// Where the report's middle angle (phi = asin R31) is within `margin_deg` of ±90°.
 pub(super) fn report_gimbal_spans(analysis: &ReportAnalysis, margin_deg: f64) -> Vec<TimeRange> {
-    let t: Vec<f64> = analysis.samples.iter().map(|s| s.time_s).collect();
-    let flags: Vec<bool> = analysis.samples.iter().map(|s| s.triad_deg[1].abs() >= 90.0 - margin_deg).collect();
-    spans(&t, &flags)
+    let flags: Vec<bool> = analysis.samples.triad_deg.iter().map(|a| a[1].abs() >= 90.0 - margin_deg).collect();
+    spans(&analysis.time_s, &flags)
 }
 
 /// Draws one of the report's methods as the report plotted it: theta, phi and
@@ -154,24 +153,22 @@ pub fn draw_report_method<DB: DrawingBackend>(
 
 /// The panel of one of the report's methods over `range`.
 pub fn report_method_panel(analysis: &ReportAnalysis, method: ReportMethod, range: Option<TimeRange>) -> Panel {
-    let samples = &analysis.samples;
-    let indices = indices_in(samples.len(), |i| samples[i].time_s, range);
-    let time = |i: usize| samples[i].time_s;
+    let (samples, t) = (&analysis.samples, &analysis.time_s);
+    let indices = indices_in(samples.len(), |i| t[i], range);
+    let time = |i: usize| t[i];
     let angle_names = ["theta", "phi", "psi"];
     match method {
         ReportMethod::Triad | ReportMethod::Trapezoid => {
-            let (label, pick): (&str, fn(&crate::presets::report::ReportSample) -> [f64; 3]) = match method {
-                ReportMethod::Triad => ("TRIAD (report: BT·NTᵀ, asin angles)", |s| s.triad_deg),
-                _ => ("trapezoid (report)", |s| s.trapezoid_deg),
+            let (label, angles) = match method {
+                ReportMethod::Triad => ("TRIAD (report: BT·NTᵀ, asin angles)", &samples.triad_deg),
+                _ => ("trapezoid (report)", &samples.trapezoid_deg),
             };
             Panel {
                 title: format!("{} — {label}", analysis.capture_name),
                 quantity: String::new(),
                 y_label: "angle (°)".to_string(),
                 unit: "°".to_string(),
-                lines: (0..3)
-                    .map(|k| Line::over(angle_names[k], AXIS_COLORS[k], indices.clone(), time, |i| pick(&samples[i])[k]))
-                    .collect(),
+                lines: (0..3).map(|k| Line::over(angle_names[k], AXIS_COLORS[k], indices.clone(), time, |i| angles[i][k])).collect(),
                 shading: vec![Shading::gimbal_lock(if method == ReportMethod::Triad {
                     report_gimbal_spans(analysis, 10.0)
                 } else {
@@ -191,7 +188,7 @@ pub fn report_method_panel(analysis: &ReportAnalysis, method: ReportMethod, rang
                 .enumerate()
                 .map(|(k, name)| {
                     let color = if k < 3 { AXIS_COLORS[k] } else { RGBColor(90, 90, 90) };
-                    Line::over(*name, color, indices.clone(), time, |i| samples[i].quaternion[k])
+                    Line::over(*name, color, indices.clone(), time, |i| samples.quaternion[i][k])
                 })
                 .collect(),
             shading: Vec::new(),

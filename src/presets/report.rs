@@ -8,6 +8,7 @@ use crate::capture::Capture;
 use crate::compare::{relative_error_of, RelativeError};
 use crate::error::{Error, Location, Result};
 use crate::sensor::{AxisMaps, SensorModel};
+use crate::Shared;
 
 /// Settings of the report preset.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -55,17 +56,37 @@ fn scaled_means(capture: &Capture, sensor: &SensorModel) -> Result<[Vector3<f64>
     Ok(sums.map(|sum| sum / capture.len() as f64))
 }
 
-/// The report's results for one sample.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ReportSample {
-    /// Time in s: the running sum of `dt` / 1000.
-    pub time_s: f64,
+/// The report's results per sample, a column each. Kept apart, no one
+/// allocation is as large as the three together (80 B a sample), so after
+/// the body-frame series is freed (three columns of 24 B a sample) its
+/// room serves them instead of the page's memory growing by all of it.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct ReportSamples {
     /// TRIAD angles by the report's `triad_angle` (asin), in °: theta, phi, psi.
-    pub triad_deg: [f64; 3],
+    pub triad_deg: Vec<[f64; 3]>,
     /// Per-axis trapezoid angles, in °: theta (∫gy), phi (∫gx), psi (∫gz).
-    pub trapezoid_deg: [f64; 3],
+    pub trapezoid_deg: Vec<[f64; 3]>,
     /// The report's "quaternion" `[q1, q2, q3, q4]` (real parts; not unit length).
-    pub quaternion: [f64; 4],
+    pub quaternion: Vec<[f64; 4]>,
+}
+
+impl ReportSamples {
+    /// None yet, with room for `count`.
+    fn with_capacity(count: usize) -> ReportSamples {
+        // The largest first, while the largest room is free.
+        let quaternion = Vec::with_capacity(count);
+        ReportSamples { triad_deg: Vec::with_capacity(count), trapezoid_deg: Vec::with_capacity(count), quaternion }
+    }
+
+    /// How many samples.
+    pub fn len(&self) -> usize {
+        self.triad_deg.len()
+    }
+
+    /// Whether there are none.
+    pub fn is_empty(&self) -> bool {
+        self.triad_deg.is_empty()
+    }
 }
 
 /// The report's error tables: TRIAD and `rad2deg(q1..q3)` against the
@@ -87,8 +108,11 @@ pub struct ReportAnalysis {
     pub calibration_name: String,
     /// The offsets applied, `ideal − mean` over the calibration capture.
     pub offsets: ReportOffsets,
+    /// Time of each sample in s, the running sum of `dt` / 1000: the
+    /// capture's own times, shared with it.
+    pub time_s: Shared<f64>,
     /// Per-sample results.
-    pub samples: Vec<ReportSample>,
+    pub samples: ReportSamples,
     /// The error tables.
     pub errors: ReportErrors,
 }
@@ -137,7 +161,7 @@ pub fn analyze(capture: &Capture, calibration: Option<&Capture>, settings: &Repo
     let maps = &settings.maps;
     // The reference triad is the same for every sample: built once.
     let reference = report_reference_triad();
-    let mut samples = Vec::with_capacity(capture.len());
+    let mut samples = ReportSamples::with_capacity(capture.len());
     let mut trapezoid = [0.0f64; 3];
     let mut previous = Vector3::zeros();
     for i in 0..capture.len() {
@@ -163,20 +187,25 @@ pub fn analyze(capture: &Capture, calibration: Option<&Capture>, settings: &Repo
         }
         previous = gyroscope;
 
-        samples.push(ReportSample {
-            time_s: capture.time_s[i],
-            triad_deg: report_triad_angles(&rotation),
-            trapezoid_deg: trapezoid,
-            quaternion: report_quaternion(&rotation),
-        });
+        samples.triad_deg.push(report_triad_angles(&rotation));
+        samples.trapezoid_deg.push(trapezoid);
+        samples.quaternion.push(report_quaternion(&rotation));
     }
 
     let errors = ReportErrors {
-        triad: [0, 1, 2].map(|k| relative_error_of(samples.iter().map(|s| (s.triad_deg[k], s.trapezoid_deg[k])))),
-        quaternion: [0, 1, 2].map(|k| relative_error_of(samples.iter().map(|s| (s.quaternion[k].to_degrees(), s.trapezoid_deg[k])))),
+        triad: [0, 1, 2].map(|k| relative_error_of(samples.triad_deg.iter().zip(&samples.trapezoid_deg).map(|(t, z)| (t[k], z[k])))),
+        quaternion: [0, 1, 2]
+            .map(|k| relative_error_of(samples.quaternion.iter().zip(&samples.trapezoid_deg).map(|(q, z)| (q[k].to_degrees(), z[k])))),
     };
 
-    Ok(ReportAnalysis { capture_name: capture.name.clone(), calibration_name: calibration.name.clone(), offsets, samples, errors })
+    Ok(ReportAnalysis {
+        capture_name: capture.name.clone(),
+        calibration_name: calibration.name.clone(),
+        offsets,
+        time_s: capture.time_s.clone(),
+        samples,
+        errors,
+    })
 }
 
 /// The report's TRIAD: `t1 = a` (not normalised), reference vectors
