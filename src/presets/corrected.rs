@@ -121,9 +121,9 @@ pub struct MethodResult {
     pub other_reading: Option<angles::SequenceReading>,
     /// Where each of the method's flags (rest, magnetic disturbance,
     /// accelerometer rejected) holds, as time spans in s, for the charts.
+    /// The flags themselves are not kept a sample each (3 B a sample a
+    /// method): nothing shows them but as these spans.
     pub flag_spans: std::sync::Arc<[Vec<crate::plot::TimeRange>; 3]>,
-    /// What the method noticed at each sample; empty when it never raised a flag.
-    pub flags: Vec<Flags>,
 }
 
 /// The corrected preset's analysis of one capture.
@@ -578,7 +578,6 @@ fn method_result(method: Method, estimate: Estimate, time_s: &[f64]) -> MethodRe
         reading: angles::SequenceReading::default(),
         other_reading: None,
         flag_spans: flag_spans(time_s, &estimate.flags),
-        flags: estimate.flags,
     }
 }
 
