@@ -209,7 +209,7 @@ mod tests {
         let truth: Vec<UnitQuaternion<f64>> = (0..100).map(|k| UnitQuaternion::from_euler_angles(0.01 * k as f64, 0.2, 0.0)).collect();
         let offset = UnitQuaternion::from_euler_angles(0.5, -1.0, 2.0);
         let estimate: Vec<UnitQuaternion<f64>> = truth.iter().map(|q| offset * q).collect();
-        let score = score(&estimate.into(), &truth_of(&truth), &z_up()).unwrap();
+        let score = score(&estimate.as_slice().into(), &truth_of(&truth), &z_up()).unwrap();
         assert!(score.rmse_deg < 1e-6, "{}", score.rmse_deg);
         // A 3° heading error (about the estimate's vertical) from row 1 on.
         let yawed: Vec<UnitQuaternion<f64>> = truth
@@ -217,11 +217,12 @@ mod tests {
             .enumerate()
             .map(|(k, q)| if k == 0 { *q } else { UnitQuaternion::from_axis_angle(&Vector3::z_axis(), 3f64.to_radians()) * q })
             .collect();
-        let score = super::score(&yawed.into(), &truth_of(&truth), &z_up()).unwrap();
-        assert_relative_eq!(score.max_deg, 3.0, epsilon = 1e-9);
+        let score = super::score(&yawed.as_slice().into(), &truth_of(&truth), &z_up()).unwrap();
+        // Within what keeping the attitudes packed leaves (about 1e-7 °).
+        assert_relative_eq!(score.max_deg, 3.0, epsilon = 1e-6);
         assert_relative_eq!(score.heading_rmse_deg, score.rmse_deg, epsilon = 1e-6);
         assert!(score.inclination_rmse_deg < 1e-6);
-        assert_relative_eq!(score.rmse_deg, 3.0 * (99.0f64 / 100.0).sqrt(), epsilon = 1e-9);
+        assert_relative_eq!(score.rmse_deg, 3.0 * (99.0f64 / 100.0).sqrt(), epsilon = 1e-6);
     }
 
     #[test]

@@ -105,7 +105,7 @@ fn scoring_the_reference_quaternions_gives_the_published_scores() {
     };
     // Published: online 1.69°, offline 1.50°, to two decimals.
     for (prefix, published) in [("online9d", 1.69), ("offline9d", 1.50)] {
-        let result = score(&reference.quaternions(prefix).into(), &truth, &attitude_lab::truth::z_up()).unwrap();
+        let result = score(&reference.quaternions(prefix).as_slice().into(), &truth, &attitude_lab::truth::z_up()).unwrap();
         assert!((result.rmse_deg - published).abs() <= 0.005, "{prefix}: {:.4}", result.rmse_deg);
         assert!(result.median_deg < result.rmse_deg * 1.5 && result.max_deg > result.rmse_deg);
     }

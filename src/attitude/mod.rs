@@ -12,5 +12,5 @@ mod triad;
 
 pub use euler::{EulerAngles, EulerSequence};
 pub use integrate::{strapdown, trapezoid_per_axis};
-pub use series::{from_own_angles, Attitudes};
+pub use series::{from_own_angles, Attitudes, PackedQuaternion};
 pub use triad::{triad, triad_frame, triad_to};

@@ -17,9 +17,10 @@
 //!           rest windows (u64 count, each: u64 start, u64 end),
 //!           n (u64), time (n f64, s), accelerometer (3n f64, g),
 //!           magnetometer (3n f64, gauss), gyroscope (3n f64, rad/s)
-//! estimate: "attitude-lab estimate 3\n", n, flags count,
+//! estimate: "attitude-lab estimate 4\n", n, flags count,
 //!           form (u64 each; form: 0 quaternions, 1 the method's own angles),
-//!           attitudes (4n f64: w, i, j, k) or own angles (3n f64: roll,
+//!           attitudes (4n i32: w, i, j, k packed, in steps of 2⁻³⁰, as
+//!           `PackedQuaternion` keeps them) or own angles (3n f64: roll,
 //!           pitch, yaw, rad), flags (one byte each: rest 1, magnetic
 //!           disturbance 2, accelerometer rejected 4)
 //! ```
@@ -30,16 +31,16 @@
 use std::io::Read;
 use std::ops::Range;
 
-use nalgebra::{Quaternion, Unit, UnitQuaternion, Vector3};
+use nalgebra::{Unit, Vector3};
 
 use super::{Estimate, Flags, Inputs, Method, MethodSettings, References};
-use crate::attitude::{Attitudes, EulerAngles};
+use crate::attitude::{Attitudes, EulerAngles, PackedQuaternion};
 use crate::error::{Error, Result};
 use crate::sensor::BodySeries;
 use crate::Shared;
 
 const JOB: &[u8] = b"attitude-lab method job 1\n";
-const ESTIMATE: &[u8] = b"attitude-lab estimate 3\n";
+const ESTIMATE: &[u8] = b"attitude-lab estimate 4\n";
 /// The form of an estimate's attitudes: quaternions, or the method's own angles.
 const QUATERNIONS: u64 = 0;
 const OWN_ANGLES: u64 = 1;
@@ -117,14 +118,14 @@ pub fn run_job(bytes: &[u8]) -> Result<Vec<u8>> {
 /// An estimate as bytes (see the module's layout).
 fn estimate_bytes(estimate: &Estimate) -> Vec<u8> {
     let n = estimate.attitudes.len();
-    let mut out = Writer(Vec::with_capacity(ESTIMATE.len() + 24 + 32 * n + estimate.flags.len()));
+    let mut out = Writer(Vec::with_capacity(ESTIMATE.len() + 32 + 24 * n + estimate.flags.len()));
     out.bytes(ESTIMATE);
     out.u64(n as u64);
     out.u64(estimate.flags.len() as u64);
     match &estimate.attitudes {
         Attitudes::Quaternions(quaternions) => {
             out.u64(QUATERNIONS);
-            out.items(quaternions, |q| [q.w, q.i, q.j, q.k]);
+            out.packed(quaternions);
         }
         Attitudes::FromAngles(angles) => {
             out.u64(OWN_ANGLES);
@@ -151,7 +152,7 @@ pub struct Message<'a> {
 pub fn read_estimate(message: Message, samples: usize) -> Result<Estimate> {
     let mut input = Reader::new(message.source, message.length, "estimate");
     input.magic(ESTIMATE)?;
-    let n = input.count("the attitude count", 24)?;
+    let n = input.count("the attitude count", 16)?;
     let flag_count = input.count("the flag count", 1)?;
     let form = input.u64("the attitudes' form")?;
     if n != samples || (flag_count != 0 && flag_count != n) {
@@ -160,10 +161,10 @@ pub fn read_estimate(message: Message, samples: usize) -> Result<Estimate> {
     let attitudes = match form {
         QUATERNIONS => {
             let mut attitudes = Vec::with_capacity(n);
-            input.each::<32>(n, "the attitudes", |c| {
-                let [w, i, j, k] = [0, 8, 16, 24].map(|at| f64_at(c, at));
-                // As computed: a unit quaternion, not normalized again (which could change its last bit).
-                attitudes.push(UnitQuaternion::new_unchecked(Quaternion::new(w, i, j, k)));
+            input.each::<16>(n, "the attitudes", |c| {
+                let integers = [0, 4, 8, 12].map(|at| i32::from_le_bytes([c[at], c[at + 1], c[at + 2], c[at + 3]]));
+                // As kept: the same integers, so the same attitudes read back.
+                attitudes.push(PackedQuaternion::from_integers(integers));
             })?;
             Attitudes::from(attitudes)
         }
@@ -220,6 +221,16 @@ impl Writer {
         self.0.resize(start + 8 * N * items.len(), 0);
         for (slot, item) in self.0[start..].chunks_exact_mut(8 * N).zip(items) {
             for (bytes, value) in slot.chunks_exact_mut(8).zip(values(item)) {
+                bytes.copy_from_slice(&value.to_le_bytes());
+            }
+        }
+    }
+    /// Packed quaternions, their integers as they are kept.
+    fn packed(&mut self, quaternions: &[PackedQuaternion]) {
+        let start = self.0.len();
+        self.0.resize(start + 16 * quaternions.len(), 0);
+        for (slot, q) in self.0[start..].chunks_exact_mut(16).zip(quaternions) {
+            for (bytes, value) in slot.chunks_exact_mut(4).zip(q.to_integers()) {
                 bytes.copy_from_slice(&value.to_le_bytes());
             }
         }

@@ -37,7 +37,7 @@ pub use vqf::{Vqf, VqfSettings};
 
 use nalgebra::{Unit, UnitQuaternion, Vector3};
 
-use crate::attitude::{Attitudes, EulerAngles};
+use crate::attitude::{Attitudes, EulerAngles, PackedQuaternion};
 use crate::sensor::BodySeries;
 use crate::Shared;
 
@@ -147,7 +147,7 @@ pub fn samples(body: &BodySeries) -> impl Iterator<Item = Sample> + '_ {
 
 /// What [`run_online`] keeps of the attitudes as it goes.
 enum Kept {
-    Quaternions(Vec<UnitQuaternion<f64>>),
+    Quaternions(Vec<PackedQuaternion>),
     Angles(Vec<EulerAngles>),
 }
 
@@ -170,13 +170,13 @@ pub fn run_online(estimator: &mut dyn Estimator, body: &BodySeries) -> Estimate 
             own,
         ) {
             (Kept::Angles(angles), Some(own)) => angles.push(own),
-            (Kept::Quaternions(quaternions), _) => quaternions.push(estimator.attitude()),
+            (Kept::Quaternions(quaternions), _) => quaternions.push(PackedQuaternion::new(&estimator.attitude())),
             // Angles that stop coming (no method does so): the attitudes
             // from then on as quaternions, those before composed from theirs.
             (Kept::Angles(angles), None) => {
-                let mut quaternions: Vec<UnitQuaternion<f64>> = Vec::with_capacity(n);
-                quaternions.extend(angles.iter().map(crate::attitude::from_own_angles));
-                quaternions.push(estimator.attitude());
+                let mut quaternions = Vec::with_capacity(n);
+                quaternions.extend(angles.iter().map(|a| PackedQuaternion::new(&crate::attitude::from_own_angles(a))));
+                quaternions.push(PackedQuaternion::new(&estimator.attitude()));
                 kept = Some(Kept::Quaternions(quaternions));
             }
         }
@@ -261,7 +261,8 @@ mod tests {
         // Angles that stop coming: quaternions from then on, the same attitudes.
         let stopping = run_online(&mut AnglesThatStop { trapezoid: Trapezoid::default(), updates: 0, for_samples: 17 }, &body);
         assert!(matches!(stopping.attitudes, Attitudes::Quaternions(_)));
-        assert_eq!(stopping.attitudes.to_vec(), expected);
+        // Kept packed: the same attitudes within the packing's 2 nrad.
+        assert!(stopping.attitudes.iter().zip(&expected).all(|(kept, given)| kept.angle_to(given) < 2e-9));
         assert!(stopping.flags.is_empty() && kept.flags.is_empty());
     }
 }

@@ -245,7 +245,7 @@ impl Smoother {
                 attitudes[sample] = apply(&attitudes[sample], &error);
             }
         }
-        Estimate { attitudes: attitudes.into(), flags }
+        Estimate { attitudes: attitudes.as_slice().into(), flags }
     }
 
     /// One sample of the forward filter: predicts `filter` to sample `k`

@@ -11,6 +11,7 @@ use super::{
     run_online, Complementary, ComplementarySettings, Estimate, Estimator, Madgwick, MadgwickSettings, MethodSettings, References,
     SettingInfo, Smoother, SmootherSettings, Strapdown, Trapezoid, Triad, Tunable, Vqf, VqfSettings,
 };
+use crate::attitude::PackedQuaternion;
 use crate::keyed::Keyed;
 use crate::sensor::BodySeries;
 
@@ -293,7 +294,10 @@ impl Method {
             }
             estimator.update(&sample);
             while wanted.next_if(|&&w| w == i).is_some() {
-                kept.push(estimator.attitude());
+                // As the whole run keeps it: composed from the method's own
+                // angles when it has them, else packed (see `Attitudes`).
+                let attitude = estimator.attitude();
+                kept.push(if estimator.angles().is_some() { attitude } else { PackedQuaternion::new(&attitude).unpack() });
             }
         }
         kept
