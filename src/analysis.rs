@@ -60,22 +60,22 @@ pub fn analyze(capture: &Capture, calibration: Option<&Capture>, settings: &Sett
 /// About how many bytes an analysis of a capture of `samples` samples
 /// holds at its peak, with the capture itself: per sample, the capture (30
 /// bytes: counts in 16 bits, the time column, the time), the body-frame
-/// series (72), each method run (36: its attitude, 32, or the trapezoid's
-/// angles, 24, and its flags; nothing for a method that shares its twin's
-/// series), the report preset's samples (88) and what reading the angles
-/// and comparing them holds for a while (60: the reference's angles, the
-/// rotation errors kept for their quantiles, the extremes); and the
-/// smoother's gains (340) when it keeps them all (up to 2^18 samples).
-/// Measured: 1 000 000 samples with every method take 424 bytes a sample of
-/// a page's memory, and this says 502: the body-frame series is freed once
-/// the methods have run, before the peak, but counting it keeps the
-/// estimate on the safe side of what the page can hold.
+/// series (72), each method run (24: its attitude packed, 16, or the
+/// trapezoid's angles, 24, and its flags while it runs; nothing for a
+/// method that shares its twin's series), the report preset's samples (80)
+/// and what reading the angles and comparing them holds for a while (60:
+/// the reference's angles, the rotation errors kept for their quantiles,
+/// the extremes); and the smoother's gains (340) when it keeps them all (up
+/// to 2^18 samples). Measured: 1 000 000 samples with every method take 299
+/// bytes a sample of a page's memory, and this says 410: the body-frame
+/// series is freed once the methods have run, before the peak, but counting
+/// it keeps the estimate on the safe side of what the page can hold.
 pub fn estimated_bytes(samples: usize, settings: &Settings) -> usize {
     use crate::estimators::Method;
     let chosen: Vec<Method> = if settings.corrected.only.is_empty() { Method::all().to_vec() } else { settings.corrected.only.clone() };
     let distinct = chosen.iter().filter(|m| m.info().same_as.is_none()).count();
     let smoother = chosen.iter().any(|m| m.key() == "smoother") && samples <= 1 << 18;
-    let per_sample = 30 + 72 + 36 * distinct + if settings.run_report { 88 } else { 0 } + 60 + if smoother { 340 } else { 0 };
+    let per_sample = 30 + 72 + 24 * distinct + if settings.run_report { 80 } else { 0 } + 60 + if smoother { 340 } else { 0 };
     samples.saturating_mul(per_sample)
 }
 

@@ -171,7 +171,8 @@ test('removing a big capture gives its memory back', async () => {
   await page.setInputFiles('#file-input', { name: 'big_motion.csv', mimeType: 'text/csv', buffer: Buffer.from(lines) });
   await waitForRefresh(page, ready);
   const loaded = await memory();
-  assert.ok(loaded > before + 50 * 2 ** 20, `${before} → ${loaded} bytes with 300 000 more rows`);
+  // About 150 B a row: enough that giving it back shows.
+  assert.ok(loaded > before + 30 * 2 ** 20, `${before} → ${loaded} bytes with 300 000 more rows`);
   const tables = await allTables(page);
   ready = await readyCount(page);
   await page.click('button[aria-label="remove big_motion.csv"]');
