@@ -75,11 +75,16 @@ pub struct AngleStats {
 }
 
 /// Angles given in rad, gathered in degrees for [`AngleStats`]: their sum,
-/// sum of squares and largest kept as they come, so that finishing reads
-/// them again only to find the quantiles (by selection, O(n)).
+/// sum of squares and largest kept as they come (in double precision, from
+/// each angle as computed), so that finishing reads them again only to find
+/// the quantiles (by selection, O(n)). For those the angles are kept in
+/// single precision: a pass compares a million samples three ways, and 12
+/// MB instead of 24 is much of what bounds a page's memory then. A median
+/// or 95th percentile moves by at most 6·10⁻⁸ of itself (10⁻⁷ ° at 2°),
+/// what the packed attitudes carry, and far below what the tables print.
 #[derive(Debug)]
 struct AngleSeries {
-    degrees: Vec<f64>,
+    degrees: Vec<f32>,
     sum: f64,
     squares: f64,
     max: f64,
@@ -95,7 +100,7 @@ impl AngleSeries {
         self.sum += degrees;
         self.squares += degrees * degrees;
         self.max = self.max.max(degrees);
-        self.degrees.push(degrees);
+        self.degrees.push(degrees as f32);
     }
 
     fn finish(mut self) -> AngleStats {
@@ -277,9 +282,11 @@ mod tests {
         assert_eq!(stats.rms_deg, (degrees.iter().map(|d| d * d).sum::<f64>() / n).sqrt());
         degrees.sort_by(f64::total_cmp);
         assert_eq!(stats.max_deg, degrees[degrees.len() - 1]);
-        // 10 001 values: the median is the 5001st, the 95th percentile the 9501st.
-        assert_eq!(stats.median_deg, degrees[5000]);
-        assert_eq!(stats.p95_deg, degrees[9500]);
+        // 10 001 values: the median is the 5001st, the 95th percentile the
+        // 9501st, as kept for them (in single precision).
+        assert_eq!(stats.median_deg, f64::from(degrees[5000] as f32));
+        assert_eq!(stats.p95_deg, f64::from(degrees[9500] as f32));
+        assert!((stats.median_deg - degrees[5000]).abs() <= 6e-8 * degrees[5000]);
         assert_eq!(AngleSeries::with_capacity(0).finish(), AngleStats::default());
     }
 

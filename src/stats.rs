@@ -59,26 +59,49 @@ fn percentile_of_counted(counted: &[(f64, usize)], n: usize, p: f64) -> f64 {
 /// gives it, for `ps` in increasing order: each selection works only on
 /// what the one before left above it (the median and the 95th percentile of
 /// a million samples select among 1.5 million values, not 2 million).
-pub fn percentiles_in_place<const N: usize>(values: &mut [f64], ps: [f64; N]) -> [f64; N] {
+/// The values may be kept in single precision (half the memory of a long
+/// series kept only for its quantiles); they are interpolated in double.
+pub fn percentiles_in_place<T: Ranked, const N: usize>(values: &mut [T], ps: [f64; N]) -> [f64; N] {
     let mut from = 0;
     ps.map(|p| {
         let n = values.len();
-        if n < 2 {
-            return percentile_in_place(values, p);
+        match n {
+            0 => return 0.0,
+            1 => return values[0].into(),
+            _ => {}
         }
         let rank = (p / 100.0).clamp(0.0, 1.0) * (n - 1) as f64;
         let below = (rank.floor() as usize).max(from);
-        let (_, &mut low, above) = values[from..].select_nth_unstable_by(below - from, f64::total_cmp);
-        let fraction = rank - below as f64;
+        let (_, &mut low, above) = values[from..].select_nth_unstable_by(below - from, T::order);
+        let (low, fraction) = (low.into(), rank - below as f64);
         let value = if fraction <= 0.0 {
             low
         } else {
-            let high = above.iter().copied().min_by(f64::total_cmp).unwrap_or(low);
+            let high = above.iter().copied().min_by(T::order).map_or(low, Into::into);
             low + (high - low) * fraction
         };
         from = below;
         value
     })
+}
+
+/// A float that selection can rank: `f64`, or `f32` where a series is kept
+/// in half the memory.
+pub trait Ranked: Copy + Into<f64> {
+    /// The total order (NaN last), as `total_cmp` gives it.
+    fn order(&self, other: &Self) -> std::cmp::Ordering;
+}
+
+impl Ranked for f64 {
+    fn order(&self, other: &Self) -> std::cmp::Ordering {
+        self.total_cmp(other)
+    }
+}
+
+impl Ranked for f32 {
+    fn order(&self, other: &Self) -> std::cmp::Ordering {
+        self.total_cmp(other)
+    }
 }
 
 /// The median (the mean of the middle two for an even count); 0 for an
@@ -200,6 +223,16 @@ mod tests {
                 assert!(got == alone || (got.is_nan() && alone.is_nan()), "{count} values, p{p}: {got} against {alone}");
             }
         }
+    }
+
+    #[test]
+    fn percentiles_of_single_precision_values_are_those_of_the_same_values_in_double() {
+        let single: Vec<f32> = (0..5_001).map(|i| ((i * 7919) % 1013) as f32 * 0.37 - 20.0).collect();
+        let double: Vec<f64> = single.iter().map(|&v| f64::from(v)).collect();
+        let ps = [0.0, 50.0, 95.0, 100.0];
+        assert_eq!(percentiles_in_place(&mut single.clone(), ps), percentiles_in_place(&mut double.clone(), ps));
+        assert_eq!(percentiles_in_place(&mut [2.5f32], [50.0]), [2.5]);
+        assert_eq!(percentiles_in_place(&mut Vec::<f32>::new(), [50.0]), [0.0]);
     }
 
     #[test]
