@@ -21,12 +21,13 @@ pub struct PackedQuaternion([i32; 4]);
 const STEPS_PER_UNIT: f64 = (1u32 << 30) as f64;
 
 impl PackedQuaternion {
-    /// `q` packed: its components `w, i, j, k` rounded to the nearest step.
+    /// `q` packed: its components `w, i, j, k` rounded to the nearest step
+    /// (a tie to the even one: in wasm, a single instruction).
     /// A component that is not a number packs as 0, so a quaternion of
     /// them reads back as one (0/0).
     pub fn new(q: &UnitQuaternion<f64>) -> PackedQuaternion {
         // `as` saturates and maps NaN to 0; unit components never reach ±2.
-        PackedQuaternion([q.w, q.i, q.j, q.k].map(|c| (c * STEPS_PER_UNIT).round() as i32))
+        PackedQuaternion([q.w, q.i, q.j, q.k].map(|c| (c * STEPS_PER_UNIT).round_ties_even() as i32))
     }
 
     /// Its components `[w, i, j, k]` as integers, for writing out.
