@@ -66,7 +66,7 @@ pub fn analyze(capture: &Capture, calibration: Option<&Capture>, settings: &Sett
 /// and what reading the angles and comparing them holds for a while (60:
 /// the reference's angles, the rotation errors kept for their quantiles,
 /// the extremes); and the smoother's gains (340) when it keeps them all (up
-/// to 2^18 samples). Measured: 1 000 000 samples with every method take 299
+/// to 2^18 samples). Measured: 1 000 000 samples with every method take 283
 /// bytes a sample of a page's memory, and this says 410: the body-frame
 /// series is freed once the methods have run, before the peak, but counting
 /// it keeps the estimate on the safe side of what the page can hold.
