@@ -55,9 +55,9 @@ impl PackedQuaternion {
 /// those (24 B a sample): each attitude is composed from them when it is
 /// read, `R_z(yaw)·R_y(pitch)·R_x(roll)` (nalgebra's
 /// `UnitQuaternion::from_euler_angles`), as the method itself composes it,
-/// so the numbers are the same to the bit. It saves 32 B a
-/// sample of the trapezoid, most of all while the methods run, when the
-/// body-frame series is held too.
+/// so the numbers are the same to the bit, and no quaternion of its own is
+/// kept, most of all while the methods run, when the body-frame series is
+/// held too.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Attitudes {
     /// One unit quaternion a sample, packed.
