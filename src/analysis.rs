@@ -218,6 +218,39 @@ impl Waiting {
     ) -> Result<Analysis> {
         Ok(Analysis { settings: self.settings, report: self.report, corrected: self.corrected.finish(capture, answer, progress)? })
     }
+
+    /// [`Waiting::finish`] but for the share of the reading the other worker
+    /// does (see [`corrected::Waiting::finish_here`]).
+    pub fn finish_here(
+        self,
+        capture: &Capture,
+        answer: Option<crate::estimators::handoff::Message>,
+        progress: &mut dyn FnMut(&str, f64),
+    ) -> Result<Finishing> {
+        Ok(Finishing { settings: self.settings, report: self.report, corrected: self.corrected.finish_here(capture, answer, progress)? })
+    }
+}
+
+/// An analysis read but for the share the other worker reads (see
+/// [`Waiting::finish_here`]).
+#[derive(Debug)]
+pub struct Finishing {
+    settings: Settings,
+    report: Option<ReportAnalysis>,
+    corrected: corrected::Finishing,
+}
+
+impl Finishing {
+    /// Whether the other worker reads a share: its readings go to [`Finishing::complete`].
+    pub fn awaits_readings(&self) -> bool {
+        self.corrected.awaits_readings()
+    }
+
+    /// The whole analysis, with the other worker's `readings` (none when it
+    /// failed: its share is then read here; see [`corrected::Finishing::complete`]).
+    pub fn complete(self, readings: Option<crate::estimators::handoff::Message>, progress: &mut dyn FnMut(&str, f64)) -> Result<Analysis> {
+        Ok(Analysis { settings: self.settings, report: self.report, corrected: self.corrected.complete(readings, progress)? })
+    }
 }
 
 impl Analysis {

@@ -325,8 +325,10 @@ pub struct Workspace {
     memory_budget: Option<usize>,
     /// The cached analysis awaits its angles in the settings' Euler sequence.
     reangle: bool,
-    /// The analysis started with a method handed off, until its answer comes.
-    waiting: Option<analysis::Waiting>,
+    /// The analysis started with a method handed off, until its answer
+    /// comes and then, if the other worker reads a share of the angles,
+    /// until its readings come.
+    waiting: Option<Pending>,
     /// The analysis begun with TRIAD alone (see [`Workspace::begin_analysis`]),
     /// until [`Workspace::start_analysis`] goes on with it.
     begun: Option<analysis::Begun>,
@@ -342,6 +344,15 @@ static REVISIONS: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::n
 
 fn next_revision() -> u64 {
     REVISIONS.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1
+}
+
+/// What an analysis handed off in part waits for.
+#[derive(Debug)]
+enum Pending {
+    /// The handed-off method's estimate.
+    Answer(analysis::Waiting),
+    /// The other worker's readings of its share of the angles.
+    Readings(analysis::Finishing),
 }
 
 impl Workspace {
@@ -802,7 +813,10 @@ impl Workspace {
             self.start_analysis(&mut |_, _| false, progress)?;
         }
         if self.waiting.is_some() {
-            self.finish_analysis(None, progress)?;
+            // Nothing more comes from the other worker: the rest is done here.
+            if self.finish_analysis(None, progress)? {
+                self.complete_analysis(None, progress)?;
+            }
         }
         self.reangle_cached(progress);
         if self.cached.is_none() {
@@ -839,7 +853,7 @@ impl Workspace {
             None => analysis::start(capture, calibration, &self.settings, hand_off, progress)?,
         };
         if waiting.handed_off().is_some() {
-            self.waiting = Some(waiting);
+            self.waiting = Some(Pending::Answer(waiting));
             return Ok(true);
         }
         self.cached = Some(waiting.finish(capture, None, progress)?);
@@ -877,15 +891,44 @@ impl Workspace {
 
     /// Finishes the analysis [`Workspace::start_analysis`] left waiting, with
     /// `answer` the handed-off method's estimate from the other worker (none
-    /// when it failed: the method then runs here). Nothing waiting (a change
-    /// since forgot it), nothing happens.
+    /// when it failed: the method then runs here), but for the share of the
+    /// reading that worker does once it has answered: answers whether its
+    /// readings are awaited (then [`Workspace::complete_analysis`] takes
+    /// them). Nothing waiting (a change since forgot it), nothing happens.
     pub fn finish_analysis(
         &mut self,
         answer: Option<crate::estimators::handoff::Message>,
         progress: &mut dyn FnMut(&str, f64),
+    ) -> Result<bool> {
+        let waiting = match self.waiting.take() {
+            Some(Pending::Answer(waiting)) => waiting,
+            // Answered already (its readings awaited), or nothing waiting.
+            other => {
+                self.waiting = other;
+                return Ok(self.waiting.is_some());
+            }
+        };
+        let finishing = waiting.finish_here(self.selected_capture()?, answer, progress)?;
+        if finishing.awaits_readings() {
+            self.waiting = Some(Pending::Readings(finishing));
+            return Ok(true);
+        }
+        self.cached = Some(finishing.complete(None, progress)?);
+        Ok(false)
+    }
+
+    /// Completes the analysis [`Workspace::finish_analysis`] left awaiting
+    /// the other worker's readings, with `readings` the bytes it sent (none
+    /// when it failed: its share is read here). Nothing awaiting them,
+    /// nothing happens.
+    pub fn complete_analysis(
+        &mut self,
+        readings: Option<crate::estimators::handoff::Message>,
+        progress: &mut dyn FnMut(&str, f64),
     ) -> Result<()> {
-        if let Some(waiting) = self.waiting.take() {
-            self.cached = Some(waiting.finish(self.selected_capture()?, answer, progress)?);
+        match self.waiting.take() {
+            Some(Pending::Readings(finishing)) => self.cached = Some(finishing.complete(readings, progress)?),
+            other => self.waiting = other,
         }
         Ok(())
     }

@@ -340,7 +340,7 @@ fn every_method_handed_off_gives_the_estimate_run_here_in_its_own_form() {
     let (settings, inputs) = (CorrectedSettings::default(), again.inputs());
     let read = |answer: &[u8]| read_estimate(Message { source: &mut &answer[..], length: answer.len() }, again.body.len());
     for &method in Method::all() {
-        let answer = run_job(&job(method, &inputs, &settings.methods)).unwrap();
+        let answer = run_job(&job(method, &inputs, &settings.methods, None)).unwrap();
         assert_eq!(read(&answer).unwrap(), method.run(&inputs, &settings.methods), "{}", method.key());
     }
     // The trapezoid keeps its own angles, and its attitudes read from them
@@ -355,7 +355,7 @@ fn every_method_handed_off_gives_the_estimate_run_here_in_its_own_form() {
         assert_eq!(trapezoid.attitudes.at(i), stepped.attitude(), "sample {i}");
     }
     // An answer whose attitudes are in neither form is refused.
-    let mut answer = run_job(&job(Method::triad(), &inputs, &settings.methods)).unwrap();
+    let mut answer = run_job(&job(Method::triad(), &inputs, &settings.methods, None)).unwrap();
     let form_at = b"attitude-lab estimate 3\n".len() + 16;
     assert_eq!(answer[form_at..form_at + 8], 0u64.to_le_bytes());
     answer[form_at] = 7;

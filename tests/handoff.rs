@@ -4,8 +4,9 @@
 //! says what is wrong.
 #![cfg(not(target_arch = "wasm32"))]
 
-use attitude_lab::estimators::handoff::{read_estimate, run_job, Message};
+use attitude_lab::estimators::handoff::{estimate_bytes, read_estimate, run_job, Job, Message};
 use attitude_lab::presets::corrected::{analyze, start, CorrectedSettings, Method};
+use attitude_lab::presets::shared::{read_readings, read_share};
 use attitude_lab::simulate::{simulate_lab, SimulatorSettings};
 use attitude_lab::workspace::Workspace;
 
@@ -54,6 +55,51 @@ fn the_smoother_run_elsewhere_gives_the_analysis_run_here() {
 }
 
 #[test]
+fn the_share_of_the_angles_read_elsewhere_gives_the_analysis_read_here() {
+    let lab = lab();
+    let settings = CorrectedSettings::default();
+    let here = analyze(&lab[3].capture, Some(&lab[0].capture), &settings).unwrap();
+    let finish = |cut: usize| {
+        let (waiting, jobs) = started(&settings);
+        let job = Job::read(&jobs[0].1).unwrap();
+        let share = job.share.as_ref().expect("the job names a share");
+        let keys: Vec<&str> = share.methods.iter().map(|m| m.key()).collect();
+        // The later half of the online methods (the quaternion view shares TRIAD's).
+        assert_eq!(keys, ["strapdown", "triad", "trapz"]);
+        let estimate = job.run();
+        let answer = estimate_bytes(&estimate);
+        let (length, mut source) = message(&answer);
+        let finishing = waiting.finish_here(&lab[3].capture, Some(Message { source: &mut source, length }), &mut |_, _| {}).unwrap();
+        assert!(finishing.awaits_readings());
+        let readings = read_share(&job, &estimate);
+        let sent = &readings[..readings.len() - cut];
+        let (length, mut source) = message(sent);
+        finishing.complete(Some(Message { source: &mut source, length }), &mut |_, _| {}).unwrap()
+    };
+    // Read there: the same analysis, to the bit.
+    assert_eq!(finish(0), here);
+    // Readings cut short: read here instead, with a note, the same numbers.
+    let mended = finish(9);
+    assert_eq!((&mended.methods, &mended.comparisons), (&here.methods, &here.comparisons));
+    let note = mended.notes.iter().find(|n| n.contains("readings")).expect("a note on the broken readings");
+    assert!(note.contains("its methods' angles were read in this one instead"), "{note}");
+
+    // Readings for other methods or samples are refused, saying so.
+    let (_, jobs) = started(&settings);
+    let job = Job::read(&jobs[0].1).unwrap();
+    let readings = read_share(&job, &job.run());
+    let methods = job.share.as_ref().unwrap().methods.clone();
+    let refused = |methods: &[Method], samples: usize| {
+        let (length, mut source) = message(&readings);
+        read_readings(Message { source: &mut source, length }, methods, samples).unwrap_err().to_string()
+    };
+    let n = job.body.len();
+    assert!(refused(&methods, n + 1).contains(&format!("3 methods over {n} samples for 3 over {}", n + 1)));
+    assert!(refused(&[methods[1], methods[0], methods[2]], n).contains("`strapdown` where `triad` was asked for"));
+    assert!(refused(&methods[..2], n).contains("3 methods over"));
+}
+
+#[test]
 fn without_an_answer_or_with_a_broken_one_the_method_runs_here() {
     let lab = lab();
     let settings = CorrectedSettings::default();
@@ -90,7 +136,7 @@ fn a_broken_job_is_an_error_naming_what_is_wrong() {
     let job = &jobs[0].1;
     let error = |bytes: &[u8]| run_job(bytes).unwrap_err().to_string();
 
-    assert!(error(b"hello").contains("does not start with \"attitude-lab method job 1\""), "{}", error(b"hello"));
+    assert!(error(b"hello").contains("does not start with \"attitude-lab method job 2\""), "{}", error(b"hello"));
     // Every count is checked against what follows it before anything is read.
     let samples = lab()[3].capture.len();
     let cut = error(&job[..job.len() - 1]);
@@ -103,7 +149,7 @@ fn a_broken_job_is_an_error_naming_what_is_wrong() {
     assert!(error(&longer).contains("1 bytes follow its end"), "{}", error(&longer));
 
     // The method's key follows the first line (a u32 length, then the key).
-    let at = b"attitude-lab method job 1\n".len() + 4;
+    let at = b"attitude-lab method job 2\n".len() + 4;
     assert_eq!(&job[at..at + 8], b"smoother");
     let mut unknown = job.clone();
     unknown[at..at + 8].copy_from_slice(b"smoothex");

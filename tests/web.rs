@@ -1,7 +1,8 @@
 //! Every export of `src/web`, from the wasm build, in headless Chromium.
 #![cfg(target_arch = "wasm32")]
 
-use attitude_lab::web::Session;
+use attitude_lab::estimators::Method;
+use attitude_lab::web::{HelperJob, Session};
 use wasm_bindgen::closure::Closure;
 use wasm_bindgen::{JsCast, JsValue};
 use wasm_bindgen_test::*;
@@ -106,9 +107,15 @@ fn warming_up_leaves_the_workspace_as_it_was_and_offers_one_job_that_runs() {
     let (jobs, keep) = job_keeper();
     session.warm_up(2000, Some(keep.as_ref().unchecked_ref::<js_sys::Function>().clone())).unwrap();
     assert_eq!(jobs.length(), 1);
-    let answer = attitude_lab::web::run_job(&js_sys::Uint8Array::from(jobs.get(0)).to_vec()).unwrap();
+    let mut job = HelperJob::new(&js_sys::Uint8Array::from(jobs.get(0)).to_vec()).unwrap();
+    let answer = job.answer();
     let message = attitude_lab::estimators::handoff::Message { source: &mut &answer[..], length: answer.len() };
     assert_eq!(attitude_lab::estimators::handoff::read_estimate(message, 2000).unwrap().attitudes.len(), 2000);
+    // Its share of the angles too: the simpler half of the online methods.
+    let readings = job.readings();
+    let message = attitude_lab::estimators::handoff::Message { source: &mut &readings[..], length: readings.len() };
+    let shared: Vec<Method> = ["strapdown", "triad", "trapz"].map(|k| k.parse().unwrap()).into();
+    assert_eq!(attitude_lab::presets::shared::read_readings(message, &shared, 2000).unwrap().len(), 3);
     assert_eq!(session.save_workspace(), before);
 }
 
@@ -388,13 +395,17 @@ fn an_analysis_handing_the_smoother_to_another_worker_gives_the_same_results() {
     let (jobs, keep) = job_keeper();
     let keep: js_sys::Function = keep.as_ref().unchecked_ref::<js_sys::Function>().clone();
 
-    // Job `k` run as the second worker runs it, and its answer read back
-    // from a JS byte array.
-    let answer_job = |session: &mut Session, k: u32| {
-        let job = js_sys::Uint8Array::from(jobs.get(k));
-        let answer = attitude_lab::web::run_job(&job.to_vec()).unwrap();
-        session.finish_analysis(Some(js_sys::Uint8Array::from(&answer[..])), progress).unwrap();
+    // Job `k` run as the second worker runs it, its answer and then its
+    // share's readings read back from JS byte arrays (or none: it failed
+    // after answering).
+    let answer_job_reading = |session: &mut Session, k: u32, reads: bool| {
+        let mut job = HelperJob::new(&js_sys::Uint8Array::from(jobs.get(k)).to_vec()).unwrap();
+        let answer = job.answer();
+        assert!(session.finish_analysis(Some(js_sys::Uint8Array::from(&answer[..])), progress).unwrap(), "its readings are awaited");
+        let readings = reads.then(|| js_sys::Uint8Array::from(&job.readings()[..]));
+        session.complete_analysis(readings, progress).unwrap();
     };
+    let answer_job = |session: &mut Session, k: u32| answer_job_reading(session, k, true);
     let mut session = sample();
     assert!(session.analyse(progress, Some(keep.clone())).unwrap());
     assert_eq!(jobs.length(), 1);
@@ -417,11 +428,17 @@ fn an_analysis_handing_the_smoother_to_another_worker_gives_the_same_results() {
     answer_job(&mut session, 1);
     assert_eq!(results_text(&mut session), expected);
 
-    // The second worker failed: the smoother runs here.
+    // The second worker failed after answering: its share is read here.
+    let mut session = sample();
+    assert!(session.analyse(progress, Some(keep.clone())).unwrap());
+    answer_job_reading(&mut session, 2, false);
+    assert_eq!(results_text(&mut session), expected);
+
+    // The second worker failed: the smoother runs here, and every reading.
     let mut session = sample();
     assert!(session.analyse(progress, Some(keep)).unwrap());
-    session.finish_analysis(None, progress).unwrap();
+    assert!(!session.finish_analysis(None, progress).unwrap());
     assert_eq!(results_text(&mut session), expected);
     // A broken job is an error, not a result.
-    assert!(message(attitude_lab::web::run_job(b"attitude-lab method job 1\n").unwrap_err()).contains("ends before the method"));
+    assert!(message(HelperJob::new(b"attitude-lab method job 2\n").err().unwrap()).contains("ends before the method"));
 }

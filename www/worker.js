@@ -34,36 +34,46 @@ spawnHelper();
 /**
  * Sends `job` (bytes from Session.analyse) to the helper, with a channel of
  * its own for the answer, so an answer can only reach the analysis that
- * asked for it. Answers `{answer, abandon}`: the promise of the answer, or of
- * null when the helper failed (the method then runs here), and a function
- * that drops the job (the helper is replaced, its work for nothing).
+ * asked for it. Answers `{answer, readings, abandon}`: the promise of the
+ * answer, then of the readings of the helper's share of the angles, each
+ * null when the helper failed before sending it (then this worker does that
+ * part), and a function that drops the job (the helper is replaced, its
+ * work for nothing).
  */
 function runElsewhere(job) {
   const current = helper;
   const recycle = job.byteLength > RECYCLE_BYTES;
   const { port1, port2 } = new MessageChannel();
+  let answered;
+  const answer = new Promise((resolve) => { answered = resolve; });
   let finish;
-  const answer = new Promise((resolve) => {
+  const readings = new Promise((resolve) => {
     const failed = (event) => {
-      console.warn(`The second worker failed; this one runs its method: ${event.message ?? 'unknown error'}`);
+      console.warn(`The second worker failed; this one does its part: ${event.message ?? 'unknown error'}`);
       finish?.(null);
     };
+    // Ends the job with `value` its readings: whatever has not come is null.
     finish = (value) => {
       if (!finish) return;
       finish = null;
       port1.close();
       current.removeEventListener('error', failed);
       if (recycle || value === null) replace(current);
+      answered(null);
       resolve(value);
     };
     port1.onmessage = ({ data }) => {
-      if (data.error !== undefined) console.warn(`The second worker failed; this one runs its method: ${data.error}`);
-      finish?.(data.answer ?? null);
+      if (data.answer !== undefined) answered(data.answer);
+      else if (data.readings !== undefined) finish?.(data.readings);
+      else {
+        console.warn(`The second worker failed; this one does its part: ${data.error}`);
+        finish?.(null);
+      }
     };
     current.addEventListener('error', failed);
   });
   current.postMessage({ job }, [job.buffer, port2]);
-  return { answer, abandon: () => finish?.(null) };
+  return { answer, readings, abandon: () => finish?.(null) };
 }
 
 /** Puts a fresh helper in place of `old` (if it is still the one in use). */
@@ -115,8 +125,16 @@ async function analyse() {
   const mine = handed;
   handed = null;
   // A wait always follows a job handed off; without one, the method would run here.
-  if (waiting) session.finishAnalysis(mine ? await mine.answer : null, report);
-  else mine?.abandon();
+  if (!waiting) {
+    mine?.abandon();
+    return;
+  }
+  // The answer first; then, while the helper reads its share of the angles,
+  // this worker reads the others, and then takes the helper's readings.
+  // (Not awaited, the helper's readings end its job when they come.)
+  if (session.finishAnalysis(mine ? await mine.answer : null, report)) {
+    session.completeAnalysis(mine ? await mine.readings : null, report);
+  }
 }
 
 // One canvas per chart, kept from one drawing to the next: a canvas made

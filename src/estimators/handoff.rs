@@ -11,10 +11,13 @@
 //! Both layouts are little-endian, with a first line naming them:
 //!
 //! ```text
-//! job:      "attitude-lab method job 1\n", method key (u32 length, bytes),
+//! job:      "attitude-lab method job 2\n", method key (u32 length, bytes),
 //!           changed settings (u32 count, each: u32 length, name, f64),
 //!           up (3 f64), field (3 f64), |up| (f64, g), nominal interval (f64, s),
 //!           rest windows (u64 count, each: u64 start, u64 end),
+//!           the share (u64 count of methods, each: key and changed
+//!           settings as above; when there are any, the Euler sequence (its
+//!           name), the gimbal-lock margin (f64, rad), the vertical (3 f64)),
 //!           n (u64), time (n f64, s), accelerometer (3n f64, g),
 //!           magnetometer (3n f64, gauss), gyroscope (3n f64, rad/s)
 //! estimate: "attitude-lab estimate 4\n", n, flags count,
@@ -27,6 +30,12 @@
 //!
 //! Each side checks what it reads, so a broken message is an error that
 //! says what was missing, never a wrong result.
+//!
+//! A job may name a [`Share`] of the reading too: methods that the worker
+//! runs again itself once it has answered (the same code on the same
+//! numbers, so the same estimates), reading their angles and comparing them
+//! with its own method's, the reference of the comparisons, while the
+//! analysis reads the others (see `presets::shared`).
 
 use std::io::Read;
 use std::ops::Range;
@@ -34,31 +43,41 @@ use std::ops::Range;
 use nalgebra::{Unit, Vector3};
 
 use super::{Estimate, Flags, Inputs, Method, MethodSettings, References};
-use crate::attitude::{Attitudes, EulerAngles, PackedQuaternion};
+use crate::attitude::{Attitudes, EulerAngles, EulerSequence, PackedQuaternion};
 use crate::error::{Error, Result};
 use crate::sensor::BodySeries;
 use crate::Shared;
 
-const JOB: &[u8] = b"attitude-lab method job 1\n";
+const JOB: &[u8] = b"attitude-lab method job 2\n";
 const ESTIMATE: &[u8] = b"attitude-lab estimate 4\n";
 /// The form of an estimate's attitudes: quaternions, or the method's own angles.
 const QUATERNIONS: u64 = 0;
 const OWN_ANGLES: u64 = 1;
 
+/// The methods a job's worker reads too, once it has answered: it runs
+/// each (online, cheap to run again) on the job's series and reads it in
+/// `sequence` against the job's method, as the analysis would.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Share {
+    /// The methods, in table order.
+    pub methods: Vec<Method>,
+    /// The Euler sequence the angles are read in.
+    pub sequence: EulerSequence,
+    /// The gimbal-lock margin, rad.
+    pub margin_rad: f64,
+    /// The vertical the rotation errors are split about (unit, reference frame).
+    pub vertical: Unit<Vector3<f64>>,
+}
+
 /// `method` over `inputs` with the user's `settings`, as a job for
-/// [`run_job`]. Only the method's own settings go with it.
-pub fn job(method: Method, inputs: &Inputs, settings: &MethodSettings) -> Vec<u8> {
+/// [`run_job`], with a `share` of the reading for its worker when given.
+/// Only the settings of the methods named go with it.
+pub fn job(method: Method, inputs: &Inputs, settings: &MethodSettings, share: Option<&Share>) -> Vec<u8> {
     let body = inputs.body;
     let n = body.len();
-    let mut out = Writer(Vec::with_capacity(JOB.len() + 256 + 16 * inputs.rest_windows.len() + 80 * n));
+    let mut out = Writer(Vec::with_capacity(JOB.len() + 512 + 16 * inputs.rest_windows.len() + 80 * n));
     out.bytes(JOB);
-    out.text(method.key());
-    let own: Vec<(&str, f64)> = settings.changes().filter(|&(key, _, _)| key == method.key()).map(|(_, name, v)| (name, v)).collect();
-    out.u32(own.len() as u32);
-    for (name, value) in own {
-        out.text(name);
-        out.f64(value);
-    }
+    out.method(method, settings);
     let References { up, field, up_magnitude_g } = inputs.references;
     out.vector(&up);
     out.vector(&field);
@@ -68,6 +87,16 @@ pub fn job(method: Method, inputs: &Inputs, settings: &MethodSettings) -> Vec<u8
     for window in inputs.rest_windows {
         out.u64(window.start as u64);
         out.u64(window.end as u64);
+    }
+    let shared = share.map_or(&[][..], |share| &share.methods);
+    out.u64(shared.len() as u64);
+    for &also in shared {
+        out.method(also, settings);
+    }
+    if let (Some(share), false) = (share, shared.is_empty()) {
+        out.text(share.sequence.name());
+        out.f64(share.margin_rad);
+        out.vector(&share.vertical);
     }
     out.u64(n as u64);
     out.f64s(&body.time_s);
@@ -79,44 +108,93 @@ pub fn job(method: Method, inputs: &Inputs, settings: &MethodSettings) -> Vec<u8
 
 /// Runs a [`job`] and answers its estimate, as [`read_estimate`] reads it.
 pub fn run_job(bytes: &[u8]) -> Result<Vec<u8>> {
-    let mut source = bytes;
-    let mut input = Reader::new(&mut source, bytes.len(), "method job");
-    input.magic(JOB)?;
-    let key = input.text("the method")?;
-    let method = Method::from_key(&key).ok_or_else(|| input.error(&format!("no method `{key}`")))?;
-    let mut settings = MethodSettings::default();
-    for _ in 0..input.u32("the settings count")? {
-        let name = input.text("a setting's name")?;
-        let value = input.f64("a setting's value")?;
-        // Through the one path that sets a setting by name, with its checks.
-        settings.set(method.key(), &method.settings(), &name, value)?;
-    }
-    let up = input.unit("the up direction")?;
-    let field = input.unit("the field direction")?;
-    let references = References { up, field, up_magnitude_g: input.f64("|up|")? };
-    let nominal_interval_s = input.f64("the nominal interval")?;
-    let windows = input.count("the rest windows count", 16)?;
-    let mut rest_windows: Vec<Range<usize>> = Vec::with_capacity(windows);
-    for _ in 0..windows {
-        rest_windows.push(input.index("a rest window")?..input.index("a rest window")?);
-    }
-    let n = input.count("the sample count", 80)?;
-    let mut time_s = Vec::with_capacity(n);
-    input.each::<8>(n, "the times", |c| time_s.push(f64::from_le_bytes(*c)))?;
-    let accelerometer = input.vectors("the accelerometer", n)?;
-    let magnetometer = input.vectors("the magnetometer", n)?;
-    let gyroscope = input.vectors("the gyroscope", n)?;
-    input.end()?;
-    if let Some(window) = rest_windows.iter().find(|w| w.start > w.end || w.end > n) {
-        return Err(input.error(&format!("rest window {}..{} is outside the {n} samples", window.start, window.end)));
-    }
-    let body = BodySeries { time_s: time_s.into(), accelerometer, magnetometer, gyroscope };
-    let inputs = Inputs { body: &body, references, nominal_interval_s, rest_windows: &rest_windows };
-    Ok(estimate_bytes(&method.run(&inputs, &settings)))
+    Ok(estimate_bytes(&Job::read(bytes)?.run()))
 }
 
-/// An estimate as bytes (see the module's layout).
-fn estimate_bytes(estimate: &Estimate) -> Vec<u8> {
+/// A [`job`] read back: what its worker runs, and the share it reads after.
+#[derive(Debug)]
+pub struct Job {
+    /// The method to run.
+    pub method: Method,
+    /// The settings of it and of the share's methods (the others' defaults).
+    pub settings: MethodSettings,
+    /// The calibrated series.
+    pub body: BodySeries,
+    /// The reference frame.
+    pub references: References,
+    /// The nominal sample interval, s.
+    pub nominal_interval_s: f64,
+    /// The rest windows, sample ranges.
+    pub rest_windows: Vec<Range<usize>>,
+    /// The share of the reading, when the job names one.
+    pub share: Option<Share>,
+}
+
+impl Job {
+    /// Reads a job, checking each part.
+    pub fn read(bytes: &[u8]) -> Result<Job> {
+        let mut source = bytes;
+        let mut input = Reader::new(&mut source, bytes.len(), "method job");
+        input.magic(JOB)?;
+        let mut settings = MethodSettings::default();
+        let method = input.method(&mut settings)?;
+        let up = input.unit("the up direction")?;
+        let field = input.unit("the field direction")?;
+        let references = References { up, field, up_magnitude_g: input.f64("|up|")? };
+        let nominal_interval_s = input.f64("the nominal interval")?;
+        let windows = input.count("the rest windows count", 16)?;
+        let mut rest_windows: Vec<Range<usize>> = Vec::with_capacity(windows);
+        for _ in 0..windows {
+            rest_windows.push(input.index("a rest window")?..input.index("a rest window")?);
+        }
+        let shared = input.count("the share's methods count", 4)?;
+        let mut methods = Vec::with_capacity(shared);
+        for _ in 0..shared {
+            let also = input.method(&mut settings)?;
+            if !also.is_online() {
+                return Err(input.error(&format!("the share's method `{}` does not run sample by sample", also.key())));
+            }
+            methods.push(also);
+        }
+        let share = if methods.is_empty() {
+            None
+        } else {
+            let sequence: EulerSequence = input.text("the Euler sequence")?.parse()?;
+            let margin_rad = input.f64("the gimbal-lock margin")?;
+            Some(Share { methods, sequence, margin_rad, vertical: input.unit("the vertical")? })
+        };
+        let n = input.count("the sample count", 80)?;
+        let mut time_s = Vec::with_capacity(n);
+        input.each::<8>(n, "the times", |c| time_s.push(f64::from_le_bytes(*c)))?;
+        let accelerometer = input.vectors("the accelerometer", n)?;
+        let magnetometer = input.vectors("the magnetometer", n)?;
+        let gyroscope = input.vectors("the gyroscope", n)?;
+        input.end()?;
+        if let Some(window) = rest_windows.iter().find(|w| w.start > w.end || w.end > n) {
+            return Err(input.error(&format!("rest window {}..{} is outside the {n} samples", window.start, window.end)));
+        }
+        let body = BodySeries { time_s: time_s.into(), accelerometer, magnetometer, gyroscope };
+        Ok(Job { method, settings, body, references, nominal_interval_s, rest_windows, share })
+    }
+
+    /// What its methods run on.
+    pub fn inputs(&self) -> Inputs<'_> {
+        Inputs {
+            body: &self.body,
+            references: self.references,
+            nominal_interval_s: self.nominal_interval_s,
+            rest_windows: &self.rest_windows,
+        }
+    }
+
+    /// Its method's estimate.
+    pub fn run(&self) -> Estimate {
+        self.method.run(&self.inputs(), &self.settings)
+    }
+}
+
+/// An estimate as bytes (see the module's layout), as [`run_job`] answers it.
+pub fn estimate_bytes(estimate: &Estimate) -> Vec<u8> {
     let n = estimate.attitudes.len();
     let mut out = Writer(Vec::with_capacity(ESTIMATE.len() + 32 + 24 * n + estimate.flags.len()));
     out.bytes(ESTIMATE);
@@ -192,24 +270,35 @@ fn f64_at<const N: usize>(bytes: &[u8; N], at: usize) -> f64 {
     f64::from_le_bytes(b)
 }
 
-struct Writer(Vec<u8>);
+/// Bytes written in the layouts' little-endian form.
+pub(crate) struct Writer(pub(crate) Vec<u8>);
 
 impl Writer {
-    fn bytes(&mut self, bytes: &[u8]) {
+    pub(crate) fn bytes(&mut self, bytes: &[u8]) {
         self.0.extend_from_slice(bytes);
     }
-    fn u32(&mut self, value: u32) {
+    pub(crate) fn u32(&mut self, value: u32) {
         self.bytes(&value.to_le_bytes());
     }
-    fn u64(&mut self, value: u64) {
+    pub(crate) fn u64(&mut self, value: u64) {
         self.bytes(&value.to_le_bytes());
     }
-    fn f64(&mut self, value: f64) {
+    pub(crate) fn f64(&mut self, value: f64) {
         self.bytes(&value.to_le_bytes());
     }
-    fn text(&mut self, text: &str) {
+    pub(crate) fn text(&mut self, text: &str) {
         self.u32(text.len() as u32);
         self.bytes(text.as_bytes());
+    }
+    /// A method's key and its changed settings.
+    fn method(&mut self, method: Method, settings: &MethodSettings) {
+        self.text(method.key());
+        let own: Vec<(&str, f64)> = settings.changes().filter(|&(key, _, _)| key == method.key()).map(|(_, name, v)| (name, v)).collect();
+        self.u32(own.len() as u32);
+        for (name, value) in own {
+            self.text(name);
+            self.f64(value);
+        }
     }
     fn vector(&mut self, v: &Vector3<f64>) {
         [v.x, v.y, v.z].into_iter().for_each(|c| self.f64(c));
@@ -244,7 +333,7 @@ impl Writer {
 }
 
 /// Reads a message of `length` bytes from `source`, checking each part.
-struct Reader<'a> {
+pub(crate) struct Reader<'a> {
     source: &'a mut dyn Read,
     length: usize,
     at: usize,
@@ -255,11 +344,11 @@ struct Reader<'a> {
 const BLOCK: usize = 1 << 16;
 
 impl<'a> Reader<'a> {
-    fn new(source: &'a mut dyn Read, length: usize, kind: &'static str) -> Self {
+    pub(crate) fn new(source: &'a mut dyn Read, length: usize, kind: &'static str) -> Self {
         Reader { source, length, at: 0, kind }
     }
 
-    fn error(&self, message: &str) -> Error {
+    pub(crate) fn error(&self, message: &str) -> Error {
         Error::Analysis(format!("the second worker's {} is unreadable at byte {}: {message}", self.kind, self.at))
     }
 
@@ -272,14 +361,14 @@ impl<'a> Reader<'a> {
         Ok(())
     }
 
-    fn array<const N: usize>(&mut self, what: &str) -> Result<[u8; N]> {
+    pub(crate) fn array<const N: usize>(&mut self, what: &str) -> Result<[u8; N]> {
         let mut array = [0; N];
         self.fill(&mut array, what)?;
         Ok(array)
     }
 
     /// `count` items of `N` bytes each, a block at a time.
-    fn each<const N: usize>(&mut self, count: usize, what: &str, mut item: impl FnMut(&[u8; N])) -> Result<()> {
+    pub(crate) fn each<const N: usize>(&mut self, count: usize, what: &str, mut item: impl FnMut(&[u8; N])) -> Result<()> {
         let per_block = (BLOCK / N).max(1);
         let mut block = vec![0; per_block.min(count) * N];
         let mut left = count;
@@ -293,7 +382,7 @@ impl<'a> Reader<'a> {
         Ok(())
     }
 
-    fn magic(&mut self, magic: &[u8]) -> Result<()> {
+    pub(crate) fn magic(&mut self, magic: &[u8]) -> Result<()> {
         let expected = || format!("it does not start with {:?}", String::from_utf8_lossy(magic).trim_end());
         let mut start = vec![0; magic.len()];
         if self.fill(&mut start, "its first line").is_err() || start != magic {
@@ -302,26 +391,26 @@ impl<'a> Reader<'a> {
         Ok(())
     }
 
-    fn u32(&mut self, what: &str) -> Result<u32> {
+    pub(crate) fn u32(&mut self, what: &str) -> Result<u32> {
         Ok(u32::from_le_bytes(self.array(what)?))
     }
 
-    fn u64(&mut self, what: &str) -> Result<u64> {
+    pub(crate) fn u64(&mut self, what: &str) -> Result<u64> {
         Ok(u64::from_le_bytes(self.array(what)?))
     }
 
-    fn f64(&mut self, what: &str) -> Result<f64> {
+    pub(crate) fn f64(&mut self, what: &str) -> Result<f64> {
         Ok(f64::from_le_bytes(self.array(what)?))
     }
 
-    fn index(&mut self, what: &str) -> Result<usize> {
+    pub(crate) fn index(&mut self, what: &str) -> Result<usize> {
         let value = self.u64(what)?;
         usize::try_from(value).map_err(|_| self.error(&format!("{what} ({value}) is too large")))
     }
 
     /// A count of items of `size` bytes each, checked against what is left
     /// before anything is allocated for them.
-    fn count(&mut self, what: &str, size: usize) -> Result<usize> {
+    pub(crate) fn count(&mut self, what: &str, size: usize) -> Result<usize> {
         let count = self.index(what)?;
         if count.checked_mul(size).is_none_or(|bytes| bytes > self.length - self.at) {
             return Err(self.error(&format!("{what} ({count}) is more than it holds")));
@@ -329,7 +418,20 @@ impl<'a> Reader<'a> {
         Ok(count)
     }
 
-    fn text(&mut self, what: &str) -> Result<String> {
+    /// A method's key and its changed settings, set in `settings` through
+    /// the one path that sets a setting by name, with its checks.
+    fn method(&mut self, settings: &mut MethodSettings) -> Result<Method> {
+        let key = self.text("the method")?;
+        let method = Method::from_key(&key).ok_or_else(|| self.error(&format!("no method `{key}`")))?;
+        for _ in 0..self.u32("the settings count")? {
+            let name = self.text("a setting's name")?;
+            let value = self.f64("a setting's value")?;
+            settings.set(method.key(), &method.settings(), &name, value)?;
+        }
+        Ok(method)
+    }
+
+    pub(crate) fn text(&mut self, what: &str) -> Result<String> {
         let length = self.u32(what)? as usize;
         if length > self.length - self.at {
             return Err(self.error(&format!("it ends before {what}")));
@@ -351,7 +453,7 @@ impl<'a> Reader<'a> {
         Ok(Unit::new_unchecked(Vector3::new(f64_at(&bytes, 0), f64_at(&bytes, 8), f64_at(&bytes, 16))))
     }
 
-    fn end(&self) -> Result<()> {
+    pub(crate) fn end(&self) -> Result<()> {
         if self.at == self.length {
             Ok(())
         } else {

@@ -91,6 +91,25 @@ impl BlockExtremes {
     pub fn capacity(&self) -> usize {
         self.blocks.len() * BLOCK
     }
+
+    /// Each block as `(index of its lowest, index of its highest, lowest,
+    /// highest)`, an index `u32::MAX` for a block with no finite value: for
+    /// sending to another worker ([`BlockExtremes::from_blocks`] reads them).
+    pub fn blocks(&self) -> impl ExactSizeIterator<Item = (u32, u32, f64, f64)> + '_ {
+        self.blocks.iter().map(|b| (b.low, b.high, b.low_value, b.high_value))
+    }
+
+    /// The extremes of a series of `count` samples from its blocks as
+    /// [`BlockExtremes::blocks`] gave them; `None` unless there is a block
+    /// for each [`BLOCK`] samples and each index lies in its own block, so
+    /// a chart never reads past the series.
+    pub fn from_blocks(count: usize, blocks: Vec<(u32, u32, f64, f64)>) -> Option<BlockExtremes> {
+        let inside = |k: usize, index: u32| index == NONE || (k * BLOCK..((k + 1) * BLOCK).min(count)).contains(&(index as usize));
+        let valid = blocks.len() == count.div_ceil(BLOCK) && blocks.iter().enumerate().all(|(k, b)| inside(k, b.0) && inside(k, b.1));
+        valid.then(|| BlockExtremes {
+            blocks: blocks.into_iter().map(|(low, high, low_value, high_value)| Block { low, high, low_value, high_value }).collect(),
+        })
+    }
 }
 
 /// Whether [`reduce_with`] reads every sample of `range`, so that a caller

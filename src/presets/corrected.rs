@@ -289,6 +289,8 @@ pub struct Waiting {
     /// The methods run (a twin shares its method's result), with their
     /// estimates; `None` for the one handed off.
     estimates: Vec<(Method, Option<Estimate>)>,
+    /// The methods whose reading the other worker does, after its answer.
+    shared: Vec<Method>,
     alignment: Option<AlignmentCheck>,
 }
 
@@ -321,6 +323,8 @@ pub struct Begun {
     to_run: Vec<Method>,
     /// The one handed off, if one was.
     handed: Option<Method>,
+    /// The methods whose reading the other worker does (see [`share_for`]).
+    shared: Vec<Method>,
     /// The first method's estimate, when one was asked for and runs here.
     first: Option<(Method, Estimate)>,
 }
@@ -385,13 +389,41 @@ pub fn begin(
         chosen.iter().enumerate().filter(|&(i, &m)| twin_among(chosen[..i].iter().copied(), m).is_none()).map(|(_, &m)| m).collect();
     let handed = hand_off.and_then(|hand_off| {
         let method = to_run.iter().copied().find(|m| !m.is_online())?;
-        hand_off(method, handoff::job(method, &inputs, &settings.methods)).then_some(method)
+        let share = share_for(method, &chosen, &to_run, settings, &calibrated.reference.accelerometer);
+        hand_off(method, handoff::job(method, &inputs, &settings.methods, share.as_ref()))
+            .then(|| (method, share.map(|share| share.methods).unwrap_or_default()))
     });
+    let (handed, shared) = handed.map_or((None, Vec::new()), |(method, shared)| (Some(method), shared));
     let first = first.filter(|m| to_run.contains(m) && Some(*m) != handed).map(|method| {
         progress(method.label(), 0.1);
         (method, method.run(&inputs, &settings.methods))
     });
-    Ok(Begun { calibrated, body, chosen, to_run, handed, first })
+    Ok(Begun { calibrated, body, chosen, to_run, handed, shared, first })
+}
+
+/// What the other worker reads of the angles after answering for `handed`:
+/// when `handed` is the reference of the comparisons (the first chosen),
+/// the later half of the online methods (the simpler ones, which it runs
+/// again in a fraction of the time it takes to read them), so that both
+/// workers read about as long; otherwise nothing.
+fn share_for(
+    handed: Method,
+    chosen: &[Method],
+    to_run: &[Method],
+    settings: &CorrectedSettings,
+    vertical: &Unit<Vector3<f64>>,
+) -> Option<handoff::Share> {
+    if chosen.first() != Some(&handed) {
+        return None;
+    }
+    let online: Vec<Method> = to_run.iter().copied().filter(|m| m.is_online()).collect();
+    let methods = online[online.len() - online.len() / 2..].to_vec();
+    (!methods.is_empty()).then(|| handoff::Share {
+        methods,
+        sequence: settings.euler_sequence,
+        margin_rad: settings.gimbal_lock_margin_deg.to_radians(),
+        vertical: *vertical,
+    })
 }
 
 impl Begun {
@@ -475,7 +507,7 @@ impl Begun {
         let BodySeries { time_s, accelerometer, magnetometer: field, gyroscope } = self.body;
         drop((accelerometer, field, gyroscope));
 
-        Ok(Waiting { calibrated: self.calibrated, time_s, chosen: self.chosen, estimates, alignment })
+        Ok(Waiting { calibrated: self.calibrated, time_s, chosen: self.chosen, estimates, shared: self.shared, alignment })
     }
 }
 
@@ -487,21 +519,39 @@ impl Waiting {
 
     /// The whole analysis of `capture` (the capture [`start`] was given),
     /// with `answer` the handed-off method's estimate as the other worker
-    /// gave it back. Without an answer (the other worker failed), or with one
-    /// that cannot be read (then a note says so), the method runs here on the
-    /// calibrated series read again from `capture`: the same result either way.
+    /// gave it back; every method read here (see [`Waiting::finish_here`]).
     pub fn finish(
+        self,
+        capture: &Capture,
+        answer: Option<handoff::Message>,
+        progress: &mut dyn FnMut(&str, f64),
+    ) -> Result<CorrectedAnalysis> {
+        self.finish_here(capture, answer, progress)?.complete(None, progress)
+    }
+
+    /// The analysis of `capture` but for the share of the reading the other
+    /// worker does: [`Finishing::complete`] takes its readings. With
+    /// `answer` the handed-off method's estimate as the other worker gave it
+    /// back. Without an answer (the other worker failed), or with one that
+    /// cannot be read (then a note says so), the method runs here on the
+    /// calibrated series read again from `capture`, and every method is
+    /// read here: the same result either way.
+    pub fn finish_here(
         mut self,
         capture: &Capture,
         mut answer: Option<handoff::Message>,
         progress: &mut dyn FnMut(&str, f64),
-    ) -> Result<CorrectedAnalysis> {
+    ) -> Result<Finishing> {
         let calibrated = &mut self.calibrated;
         let samples = self.time_s.len();
+        let mut answered = false;
         for (method, estimate) in self.estimates.iter_mut().filter(|(_, e)| e.is_none()) {
             let read = answer.take().map(|message| handoff::read_estimate(message, samples));
             *estimate = Some(match read {
-                Some(Ok(estimate)) => estimate,
+                Some(Ok(estimate)) => {
+                    answered = true;
+                    estimate
+                }
                 unread => {
                     if let Some(Err(error)) = unread {
                         calibrated.notes.push(format!("{error}; {} ran in this one instead.", method.label()));
@@ -526,17 +576,96 @@ impl Waiting {
             methods.push(method_result(method, estimate, &time_s));
         }
 
+        // The other worker reads its share only once it has answered.
+        let elsewhere: Vec<Method> = if answered { self.shared } else { Vec::new() };
+        let settings = &self.calibrated.settings;
+        let (sequence, margin) = (settings.euler_sequence, settings.gimbal_lock_margin_deg.to_radians());
+        let vertical = self.calibrated.reference.accelerometer;
+        let reading = Reading::new(sequence, &methods);
+        let here: Vec<usize> =
+            reading.iter().flat_map(|r| r.distinct.iter().copied()).filter(|&i| !elsewhere.contains(&methods[i].method)).collect();
+        let read = match &reading {
+            Some(reading) => each(&here, |&i| reading.one(i, &methods, &time_s, margin, Some(&vertical)), &mut |done, &i| {
+                progress(&format!("angles and comparisons: {}", methods[i].method.label()), 0.9 + 0.1 * done as f64 / here.len() as f64)
+            }),
+            None => Vec::new(),
+        };
+        Ok(Finishing {
+            calibrated: self.calibrated,
+            time_s,
+            alignment: self.alignment,
+            methods,
+            reading,
+            read: here.into_iter().zip(read).collect(),
+            elsewhere,
+        })
+    }
+}
+
+/// The corrected analysis read but for the share the other worker reads
+/// (see [`Waiting::finish_here`]); [`Finishing::complete`] adds it.
+#[derive(Debug)]
+pub struct Finishing {
+    calibrated: Calibrated,
+    time_s: Shared<f64>,
+    alignment: Option<AlignmentCheck>,
+    methods: Vec<MethodResult>,
+    /// What the reading shares: the reference's angles, the distinct methods.
+    reading: Option<Reading>,
+    /// The readings made here, by the method's position.
+    read: Vec<(usize, (angles::SequenceReading, Option<AttitudeComparison>))>,
+    /// The methods the other worker reads, in table order.
+    elsewhere: Vec<Method>,
+}
+
+impl Finishing {
+    /// Whether the other worker reads a share (then give its readings to
+    /// [`Finishing::complete`]).
+    pub fn awaits_readings(&self) -> bool {
+        !self.elsewhere.is_empty()
+    }
+
+    /// The whole analysis, with `readings` those the other worker sent for
+    /// its share (see [`crate::presets::shared`]). Without them (it failed),
+    /// or with readings that cannot be read (then a note says so), its share
+    /// is read here: the same result either way.
+    pub fn complete(mut self, readings: Option<handoff::Message>, progress: &mut dyn FnMut(&str, f64)) -> Result<CorrectedAnalysis> {
+        let Some(reading) = self.reading.take() else {
+            return Ok(self.calibrated.analysis(self.time_s, self.methods, Vec::new(), self.alignment));
+        };
         let settings = &self.calibrated.settings;
         let margin = settings.gimbal_lock_margin_deg.to_radians();
-        let vertical = &self.calibrated.reference.accelerometer;
-        let (readings, comparisons) = read_in(settings.euler_sequence, &methods, &time_s, margin, vertical, None, &mut |stage, done| {
-            progress(stage, 0.9 + 0.1 * done)
-        });
-        for (result, reading) in methods.iter_mut().zip(readings) {
+        let vertical = self.calibrated.reference.accelerometer;
+        let missing: Vec<usize> = reading.distinct.iter().copied().filter(|i| !self.read.iter().any(|(j, _)| j == i)).collect();
+        let sent = match readings.filter(|_| !missing.is_empty()) {
+            Some(message) => match super::shared::read_readings(message, &self.elsewhere, self.time_s.len()) {
+                Ok(sent) => Some(sent),
+                Err(error) => {
+                    self.calibrated.notes.push(format!("{error}; its methods' angles were read in this one instead."));
+                    None
+                }
+            },
+            None => None,
+        };
+        let mut sent = sent.map(Vec::into_iter);
+        for (done, &i) in missing.iter().enumerate() {
+            let got = sent.as_mut().and_then(|sent| sent.next().filter(|(method, _)| *method == self.methods[i].method));
+            let one = match got {
+                Some((_, one)) => one,
+                None => {
+                    let fraction = 0.9 + 0.1 * done as f64 / missing.len() as f64;
+                    progress(&format!("angles and comparisons: {}", self.methods[i].method.label()), fraction);
+                    reading.one(i, &self.methods, &self.time_s, margin, Some(&vertical))
+                }
+            };
+            self.read.push((i, one));
+        }
+        self.read.sort_by_key(|(i, _)| *i);
+        let (readings, comparisons) = reading.assemble(std::mem::take(&mut self.read).into_iter().map(|(_, one)| one).collect(), None);
+        for (result, reading) in self.methods.iter_mut().zip(readings) {
             result.reading = reading;
         }
-
-        Ok(self.calibrated.analysis(time_s, methods, comparisons, self.alignment))
+        Ok(self.calibrated.analysis(self.time_s, self.methods, comparisons, self.alignment))
     }
 }
 
@@ -571,7 +700,7 @@ fn twin_among(earlier: impl IntoIterator<Item = Method>, method: Method) -> Opti
 }
 
 /// `method`'s result from its `estimate` over `time_s`, not yet read as angles.
-fn method_result(method: Method, estimate: Estimate, time_s: &[f64]) -> MethodResult {
+pub(super) fn method_result(method: Method, estimate: Estimate, time_s: &[f64]) -> MethodResult {
     MethodResult {
         method,
         attitudes: estimate.attitudes,
@@ -615,7 +744,7 @@ fn read_in(
 /// What reading every method's angles in one sequence shares: the
 /// reference method's angles, and which methods are read (a twin is not).
 #[derive(Debug)]
-struct Reading {
+pub(super) struct Reading {
     keys: Vec<Method>,
     /// The methods read, by position: those that are no twin.
     distinct: Vec<usize>,
@@ -625,7 +754,7 @@ struct Reading {
 }
 
 impl Reading {
-    fn new(sequence: EulerSequence, methods: &[MethodResult]) -> Option<Reading> {
+    pub(super) fn new(sequence: EulerSequence, methods: &[MethodResult]) -> Option<Reading> {
         let mut reading = Reading::begin(sequence, methods)?;
         reading.reference.extend(usize::MAX);
         Some(reading)
@@ -648,7 +777,7 @@ impl Reading {
 
     /// Method `i`'s reading, and its comparison with the first (computing
     /// the rotation errors about `about` when given).
-    fn one(
+    pub(super) fn one(
         &self,
         i: usize,
         methods: &[MethodResult],

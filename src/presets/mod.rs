@@ -3,6 +3,7 @@
 pub mod angles;
 pub mod corrected;
 pub mod report;
+pub mod shared;
 
 use crate::keyed::Keyed;
 

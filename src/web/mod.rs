@@ -13,7 +13,7 @@ use wasm_bindgen::prelude::*;
 use web_sys::OffscreenCanvas;
 
 use crate::capture::{parse, to_lab_format, ParseOptions};
-use crate::estimators::Method;
+use crate::estimators::{handoff, Method};
 use crate::plot::ChartStyle;
 use crate::simulate::{simulate, simulate_lab, Scenario, SimulatorSettings};
 use crate::workspace::{Added, CalibrationChoice, Chart, Effect, Role, Workspace};
@@ -65,6 +65,14 @@ impl std::io::Read for JsBytes {
         self.at += count;
         Ok(count as usize)
     }
+}
+
+/// `work` given the bytes of `message` (if any) to read a block at a time,
+/// as the reader asks (64 KB for the per-sample parts), rather than copied
+/// whole into this module's memory first.
+fn with_message<T>(message: Option<js_sys::Uint8Array>, work: impl FnOnce(Option<handoff::Message>) -> T) -> T {
+    let mut source = message.map(|bytes| (bytes.length() as usize, JsBytes { bytes, at: 0 }));
+    work(source.as_mut().map(|(length, source)| handoff::Message { source, length: *length }))
 }
 
 /// The most memory an analysis may take in the page, in bytes: a wasm32
@@ -564,19 +572,27 @@ impl Session {
     }
 
     /// Finishes the analysis [`Session::analyse`] left waiting, with
-    /// `answer` what [`run_job`] answered in the other worker, or nothing
-    /// when that worker failed (the method then runs here).
+    /// `answer` what [`HelperJob::answer`] answered in the other worker, or
+    /// nothing when that worker failed (the method then runs here), but for
+    /// the share of the angles that worker reads next: answers whether its
+    /// readings are awaited, for [`Session::complete_analysis`].
     ///
     /// ```js
-    /// session.finishAnalysis(answer, report);
+    /// if (session.finishAnalysis(answer, report)) session.completeAnalysis(await readings, report);
     /// ```
     #[wasm_bindgen(js_name = finishAnalysis)]
-    pub fn finish_analysis(&mut self, answer: Option<js_sys::Uint8Array>, progress: &js_sys::Function) -> Result<(), JsError> {
+    pub fn finish_analysis(&mut self, answer: Option<js_sys::Uint8Array>, progress: &js_sys::Function) -> Result<bool, JsError> {
         let mut report = reporter(progress);
-        // Read a block at a time as the reader asks (64 KB for the per-sample parts).
-        let mut source = answer.map(|bytes| (bytes.length() as usize, JsBytes { bytes, at: 0 }));
-        let message = source.as_mut().map(|(length, source)| crate::estimators::handoff::Message { source, length: *length });
-        self.workspace.finish_analysis(message, &mut report).map_err(js_error)
+        with_message(answer, |message| self.workspace.finish_analysis(message, &mut report)).map_err(js_error)
+    }
+
+    /// Completes the analysis [`Session::finish_analysis`] left awaiting the
+    /// other worker's `readings` ([`HelperJob::readings`]), or nothing when
+    /// that worker failed (its share is then read here).
+    #[wasm_bindgen(js_name = completeAnalysis)]
+    pub fn complete_analysis(&mut self, readings: Option<js_sys::Uint8Array>, progress: &js_sys::Function) -> Result<(), JsError> {
+        let mut report = reporter(progress);
+        with_message(readings, |message| self.workspace.complete_analysis(message, &mut report)).map_err(js_error)
     }
 
     /// Reads a little more of the analysis in the other Euler sequence
@@ -800,13 +816,42 @@ impl Session {
     }
 }
 
-/// Runs a method job that [`Session::analyse`] handed off, in another
-/// worker, and answers its estimate as bytes for [`Session::finish_analysis`].
+/// A method job that [`Session::analyse`] handed off, in another worker:
+/// its estimate first, for [`Session::finish_analysis`], then the readings
+/// of the share of the angles it names, for [`Session::complete_analysis`].
 ///
 /// ```js
-/// const answer = runJob(job);
+/// const job = new HelperJob(bytes);
+/// reply({ answer: job.answer() });
+/// reply({ readings: job.readings() });
+/// job.free();
 /// ```
-#[wasm_bindgen(js_name = runJob)]
-pub fn run_job(job: &[u8]) -> Result<Vec<u8>, JsError> {
-    crate::estimators::handoff::run_job(job).map_err(js_error)
+#[wasm_bindgen]
+pub struct HelperJob {
+    job: handoff::Job,
+    estimate: Option<crate::estimators::Estimate>,
+}
+
+#[wasm_bindgen]
+impl HelperJob {
+    /// Reads the job, checking each part.
+    #[wasm_bindgen(constructor)]
+    pub fn new(bytes: &[u8]) -> Result<HelperJob, JsError> {
+        Ok(HelperJob { job: handoff::Job::read(bytes).map_err(js_error)?, estimate: None })
+    }
+
+    /// Runs its method and answers the estimate as bytes.
+    pub fn answer(&mut self) -> Vec<u8> {
+        let estimate = self.job.run();
+        let bytes = handoff::estimate_bytes(&estimate);
+        self.estimate = Some(estimate);
+        bytes
+    }
+
+    /// The readings of its share, against the estimate [`HelperJob::answer`]
+    /// gave (run now if it has not been), as bytes.
+    pub fn readings(&mut self) -> Vec<u8> {
+        let estimate = self.estimate.get_or_insert_with(|| self.job.run());
+        crate::presets::shared::read_share(&self.job, estimate)
+    }
 }
