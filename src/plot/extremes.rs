@@ -201,6 +201,28 @@ pub fn reduce_with(
 mod tests {
     use super::*;
 
+    #[test]
+    fn blocks_sent_elsewhere_come_back_the_same_and_nothing_out_of_place_is_taken() {
+        // 150 samples: two whole blocks and one of 22, a gap of no finite value in the first.
+        let values: Vec<f64> = (0..150).map(|i| if i < 10 { f64::NAN } else { ((i * 37) % 101) as f64 - 50.0 }).collect();
+        let extremes = BlockExtremes::new(values.len(), |i| values[i]);
+        let blocks: Vec<_> = extremes.blocks().collect();
+        assert_eq!(blocks.len(), 3);
+        assert_eq!(BlockExtremes::from_blocks(150, blocks.clone()), Some(extremes.clone()));
+        // A block too many or too few, or an index outside its own block, is refused.
+        assert_eq!(BlockExtremes::from_blocks(100, blocks.clone()), None);
+        assert_eq!(BlockExtremes::from_blocks(150, blocks[..2].to_vec()), None);
+        let mut outside = blocks.clone();
+        outside[2].1 = 150;
+        assert_eq!(BlockExtremes::from_blocks(150, outside), None);
+        let mut elsewhere = blocks;
+        elsewhere[0].0 = 64;
+        assert_eq!(BlockExtremes::from_blocks(150, elsewhere), None);
+        let empty = BlockExtremes::new(64, |_| f64::NAN);
+        assert_eq!(empty.blocks().next(), Some((NONE, NONE, f64::INFINITY, f64::NEG_INFINITY)));
+        assert_eq!(BlockExtremes::from_blocks(64, empty.blocks().collect()), Some(empty));
+    }
+
     /// The same reduction by reading every sample of each bucket.
     fn by_samples(range: Range<usize>, values: &[f64], max_points: usize) -> Vec<(f64, f64)> {
         let size = range.len().div_ceil(max_points / 2).div_ceil(BLOCK) * BLOCK;
