@@ -209,14 +209,15 @@ impl Waiting {
     }
 
     /// The whole analysis of `capture` (the one [`start`] was given), with
-    /// `answer` the handed-off method's estimate (see [`corrected::Waiting::finish`]).
+    /// `answer` the handed-off method's estimate, every method read here
+    /// (see [`corrected::Waiting::finish`]).
     pub fn finish(
         self,
         capture: &Capture,
         answer: Option<crate::estimators::handoff::Message>,
         progress: &mut dyn FnMut(&str, f64),
     ) -> Result<Analysis> {
-        Ok(Analysis { settings: self.settings, report: self.report, corrected: self.corrected.finish(capture, answer, progress)? })
+        self.finish_here(capture, answer, progress)?.complete(None, progress)
     }
 
     /// [`Waiting::finish`] but for the share of the reading the other worker
