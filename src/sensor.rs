@@ -6,7 +6,7 @@ use std::str::FromStr;
 
 use nalgebra::{Matrix3, Vector3};
 
-use crate::capture::{Capture, RawSample};
+use crate::capture::{Capture, RawSample, Samples};
 use crate::error::{Error, Result};
 
 /// Scale factors of the three chips.
@@ -231,20 +231,36 @@ pub fn body_sample(sample: &RawSample, model: &SensorModel, maps: &AxisMaps) -> 
 impl BodySeries {
     /// Scales a capture's counts and maps every sensor into the body frame.
     pub fn from_capture(capture: &Capture, model: &SensorModel, maps: &AxisMaps) -> Result<BodySeries> {
+        BodySeries::from_samples(&capture.samples, capture.time_s.clone(), model, maps)
+    }
+
+    /// [`BodySeries::from_capture`] from a capture's samples and times (s).
+    pub fn from_samples(samples: &Samples, time_s: crate::Shared<f64>, model: &SensorModel, maps: &AxisMaps) -> Result<BodySeries> {
         model.validate()?;
         let mut series = BodySeries {
-            time_s: capture.time_s.clone(),
-            accelerometer: Vec::with_capacity(capture.len()),
-            magnetometer: Vec::with_capacity(capture.len()),
-            gyroscope: Vec::with_capacity(capture.len()),
+            time_s,
+            accelerometer: Vec::with_capacity(samples.len()),
+            magnetometer: Vec::with_capacity(samples.len()),
+            gyroscope: Vec::with_capacity(samples.len()),
         };
-        for sample in capture.samples.iter() {
+        for sample in samples.iter() {
             let (accelerometer, magnetometer, gyroscope) = body_sample(&sample, model, maps);
             series.accelerometer.push(accelerometer);
             series.magnetometer.push(magnetometer);
             series.gyroscope.push(gyroscope);
         }
         Ok(series)
+    }
+
+    /// Removes the gyroscope bias (rad/s) and applies the magnetometer
+    /// calibration `m ↦ soft·(m − hard)` (hard-iron offset in gauss, the
+    /// soft-iron matrix), when there is one: the calibrated series the
+    /// methods run on.
+    pub fn calibrate(&mut self, gyroscope_bias: &Vector3<f64>, magnetometer: Option<(&Vector3<f64>, &Matrix3<f64>)>) {
+        self.gyroscope.iter_mut().for_each(|w| *w -= gyroscope_bias);
+        if let Some((hard, soft)) = magnetometer {
+            self.magnetometer.iter_mut().for_each(|m| *m = soft * (*m - hard));
+        }
     }
 
     /// Number of samples.

@@ -293,6 +293,7 @@ fn progress_names_every_stage_in_order() {
 /// its calibrated series computed again, and the rest windows and nominal
 /// interval the methods ran with.
 struct AnalysedAgain {
+    capture: attitude_lab::capture::Capture,
     analysis: CorrectedAnalysis,
     body: attitude_lab::sensor::BodySeries,
     windows: Vec<std::ops::Range<usize>>,
@@ -306,7 +307,18 @@ impl AnalysedAgain {
         let body = analysis.calibrated_body(&lab[3].capture).unwrap();
         let interval_s = attitude_lab::estimators::median_interval_s(&body);
         let windows = attitude_lab::calibration::rest_windows_at(&body, &CorrectedSettings::default().rest, interval_s);
-        AnalysedAgain { analysis, body, windows, interval_s }
+        AnalysedAgain { capture: lab[3].capture.clone(), analysis, body, windows, interval_s }
+    }
+
+    /// What a job computes the series from: the counts and what calibration found.
+    fn counts(&self) -> attitude_lab::estimators::handoff::Counts<'_> {
+        attitude_lab::estimators::handoff::Counts {
+            samples: &self.capture.samples,
+            sensor: &self.analysis.settings.sensor,
+            maps: &self.analysis.settings.maps,
+            gyroscope_bias: self.analysis.gyroscope_bias,
+            magnetometer: self.analysis.magnetometer.as_ref().ok().map(|fit| (fit.hard_iron, fit.soft_iron)),
+        }
     }
 
     /// What the methods ran over, from the series computed again.
@@ -340,7 +352,7 @@ fn every_method_handed_off_gives_the_estimate_run_here_in_its_own_form() {
     let (settings, inputs) = (CorrectedSettings::default(), again.inputs());
     let read = |answer: &[u8]| read_estimate(Message { source: &mut &answer[..], length: answer.len() }, again.body.len());
     for &method in Method::all() {
-        let answer = run_job(&job(method, &inputs, &settings.methods, None)).unwrap();
+        let answer = run_job(&job(method, &inputs, &again.counts(), &settings.methods, None)).unwrap();
         assert_eq!(read(&answer).unwrap(), method.run(&inputs, &settings.methods), "{}", method.key());
     }
     // The trapezoid keeps its own angles, and its attitudes read from them
@@ -355,7 +367,7 @@ fn every_method_handed_off_gives_the_estimate_run_here_in_its_own_form() {
         assert_eq!(trapezoid.attitudes.at(i), stepped.attitude(), "sample {i}");
     }
     // An answer whose attitudes are in neither form is refused.
-    let mut answer = run_job(&job(Method::triad(), &inputs, &settings.methods, None)).unwrap();
+    let mut answer = run_job(&job(Method::triad(), &inputs, &again.counts(), &settings.methods, None)).unwrap();
     let form_at = b"attitude-lab estimate 3\n".len() + 16;
     assert_eq!(answer[form_at..form_at + 8], 0u64.to_le_bytes());
     answer[form_at] = 7;

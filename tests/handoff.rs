@@ -52,6 +52,25 @@ fn the_smoother_run_elsewhere_gives_the_analysis_run_here() {
     // And the setting mattered: at its default the smoother's attitudes differ.
     let default = analyze(&lab[3].capture, Some(&lab[0].capture), &CorrectedSettings::default()).unwrap();
     assert_ne!(default.method(Method::best()).attitudes, here.method(Method::best()).attitudes);
+
+    // Captures of integer counts, as a file gives them, go as 16-bit
+    // counts: the same analysis again.
+    let read = |simulated: &attitude_lab::simulate::SimulatedCapture| {
+        attitude_lab::capture::parse(&simulated.capture.name, simulated.lab_format().as_bytes(), Default::default()).unwrap()
+    };
+    let (motion, rest) = (read(&lab[3]), read(&lab[0]));
+    assert!(motion.samples.is_compact());
+    let here = analyze(&motion, Some(&rest), &settings).unwrap();
+    let mut jobs = Vec::new();
+    let mut hand_off = |_: Method, job: Vec<u8>| {
+        jobs.push(job);
+        true
+    };
+    let waiting = start(&motion, Some(&rest), &settings, Some(&mut hand_off), &mut |_, _| {}).unwrap();
+    assert!(jobs[0].len() < 27 * motion.len() + 2048, "{} bytes for {} samples", jobs[0].len(), motion.len());
+    let answer = run_job(&jobs[0]).unwrap();
+    let (length, mut source) = message(&answer);
+    assert_eq!(waiting.finish(&motion, Some(Message { source: &mut source, length }), &mut |_, _| {}).unwrap(), here);
 }
 
 #[test]
@@ -136,7 +155,7 @@ fn a_broken_job_is_an_error_naming_what_is_wrong() {
     let job = &jobs[0].1;
     let error = |bytes: &[u8]| run_job(bytes).unwrap_err().to_string();
 
-    assert!(error(b"hello").contains("does not start with \"attitude-lab method job 2\""), "{}", error(b"hello"));
+    assert!(error(b"hello").contains("does not start with \"attitude-lab method job 3\""), "{}", error(b"hello"));
     // Every count is checked against what follows it before anything is read.
     let samples = lab()[3].capture.len();
     let cut = error(&job[..job.len() - 1]);
@@ -149,15 +168,17 @@ fn a_broken_job_is_an_error_naming_what_is_wrong() {
     assert!(error(&longer).contains("1 bytes follow its end"), "{}", error(&longer));
 
     // The method's key follows the first line (a u32 length, then the key).
-    let at = b"attitude-lab method job 2\n".len() + 4;
+    let at = b"attitude-lab method job 3\n".len() + 4;
     assert_eq!(&job[at..at + 8], b"smoother");
     let mut unknown = job.clone();
     unknown[at..at + 8].copy_from_slice(b"smoothex");
     assert!(error(&unknown).contains("no method `smoothex`"), "{}", error(&unknown));
 
     // A huge sample count is refused before anything is allocated for it.
-    // The count comes just before the samples, 80 bytes each.
+    // The count comes just before the samples: each its time and nine
+    // counts (as read: the simulator's counts include −0).
     let mut huge = job.clone();
+    assert!(!lab()[3].capture.samples.is_compact());
     let count_at = huge.len() - 80 * samples - 8;
     assert_eq!(huge[count_at..count_at + 8], (samples as u64).to_le_bytes());
     huge[count_at..count_at + 8].copy_from_slice(&(u64::MAX / 2).to_le_bytes());

@@ -440,5 +440,5 @@ fn an_analysis_handing_the_smoother_to_another_worker_gives_the_same_results() {
     assert!(!session.finish_analysis(None, progress).unwrap());
     assert_eq!(results_text(&mut session), expected);
     // A broken job is an error, not a result.
-    assert!(message(HelperJob::new(b"attitude-lab method job 2\n").err().unwrap()).contains("ends before the method"));
+    assert!(message(HelperJob::new(b"attitude-lab method job 3\n").err().unwrap()).contains("ends before the method"));
 }

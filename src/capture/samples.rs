@@ -140,6 +140,15 @@ impl Samples {
         matches!(self.counts, Counts::Integers(_))
     }
 
+    /// The counts as kept, when they are 16-bit integers (see [`Samples::is_compact`]):
+    /// `ax, ay, az, mx, my, mz, gx, gy, gz` a sample.
+    pub fn integer_counts(&self) -> Option<&[[i16; 9]]> {
+        match &self.counts {
+            Counts::Integers(all) => Some(all),
+            Counts::Values(_) => None,
+        }
+    }
+
     /// Whether the time column is kept as 32-bit whole milliseconds.
     pub fn has_whole_times(&self) -> bool {
         matches!(self.times, Times::Whole(_))

@@ -11,15 +11,21 @@
 //! Both layouts are little-endian, with a first line naming them:
 //!
 //! ```text
-//! job:      "attitude-lab method job 2\n", method key (u32 length, bytes),
+//! job:      "attitude-lab method job 3\n", method key (u32 length, bytes),
 //!           changed settings (u32 count, each: u32 length, name, f64),
 //!           up (3 f64), field (3 f64), |up| (f64, g), nominal interval (f64, s),
 //!           rest windows (u64 count, each: u64 start, u64 end),
 //!           the share (u64 count of methods, each: key and changed
 //!           settings as above; when there are any, the Euler sequence (its
 //!           name), the gimbal-lock margin (f64, rad), the vertical (3 f64)),
-//!           n (u64), time (n f64, s), accelerometer (3n f64, g),
-//!           magnetometer (3n f64, gauss), gyroscope (3n f64, rad/s)
+//!           the sensor model (3 f64: counts per g, per gauss, per °/s),
+//!           the axis maps (accelerometer, magnetometer, gyroscope: each
+//!           u32 length and text, as `(x, -y, -z)`), the gyroscope bias
+//!           (3 f64, rad/s), the magnetometer calibration (u64: 0 none, 1
+//!           then hard iron, 3 f64, gauss, and soft iron, 9 f64 by column),
+//!           the counts' form (u64: 0 integers, 1 as read), n (u64), time
+//!           (n f64, s), counts (9n i16 or 9n f64: ax, ay, az, mx, my, mz,
+//!           gx, gy, gz)
 //! estimate: "attitude-lab estimate 4\n", n, flags count,
 //!           form (u64 each; form: 0 quaternions, 1 the method's own angles),
 //!           attitudes (4n i32: w, i, j, k packed, in steps of 2⁻³⁰, as
@@ -40,15 +46,16 @@
 use std::io::Read;
 use std::ops::Range;
 
-use nalgebra::{Unit, Vector3};
+use nalgebra::{Matrix3, Unit, Vector3};
 
 use super::{Estimate, Flags, Inputs, Method, MethodSettings, References};
 use crate::attitude::{Attitudes, EulerAngles, EulerSequence, PackedQuaternion};
+use crate::capture::{RawSample, Samples};
 use crate::error::{Error, Result};
-use crate::sensor::BodySeries;
+use crate::sensor::{AxisMap, AxisMaps, BodySeries, SensorModel};
 use crate::Shared;
 
-const JOB: &[u8] = b"attitude-lab method job 2\n";
+const JOB: &[u8] = b"attitude-lab method job 3\n";
 const ESTIMATE: &[u8] = b"attitude-lab estimate 4\n";
 /// The form of an estimate's attitudes: quaternions, or the method's own angles.
 const QUATERNIONS: u64 = 0;
@@ -69,13 +76,37 @@ pub struct Share {
     pub vertical: Unit<Vector3<f64>>,
 }
 
+/// What a job's worker computes the calibrated series from, as the analysis
+/// did: the capture's counts, scaled and mapped into the body frame by
+/// `sensor` and `maps`, the gyroscope bias removed and the magnetometer
+/// calibration applied (see [`BodySeries::from_samples`] and
+/// [`BodySeries::calibrate`]). The same code on the same numbers gives the
+/// same series, and the counts (18 bytes a sample as integers, with the
+/// times' 8) are a third of the series' 80.
+#[derive(Debug, Clone, Copy)]
+pub struct Counts<'a> {
+    /// The capture's samples.
+    pub samples: &'a Samples,
+    /// Counts per physical unit.
+    pub sensor: &'a SensorModel,
+    /// Each sensor's axes into the body frame.
+    pub maps: &'a AxisMaps,
+    /// The gyroscope bias, rad/s, body frame.
+    pub gyroscope_bias: Vector3<f64>,
+    /// The magnetometer calibration, hard iron (gauss) and soft iron, when there is one.
+    pub magnetometer: Option<(Vector3<f64>, Matrix3<f64>)>,
+}
+
 /// `method` over `inputs` with the user's `settings`, as a job for
 /// [`run_job`], with a `share` of the reading for its worker when given.
-/// Only the settings of the methods named go with it.
-pub fn job(method: Method, inputs: &Inputs, settings: &MethodSettings, share: Option<&Share>) -> Vec<u8> {
-    let body = inputs.body;
-    let n = body.len();
-    let mut out = Writer(Vec::with_capacity(JOB.len() + 512 + 16 * inputs.rest_windows.len() + 80 * n));
+/// The series goes as the `counts` it was computed from (with the times of
+/// `inputs`' series), so `inputs.body` must be what they give. Only the
+/// settings of the methods named go with it.
+pub fn job(method: Method, inputs: &Inputs, counts: &Counts, settings: &MethodSettings, share: Option<&Share>) -> Vec<u8> {
+    let n = inputs.body.len();
+    let integers = counts.samples.integer_counts();
+    let per_sample = 8 + if integers.is_some() { 18 } else { 72 };
+    let mut out = Writer(Vec::with_capacity(JOB.len() + 1024 + 16 * inputs.rest_windows.len() + per_sample * n));
     out.bytes(JOB);
     out.method(method, settings);
     let References { up, field, up_magnitude_g } = inputs.references;
@@ -98,10 +129,39 @@ pub fn job(method: Method, inputs: &Inputs, settings: &MethodSettings, share: Op
         out.f64(share.margin_rad);
         out.vector(&share.vertical);
     }
+    let SensorModel { accelerometer_lsb_per_g, magnetometer_lsb_per_gauss, gyroscope_lsb_per_deg_s } = *counts.sensor;
+    [accelerometer_lsb_per_g, magnetometer_lsb_per_gauss, gyroscope_lsb_per_deg_s].into_iter().for_each(|v| out.f64(v));
+    for map in [&counts.maps.accelerometer, &counts.maps.magnetometer, &counts.maps.gyroscope] {
+        out.text(&map.to_string());
+    }
+    out.vector(&counts.gyroscope_bias);
+    out.u64(u64::from(counts.magnetometer.is_some()));
+    if let Some((hard, soft)) = &counts.magnetometer {
+        out.vector(hard);
+        soft.iter().for_each(|&v| out.f64(v));
+    }
+    out.u64(if integers.is_some() { 0 } else { 1 });
     out.u64(n as u64);
-    out.f64s(&body.time_s);
-    for series in [&body.accelerometer, &body.magnetometer, &body.gyroscope] {
-        out.vectors(series);
+    out.f64s(&inputs.body.time_s);
+    let start = out.0.len();
+    out.0.resize(start + (per_sample - 8) * n, 0);
+    let room = &mut out.0[start..];
+    let channels = |sample: RawSample| {
+        let (a, m, g) = (sample.accelerometer, sample.magnetometer, sample.gyroscope);
+        [a.x, a.y, a.z, m.x, m.y, m.z, g.x, g.y, g.z]
+    };
+    if let Some(integers) = integers {
+        for (slot, sample) in room.chunks_exact_mut(18).zip(integers) {
+            for (bytes, value) in slot.chunks_exact_mut(2).zip(sample) {
+                bytes.copy_from_slice(&value.to_le_bytes());
+            }
+        }
+    } else {
+        for (slot, sample) in room.chunks_exact_mut(72).zip(counts.samples.iter()) {
+            for (bytes, value) in slot.chunks_exact_mut(8).zip(channels(sample)) {
+                bytes.copy_from_slice(&value.to_le_bytes());
+            }
+        }
     }
     out.0
 }
@@ -163,17 +223,51 @@ impl Job {
             let margin_rad = input.f64("the gimbal-lock margin")?;
             Some(Share { methods, sequence, margin_rad, vertical: input.unit("the vertical")? })
         };
-        let n = input.count("the sample count", 80)?;
+        let mut f = || input.f64("the sensor model");
+        let sensor = SensorModel { accelerometer_lsb_per_g: f()?, magnetometer_lsb_per_gauss: f()?, gyroscope_lsb_per_deg_s: f()? };
+        let mut maps = [AxisMap::IDENTITY; 3];
+        for map in &mut maps {
+            *map = input.text("an axis map")?.parse()?;
+        }
+        let [accelerometer, magnetometer, gyroscope] = maps;
+        let maps = AxisMaps { accelerometer, magnetometer, gyroscope };
+        let gyroscope_bias = input.vector("the gyroscope bias")?;
+        let magnetometer = match input.u64("whether a magnetometer calibration follows")? {
+            0 => None,
+            1 => {
+                let hard = input.vector("the hard iron")?;
+                let mut soft = [0.0; 9];
+                for v in &mut soft {
+                    *v = input.f64("the soft iron")?;
+                }
+                Some((hard, Matrix3::from_column_slice(&soft)))
+            }
+            other => return Err(input.error(&format!("`{other}` where 0 or 1 (a magnetometer calibration) was expected"))),
+        };
+        let integers = match input.u64("the counts' form")? {
+            0 => true,
+            1 => false,
+            other => return Err(input.error(&format!("the counts' form ({other}) is neither integers (0) nor as read (1)"))),
+        };
+        let n = input.count("the sample count", if integers { 26 } else { 80 })?;
         let mut time_s = Vec::with_capacity(n);
         input.each::<8>(n, "the times", |c| time_s.push(f64::from_le_bytes(*c)))?;
-        let accelerometer = input.vectors("the accelerometer", n)?;
-        let magnetometer = input.vectors("the magnetometer", n)?;
-        let gyroscope = input.vectors("the gyroscope", n)?;
+        let mut samples = Samples::with_capacity(n);
+        // The time column is not needed: the series has the times.
+        if integers {
+            input.each::<18>(n, "the counts", |c| {
+                samples.push_counts(std::array::from_fn(|k| i16::from_le_bytes([c[2 * k], c[2 * k + 1]])), 0.0)
+            })?;
+        } else {
+            input.each::<72>(n, "the counts", |c| samples.push_values(std::array::from_fn(|k| f64_at(c, 8 * k)), 0.0))?;
+        }
         input.end()?;
         if let Some(window) = rest_windows.iter().find(|w| w.start > w.end || w.end > n) {
             return Err(input.error(&format!("rest window {}..{} is outside the {n} samples", window.start, window.end)));
         }
-        let body = BodySeries { time_s: time_s.into(), accelerometer, magnetometer, gyroscope };
+        let mut body = BodySeries::from_samples(&samples, time_s.into(), &sensor, &maps)?;
+        drop(samples);
+        body.calibrate(&gyroscope_bias, magnetometer.as_ref().map(|(hard, soft)| (hard, soft)));
         Ok(Job { method, settings, body, references, nominal_interval_s, rest_windows, share })
     }
 
@@ -327,9 +421,6 @@ impl Writer {
     fn f64s(&mut self, values: &[f64]) {
         self.items(values, |&v| [v]);
     }
-    fn vectors(&mut self, vectors: &[Vector3<f64>]) {
-        self.items(vectors, |v| [v.x, v.y, v.z]);
-    }
 }
 
 /// Reads a message of `length` bytes from `source`, checking each part.
@@ -441,16 +532,14 @@ impl<'a> Reader<'a> {
         String::from_utf8(bytes).map_err(|_| self.error(&format!("{what} is not UTF-8")))
     }
 
-    fn vectors(&mut self, what: &str, count: usize) -> Result<Vec<Vector3<f64>>> {
-        let mut values = Vec::with_capacity(count);
-        self.each::<24>(count, what, |c| values.push(Vector3::new(f64_at(c, 0), f64_at(c, 8), f64_at(c, 16))))?;
-        Ok(values)
+    fn vector(&mut self, what: &str) -> Result<Vector3<f64>> {
+        let bytes = self.array::<24>(what)?;
+        Ok(Vector3::new(f64_at(&bytes, 0), f64_at(&bytes, 8), f64_at(&bytes, 16)))
     }
 
     fn unit(&mut self, what: &str) -> Result<Unit<Vector3<f64>>> {
-        let bytes = self.array::<24>(what)?;
         // As sent: already unit, so not normalized again.
-        Ok(Unit::new_unchecked(Vector3::new(f64_at(&bytes, 0), f64_at(&bytes, 8), f64_at(&bytes, 16))))
+        Ok(Unit::new_unchecked(self.vector(what)?))
     }
 
     pub(crate) fn end(&self) -> Result<()> {

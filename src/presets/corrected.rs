@@ -270,6 +270,17 @@ impl Calibrated {
         }
     }
 
+    /// What the calibrated series is computed from, for a job (see [`handoff::Counts`]).
+    fn counts<'a>(&'a self, capture: &'a Capture) -> handoff::Counts<'a> {
+        handoff::Counts {
+            samples: &capture.samples,
+            sensor: &self.settings.sensor,
+            maps: &self.settings.maps,
+            gyroscope_bias: self.gyroscope_bias,
+            magnetometer: self.magnetometer.as_ref().ok().map(|fit| (fit.hard_iron, fit.soft_iron)),
+        }
+    }
+
     /// What the methods run on: `body` with these findings.
     fn inputs<'a>(&'a self, body: &'a BodySeries) -> Inputs<'a> {
         Inputs { body, references: self.reference.references(), nominal_interval_s: self.interval_s, rest_windows: &self.windows }
@@ -390,7 +401,8 @@ pub fn begin(
     let handed = hand_off.and_then(|hand_off| {
         let method = to_run.iter().copied().find(|m| !m.is_online())?;
         let share = share_for(method, &chosen, &to_run, settings, &calibrated.reference.accelerometer);
-        hand_off(method, handoff::job(method, &inputs, &settings.methods, share.as_ref()))
+        let counts = calibrated.counts(capture);
+        hand_off(method, handoff::job(method, &inputs, &counts, &settings.methods, share.as_ref()))
             .then(|| (method, share.map(|share| share.methods).unwrap_or_default()))
     });
     let (handed, shared) = handed.map_or((None, Vec::new()), |(method, shared)| (Some(method), shared));
@@ -685,10 +697,7 @@ fn calibrated_body(
 /// Removes the gyroscope bias (rad/s) from `body` and applies the
 /// magnetometer calibration, when there is one: the calibrated series.
 fn calibrate(body: &mut BodySeries, gyroscope_bias: &Vector3<f64>, magnetometer: &std::result::Result<MagnetometerFit, String>) {
-    body.gyroscope.iter_mut().for_each(|w| *w -= gyroscope_bias);
-    if let Ok(fit) = magnetometer {
-        body.magnetometer.iter_mut().for_each(|m| *m = fit.apply(m));
-    }
+    body.calibrate(gyroscope_bias, magnetometer.as_ref().ok().map(|fit| (&fit.hard_iron, &fit.soft_iron)));
 }
 
 /// The position among `earlier` (the methods before it, in order) of the
