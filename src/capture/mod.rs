@@ -34,6 +34,14 @@ pub struct RawSample {
     pub time_value: f64,
 }
 
+impl RawSample {
+    /// Its nine counts in the file's order: `ax, ay, az, mx, my, mz, gx, gy, gz`.
+    pub fn channels(&self) -> [f64; 9] {
+        let (a, m, g) = (self.accelerometer, self.magnetometer, self.gyroscope);
+        [a.x, a.y, a.z, m.x, m.y, m.z, g.x, g.y, g.z]
+    }
+}
+
 /// A parsed capture.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Capture {

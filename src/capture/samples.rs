@@ -105,11 +105,6 @@ fn as_integers(values: &[f64; 9]) -> Option<[i16; 9]> {
     Some(counts)
 }
 
-fn channels(sample: &RawSample) -> [f64; 9] {
-    let (a, m, g) = (sample.accelerometer, sample.magnetometer, sample.gyroscope);
-    [a.x, a.y, a.z, m.x, m.y, m.z, g.x, g.y, g.z]
-}
-
 fn from_channels(values: [f64; 9], time_value: f64) -> RawSample {
     RawSample {
         accelerometer: Vector3::new(values[0], values[1], values[2]),
@@ -180,7 +175,7 @@ impl Samples {
 
     /// Adds a sample at the end.
     pub fn push(&mut self, sample: RawSample) {
-        self.push_values(channels(&sample), sample.time_value);
+        self.push_values(sample.channels(), sample.time_value);
     }
 
     /// Adds a sample given as its nine integer counts (file order) and time value.
@@ -200,7 +195,7 @@ impl Samples {
 
     /// Replaces sample `index`. Panics when `index >= len()`.
     pub fn set(&mut self, index: usize, sample: RawSample) {
-        self.put(Some(index), channels(&sample));
+        self.put(Some(index), sample.channels());
         self.times.put(Some(index), sample.time_value);
     }
 

@@ -51,7 +51,7 @@ use nalgebra::{Matrix3, Unit, Vector3};
 
 use super::{Estimate, Flags, Inputs, Method, MethodSettings, References};
 use crate::attitude::{Attitudes, EulerAngles, EulerSequence, PackedQuaternion};
-use crate::capture::{RawSample, Samples};
+use crate::capture::Samples;
 use crate::error::{Error, Result};
 use crate::sensor::{AxisMap, AxisMaps, BodySeries, SensorModel};
 use crate::Shared;
@@ -144,25 +144,9 @@ pub fn job(method: Method, inputs: &Inputs, counts: &Counts, settings: &MethodSe
     out.u64(if integers.is_some() { 0 } else { 1 });
     out.u64(n as u64);
     out.f64s(&inputs.body.time_s);
-    let start = out.0.len();
-    out.0.resize(start + (per_sample - 8) * n, 0);
-    let room = &mut out.0[start..];
-    let channels = |sample: RawSample| {
-        let (a, m, g) = (sample.accelerometer, sample.magnetometer, sample.gyroscope);
-        [a.x, a.y, a.z, m.x, m.y, m.z, g.x, g.y, g.z]
-    };
-    if let Some(integers) = integers {
-        for (slot, sample) in room.chunks_exact_mut(18).zip(integers) {
-            for (bytes, value) in slot.chunks_exact_mut(2).zip(sample) {
-                bytes.copy_from_slice(&value.to_le_bytes());
-            }
-        }
-    } else {
-        for (slot, sample) in room.chunks_exact_mut(72).zip(counts.samples.iter()) {
-            for (bytes, value) in slot.chunks_exact_mut(8).zip(channels(sample)) {
-                bytes.copy_from_slice(&value.to_le_bytes());
-            }
-        }
+    match integers {
+        Some(integers) => out.fixed(integers.iter(), |counts| *counts, i16::to_le_bytes),
+        None => out.fixed(counts.samples.iter(), |sample| sample.channels(), f64::to_le_bytes),
     }
     out.0
 }
@@ -359,7 +343,7 @@ pub fn read_estimate(message: Message, samples: usize) -> Result<Estimate> {
 }
 
 /// The little-endian f64 at byte `at` of `bytes`.
-fn f64_at<const N: usize>(bytes: &[u8; N], at: usize) -> f64 {
+pub(crate) fn f64_at<const N: usize>(bytes: &[u8; N], at: usize) -> f64 {
     let mut b = [0; 8];
     b.copy_from_slice(&bytes[at..at + 8]);
     f64::from_le_bytes(b)
@@ -398,26 +382,30 @@ impl Writer {
     fn vector(&mut self, v: &Vector3<f64>) {
         [v.x, v.y, v.z].into_iter().for_each(|c| self.f64(c));
     }
-    /// `N` values of each item: the room for all made at once, then each
-    /// value written in place rather than appended one at a time.
-    fn items<T, const N: usize>(&mut self, items: &[T], values: impl Fn(&T) -> [f64; N]) {
+    /// `N` values of each item, each value's `W` little-endian bytes from
+    /// `bytes`: the room for all made at once, then each value written in
+    /// place rather than appended one at a time.
+    fn fixed<T, V, const N: usize, const W: usize>(
+        &mut self,
+        items: impl ExactSizeIterator<Item = T>,
+        values: impl Fn(T) -> [V; N],
+        bytes: impl Fn(V) -> [u8; W],
+    ) {
         let start = self.0.len();
-        self.0.resize(start + 8 * N * items.len(), 0);
-        for (slot, item) in self.0[start..].chunks_exact_mut(8 * N).zip(items) {
-            for (bytes, value) in slot.chunks_exact_mut(8).zip(values(item)) {
-                bytes.copy_from_slice(&value.to_le_bytes());
+        self.0.resize(start + W * N * items.len(), 0);
+        for (slot, item) in self.0[start..].chunks_exact_mut(W * N).zip(items) {
+            for (place, value) in slot.chunks_exact_mut(W).zip(values(item)) {
+                place.copy_from_slice(&bytes(value));
             }
         }
     }
+    /// `N` values of each item, as `f64`.
+    fn items<T, const N: usize>(&mut self, items: &[T], values: impl Fn(&T) -> [f64; N]) {
+        self.fixed(items.iter(), values, f64::to_le_bytes);
+    }
     /// Packed quaternions, their integers as they are kept.
     fn packed(&mut self, quaternions: &[PackedQuaternion]) {
-        let start = self.0.len();
-        self.0.resize(start + 16 * quaternions.len(), 0);
-        for (slot, q) in self.0[start..].chunks_exact_mut(16).zip(quaternions) {
-            for (bytes, value) in slot.chunks_exact_mut(4).zip(q.to_integers()) {
-                bytes.copy_from_slice(&value.to_le_bytes());
-            }
-        }
+        self.fixed(quaternions.iter(), |q| q.to_integers(), i32::to_le_bytes);
     }
     fn f64s(&mut self, values: &[f64]) {
         self.items(values, |&v| [v]);

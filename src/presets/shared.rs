@@ -27,7 +27,7 @@ use super::angles::SequenceReading;
 use super::corrected::{method_result, Reading};
 use crate::compare::{AngleStats, AttitudeComparison, AxisError};
 use crate::error::Result;
-use crate::estimators::handoff::{Job, Message, Reader, Writer};
+use crate::estimators::handoff::{f64_at, Job, Message, Reader, Writer};
 use crate::estimators::{Estimate, Method};
 use crate::plot::BlockExtremes;
 
@@ -111,9 +111,8 @@ pub fn read_readings(message: Message, methods: &[Method], samples: usize) -> Re
             let blocks = input.count("the blocks count", 24)?;
             let mut all = Vec::with_capacity(blocks);
             input.each::<24>(blocks, "the blocks", |b| {
-                let at = |k: usize| b[k..k + 4].try_into().map_or(0, u32::from_le_bytes);
-                let value = |k: usize| b[k..k + 8].try_into().map_or(f64::NAN, f64::from_le_bytes);
-                all.push((at(0), at(4), value(8), value(16)));
+                let at = |k: usize| u32::from_le_bytes([b[k], b[k + 1], b[k + 2], b[k + 3]]);
+                all.push((at(0), at(4), f64_at(b, 8), f64_at(b, 16)));
             })?;
             let extremes =
                 BlockExtremes::from_blocks(samples, all).ok_or_else(|| input.error("their block extremes do not fit the samples"))?;
