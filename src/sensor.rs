@@ -252,17 +252,6 @@ impl BodySeries {
         Ok(series)
     }
 
-    /// Removes the gyroscope bias (rad/s) and applies the magnetometer
-    /// calibration `m ↦ soft·(m − hard)` (hard-iron offset in gauss, the
-    /// soft-iron matrix), when there is one: the calibrated series the
-    /// methods run on.
-    pub fn calibrate(&mut self, gyroscope_bias: &Vector3<f64>, magnetometer: Option<(&Vector3<f64>, &Matrix3<f64>)>) {
-        self.gyroscope.iter_mut().for_each(|w| *w -= gyroscope_bias);
-        if let Some((hard, soft)) = magnetometer {
-            self.magnetometer.iter_mut().for_each(|m| *m = soft * (*m - hard));
-        }
-    }
-
     /// Number of samples.
     pub fn len(&self) -> usize {
         self.time_s.len()

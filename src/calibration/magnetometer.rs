@@ -94,8 +94,14 @@ pub struct MagnetometerFit {
 impl MagnetometerFit {
     /// The corrected field.
     pub fn apply(&self, m: &Vector3<f64>) -> Vector3<f64> {
-        self.soft_iron * (m - self.hard_iron)
+        corrected_field(m, &self.hard_iron, &self.soft_iron)
     }
+}
+
+/// The field `m` corrected for hard iron `hard` (the field's units) and
+/// soft iron `soft`: `soft · (m − hard)`, as [`MagnetometerFit::apply`] gives it.
+pub fn corrected_field(m: &Vector3<f64>, hard: &Vector3<f64>, soft: &Matrix3<f64>) -> Vector3<f64> {
+    soft * (m - hard)
 }
 
 impl MagnetometerCalibration {

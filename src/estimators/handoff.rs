@@ -81,7 +81,7 @@ pub struct Share {
 /// did: the capture's counts, scaled and mapped into the body frame by
 /// `sensor` and `maps`, the gyroscope bias removed and the magnetometer
 /// calibration applied (see [`BodySeries::from_samples`] and
-/// [`BodySeries::calibrate`]). The same code on the same numbers gives the
+/// [`crate::calibration::calibrate`]). The same code on the same numbers gives the
 /// same series, and the counts (18 bytes a sample as integers, with the
 /// times' 8) are a third of the series' 80.
 #[derive(Debug, Clone, Copy)]
@@ -252,7 +252,7 @@ impl Job {
         }
         let mut body = BodySeries::from_samples(&samples, time_s.into(), &sensor, &maps)?;
         drop(samples);
-        body.calibrate(&gyroscope_bias, magnetometer.as_ref().map(|(hard, soft)| (hard, soft)));
+        crate::calibration::calibrate(&mut body, &gyroscope_bias, magnetometer.as_ref().map(|(hard, soft)| (hard, soft)));
         Ok(Job { method, settings, body, references, nominal_interval_s, rest_windows, share })
     }
 

@@ -697,7 +697,7 @@ fn calibrated_body(
 /// Removes the gyroscope bias (rad/s) from `body` and applies the
 /// magnetometer calibration, when there is one: the calibrated series.
 fn calibrate(body: &mut BodySeries, gyroscope_bias: &Vector3<f64>, magnetometer: &std::result::Result<MagnetometerFit, String>) {
-    body.calibrate(gyroscope_bias, magnetometer.as_ref().ok().map(|fit| (&fit.hard_iron, &fit.soft_iron)));
+    crate::calibration::calibrate(body, gyroscope_bias, magnetometer.as_ref().ok().map(|fit| (&fit.hard_iron, &fit.soft_iron)));
 }
 
 /// The position among `earlier` (the methods before it, in order) of the

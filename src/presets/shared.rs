@@ -3,7 +3,7 @@
 //! Every comparison is against the reference method, the smoother, which
 //! the second worker runs (see [`crate::estimators::handoff`]). Once it has
 //! answered, that worker is idle while the analysis reads every method's
-//! angles, so the job names a share of them ([`handoff::Share`]): the
+//! angles, so the job names a share of them ([`crate::estimators::handoff::Share`]): the
 //! second worker runs those methods again on the job's series, reads them
 //! against its own estimate as the analysis would (the same code on the
 //! same numbers, so the same readings, to the bit), and sends the readings
