@@ -597,9 +597,9 @@ impl Waiting {
         let here: Vec<usize> =
             reading.iter().flat_map(|r| r.distinct.iter().copied()).filter(|&i| !elsewhere.contains(&methods[i].method)).collect();
         let read = match &reading {
-            Some(reading) => each(&here, |&i| reading.one(i, &methods, &time_s, margin, Some(&vertical)), &mut |done, &i| {
-                progress(&format!("angles and comparisons: {}", methods[i].method.label()), 0.9 + 0.1 * done as f64 / here.len() as f64)
-            }),
+            Some(reading) => {
+                reading.read(&here, &methods, &time_s, margin, Some(&vertical), &mut |stage, done| progress(stage, 0.9 + 0.1 * done))
+            }
             None => Vec::new(),
         };
         Ok(Finishing {
@@ -649,9 +649,14 @@ impl Finishing {
         let margin = settings.gimbal_lock_margin_deg.to_radians();
         let vertical = self.calibrated.reference.accelerometer;
         let missing: Vec<usize> = reading.distinct.iter().copied().filter(|i| !self.read.iter().any(|(j, _)| j == i)).collect();
+        // Its readings are checked to hold the other worker's share, in
+        // order: those missing here (anything else is read here).
         let sent = match readings.filter(|_| !missing.is_empty()) {
             Some(message) => match super::shared::read_readings(message, &self.elsewhere, self.time_s.len()) {
-                Ok(sent) => Some(sent),
+                Ok(sent) if sent.iter().map(|(m, _)| *m).eq(missing.iter().map(|&i| self.methods[i].method)) => {
+                    Some(sent.into_iter().map(|(_, one)| one).collect())
+                }
+                Ok(_) => None,
                 Err(error) => {
                     self.calibrated.notes.push(format!("{error}; its methods' angles were read in this one instead."));
                     None
@@ -659,19 +664,11 @@ impl Finishing {
             },
             None => None,
         };
-        let mut sent = sent.map(Vec::into_iter);
-        for (done, &i) in missing.iter().enumerate() {
-            let got = sent.as_mut().and_then(|sent| sent.next().filter(|(method, _)| *method == self.methods[i].method));
-            let one = match got {
-                Some((_, one)) => one,
-                None => {
-                    let fraction = 0.9 + 0.1 * done as f64 / missing.len() as f64;
-                    progress(&format!("angles and comparisons: {}", self.methods[i].method.label()), fraction);
-                    reading.one(i, &self.methods, &self.time_s, margin, Some(&vertical))
-                }
-            };
-            self.read.push((i, one));
-        }
+        let got = sent.unwrap_or_else(|| {
+            reading
+                .read(&missing, &self.methods, &self.time_s, margin, Some(&vertical), &mut |stage, done| progress(stage, 0.9 + 0.1 * done))
+        });
+        self.read.extend(missing.into_iter().zip(got));
         self.read.sort_by_key(|(i, _)| *i);
         let (readings, comparisons) = reading.assemble(std::mem::take(&mut self.read).into_iter().map(|(_, one)| one).collect(), None);
         for (result, reading) in self.methods.iter_mut().zip(readings) {
@@ -744,9 +741,7 @@ fn read_in(
 ) -> (Vec<angles::SequenceReading>, Vec<(Method, AttitudeComparison)>) {
     let Some(reading) = Reading::new(sequence, methods) else { return (Vec::new(), Vec::new()) };
     let about = known.is_none().then_some(vertical);
-    let read = each(&reading.distinct, |&i| reading.one(i, methods, time_s, margin_rad, about), &mut |done, &i| {
-        progress(&format!("angles and comparisons: {}", methods[i].method.label()), done as f64 / reading.distinct.len() as f64)
-    });
+    let read = reading.read(&reading.distinct, methods, time_s, margin_rad, about, progress);
     reading.assemble(read, known)
 }
 
@@ -782,6 +777,23 @@ impl Reading {
 
     fn twin(&self, i: usize) -> Option<usize> {
         twin_among(self.keys[..i].iter().copied(), self.keys[i])
+    }
+
+    /// Methods `indices`' readings, each as [`Reading::one`] gives it (on
+    /// threads natively), `progress` hearing each method's stage before it
+    /// with the fraction of them done.
+    pub(super) fn read(
+        &self,
+        indices: &[usize],
+        methods: &[MethodResult],
+        time_s: &[f64],
+        margin_rad: f64,
+        about: Option<&Unit<Vector3<f64>>>,
+        progress: &mut dyn FnMut(&str, f64),
+    ) -> Vec<(angles::SequenceReading, Option<AttitudeComparison>)> {
+        each(indices, |&i| self.one(i, methods, time_s, margin_rad, about), &mut |done, &i| {
+            progress(&format!("angles and comparisons: {}", methods[i].method.label()), done as f64 / indices.len() as f64)
+        })
     }
 
     /// Method `i`'s reading, and its comparison with the first (computing
