@@ -141,12 +141,7 @@ pub fn check_alignment(
     };
 
     let configured = score(maps.accelerometer, maps.magnetometer, &all);
-    let mut candidates = Vec::with_capacity(24 * 24);
-    for accelerometer in AxisMap::rotations() {
-        for magnetometer in AxisMap::rotations() {
-            candidates.push(score(accelerometer, magnetometer, &subset));
-        }
-    }
+    let mut candidates = search(&vectors, &subset);
     candidates.sort_by(|a, b| a.median_deg.total_cmp(&b.median_deg));
     candidates.truncate(3);
     // Rescore the winners on every sample, so they compare fairly with the configured maps.
@@ -160,6 +155,60 @@ pub fn check_alignment(
     });
     let peak_rate_deg_s = gyroscope_rates.iter().map(|w| w.norm().to_degrees()).fold(0.0, f64::max);
     AlignmentCheck { configured, best, peak_rate_deg_s, moving: peak_rate_deg_s >= MIN_PEAK_RATE_DEG_S, configured_is_best }
+}
+
+/// Every pair of rotations (accelerometer, magnetometer) scored as
+/// [`disagreement`] scores it over `indices`, TRIAD computed 24 times a
+/// sample rather than 576. For rotations `A` (accelerometer) and `M`
+/// (magnetometer), `B = Aᵀ·M`: TRIAD's triad of `(A·a, M·m)` is `A` times
+/// that of `(a, B·m)` (a rotation carries cross products and norms with
+/// it), so TRIAD with the pair is `A·C·Aᵀ` with `C` TRIAD with `(I, B)`,
+/// from the same reference means. As the maps permute axes and flip
+/// signs, `A·C·Aᵀ` is `C`'s entries moved and negated, exactly; the triads
+/// themselves differ from the pair's own by rounding only (norms summed in
+/// another order), which the search's ranking cannot feel, and the
+/// winners are scored again by [`disagreement`].
+fn search(vectors: &SensorVectors, indices: &[usize]) -> Vec<AlignmentScore> {
+    let rotations = AxisMap::rotations();
+    // TRIAD with the accelerometer as it is and the magnetometer under each rotation.
+    let relative: Vec<Vec<Option<Matrix3<f64>>>> = rotations
+        .iter()
+        .map(|b| {
+            let reference = triad_frame(&vectors.reference_accelerometer, &b.apply(&vectors.reference_magnetometer));
+            indices
+                .iter()
+                .map(|&k| {
+                    let reference = reference.as_ref()?;
+                    triad_to(reference, &vectors.accelerometer[k], &b.apply(&vectors.magnetometer[k])).map(|r| r.into_inner())
+                })
+                .collect()
+        })
+        .collect();
+    let matrices: Vec<Matrix3<f64>> = rotations.iter().map(AxisMap::matrix).collect();
+    let mut scores = Vec::with_capacity(rotations.len() * rotations.len());
+    for (accelerometer, a) in rotations.iter().zip(&matrices) {
+        for (magnetometer, m) in rotations.iter().zip(&matrices) {
+            // A product of two of the rotations is one of them.
+            let b = a.transpose() * m;
+            let Some(triads) = matrices.iter().position(|r| *r == b).map(|i| &relative[i]) else { continue };
+            let mut angles: Vec<f64> = triads
+                .iter()
+                .zip(indices)
+                .map(|(c, &k)| match c {
+                    Some(c) => {
+                        // A·C·Aᵀ: entries moved and negated, exact.
+                        let rotation = a * c * a.transpose();
+                        let trace = rotation.component_mul(&vectors.gyroscope[k]).sum();
+                        (0.5 * (trace - 1.0)).clamp(-1.0, 1.0).acos().to_degrees()
+                    }
+                    None => 180.0,
+                })
+                .collect();
+            let (median_deg, p95_deg) = (stats::median_in_place(&mut angles), stats::percentile_in_place(&mut angles, 95.0));
+            scores.push(AlignmentScore { accelerometer: *accelerometer, magnetometer: *magnetometer, median_deg, p95_deg });
+        }
+    }
+    scores
 }
 
 /// Median and 95th percentile (°) of the angle between TRIAD with these maps
@@ -188,4 +237,53 @@ fn disagreement(vectors: &SensorVectors, accelerometer_map: AxisMap, magnetomete
         })
         .collect();
     (stats::median_in_place(&mut angles), stats::percentile_in_place(&mut angles, 95.0))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::Rotation3;
+
+    #[test]
+    fn the_search_scores_every_pair_as_triad_with_the_pair_does() {
+        // A board turning about every axis, its sensors mounted under two
+        // of the maps, with some noise and a degenerate sample.
+        let (up, field) = (Vector3::new(0.0, 0.0, 1.0), Vector3::new(0.3, 0.0, -0.9));
+        let (accelerometer_map, magnetometer_map) = (AxisMap::rotations()[5], AxisMap::rotations()[17]);
+        let samples = 300;
+        let attitudes: Vec<Rotation3<f64>> =
+            (0..samples).map(|k| Rotation3::from_euler_angles(0.9 * (0.05 * k as f64).sin(), 0.01 * k as f64, 0.02 * k as f64)).collect();
+        let noise = |k: usize, axis: usize| 1e-3 * (((k * 7 + axis * 13) % 17) as f64 - 8.0);
+        let in_sensor = |map: &AxisMap, v: Vector3<f64>, k: usize| map.inverse().apply(&(v + Vector3::from_fn(|i, _| noise(k, i))));
+        let mut vectors = SensorVectors {
+            accelerometer: attitudes.iter().enumerate().map(|(k, r)| in_sensor(&accelerometer_map, r.inverse() * up, k)).collect(),
+            magnetometer: attitudes.iter().enumerate().map(|(k, r)| in_sensor(&magnetometer_map, r.inverse() * field, k + 5)).collect(),
+            indices: (0..samples).collect(),
+            gyroscope: attitudes.iter().map(|r| *r.matrix()).collect(),
+            reference_accelerometer: accelerometer_map.inverse().apply(&up),
+            reference_magnetometer: magnetometer_map.inverse().apply(&field),
+        };
+        vectors.magnetometer[100] = Vector3::zeros();
+        let indices: Vec<usize> = (0..samples).collect();
+        let found = search(&vectors, &indices);
+        assert_eq!(found.len(), 24 * 24);
+        let mut pairs = 0;
+        for accelerometer in AxisMap::rotations() {
+            for magnetometer in AxisMap::rotations() {
+                let score = &found[pairs];
+                assert_eq!((score.accelerometer, score.magnetometer), (accelerometer, magnetometer));
+                let (median, p95) = disagreement(&vectors, accelerometer, magnetometer, &indices);
+                // Rounding only (6·10⁻¹³ ° at most here; an acos near 0° or
+                // 180° would turn it into its square root, still far below this).
+                let close = (score.median_deg - median).abs() < 1e-6 && (score.p95_deg - p95).abs() < 1e-6;
+                assert!(close, "{accelerometer} {magnetometer}: {score:?} against {median} {p95}");
+                pairs += 1;
+            }
+        }
+        // The mounting wins, by far: the noise costs it about a degree.
+        let mut ranked: Vec<&AlignmentScore> = found.iter().collect();
+        ranked.sort_by(|a, b| a.median_deg.total_cmp(&b.median_deg));
+        assert_eq!((ranked[0].accelerometer, ranked[0].magnetometer), (accelerometer_map, magnetometer_map));
+        assert!(ranked[0].median_deg < 2.0 && ranked[1].median_deg > 10.0, "{:?}", &ranked[..2]);
+    }
 }
