@@ -191,24 +191,58 @@ fn search(vectors: &SensorVectors, indices: &[usize]) -> Vec<AlignmentScore> {
             // A product of two of the rotations is one of them.
             let b = a.transpose() * m;
             let Some(triads) = matrices.iter().position(|r| *r == b).map(|i| &relative[i]) else { continue };
-            let mut angles: Vec<f64> = triads
+            // Each sample's tr(RᵀG), the angle's decreasing function; no
+            // TRIAD (or a trace that is not a number, which finite readings
+            // never give) reads as 180°, so the order stays the angles'.
+            let mut traces: Vec<f64> = triads
                 .iter()
                 .zip(indices)
                 .map(|(c, &k)| match c {
-                    Some(c) => {
-                        // A·C·Aᵀ: entries moved and negated, exact.
-                        let rotation = a * c * a.transpose();
-                        let trace = rotation.component_mul(&vectors.gyroscope[k]).sum();
-                        (0.5 * (trace - 1.0)).clamp(-1.0, 1.0).acos().to_degrees()
-                    }
-                    None => 180.0,
+                    // A·C·Aᵀ: entries moved and negated, exact.
+                    Some(c) => (a * c * a.transpose()).component_mul(&vectors.gyroscope[k]).sum(),
+                    None => f64::NEG_INFINITY,
                 })
+                .map(|trace| if trace.is_nan() { f64::NEG_INFINITY } else { trace })
                 .collect();
-            let (median_deg, p95_deg) = (stats::median_in_place(&mut angles), stats::percentile_in_place(&mut angles, 95.0));
+            let [median_deg, p95_deg] = [50.0, 95.0].map(|p| angle_percentile(&mut traces, p));
             scores.push(AlignmentScore { accelerometer: *accelerometer, magnetometer: *magnetometer, median_deg, p95_deg });
         }
     }
     scores
+}
+
+/// The angle (°) between two rotations from `tr(RᵀG)`, `acos((tr − 1)/2)`;
+/// 180° for −∞ (no TRIAD).
+fn angle_deg(trace: f64) -> f64 {
+    if trace == f64::NEG_INFINITY {
+        180.0
+    } else {
+        (0.5 * (trace - 1.0)).clamp(-1.0, 1.0).acos().to_degrees()
+    }
+}
+
+/// The `p`-th percentile of the angles of `traces` (see [`angle_deg`]) as
+/// [`stats::percentile_in_place`] gives it for the angles themselves, with
+/// the acos taken of the two ranks it interpolates between rather than of
+/// every sample: the angle falls as the trace grows, so the angles' `k`-th
+/// smallest is that of the traces' `k`-th largest. Reorders `traces`.
+fn angle_percentile(traces: &mut [f64], p: f64) -> f64 {
+    match traces.len() {
+        0 => 0.0,
+        1 => angle_deg(traces[0]),
+        n => {
+            let rank = (p / 100.0).clamp(0.0, 1.0) * (n - 1) as f64;
+            let below = rank.floor() as usize;
+            let (_, &mut largest, rest) = traces.select_nth_unstable_by(below, |x, y| y.total_cmp(x));
+            let low = angle_deg(largest);
+            let fraction = rank - below as f64;
+            if fraction == 0.0 {
+                return low;
+            }
+            let next = rest.iter().copied().max_by(f64::total_cmp).unwrap_or(largest);
+            low + (angle_deg(next) - low) * fraction
+        }
+    }
 }
 
 /// Median and 95th percentile (°) of the angle between TRIAD with these maps
