@@ -279,6 +279,26 @@ mod tests {
     use nalgebra::Rotation3;
 
     #[test]
+    fn percentiles_of_angles_from_their_traces_are_those_of_the_angles() {
+        // Traces over the whole range and beyond (clamped), repeats, and no TRIAD.
+        let traces: Vec<f64> = (0..997)
+            .map(|i| match i % 7 {
+                0 => f64::NEG_INFINITY,
+                1 => 3.0,
+                2 => -1.0,
+                _ => ((i * 7919) % 1000) as f64 * 0.005 - 1.5,
+            })
+            .collect();
+        for count in [0, 1, 2, 3, 10, 500, 997] {
+            for p in [0.0, 12.5, 50.0, 95.0, 100.0] {
+                let angles: Vec<f64> = traces[..count].iter().map(|&t| angle_deg(t)).collect();
+                let expected = stats::percentile_in_place(&mut angles.clone(), p);
+                assert_eq!(angle_percentile(&mut traces[..count].to_vec(), p), expected, "{count} traces, p{p}");
+            }
+        }
+    }
+
+    #[test]
     fn the_search_scores_every_pair_as_triad_with_the_pair_does() {
         // A board turning about every axis, its sensors mounted under two
         // of the maps, with some noise and a degenerate sample.
