@@ -8,13 +8,12 @@
 
 use std::ops::Range;
 
-use nalgebra::{Matrix3, UnitQuaternion, Vector3};
+use nalgebra::{Matrix3, Rotation3, UnitQuaternion, Vector3};
 
 use crate::attitude::{triad_frame, triad_to};
 use crate::calibration::mean_over;
 use crate::capture::Capture;
 use crate::sensor::{AxisMap, AxisMaps, SensorModel};
-use crate::stats;
 
 /// How well one pair of maps agrees with the gyroscope.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -191,55 +190,62 @@ fn search(vectors: &SensorVectors, indices: &[usize]) -> Vec<AlignmentScore> {
             // A product of two of the rotations is one of them.
             let b = a.transpose() * m;
             let Some(triads) = matrices.iter().position(|r| *r == b).map(|i| &relative[i]) else { continue };
-            // Each sample's tr(RᵀG), the angle's decreasing function; no
-            // TRIAD (or a trace that is not a number, which finite readings
-            // never give) reads as 180°, so the order stays the angles'.
-            let mut traces: Vec<f64> = triads
-                .iter()
-                .zip(indices)
-                .map(|(c, &k)| match c {
-                    // A·C·Aᵀ: entries moved and negated, exact.
-                    Some(c) => (a * c * a.transpose()).component_mul(&vectors.gyroscope[k]).sum(),
-                    None => f64::NEG_INFINITY,
-                })
-                .map(|trace| if trace.is_nan() { f64::NEG_INFINITY } else { trace })
-                .collect();
-            let [median_deg, p95_deg] = [50.0, 95.0].map(|p| angle_percentile(&mut traces, p));
+            // A·C·Aᵀ: entries moved and negated, exact.
+            let mut negated: Vec<f64> =
+                triads.iter().zip(indices).map(|(c, &k)| negated_trace(c.map(|c| a * c * a.transpose()), &vectors.gyroscope[k])).collect();
+            let (median_deg, p95_deg) = angle_quantiles(&mut negated);
             scores.push(AlignmentScore { accelerometer: *accelerometer, magnetometer: *magnetometer, median_deg, p95_deg });
         }
     }
     scores
 }
 
-/// The angle (°) between two rotations from `tr(RᵀG)`, `acos((tr − 1)/2)`;
-/// 180° for −∞ (no TRIAD).
-fn angle_deg(trace: f64) -> f64 {
-    if trace == f64::NEG_INFINITY {
-        180.0
-    } else {
-        (0.5 * (trace - 1.0)).clamp(-1.0, 1.0).acos().to_degrees()
+/// `−tr(RᵀG)` for TRIAD's `rotation` `R` and the gyroscope's attitude `G`,
+/// which grows with the angle between them; +∞ (read as 180°) where there
+/// is no TRIAD, or where the trace is not a number (finite readings never
+/// give one), so that the order stays the angles'.
+fn negated_trace(rotation: Option<Matrix3<f64>>, gyroscope: &Matrix3<f64>) -> f64 {
+    match rotation.map(|r| -r.component_mul(gyroscope).sum()) {
+        Some(value) if !value.is_nan() => value,
+        _ => f64::INFINITY,
     }
 }
 
-/// The `p`-th percentile of the angles of `traces` (see [`angle_deg`]) as
-/// [`stats::percentile_in_place`] gives it for the angles themselves, with
-/// the acos taken of the two ranks it interpolates between rather than of
-/// every sample: the angle falls as the trace grows, so the angles' `k`-th
-/// smallest is that of the traces' `k`-th largest. Reorders `traces`.
-fn angle_percentile(traces: &mut [f64], p: f64) -> f64 {
-    match traces.len() {
+/// Median and 95th percentile (°) of the angles of `negated` traces (see
+/// [`angle_percentile`]).
+fn angle_quantiles(negated: &mut [f64]) -> (f64, f64) {
+    (angle_percentile(negated, 50.0), angle_percentile(negated, 95.0))
+}
+
+/// The angle (°) between two rotations from their `−tr(RᵀG)`,
+/// `acos((tr − 1)/2)`; 180° for +∞ (no TRIAD).
+fn angle_deg(negated_trace: f64) -> f64 {
+    if negated_trace == f64::INFINITY {
+        180.0
+    } else {
+        (0.5 * (-negated_trace - 1.0)).clamp(-1.0, 1.0).acos().to_degrees()
+    }
+}
+
+/// The `p`-th percentile of the angles of `negated` traces (see
+/// [`angle_deg`]) as [`crate::stats::percentile_in_place`] gives it for the angles
+/// themselves, with the acos taken of the two ranks it interpolates
+/// between rather than of every sample: the angle grows with the negated
+/// trace, so their ranks are the same. Reorders `negated`.
+fn angle_percentile(negated: &mut [f64], p: f64) -> f64 {
+    match negated.len() {
         0 => 0.0,
-        1 => angle_deg(traces[0]),
+        1 => angle_deg(negated[0]),
         n => {
             let rank = (p / 100.0).clamp(0.0, 1.0) * (n - 1) as f64;
             let below = rank.floor() as usize;
-            let (_, &mut largest, rest) = traces.select_nth_unstable_by(below, |x, y| y.total_cmp(x));
-            let low = angle_deg(largest);
+            let (_, &mut at, above) = negated.select_nth_unstable_by(below, f64::total_cmp);
+            let low = angle_deg(at);
             let fraction = rank - below as f64;
             if fraction == 0.0 {
                 return low;
             }
-            let next = rest.iter().copied().max_by(f64::total_cmp).unwrap_or(largest);
+            let next = above.iter().copied().min_by(f64::total_cmp).unwrap_or(at);
             low + (angle_deg(next) - low) * fraction
         }
     }
@@ -249,44 +255,39 @@ fn angle_percentile(traces: &mut [f64], p: f64) -> f64 {
 /// and the gyroscope attitude, over `indices`. The maps are linear, so the
 /// reference means are mapped once rather than every sample. The angle
 /// between rotations `R` and `G` is `acos((tr(RᵀG) − 1)/2)`, and the trace
-/// is the sum of their elementwise product: no quaternions per sample.
+/// is the sum of their elementwise product: no quaternions per sample, and
+/// an acos only for the ranks the quantiles are read from.
 fn disagreement(vectors: &SensorVectors, accelerometer_map: AxisMap, magnetometer_map: AxisMap, indices: &[usize]) -> (f64, f64) {
     let reference_accelerometer = accelerometer_map.apply(&vectors.reference_accelerometer);
     let reference_magnetometer = magnetometer_map.apply(&vectors.reference_magnetometer);
     let Some(reference) = triad_frame(&reference_accelerometer, &reference_magnetometer) else {
         return (180.0, 180.0);
     };
-    let mut angles: Vec<f64> = indices
+    let mut negated: Vec<f64> = indices
         .iter()
         .map(|&k| {
             let accelerometer = accelerometer_map.apply(&vectors.accelerometer[k]);
             let magnetometer = magnetometer_map.apply(&vectors.magnetometer[k]);
-            match triad_to(&reference, &accelerometer, &magnetometer) {
-                Some(rotation) => {
-                    let trace = rotation.matrix().component_mul(&vectors.gyroscope[k]).sum();
-                    (0.5 * (trace - 1.0)).clamp(-1.0, 1.0).acos().to_degrees()
-                }
-                None => 180.0,
-            }
+            negated_trace(triad_to(&reference, &accelerometer, &magnetometer).map(Rotation3::into_inner), &vectors.gyroscope[k])
         })
         .collect();
-    (stats::median_in_place(&mut angles), stats::percentile_in_place(&mut angles, 95.0))
+    angle_quantiles(&mut negated)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use nalgebra::Rotation3;
+    use crate::stats;
 
     #[test]
     fn percentiles_of_angles_from_their_traces_are_those_of_the_angles() {
-        // Traces over the whole range and beyond (clamped), repeats, and no TRIAD.
+        // Negated traces over the whole range and beyond (clamped), repeats, and no TRIAD.
         let traces: Vec<f64> = (0..997)
             .map(|i| match i % 7 {
-                0 => f64::NEG_INFINITY,
-                1 => 3.0,
-                2 => -1.0,
-                _ => ((i * 7919) % 1000) as f64 * 0.005 - 1.5,
+                0 => f64::INFINITY,
+                1 => -3.0,
+                2 => 1.0,
+                _ => ((i * 7919) % 1000) as f64 * 0.005 - 3.5,
             })
             .collect();
         for count in [0, 1, 2, 3, 10, 500, 997] {
