@@ -186,13 +186,17 @@ fn search(vectors: &SensorVectors, indices: &[usize]) -> Vec<AlignmentScore> {
     let matrices: Vec<Matrix3<f64>> = rotations.iter().map(AxisMap::matrix).collect();
     let mut scores = Vec::with_capacity(rotations.len() * rotations.len());
     for (accelerometer, a) in rotations.iter().zip(&matrices) {
+        // Row i of A holds its one ±1 in column `axis[i]`, so that
+        // (A·C·Aᵀ)ᵢⱼ = sᵢ·sⱼ·C[axis[i], axis[j]]: entries moved and negated, exact.
+        let axis: [usize; 3] = std::array::from_fn(|i| (0..3).find(|&k| a[(i, k)] != 0.0).unwrap_or(i));
+        let sign: [f64; 3] = std::array::from_fn(|i| a[(i, axis[i])]);
+        let moved = |c: &Matrix3<f64>| Matrix3::from_fn(|i, j| sign[i] * sign[j] * c[(axis[i], axis[j])]);
         for (magnetometer, m) in rotations.iter().zip(&matrices) {
             // A product of two of the rotations is one of them.
             let b = a.transpose() * m;
             let Some(triads) = matrices.iter().position(|r| *r == b).map(|i| &relative[i]) else { continue };
-            // A·C·Aᵀ: entries moved and negated, exact.
             let mut negated: Vec<f64> =
-                triads.iter().zip(indices).map(|(c, &k)| negated_trace(c.map(|c| a * c * a.transpose()), &vectors.gyroscope[k])).collect();
+                triads.iter().zip(indices).map(|(c, &k)| negated_trace(c.as_ref().map(moved), &vectors.gyroscope[k])).collect();
             let (median_deg, p95_deg) = angle_quantiles(&mut negated);
             scores.push(AlignmentScore { accelerometer: *accelerometer, magnetometer: *magnetometer, median_deg, p95_deg });
         }
