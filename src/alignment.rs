@@ -232,26 +232,19 @@ fn angle_deg(negated_trace: f64) -> f64 {
 }
 
 /// The `p`-th percentile of the angles of `negated` traces (see
-/// [`angle_deg`]) as [`crate::stats::percentile_in_place`] gives it for the angles
-/// themselves, with the acos taken of the two ranks it interpolates
-/// between rather than of every sample: the angle grows with the negated
-/// trace, so their ranks are the same. Reorders `negated`.
+/// [`angle_deg`]) as [`crate::stats::percentile_in_place`] gives it for the
+/// angles themselves (the same interpolation between ranks), with the acos
+/// taken of the two ranks it interpolates between rather than of every
+/// sample: the angle grows with the negated trace, so their ranks are the
+/// same. Reorders `negated`.
 fn angle_percentile(negated: &mut [f64], p: f64) -> f64 {
     match negated.len() {
         0 => 0.0,
         1 => angle_deg(negated[0]),
-        n => {
-            let rank = (p / 100.0).clamp(0.0, 1.0) * (n - 1) as f64;
-            let below = rank.floor() as usize;
+        n => crate::stats::interpolated(n, p, |below| {
             let (_, &mut at, above) = negated.select_nth_unstable_by(below, f64::total_cmp);
-            let low = angle_deg(at);
-            let fraction = rank - below as f64;
-            if fraction == 0.0 {
-                return low;
-            }
-            let next = above.iter().copied().min_by(f64::total_cmp).unwrap_or(at);
-            low + (angle_deg(next) - low) * fraction
-        }
+            (angle_deg(at), angle_deg(above.iter().copied().min_by(f64::total_cmp).unwrap_or(at)))
+        }),
     }
 }
 

@@ -38,7 +38,7 @@ pub fn percentile_in_place(values: &mut [f64], p: f64) -> f64 {
 
 /// The `p`-th percentile of `n ≥ 2` values by linear interpolation between
 /// closest ranks, `ranks(k)` giving the `k`-th and `k + 1`-th smallest.
-fn interpolated(n: usize, p: f64, ranks: impl FnOnce(usize) -> (f64, f64)) -> f64 {
+pub(crate) fn interpolated(n: usize, p: f64, ranks: impl FnOnce(usize) -> (f64, f64)) -> f64 {
     let rank = (p / 100.0).clamp(0.0, 1.0) * (n - 1) as f64;
     let below = rank.floor() as usize;
     let fraction = rank - below as f64;
