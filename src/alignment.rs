@@ -188,8 +188,7 @@ fn search(vectors: &SensorVectors, indices: &[usize]) -> Vec<AlignmentScore> {
     for (accelerometer, a) in rotations.iter().zip(&matrices) {
         // Row i of A holds its one ±1 in column `axis[i]`, so that
         // (A·C·Aᵀ)ᵢⱼ = sᵢ·sⱼ·C[axis[i], axis[j]]: entries moved and negated, exact.
-        let axis: [usize; 3] = std::array::from_fn(|i| (0..3).find(|&k| a[(i, k)] != 0.0).unwrap_or(i));
-        let sign: [f64; 3] = std::array::from_fn(|i| a[(i, axis[i])]);
+        let (axis, sign) = accelerometer.signed_axes();
         let moved = |c: &Matrix3<f64>| Matrix3::from_fn(|i, j| sign[i] * sign[j] * c[(axis[i], axis[j])]);
         for (magnetometer, m) in rotations.iter().zip(&matrices) {
             // A product of two of the rotations is one of them.

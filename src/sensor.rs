@@ -93,6 +93,12 @@ impl AxisMap {
         })
     }
 
+    /// For each body axis, the sensor axis it reads (0 = x, 1 = y, 2 = z)
+    /// and its sign (±1): `body[i] = sign[i] · sensor[axis[i]]`.
+    pub fn signed_axes(&self) -> ([usize; 3], [f64; 3]) {
+        (self.axis, self.negative.map(|n| if n { -1.0 } else { 1.0 }))
+    }
+
     /// +1 for a rotation, −1 for a reflection.
     pub fn determinant(&self) -> f64 {
         self.matrix().determinant()
