@@ -3,7 +3,7 @@
 
 mod common;
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
 fn run(arguments: &[&str]) -> Output {
@@ -14,15 +14,34 @@ fn text(bytes: &[u8]) -> String {
     String::from_utf8_lossy(bytes).into_owned()
 }
 
-fn scratch(name: &str) -> PathBuf {
+/// A scratch folder of its own for one test, removed when the test is done
+/// with it (kept when the test fails, to look at).
+struct Scratch(PathBuf);
+
+impl std::ops::Deref for Scratch {
+    type Target = Path;
+    fn deref(&self) -> &Path {
+        &self.0
+    }
+}
+
+impl Drop for Scratch {
+    fn drop(&mut self) {
+        if !std::thread::panicking() {
+            let _ = std::fs::remove_dir_all(&self.0);
+        }
+    }
+}
+
+fn scratch(name: &str) -> Scratch {
     let dir = std::env::temp_dir().join(format!("attitude-lab-cli-{}-{name}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
-    dir
+    Scratch(dir)
 }
 
 /// A scratch folder holding the simulator's four captures.
-fn simulated(name: &str) -> PathBuf {
+fn simulated(name: &str) -> Scratch {
     let dir = scratch(name);
     assert!(run(&["simulate", "--out", dir.to_str().unwrap()]).status.success());
     dir
@@ -194,7 +213,7 @@ fn an_output_never_overwrites_an_input_and_a_failed_write_leaves_nothing() {
     std::fs::create_dir(&folder).unwrap();
     let output = run(&["analyze", motion.to_str().unwrap(), "--out", folder.to_str().unwrap()]);
     assert_eq!(output.status.code(), Some(1));
-    let leftovers: Vec<String> = std::fs::read_dir(&dir)
+    let leftovers: Vec<String> = std::fs::read_dir(&*dir)
         .unwrap()
         .filter_map(|e| e.ok())
         .map(|e| e.file_name().to_string_lossy().into_owned())
