@@ -118,16 +118,19 @@ pub struct Waiting {
 /// [`analyze_with_progress`], one preset after the other, offering the
 /// corrected preset's offline method to `hand_off` (see
 /// [`corrected::start`]) before anything else runs: a page's second worker
-/// then runs it while this one runs the rest. [`Waiting::finish`] completes it.
+/// then runs it while this one runs the rest, and gets the estimates of its
+/// share of the reading through `share` (see [`Begun::go_on`]).
+/// [`Waiting::finish`] completes it.
 pub fn start(
     capture: &Capture,
     calibration: Option<&Capture>,
     settings: &Settings,
     hand_off: corrected::HandOff,
+    share: corrected::ShareOut,
     progress: &mut dyn FnMut(&str, f64),
 ) -> Result<Waiting> {
     match begin(capture, calibration, settings, hand_off, None, progress) {
-        Ok(begun) => begun.go_on(capture, calibration, progress),
+        Ok(begun) => begun.go_on(capture, calibration, share, progress),
         // The report preset's error first, as when both run at once.
         Err(error) => finish_start(capture, calibration, settings.clone(), Err(error), progress),
     }
@@ -167,10 +170,25 @@ impl Begun {
     }
 
     /// The other methods, the alignment check and the report preset, with
-    /// `capture` and `calibration` those [`begin`] was given.
-    pub fn go_on(self, capture: &Capture, calibration: Option<&Capture>, progress: &mut dyn FnMut(&str, f64)) -> Result<Waiting> {
+    /// `capture` and `calibration` those [`begin`] was given. The estimates
+    /// of the share of the reading the other worker does go to `share`
+    /// before the report preset runs, so that worker has them when it has
+    /// answered.
+    pub fn go_on(
+        self,
+        capture: &Capture,
+        calibration: Option<&Capture>,
+        share: corrected::ShareOut,
+        progress: &mut dyn FnMut(&str, f64),
+    ) -> Result<Waiting> {
         let settings = self.settings;
         let corrected = self.corrected.go_on(capture, progress);
+        if let Ok(waiting) = &corrected {
+            let estimates = waiting.shared_estimates();
+            if !estimates.is_empty() {
+                share(&estimates);
+            }
+        }
         finish_start(capture, calibration, settings, corrected, progress)
     }
 }

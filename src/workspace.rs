@@ -810,7 +810,7 @@ impl Workspace {
     pub fn analysis_with_progress(&mut self, progress: &mut dyn FnMut(&str, f64)) -> Result<&Analysis> {
         if self.begun.is_some() {
             // Begun already: go on with it (a method handed off then runs here).
-            self.start_analysis(&mut |_, _| false, progress)?;
+            self.start_analysis(&mut |_, _| false, &mut |_| {}, progress)?;
         }
         if self.waiting.is_some() {
             // Nothing more comes from the other worker: the rest is done here.
@@ -831,10 +831,17 @@ impl Workspace {
     /// Starts the analysis if a change needs it, as
     /// [`Workspace::analysis_with_progress`] does, but offering the
     /// corrected preset's offline method to `hand_off` (a page's second
-    /// worker; see [`analysis::start`]). Answers whether the analysis now
+    /// worker; see [`analysis::start`]), and sending that worker the
+    /// estimates of its share of the reading through `share` once they
+    /// have run. Answers whether the analysis now
     /// waits for that method: then [`Workspace::finish_analysis`] takes its
     /// answer; until then, anything that needs the analysis finishes it here.
-    pub fn start_analysis(&mut self, hand_off: crate::presets::corrected::HandOff, progress: &mut dyn FnMut(&str, f64)) -> Result<bool> {
+    pub fn start_analysis(
+        &mut self,
+        hand_off: crate::presets::corrected::HandOff,
+        share: crate::presets::corrected::ShareOut,
+        progress: &mut dyn FnMut(&str, f64),
+    ) -> Result<bool> {
         if self.waiting.is_some() {
             return Ok(true);
         }
@@ -849,8 +856,8 @@ impl Workspace {
         let calibration = self.calibration_capture();
         let waiting = match begun {
             // Its method was handed off when it began (if one was).
-            Some(begun) => begun.go_on(capture, calibration, progress)?,
-            None => analysis::start(capture, calibration, &self.settings, hand_off, progress)?,
+            Some(begun) => begun.go_on(capture, calibration, share, progress)?,
+            None => analysis::start(capture, calibration, &self.settings, hand_off, share, progress)?,
         };
         if waiting.handed_off().is_some() {
             self.waiting = Some(Pending::Answer(waiting));

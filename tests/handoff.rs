@@ -6,7 +6,7 @@
 
 use attitude_lab::estimators::handoff::{estimate_bytes, read_estimate, run_job, Job, Message};
 use attitude_lab::presets::corrected::{analyze, start, CorrectedSettings, Method};
-use attitude_lab::presets::shared::{read_readings, read_share};
+use attitude_lab::presets::shared::{estimates_length, read_estimates, read_readings, read_share, write_estimates};
 use attitude_lab::simulate::{simulate_lab, SimulatorSettings};
 use attitude_lab::workspace::Workspace;
 
@@ -90,7 +90,7 @@ fn the_share_of_the_angles_read_elsewhere_gives_the_analysis_read_here() {
         let (length, mut source) = message(&answer);
         let finishing = waiting.finish_here(&lab[3].capture, Some(Message { source: &mut source, length }), &mut |_, _| {}).unwrap();
         assert!(finishing.awaits_readings());
-        let readings = read_share(&job, &estimate);
+        let readings = read_share(&job, &estimate, None);
         let sent = &readings[..readings.len() - cut];
         let (length, mut source) = message(sent);
         finishing.complete(Some(Message { source: &mut source, length }), &mut |_, _| {}).unwrap()
@@ -106,7 +106,7 @@ fn the_share_of_the_angles_read_elsewhere_gives_the_analysis_read_here() {
     // Readings for other methods or samples are refused, saying so.
     let (_, jobs) = started(&settings);
     let job = Job::read(&jobs[0].1).unwrap();
-    let readings = read_share(&job, &job.run());
+    let readings = read_share(&job, &job.run(), None);
     let methods = job.share.as_ref().unwrap().methods.clone();
     let refused = |methods: &[Method], samples: usize| {
         let (length, mut source) = message(&readings);
@@ -116,6 +116,50 @@ fn the_share_of_the_angles_read_elsewhere_gives_the_analysis_read_here() {
     assert!(refused(&methods, n + 1).contains(&format!("3 methods over {n} samples for 3 over {}", n + 1)));
     assert!(refused(&[methods[1], methods[0], methods[2]], n).contains("`strapdown` where `triad` was asked for"));
     assert!(refused(&methods[..2], n).contains("3 methods over"));
+}
+
+#[test]
+fn the_share_read_from_the_estimates_sent_is_the_share_run_there() {
+    let settings = CorrectedSettings::default();
+    let (waiting, jobs) = started(&settings);
+    let job = Job::read(&jobs[0].1).unwrap();
+    let estimate = job.run();
+    let shared = waiting.shared_estimates();
+    let keys: Vec<&str> = shared.iter().map(|(m, _)| m.key()).collect();
+    assert_eq!(keys, ["strapdown", "triad", "trapz"]);
+    let mut sent = Vec::new();
+    write_estimates(&shared, &mut |block| {
+        assert!(block.len() <= 1 << 16, "a block of {} bytes", block.len());
+        sent.extend_from_slice(block);
+    });
+    assert_eq!(sent.len(), estimates_length(&shared));
+    let read_with = |bytes: &[u8]| {
+        let (length, mut source) = message(bytes);
+        read_share(&job, &estimate, Some(Message { source: &mut source, length }))
+    };
+    let run_there = read_share(&job, &estimate, None);
+    assert_eq!(read_with(&sent), run_there);
+
+    // They are what is read: another capture's estimates (as many samples) give other readings.
+    let other = simulate_lab(6, &SimulatorSettings::default());
+    let mut ignored = |_: Method, _: Vec<u8>| true;
+    let elsewhere = start(&other[3].capture, Some(&other[0].capture), &settings, Some(&mut ignored), &mut |_, _| {}).unwrap();
+    let mut theirs = Vec::new();
+    write_estimates(&elsewhere.shared_estimates(), &mut |block| theirs.extend_from_slice(block));
+    assert_eq!(theirs.len(), sent.len());
+    assert_ne!(read_with(&theirs), run_there);
+
+    // Estimates that cannot be read are run there instead: the same readings.
+    assert_eq!(read_with(&sent[..sent.len() - 5]), run_there);
+    let refused = |bytes: &[u8], methods: &[Method]| {
+        let (length, mut source) = message(bytes);
+        read_estimates(Message { source: &mut source, length }, methods, job.body.len()).unwrap_err().to_string()
+    };
+    let methods: Vec<Method> = shared.iter().map(|(m, _)| *m).collect();
+    let cut = refused(&sent[..sent.len() - 5], &methods);
+    assert!(cut.ends_with("it ends before the angles"), "{cut}");
+    assert!(refused(&sent, &[methods[1], methods[0], methods[2]]).contains("`strapdown` where `triad` was asked for"));
+    assert!(refused(&sent, &methods[..2]).contains("they hold 3 methods for 2"));
 }
 
 #[test]
@@ -211,7 +255,13 @@ fn a_change_while_waiting_forgets_the_started_analysis() {
         jobs.push(job);
         true
     };
-    assert!(workspace.start_analysis(&mut hand_off, &mut |_, _| {}).unwrap());
+    // The share's estimates go out once, those of the methods its job names.
+    let mut shares = Vec::new();
+    let mut share = |estimates: &[(Method, &attitude_lab::estimators::Estimate)]| {
+        shares.push(estimates.iter().map(|(m, e)| (m.key(), e.attitudes.len())).collect::<Vec<_>>())
+    };
+    assert!(workspace.start_analysis(&mut hand_off, &mut share, &mut |_, _| {}).unwrap());
+    assert_eq!(shares, [[("strapdown", samples), ("triad", samples), ("trapz", samples)]]);
     // Back to the default before the answer comes: that answer is for
     // nothing any more, and is not used.
     workspace.set_setting("smoother.gyroscope_noise", "0.005").unwrap();
@@ -223,13 +273,13 @@ fn a_change_while_waiting_forgets_the_started_analysis() {
     // Asked for while it waits, the analysis is finished here.
     let mut hand_off = |_: Method, _: Vec<u8>| true;
     workspace.set_setting("smoother.gyroscope_noise", "0.008").unwrap();
-    assert!(workspace.start_analysis(&mut hand_off, &mut |_, _| {}).unwrap());
+    assert!(workspace.start_analysis(&mut hand_off, &mut |_| {}, &mut |_, _| {}).unwrap());
     let waited = workspace.analysis().unwrap().corrected.clone();
     assert_ne!(waited, here.corrected);
     workspace.set_setting("smoother.gyroscope_noise", "0.005").unwrap();
     // A hand-off refused runs every method here, and nothing waits.
     let mut refuse = |_: Method, _: Vec<u8>| false;
-    assert!(!workspace.start_analysis(&mut refuse, &mut |_, _| {}).unwrap());
+    assert!(!workspace.start_analysis(&mut refuse, &mut |_| {}, &mut |_, _| {}).unwrap());
     assert_eq!(workspace.analysis().unwrap().corrected, here.corrected);
 }
 
@@ -278,7 +328,7 @@ fn an_analysis_begun_with_triad_alone_draws_its_charts_first_and_ends_as_one_run
     // Asked again, nothing more is run or handed off.
     assert_eq!(workspace.begin_analysis(&mut |_, _| panic!("handed off twice"), &mut |_, _| {}).unwrap(), [triad, quat]);
     // Going on: the other methods here, the smoother's answer from its job.
-    assert!(workspace.start_analysis(&mut |_, _| panic!("handed off twice"), &mut |_, _| {}).unwrap());
+    assert!(workspace.start_analysis(&mut |_, _| panic!("handed off twice"), &mut |_| {}, &mut |_, _| {}).unwrap());
     let answer = run_job(&jobs[0].1).unwrap();
     let (length, mut source) = message(&answer);
     workspace.finish_analysis(Some(Message { source: &mut source, length }), &mut |_, _| {}).unwrap();
@@ -309,6 +359,6 @@ fn an_analysis_begun_with_triad_alone_draws_its_charts_first_and_ends_as_one_run
     let mut workspace = fresh();
     workspace.set_setting("preset", "report").unwrap();
     assert!(workspace.begin_analysis(&mut |_, _| false, &mut |_, _| {}).unwrap().is_empty());
-    assert!(!workspace.start_analysis(&mut |_, _| false, &mut |_, _| {}).unwrap());
+    assert!(!workspace.start_analysis(&mut |_, _| false, &mut |_| {}, &mut |_, _| {}).unwrap());
     assert_eq!(*workspace.analysis().unwrap(), report);
 }

@@ -98,21 +98,26 @@ fn the_sample_loads_four_captures_with_roles() {
 fn warming_up_leaves_the_workspace_as_it_was_and_offers_one_job_that_runs() {
     let session = sample();
     let before = session.save_workspace();
-    session.warm_up(2000, None).unwrap();
+    session.warm_up(2000, None, None).unwrap();
     assert_eq!(session.capture_count(), 4);
     assert_eq!(session.save_workspace(), before);
 
     // With a second worker: the offline method's job over the warm-up's
     // rows is offered once, and it runs there.
     let (jobs, keep) = job_keeper();
-    session.warm_up(2000, Some(keep.as_ref().unchecked_ref::<js_sys::Function>().clone())).unwrap();
+    let (estimates, keep_estimates) = job_keeper();
+    let function = |keeper: &Closure<dyn Fn(js_sys::Uint8Array) -> bool>| keeper.as_ref().unchecked_ref::<js_sys::Function>().clone();
+    session.warm_up(2000, Some(function(&keep)), Some(function(&keep_estimates))).unwrap();
     assert_eq!(jobs.length(), 1);
+    assert_eq!(estimates.length(), 1, "the share's estimates are sent as an analysis sends them");
     let mut job = HelperJob::new(&js_sys::Uint8Array::from(jobs.get(0)).to_vec()).unwrap();
     let answer = job.answer();
     let message = attitude_lab::estimators::handoff::Message { source: &mut &answer[..], length: answer.len() };
     assert_eq!(attitude_lab::estimators::handoff::read_estimate(message, 2000).unwrap().attitudes.len(), 2000);
-    // Its share of the angles too: the simpler half of the online methods.
-    let readings = job.readings();
+    // Its share of the angles too, the simpler half of the online methods:
+    // of the estimates sent, the same readings as of those methods run there.
+    let readings = job.readings(Some(js_sys::Uint8Array::from(estimates.get(0))));
+    assert_eq!(readings, job.readings(None));
     let message = attitude_lab::estimators::handoff::Message { source: &mut &readings[..], length: readings.len() };
     let shared: Vec<Method> = ["strapdown", "triad", "trapz"].map(|k| k.parse().unwrap()).into();
     assert_eq!(attitude_lab::presets::shared::read_readings(message, &shared, 2000).unwrap().len(), 3);
@@ -395,26 +400,33 @@ fn an_analysis_handing_the_smoother_to_another_worker_gives_the_same_results() {
     let (jobs, keep) = job_keeper();
     let keep: js_sys::Function = keep.as_ref().unchecked_ref::<js_sys::Function>().clone();
 
+    // The share's estimates, as the analysis sends them.
+    let (shares, keep_share) = job_keeper();
+    let share: js_sys::Function = keep_share.as_ref().unchecked_ref::<js_sys::Function>().clone();
+
     // Job `k` run as the second worker runs it, its answer and then its
-    // share's readings read back from JS byte arrays (or none: it failed
-    // after answering).
+    // share's readings (of share `k`, the estimates sent from here) read
+    // back from JS byte arrays (or none: it failed after answering).
     let answer_job_reading = |session: &mut Session, k: u32, reads: bool| {
         let mut job = HelperJob::new(&js_sys::Uint8Array::from(jobs.get(k)).to_vec()).unwrap();
+        assert!(job.reads_share());
+        assert_eq!(shares.length(), k + 1, "one share's estimates a job");
+        let estimates = js_sys::Uint8Array::from(shares.get(k));
         let answer = job.answer();
         assert!(session.finish_analysis(Some(js_sys::Uint8Array::from(&answer[..])), progress).unwrap(), "its readings are awaited");
-        let readings = reads.then(|| js_sys::Uint8Array::from(&job.readings()[..]));
+        let readings = reads.then(|| js_sys::Uint8Array::from(&job.readings(Some(estimates))[..]));
         session.complete_analysis(readings, progress).unwrap();
     };
     let answer_job = |session: &mut Session, k: u32| answer_job_reading(session, k, true);
     let mut session = sample();
-    assert!(session.analyse(progress, Some(keep.clone())).unwrap());
+    assert!(session.analyse(progress, Some(keep.clone()), Some(share.clone())).unwrap());
     assert_eq!(jobs.length(), 1);
     answer_job(&mut session, 0);
     assert_eq!(results_text(&mut session), expected);
     let heard: Vec<String> = stages.iter().filter_map(|s| s.as_string()).collect();
     assert!(heard.iter().any(|s| s == "Smoother (offline) (in a second worker)"), "{heard:?}");
     // Nothing waits any more: analysing again computes nothing.
-    assert!(!session.analyse(progress, Some(keep.clone())).unwrap());
+    assert!(!session.analyse(progress, Some(keep.clone()), Some(share.clone())).unwrap());
     assert_eq!(jobs.length(), 1);
 
     // Begun with TRIAD alone (its charts can be drawn now, the job handed
@@ -423,20 +435,20 @@ fn an_analysis_handing_the_smoother_to_another_worker_gives_the_same_results() {
     let early: Vec<String> = session.analyse_first(progress, Some(keep.clone())).unwrap().iter().filter_map(|k| k.as_string()).collect();
     assert_eq!(early, ["method-triad", "method-quat"]);
     assert_eq!(jobs.length(), 2);
-    assert!(session.analyse(progress, Some(keep.clone())).unwrap());
+    assert!(session.analyse(progress, Some(keep.clone()), Some(share.clone())).unwrap());
     assert_eq!(jobs.length(), 2);
     answer_job(&mut session, 1);
     assert_eq!(results_text(&mut session), expected);
 
     // The second worker failed after answering: its share is read here.
     let mut session = sample();
-    assert!(session.analyse(progress, Some(keep.clone())).unwrap());
+    assert!(session.analyse(progress, Some(keep.clone()), Some(share.clone())).unwrap());
     answer_job_reading(&mut session, 2, false);
     assert_eq!(results_text(&mut session), expected);
 
     // The second worker failed: the smoother runs here, and every reading.
     let mut session = sample();
-    assert!(session.analyse(progress, Some(keep)).unwrap());
+    assert!(session.analyse(progress, Some(keep), Some(share.clone())).unwrap());
     assert!(!session.finish_analysis(None, progress).unwrap());
     assert_eq!(results_text(&mut session), expected);
     // A broken job is an error, not a result.

@@ -2,25 +2,53 @@
 // it the offline method (the smoother, the longest to run) as bytes, and it
 // answers that method's estimate while the analysis worker runs the rest.
 // Then it reads its share of the methods' angles against that estimate
-// (the job names them), while the analysis worker reads the others.
+// (the job names them, and the analysis worker sends their estimates,
+// which it has run), while the analysis worker reads the others.
 // It holds no workspace: one job in, an answer and readings out.
 
 import init, { HelperJob } from './pkg/attitude_lab.js';
 
 const ready = init();
 
-// Each job comes with a port of its own, on which its answer goes back.
+// A job answered whose share's estimates have not come yet: the one job
+// held, until they come or the next job does.
+let held = null;
+
+// Each job comes with a port of its own, on which its answer goes back
+// and its share's estimates come (null: none, its methods run here).
 self.onmessage = async ({ data: { job: bytes }, ports: [reply] }) => {
+  held?.free();
+  held = null;
   let job = null;
+  const failed = (error) => reply.postMessage({ error: error instanceof Error ? error.message : String(error) });
   try {
     await ready;
     job = new HelperJob(bytes);
     const answer = job.answer();
     reply.postMessage({ answer }, [answer.buffer]);
-    const readings = job.readings();
-    reply.postMessage({ readings }, [readings.buffer]);
+    if (!job.readsShare) {
+      const readings = job.readings(undefined);
+      reply.postMessage({ readings }, [readings.buffer]);
+      return;
+    }
+    const mine = job;
+    held = job;
+    job = null;
+    // Messages wait on the port until this handler is set.
+    reply.onmessage = ({ data: { estimates } }) => {
+      if (held !== mine) return;
+      held = null;
+      try {
+        const readings = mine.readings(estimates ?? undefined);
+        reply.postMessage({ readings }, [readings.buffer]);
+      } catch (error) {
+        failed(error);
+      } finally {
+        mine.free();
+      }
+    };
   } catch (error) {
-    reply.postMessage({ error: error instanceof Error ? error.message : String(error) });
+    failed(error);
   } finally {
     job?.free();
   }

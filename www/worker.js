@@ -34,11 +34,13 @@ spawnHelper();
 /**
  * Sends `job` (bytes from Session.analyse) to the helper, with a channel of
  * its own for the answer, so an answer can only reach the analysis that
- * asked for it. Answers `{answer, readings, abandon}`: the promise of the
- * answer, then of the readings of the helper's share of the angles, each
+ * asked for it. Answers `{answer, readings, share, abandon}`: the promise of
+ * the answer, then of the readings of the helper's share of the angles, each
  * null when the helper failed before sending it (then this worker does that
- * part), and a function that drops the job (the helper is replaced, its
- * work for nothing).
+ * part); a function that sends the helper the estimates of that share
+ * (bytes from Session.analyse), which it reads once it has answered
+ * (without them, null, it runs those methods again); and a function that
+ * drops the job (the helper is replaced, its work for nothing).
  */
 function runElsewhere(job) {
   const current = helper;
@@ -73,7 +75,8 @@ function runElsewhere(job) {
     current.addEventListener('error', failed);
   });
   current.postMessage({ job }, [job.buffer, port2]);
-  return { answer, readings, abandon: () => finish?.(null) };
+  const share = (estimates) => port1.postMessage({ estimates: estimates ?? null }, estimates ? [estimates.buffer] : []);
+  return { answer, readings, share, abandon: () => finish?.(null) };
 }
 
 /** Puts a fresh helper in place of `old` (if it is still the one in use). */
@@ -116,8 +119,15 @@ function analyseFirst() {
 /** Analyses, handing the offline method to the helper while the rest runs here. */
 async function analyse() {
   let waiting;
+  // The share's estimates go to the helper as soon as they have run (before
+  // the report preset here), so that it has them once it has answered.
+  let shared = false;
+  const share = (estimates) => {
+    shared = true;
+    handed?.share(estimates);
+  };
   try {
-    waiting = session.analyse(report, offer);
+    waiting = session.analyse(report, offer, share);
   } catch (error) {
     dropHanded();
     throw error;
@@ -129,6 +139,8 @@ async function analyse() {
     mine?.abandon();
     return;
   }
+  // A job always hears of its share's estimates: none sent, it runs them.
+  if (!shared) mine?.share(null);
   // The answer first; then, while the helper reads its share of the angles,
   // this worker reads the others, and then takes the helper's readings.
   // (Not awaited, the helper's readings end its job when they come.)
@@ -171,8 +183,13 @@ function bitmap(key, draw, width, height, ratio) {
 
 // Calls that need the worker's side: canvases, progress messages, the helper.
 const local = {
-  // The helper runs the warm-up's offline method too; its answer is dropped.
-  warmUp: (rows) => session.warmUp(rows, helper ? (job) => (runElsewhere(job), true) : undefined),
+  // The helper runs the warm-up's offline method and reads its share too;
+  // what it answers is dropped.
+  warmUp: (rows) => {
+    let handed = null;
+    const offerHelper = helper ? (job) => ((handed = runElsewhere(job)), true) : undefined;
+    return session.warmUp(rows, offerHelper, (estimates) => handed?.share(estimates));
+  },
   drawChart: (key, width, height, ratio) => bitmap(`chart ${key}`, (canvas, r) => session.drawChart(key, canvas, r), width, height, ratio),
   liveDraw: (key, width, height, ratio) => bitmap(`live ${key}`, (canvas, r) => session.liveDraw(key, canvas, r), width, height, ratio),
   analyseFirst,

@@ -38,11 +38,11 @@
 //! Each side checks what it reads, so a broken message is an error that
 //! says what was missing, never a wrong result.
 //!
-//! A job may name a [`Share`] of the reading too: methods that the worker
-//! runs again itself once it has answered (the same code on the same
-//! numbers, so the same estimates), reading their angles and comparing them
-//! with its own method's, the reference of the comparisons, while the
-//! analysis reads the others (see `presets::shared`).
+//! A job may name a [`Share`] of the reading too: methods whose estimates
+//! the analysis sends the worker once it has run them, and whose angles the
+//! worker reads and compares with its own method's, the reference of the
+//! comparisons, once it has answered, while the analysis reads the others
+//! (see `presets::shared`).
 
 use std::io::Read;
 use std::ops::Range;
@@ -62,8 +62,9 @@ const ESTIMATE: &[u8] = b"attitude-lab estimate 4\n";
 const QUATERNIONS: u64 = 0;
 const OWN_ANGLES: u64 = 1;
 
-/// The methods a job's worker reads too, once it has answered: it runs
-/// each (online, cheap to run again) on the job's series and reads it in
+/// The methods a job's worker reads too, once it has answered: it reads
+/// each one's estimate, as the analysis sends it (or runs the method on
+/// the job's series when none comes: online, cheap to run again), in
 /// `sequence` against the job's method, as the analysis would.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Share {
@@ -274,25 +275,55 @@ impl Job {
 
 /// An estimate as bytes (see the module's layout), as [`run_job`] answers it.
 pub fn estimate_bytes(estimate: &Estimate) -> Vec<u8> {
-    let n = estimate.attitudes.len();
-    let mut out = Writer(Vec::with_capacity(ESTIMATE.len() + 32 + 24 * n + estimate.flags.len()));
-    out.bytes(ESTIMATE);
-    out.u64(n as u64);
-    out.u64(estimate.flags.len() as u64);
+    let mut bytes = Vec::with_capacity(estimate_length(estimate));
+    write_estimate(estimate, &mut |block| bytes.extend_from_slice(block));
+    bytes
+}
+
+/// How many bytes [`estimate_bytes`] gives for `estimate`.
+pub(crate) fn estimate_length(estimate: &Estimate) -> usize {
+    let per_sample = match &estimate.attitudes {
+        Attitudes::Quaternions(_) => 16,
+        Attitudes::FromAngles(_) => 24,
+    };
+    ESTIMATE.len() + 24 + per_sample * estimate.attitudes.len() + estimate.flags.len()
+}
+
+/// [`estimate_bytes`] handed to `out` a block of at most about 64 KiB at
+/// a time, so that no copy of the whole is made where it goes elsewhere.
+pub(crate) fn write_estimate(estimate: &Estimate, out: &mut dyn FnMut(&[u8])) {
+    let mut block = Writer(Vec::with_capacity(BLOCK + 64));
+    block.bytes(ESTIMATE);
+    block.u64(estimate.attitudes.len() as u64);
+    block.u64(estimate.flags.len() as u64);
+    let mut emit = |block: &mut Writer| {
+        out(&block.0);
+        block.0.clear();
+    };
     match &estimate.attitudes {
         Attitudes::Quaternions(quaternions) => {
-            out.u64(QUATERNIONS);
-            out.packed(quaternions);
+            block.u64(QUATERNIONS);
+            emit(&mut block);
+            for chunk in quaternions.chunks(BLOCK / 16) {
+                block.packed(chunk);
+                emit(&mut block);
+            }
         }
         Attitudes::FromAngles(angles) => {
-            out.u64(OWN_ANGLES);
-            out.items(angles, |a| [a.roll, a.pitch, a.yaw]);
+            block.u64(OWN_ANGLES);
+            emit(&mut block);
+            for chunk in angles.chunks(BLOCK / 24) {
+                block.items(chunk, |a| [a.roll, a.pitch, a.yaw]);
+                emit(&mut block);
+            }
         }
     }
-    out.0.extend(
-        estimate.flags.iter().map(|f| u8::from(f.rest) | u8::from(f.magnetic_disturbance) << 1 | u8::from(f.accelerometer_rejected) << 2),
-    );
-    out.0
+    for chunk in estimate.flags.chunks(BLOCK) {
+        block.0.extend(
+            chunk.iter().map(|f| u8::from(f.rest) | u8::from(f.magnetic_disturbance) << 1 | u8::from(f.accelerometer_rejected) << 2),
+        );
+        emit(&mut block);
+    }
 }
 
 /// A message to read: where its bytes come from, and how many there are.
@@ -308,6 +339,14 @@ pub struct Message<'a> {
 /// The estimate [`run_job`] answered for a job of `samples` samples.
 pub fn read_estimate(message: Message, samples: usize) -> Result<Estimate> {
     let mut input = Reader::new(message.source, message.length, "estimate");
+    let estimate = read_estimate_from(&mut input, samples)?;
+    input.end()?;
+    Ok(estimate)
+}
+
+/// An estimate of `samples` samples, from its first line on, as
+/// [`estimate_bytes`] lays it out, read from `input`.
+pub(crate) fn read_estimate_from(input: &mut Reader, samples: usize) -> Result<Estimate> {
     input.magic(ESTIMATE)?;
     let n = input.count("the attitude count", 16)?;
     let flag_count = input.count("the flag count", 1)?;
@@ -338,7 +377,6 @@ pub fn read_estimate(message: Message, samples: usize) -> Result<Estimate> {
     input.each::<1>(flag_count, "the flags", |&[b]| {
         flags.push(Flags { rest: b & 1 != 0, magnetic_disturbance: b & 2 != 0, accelerometer_rejected: b & 4 != 0 });
     })?;
-    input.end()?;
     Ok(Estimate { attitudes, flags })
 }
 

@@ -231,6 +231,12 @@ pub fn analyze_with_progress(
 /// its job (see [`crate::estimators::handoff`]), it answers whether it took it.
 pub type HandOff<'a> = &'a mut dyn FnMut(Method, Vec<u8>) -> bool;
 
+/// Where an analysis sends the estimates of the share of the reading that
+/// the other worker does (see [`crate::presets::shared`]), each method's in
+/// the share's order, once they have run: that worker reads them rather
+/// than run those methods again.
+pub type ShareOut<'a> = &'a mut dyn FnMut(&[(Method, &Estimate)]);
+
 /// What calibration found, which each later stage of an analysis carries.
 #[derive(Debug, Clone)]
 struct Calibrated {
@@ -527,6 +533,18 @@ impl Waiting {
     /// The method handed off, if one was.
     pub fn handed_off(&self) -> Option<Method> {
         self.estimates.iter().find(|(_, e)| e.is_none()).map(|(m, _)| *m)
+    }
+
+    /// The estimates of the share of the reading the other worker does
+    /// (see [`crate::presets::shared`]), in its order, for it to read rather
+    /// than run again; none when there is no share.
+    pub fn shared_estimates(&self) -> Vec<(Method, &Estimate)> {
+        let found: Option<Vec<(Method, &Estimate)>> = self
+            .shared
+            .iter()
+            .map(|&method| self.estimates.iter().find(|(m, _)| *m == method).and_then(|(_, e)| e.as_ref()).map(|e| (method, e)))
+            .collect();
+        found.unwrap_or_default()
     }
 
     /// The whole analysis of `capture` (the capture [`start`] was given),

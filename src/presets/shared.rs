@@ -4,11 +4,17 @@
 //! the second worker runs (see [`crate::estimators::handoff`]). Once it has
 //! answered, that worker is idle while the analysis reads every method's
 //! angles, so the job names a share of them ([`crate::estimators::handoff::Share`]): the
-//! second worker runs those methods again on the job's series, reads them
-//! against its own estimate as the analysis would (the same code on the
-//! same numbers, so the same readings, to the bit), and sends the readings
-//! back, while the analysis reads the others. The readings' layout,
-//! little-endian, after the line `attitude-lab readings 1`:
+//! analysis sends the second worker those methods' estimates, which it has
+//! run already ([`write_estimates`]); that worker reads them against its own
+//! estimate as the analysis would (the same code on the same numbers, so the
+//! same readings, to the bit), and sends the readings back, while the
+//! analysis reads the others. Estimates that do not come, or that cannot be
+//! read, it runs again on the job's series: the same estimates, later.
+//!
+//! The estimates' layout, little-endian, after the line
+//! `attitude-lab share estimates 1`: count (u64), then each method: key (u32
+//! length, bytes) and its estimate as an answer lays it out (from its own
+//! first line). The readings' layout, after the line `attitude-lab readings 1`:
 //!
 //! ```text
 //! n (u64, samples), count (u64), then each method: key (u32 length,
@@ -27,25 +33,31 @@ use super::angles::SequenceReading;
 use super::corrected::{method_result, Reading};
 use crate::compare::{AngleStats, AttitudeComparison, AxisError};
 use crate::error::Result;
-use crate::estimators::handoff::{f64_at, Job, Message, Reader, Writer};
+use crate::estimators::handoff::{estimate_length, f64_at, read_estimate_from, write_estimate, Job, Message, Reader, Writer};
 use crate::estimators::{Estimate, Method};
 use crate::plot::BlockExtremes;
 
 const READINGS: &[u8] = b"attitude-lab readings 1\n";
+const ESTIMATES: &[u8] = b"attitude-lab share estimates 1\n";
 
 /// One method's reading in the settings' sequence, and its comparison
 /// with the reference.
 pub type MethodReading = (SequenceReading, Option<AttitudeComparison>);
 
 /// The share `job` names, read against `estimate` (its method's, as
-/// answered), as bytes for [`read_readings`]; no methods, no readings.
-pub fn read_share(job: &Job, estimate: &Estimate) -> Vec<u8> {
+/// answered), as bytes for [`read_readings`]; no methods, no readings. The
+/// share's estimates are `given` as [`write_estimates`] wrote them, or run
+/// here when none are given or they cannot be read (the same estimates).
+pub fn read_share(job: &Job, estimate: &Estimate, given: Option<Message>) -> Vec<u8> {
     let Some(share) = &job.share else { return readings_bytes(job.body.len(), &[]) };
     let time_s = &job.body.time_s;
     let inputs = job.inputs();
+    let estimates = given
+        .and_then(|message| read_estimates(message, &share.methods, job.body.len()).ok())
+        .unwrap_or_else(|| share.methods.iter().map(|&m| m.run(&inputs, &job.settings)).collect());
     // The reference first, as in the analysis; then each method of the share.
     let mut methods = vec![method_result(job.method, estimate.clone(), time_s)];
-    methods.extend(share.methods.iter().map(|&m| method_result(m, m.run(&inputs, &job.settings), time_s)));
+    methods.extend(share.methods.iter().zip(estimates).map(|(&m, estimate)| method_result(m, estimate, time_s)));
     let read: Vec<(Method, MethodReading)> = match Reading::new(share.sequence, &methods) {
         Some(reading) => (1..methods.len())
             .map(|i| (methods[i].method, reading.one(i, &methods, time_s, share.margin_rad, Some(&share.vertical))))
@@ -53,6 +65,48 @@ pub fn read_share(job: &Job, estimate: &Estimate) -> Vec<u8> {
         None => Vec::new(),
     };
     readings_bytes(job.body.len(), &read)
+}
+
+/// How many bytes [`write_estimates`] writes for `estimates`.
+pub fn estimates_length(estimates: &[(Method, &Estimate)]) -> usize {
+    ESTIMATES.len() + 8 + estimates.iter().map(|(m, e)| 4 + m.key().len() + estimate_length(e)).sum::<usize>()
+}
+
+/// The share's `estimates` (each method's, in the share's order) for the
+/// second worker's [`read_share`], handed to `out` a block of at most about
+/// 64 KiB at a time (a page copies them straight into a message).
+pub fn write_estimates(estimates: &[(Method, &Estimate)], out: &mut dyn FnMut(&[u8])) {
+    let mut head = Writer(Vec::new());
+    head.bytes(ESTIMATES);
+    head.u64(estimates.len() as u64);
+    out(&head.0);
+    for (method, estimate) in estimates {
+        let mut key = Writer(Vec::new());
+        key.text(method.key());
+        out(&key.0);
+        write_estimate(estimate, out);
+    }
+}
+
+/// The estimates [`write_estimates`] wrote, checked to be of `methods` (in
+/// order) over `samples` samples.
+pub fn read_estimates(message: Message, methods: &[Method], samples: usize) -> Result<Vec<Estimate>> {
+    let mut input = Reader::new(message.source, message.length, "share estimates");
+    input.magic(ESTIMATES)?;
+    let count = input.count("the methods count", 4)?;
+    if count != methods.len() {
+        return Err(input.error(&format!("they hold {count} methods for {}", methods.len())));
+    }
+    let mut estimates = Vec::with_capacity(count);
+    for &method in methods {
+        let key = input.text("the method")?;
+        if key != method.key() {
+            return Err(input.error(&format!("they hold `{key}` where `{}` was asked for", method.key())));
+        }
+        estimates.push(read_estimate_from(&mut input, samples)?);
+    }
+    input.end()?;
+    Ok(estimates)
 }
 
 fn readings_bytes(samples: usize, read: &[(Method, MethodReading)]) -> Vec<u8> {

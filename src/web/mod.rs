@@ -43,6 +43,35 @@ fn offered(hand_off: Option<&js_sys::Function>, job: &[u8]) -> bool {
     hand_off.call1(&JsValue::NULL, &js_sys::Uint8Array::from(job)).is_ok_and(|taken| taken.is_truthy())
 }
 
+/// The share's `estimates` as one JS byte array (see
+/// [`crate::presets::shared::write_estimates`]), written into it a block at
+/// a time rather than built whole in this module's memory first; none when
+/// there are none.
+fn estimates_array(estimates: &[(Method, &crate::estimators::Estimate)]) -> Option<js_sys::Uint8Array> {
+    if estimates.is_empty() {
+        return None;
+    }
+    let length = crate::presets::shared::estimates_length(estimates);
+    let array = js_sys::Uint8Array::new_with_length(u32::try_from(length).ok()?);
+    let mut at = 0u32;
+    crate::presets::shared::write_estimates(estimates, &mut |block| {
+        // Each block is at most about 64 KiB, and the whole fits in u32.
+        let end = at + block.len() as u32;
+        array.subarray(at, end).copy_from(block);
+        at = end;
+    });
+    Some(array)
+}
+
+/// The share's `estimates` handed to `share` (the page's, if it gave one)
+/// as one JS byte array.
+fn shared(share: Option<&js_sys::Function>, estimates: &[(Method, &crate::estimators::Estimate)]) {
+    if let (Some(share), Some(estimates)) = (share, estimates_array(estimates)) {
+        // The page failing to send them costs only their running again there.
+        let _ = share.call1(&JsValue::NULL, &estimates);
+    }
+}
+
 /// `progress(stage, fraction)` as the core's progress callback.
 fn reporter(progress: &js_sys::Function) -> impl FnMut(&str, f64) + '_ {
     |stage: &str, fraction: f64| {
@@ -132,11 +161,14 @@ impl Session {
     /// throughout; a page that calls this while it waits for a file reads,
     /// analyses and shows the first big one at full speed.
     ///
+    /// The estimates of its share of the reading go to `share`, as an
+    /// analysis sends them (see [`Session::analyse`]).
+    ///
     /// ```js
-    /// session.warmUp(20000, (job) => { helper.postMessage({ job }); return true; });
+    /// session.warmUp(20000, (job) => { handed = runElsewhere(job); return true; }, (estimates) => handed.share(estimates));
     /// ```
     #[wasm_bindgen(js_name = warmUp)]
-    pub fn warm_up(&self, rows: usize, hand_off: Option<js_sys::Function>) -> Result<(), JsError> {
+    pub fn warm_up(&self, rows: usize, hand_off: Option<js_sys::Function>, share: Option<js_sys::Function>) -> Result<(), JsError> {
         let settings = SimulatorSettings { samples: rows, ..SimulatorSettings::default() };
         let text = simulate(Scenario::Motion, 1, &settings).lab_format();
         let mut scratch = Workspace::new();
@@ -148,6 +180,7 @@ impl Session {
         let mut offer = |_: Method, job: Vec<u8>| offered(hand_off.as_ref(), &job);
         scratch.begin_analysis(&mut offer, &mut |_, _| {}).map(drop).map_err(js_error)?;
         scratch.panels(Chart::Method(Method::triad()), None).map(drop).map_err(js_error)?;
+        scratch.start_analysis(&mut offer, &mut |estimates| shared(share.as_ref(), estimates), &mut |_, _| {}).map_err(js_error)?;
         // The rest, the method handed off run here too.
         scratch.analysis().map(drop).map_err(js_error)?;
         scratch.tables().map(drop).map_err(js_error)?;
@@ -541,18 +574,27 @@ impl Session {
     /// to 1), so that the page can say what is being computed. With
     /// `handOff(job)`, the offline method (the smoother) is offered to it as
     /// bytes for [`run_job`] in another worker before the other methods run;
-    /// it answers whether it took the job. Answers whether the analysis now
+    /// it answers whether it took the job. The estimates of the share of
+    /// the reading that worker does once it has answered (the methods its
+    /// job names) go to `share(estimates)` as bytes, once they have run, for
+    /// [`HelperJob::readings`] there. Answers whether the analysis now
     /// waits for that job's answer, for [`Session::finish_analysis`].
     ///
     /// ```js
-    /// const waiting = session.analyse(report, (job) => { handed = runElsewhere(job); return true; });
+    /// const waiting = session.analyse(report, (job) => { handed = runElsewhere(job); return true; }, (estimates) => handed.share(estimates));
     /// ```
-    pub fn analyse(&mut self, progress: &js_sys::Function, hand_off: Option<js_sys::Function>) -> Result<bool, JsError> {
+    pub fn analyse(
+        &mut self,
+        progress: &js_sys::Function,
+        hand_off: Option<js_sys::Function>,
+        share: Option<js_sys::Function>,
+    ) -> Result<bool, JsError> {
         let mut report = reporter(progress);
         let Some(hand_off) = hand_off else {
             return self.workspace.analysis_with_progress(&mut report).map(|_| false).map_err(js_error);
         };
-        self.workspace.start_analysis(&mut |_, job| offered(Some(&hand_off), &job), &mut report).map_err(js_error)
+        let mut offer = |_: Method, job: Vec<u8>| offered(Some(&hand_off), &job);
+        self.workspace.start_analysis(&mut offer, &mut |estimates| shared(share.as_ref(), estimates), &mut report).map_err(js_error)
     }
 
     /// Begins the analysis, for TRIAD's charts before the rest (see
@@ -818,12 +860,13 @@ impl Session {
 
 /// A method job that [`Session::analyse`] handed off, in another worker:
 /// its estimate first, for [`Session::finish_analysis`], then the readings
-/// of the share of the angles it names, for [`Session::complete_analysis`].
+/// of the share of the angles it names, for [`Session::complete_analysis`],
+/// from the share's estimates that [`Session::analyse`] sent.
 ///
 /// ```js
 /// const job = new HelperJob(bytes);
 /// reply({ answer: job.answer() });
-/// reply({ readings: job.readings() });
+/// reply({ readings: job.readings(job.readsShare ? await estimates : undefined) });
 /// job.free();
 /// ```
 #[wasm_bindgen]
@@ -848,10 +891,19 @@ impl HelperJob {
         bytes
     }
 
+    /// Whether its job names a share of the reading (then the analysis
+    /// sends the share's estimates, for [`HelperJob::readings`]).
+    #[wasm_bindgen(getter, js_name = readsShare)]
+    pub fn reads_share(&self) -> bool {
+        self.job.share.is_some()
+    }
+
     /// The readings of its share, against the estimate [`HelperJob::answer`]
-    /// gave (run now if it has not been), as bytes.
-    pub fn readings(&mut self) -> Vec<u8> {
+    /// gave (run now if it has not been), as bytes: of the share's
+    /// `estimates` as [`Session::analyse`] sent them, or of the share's
+    /// methods run here when there are none or they cannot be read.
+    pub fn readings(&mut self, estimates: Option<js_sys::Uint8Array>) -> Vec<u8> {
         let estimate = self.estimate.get_or_insert_with(|| self.job.run());
-        crate::presets::shared::read_share(&self.job, estimate)
+        with_message(estimates, |given| crate::presets::shared::read_share(&self.job, estimate, given))
     }
 }
