@@ -49,11 +49,16 @@ impl Reference {
         Reference { angles: Vec::with_capacity(attitudes.len()), attitudes, sequence }
     }
 
-    /// Reads the angles up to sample `until` (or the last).
+    /// Reads the angles up to sample `until` (or the last): natively, a
+    /// long run in two halves at once (each angle is its sample's alone).
     pub fn extend(&mut self, until: usize) {
         let (sequence, start) = (self.sequence, self.angles.len());
         let end = until.min(self.attitudes.len()).max(start);
-        self.angles.extend((start..end).map(|i| EulerAngles::from_quaternion(&self.attitudes.at(i), sequence)));
+        let attitudes = &self.attitudes;
+        let read = |range: std::ops::Range<usize>| range.map(move |i| EulerAngles::from_quaternion(&attitudes.at(i), sequence));
+        let middle = if cfg!(target_arch = "wasm32") || end - start < 1 << 16 { end } else { start + (end - start) / 2 };
+        let ((), later) = super::beside(|| self.angles.extend(read(start..middle)), || read(middle..end).collect::<Vec<_>>());
+        self.angles.extend(later);
     }
 
     /// Whether every angle is read.

@@ -362,12 +362,17 @@ pub fn begin(
     let mut notes = Vec::new();
     let mut body = BodySeries::from_capture(capture, &settings.sensor, &settings.maps)?;
     // The median sample interval, once: for the rest windows, the
-    // calibration capture's check and the filters' nominal rate.
-    let interval_s = median_interval_s(&body);
-    let windows = rest_windows_at(&body, &settings.rest, interval_s);
+    // calibration capture's check and the filters' nominal rate. The
+    // magnetometer's fit needs neither (natively, beside them).
+    let ((interval_s, windows), magnetometer) = super::beside(
+        || {
+            let interval_s = median_interval_s(&body);
+            (interval_s, rest_windows_at(&body, &settings.rest, interval_s))
+        },
+        || settings.magnetometer.fit(&body.magnetometer),
+    );
 
     let (gyroscope_bias, bias_source) = gyroscope_bias(&body, interval_s, &windows, calibration, settings, &mut notes)?;
-    let magnetometer = settings.magnetometer.fit(&body.magnetometer);
     calibrate(&mut body, &gyroscope_bias, &magnetometer);
 
     let reference = reference_vectors(capture, &body, &windows, settings, &mut notes)?;
@@ -478,10 +483,38 @@ impl Begun {
         let inputs = self.calibrated.inputs(body);
         let ran_first = self.first.as_ref().map(|(m, _)| *m);
         let here: Vec<Method> = self.to_run.iter().copied().filter(|&m| Some(m) != handed && Some(m) != ran_first).collect();
-        let mut ran = each(&here, |&method: &Method| method.run(&inputs, &settings.methods), &mut |done, method: &Method| {
-            progress(method.label(), 0.1 + 0.7 * done as f64 / here.len() as f64)
-        })
-        .into_iter();
+        // The alignment check compares TRIAD with strapdown at the samples
+        // it scores: strapdown's attitudes there, from its run or, when it
+        // was not chosen, from a run that keeps only those (natively beside
+        // the methods, as it needs nothing they give).
+        let check = |strapdown: Option<&Estimate>| {
+            settings.check_alignment.then(|| {
+                let scored = crate::alignment::scored_samples(body.len());
+                let strapdown_attitudes: Vec<UnitQuaternion<f64>> = match strapdown {
+                    Some(estimate) => scored.iter().map(|&i| estimate.attitudes.at(i)).collect(),
+                    None => Method::strapdown().run_keeping(&inputs, &settings.methods, &scored),
+                };
+                check_alignment(
+                    capture,
+                    &settings.sensor,
+                    &settings.maps,
+                    self.calibrated.magnetometer.as_ref().ok().map(|fit| fit.hard_iron),
+                    &strapdown_attitudes,
+                    &body.gyroscope,
+                    self.calibrated.reference.window.clone(),
+                )
+            })
+        };
+        let alone = cfg!(not(target_arch = "wasm32")) && !self.to_run.contains(&Method::strapdown());
+        let (ran, checked) = super::beside(
+            || {
+                each(&here, |&method: &Method| method.run(&inputs, &settings.methods), &mut |done, method: &Method| {
+                    progress(method.label(), 0.1 + 0.7 * done as f64 / here.len() as f64)
+                })
+            },
+            || alone.then(|| check(None)),
+        );
+        let mut ran = ran.into_iter();
         let mut first = self.first.take().map(|(_, e)| e);
         let estimates: Vec<(Method, Option<Estimate>)> = self
             .to_run
@@ -498,25 +531,9 @@ impl Begun {
             })
             .collect();
 
-        progress("alignment check", 0.8);
-        let alignment = settings.check_alignment.then(|| {
-            // It compares TRIAD with strapdown at the samples it scores: strapdown's
-            // attitudes there, from its run or, when it was not chosen, from a run
-            // that keeps only those.
-            let scored = crate::alignment::scored_samples(body.len());
-            let strapdown_attitudes: Vec<UnitQuaternion<f64>> = match estimates.iter().find(|(m, _)| *m == Method::strapdown()) {
-                Some((_, Some(estimate))) => scored.iter().map(|&i| estimate.attitudes.at(i)).collect(),
-                _ => Method::strapdown().run_keeping(&inputs, &settings.methods, &scored),
-            };
-            check_alignment(
-                capture,
-                &settings.sensor,
-                &settings.maps,
-                self.calibrated.magnetometer.as_ref().ok().map(|fit| fit.hard_iron),
-                &strapdown_attitudes,
-                &body.gyroscope,
-                self.calibrated.reference.window.clone(),
-            )
+        let alignment = checked.unwrap_or_else(|| {
+            progress("alignment check", 0.8);
+            check(estimates.iter().find(|(m, _)| *m == Method::strapdown()).and_then(|(_, e)| e.as_ref()))
         });
 
         // The series' sensor data is done with once the methods have run (and

@@ -38,3 +38,23 @@ impl Preset {
 }
 
 crate::keyed_text!(Preset, display);
+
+/// `here` and `there`: natively at once, `there` on a thread of its own
+/// (the machine's other core), in wasm one after the other. Their results,
+/// in that order.
+pub(crate) fn beside<A, B: Send>(here: impl FnOnce() -> A, there: impl FnOnce() -> B + Send) -> (A, B) {
+    #[cfg(not(target_arch = "wasm32"))]
+    {
+        std::thread::scope(|scope| {
+            let there = scope.spawn(there);
+            let here = here();
+            // A panic there is a bug; it surfaces as one here.
+            (here, there.join().unwrap_or_else(|panic| std::panic::resume_unwind(panic)))
+        })
+    }
+    #[cfg(target_arch = "wasm32")]
+    {
+        let here = here();
+        (here, there())
+    }
+}
