@@ -89,8 +89,18 @@ print(sorted(times)[1])
  */
 async function page(browser, base, file, { warmed = false } = {}) {
   const tab = await browser.newPage({ viewport: { width: 1280, height: 800 } });
+  // When the sample is first analysed and drawn, in the page's clock (from
+  // the start of its loading).
+  await tab.addInitScript(() => {
+    new MutationObserver((_, observer) => {
+      if (!document.body?.dataset.ready) return;
+      window.__sampleShown = performance.now();
+      observer.disconnect();
+    }).observe(document, { attributes: true, subtree: true, attributeFilter: ['data-ready'] });
+  });
   await tab.goto(base);
   await tab.waitForSelector('body[data-ready]');
+  const sampleShown = (await tab.evaluate(() => window.__sampleShown)) / 1000;
   if (warmed) {
     await tab.waitForSelector('body[data-warm]', { timeout: 600000 });
     // And the browser's compiling of what the warm-up ran.
@@ -191,7 +201,7 @@ async function page(browser, base, file, { warmed = false } = {}) {
   const zoomFirst = (zoomMarks.chart - zoomMarks.input) / 1000;
   const zoom = (zoomMarks.view - zoomMarks.input) / 1000;
   await tab.close();
-  return { firstChart, triadChart, analysed, longestMs, memoryMb, readAhead, redraw, sequence, sequenceBack, zoom, zoomFirst, firstChartDriver, analysedDriver };
+  return { sampleShown, firstChart, triadChart, analysed, longestMs, memoryMb, readAhead, redraw, sequence, sequenceBack, zoom, zoomFirst, firstChartDriver, analysedDriver };
 }
 
 const harness = await startHarness();
@@ -212,7 +222,8 @@ try {
     console.log(`${n} rows (${mb.toFixed(1)} MB): anchor ${anchorS.toFixed(3)} s, VQF batch ${vqfS?.toFixed(3) ?? '–'} s; ` +
       `CLI --methods triad,quat,trapz ${lean.wall.toFixed(3)} s (${(anchorS / lean.wall).toFixed(1)}× the anchor's speed, ${lean.peakMb?.toFixed(0) ?? '?'} MB); ` +
       `CLI every method ${full.wall.toFixed(2)} s (${full.peakMb?.toFixed(0) ?? '?'} MB); ` +
-      `page: first chart ${shown.firstChart.toFixed(2)} s (${shown.firstChartDriver.toFixed(2)} s with the driver's upload), TRIAD's chart ${shown.triadChart.toFixed(2)} s, all ${shown.analysed.toFixed(2)} s (${shown.analysedDriver.toFixed(2)} s) ` +
+      `page: the sample analysed and drawn ${shown.sampleShown.toFixed(2)} s after the page began to load; ` +
+      `first chart ${shown.firstChart.toFixed(2)} s (${shown.firstChartDriver.toFixed(2)} s with the driver's upload), TRIAD's chart ${shown.triadChart.toFixed(2)} s, all ${shown.analysed.toFixed(2)} s (${shown.analysedDriver.toFixed(2)} s) ` +
       `(${((anchorS + (vqfS ?? 0)) / shown.analysed).toFixed(2)}× anchor + VQF), longest main-thread task ${shown.longestMs.toFixed(0)} ms, ` +
       `wasm memory ${shown.memoryMb.toFixed(0)} MB, other sequence read ahead in ${shown.readAhead.toFixed(2)} s, redraw after a display change ${(shown.redraw * 1000).toFixed(0)} ms, ` +
       `another Euler sequence ${(shown.sequence * 1000).toFixed(0)} ms (and back ${(shown.sequenceBack * 1000).toFixed(0)} ms), ` +
