@@ -1008,21 +1008,40 @@ pub fn with_sequence(mut analysis: CorrectedAnalysis, sequence: EulerSequence, p
     analysis
 }
 
-/// `work` on every item, in order of the items: natively each on a thread
-/// of its own (the machine's cores share them), in wasm one after the other,
-/// telling `progress` before each.
+/// `work` on every item, the results in order of the items: natively on a
+/// thread a core, each thread taking the next item not yet taken (the first
+/// items first: the table puts the longest method first), in wasm one after
+/// the other, telling `progress` before each. As many threads as cores, not
+/// one an item: with every method at a million rows the CLI took 0.89 of
+/// the time (fewer switches between threads on the same core).
 fn each<T: Sync, R: Send>(items: &[T], work: impl Fn(&T) -> R + Sync, progress: &mut dyn FnMut(usize, &T)) -> Vec<R> {
     #[cfg(not(target_arch = "wasm32"))]
     {
+        use std::sync::atomic::{AtomicUsize, Ordering};
         if let Some(first) = items.first() {
             progress(0, first);
         }
-        std::thread::scope(|scope| {
-            let work = &work;
-            let running: Vec<_> = items.iter().map(|item| scope.spawn(move || work(item))).collect();
+        let threads = std::thread::available_parallelism().map_or(2, |n| n.get()).min(items.len());
+        let next = AtomicUsize::new(0);
+        let mut done: Vec<(usize, R)> = std::thread::scope(|scope| {
+            let (work, next) = (&work, &next);
+            let running: Vec<_> = (0..threads)
+                .map(|_| {
+                    scope.spawn(move || {
+                        let mut mine = Vec::new();
+                        loop {
+                            let index = next.fetch_add(1, Ordering::Relaxed);
+                            let Some(item) = items.get(index) else { break mine };
+                            mine.push((index, work(item)));
+                        }
+                    })
+                })
+                .collect();
             // A panic in a method is a bug; it surfaces as one here.
-            running.into_iter().map(|thread| thread.join().unwrap_or_else(|panic| std::panic::resume_unwind(panic))).collect()
-        })
+            running.into_iter().flat_map(|thread| thread.join().unwrap_or_else(|panic| std::panic::resume_unwind(panic))).collect()
+        });
+        done.sort_by_key(|&(index, _)| index);
+        done.into_iter().map(|(_, result)| result).collect()
     }
     #[cfg(target_arch = "wasm32")]
     {
