@@ -186,9 +186,15 @@ const local = {
   // The helper runs the warm-up's offline method and reads its share too;
   // what it answers is dropped.
   warmUp: (rows) => {
-    let handed = null;
-    const offerHelper = helper ? (job) => ((handed = runElsewhere(job)), true) : undefined;
-    return session.warmUp(rows, offerHelper, (estimates) => handed?.share(estimates));
+    let warming = null;
+    let shared = false;
+    const offerHelper = helper ? (job) => ((warming = runElsewhere(job)), true) : undefined;
+    session.warmUp(rows, offerHelper, (estimates) => {
+      shared = true;
+      warming?.share(estimates);
+    });
+    // As after an analysis: a job always hears of its share's estimates.
+    if (!shared) warming?.share(null);
   },
   drawChart: (key, width, height, ratio) => bitmap(`chart ${key}`, (canvas, r) => session.drawChart(key, canvas, r), width, height, ratio),
   liveDraw: (key, width, height, ratio) => bitmap(`live ${key}`, (canvas, r) => session.liveDraw(key, canvas, r), width, height, ratio),

@@ -99,10 +99,7 @@ pub fn read_estimates(message: Message, methods: &[Method], samples: usize) -> R
     }
     let mut estimates = Vec::with_capacity(count);
     for &method in methods {
-        let key = input.text("the method")?;
-        if key != method.key() {
-            return Err(input.error(&format!("they hold `{key}` where `{}` was asked for", method.key())));
-        }
+        method_named(&mut input, method)?;
         estimates.push(read_estimate_from(&mut input, samples)?);
     }
     input.end()?;
@@ -156,10 +153,7 @@ pub fn read_readings(message: Message, methods: &[Method], samples: usize) -> Re
     }
     let mut read = Vec::with_capacity(count);
     for &method in methods {
-        let key = input.text("the method")?;
-        if key != method.key() {
-            return Err(input.error(&format!("they hold `{key}` where `{}` was asked for", method.key())));
-        }
+        method_named(&mut input, method)?;
         let mut channels = Vec::with_capacity(3);
         for _ in 0..3 {
             let blocks = input.count("the blocks count", 24)?;
@@ -205,4 +199,13 @@ pub fn read_readings(message: Message, methods: &[Method], samples: usize) -> Re
     }
     input.end()?;
     Ok(read)
+}
+
+/// Reads a method's key, checked to be `method`'s.
+fn method_named(input: &mut Reader, method: Method) -> Result<()> {
+    let key = input.text("the method")?;
+    if key != method.key() {
+        return Err(input.error(&format!("they hold `{key}` where `{}` was asked for", method.key())));
+    }
+    Ok(())
 }
