@@ -6,11 +6,14 @@ use std::time::Instant;
 
 use attitude_lab::allan::allan_deviation;
 use attitude_lab::analysis::{analyze, Settings};
+use attitude_lab::attitude::EulerSequence;
 use attitude_lab::calibration::{rest_windows, MagnetometerCalibration, RestDetection};
 use attitude_lab::capture::{parse, ParseOptions};
+use attitude_lab::compare::compare_attitudes;
 use attitude_lab::estimators::{median_interval_s, Inputs, Method};
 use attitude_lab::live::{LiveSettings, LiveStream};
 use attitude_lab::plot::{draw_sensors, ChartStyle};
+use attitude_lab::presets::corrected::with_sequence;
 use attitude_lab::sensor::SensorModel;
 use attitude_lab::serial::{FramerSettings, LineFramer};
 use attitude_lab::simulate::{simulate, Scenario, SimulatorSettings};
@@ -59,6 +62,26 @@ fn main() {
         });
         println!("method {:<23} {ms:8.1} ms  ({:.0} ns/sample)", method.key(), ms * 1e6 / rows as f64);
     }
+    // The metrics: every method's angles and errors against the reference
+    // method, as the analysis reads them, once per sequence.
+    let other = match corrected.settings.euler_sequence {
+        EulerSequence::ZyxYawPitchRoll => EulerSequence::XyzRollPitchYaw,
+        EulerSequence::XyzRollPitchYaw => EulerSequence::ZyxYawPitchRoll,
+    };
+    let reading_ms = median_ms(3, || {
+        with_sequence(corrected.clone(), other, &mut |_, _| {});
+    });
+    println!("every method's angles again    {reading_ms:8.1} ms  (another Euler sequence, the rotation errors kept)");
+    let reference = corrected.method(corrected.reference_method()).attitudes.to_vec();
+    let estimate = corrected.method(Method::all()[1]).attitudes.to_vec();
+    let vertical = nalgebra::Vector3::z_axis();
+    let compare_ms = median_ms(5, || {
+        compare_attitudes(&estimate, &reference, other, &vertical);
+    });
+    println!(
+        "metrics of one method          {compare_ms:8.1} ms  ({:.0} ns/sample: both series' angles, every error)",
+        compare_ms * 1e6 / rows as f64
+    );
     let calibration_ms = median_ms(5, || {
         MagnetometerCalibration::default().fit(&body.magnetometer).ok();
         rest_windows(&body, &RestDetection::default());
