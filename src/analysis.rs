@@ -16,6 +16,11 @@ pub struct Settings {
     /// true; the CLI leaves it out when `--methods` chooses corrected
     /// methods and the report preset is not the one exported.
     pub run_report: bool,
+    /// Whether the report preset keeps its per-sample results (for its
+    /// charts and its results file) rather than only its tables. Default
+    /// true; the CLI keeps them only when it writes them (a million rows:
+    /// 80 bytes a sample, 76 MiB less at the peak without them).
+    pub keep_report_samples: bool,
     /// The report preset's settings.
     pub report: ReportSettings,
     /// The corrected preset's settings.
@@ -34,7 +39,13 @@ impl Settings {
 
 impl Default for Settings {
     fn default() -> Self {
-        Settings { preset: Preset::default(), run_report: true, report: ReportSettings::default(), corrected: CorrectedSettings::default() }
+        Settings {
+            preset: Preset::default(),
+            run_report: true,
+            keep_report_samples: true,
+            report: ReportSettings::default(),
+            corrected: CorrectedSettings::default(),
+        }
     }
 }
 
@@ -88,7 +99,7 @@ pub fn analyze_with_progress(
     progress: &mut dyn FnMut(&str, f64),
 ) -> Result<Analysis> {
     let run_report = settings.run_report || settings.preset == Preset::Report;
-    let report = || run_report.then(|| report::analyze(capture, calibration, &settings.report)).transpose();
+    let report = || run_report.then(|| report_preset(capture, calibration, settings)).transpose();
     let corrected =
         |progress: &mut dyn FnMut(&str, f64)| corrected::analyze_with_progress(capture, calibration, &settings.corrected, progress);
     #[cfg(not(target_arch = "wasm32"))]
@@ -104,6 +115,13 @@ pub fn analyze_with_progress(
         (report(), corrected(&mut |stage, fraction| progress(stage, fraction)))
     };
     Ok(Analysis { settings: settings.clone(), report: report?, corrected: corrected? })
+}
+
+/// The report preset's analysis, its per-sample results kept or not as
+/// `settings` say.
+fn report_preset(capture: &Capture, calibration: Option<&Capture>, settings: &Settings) -> Result<ReportAnalysis> {
+    let analysis = report::analyze(capture, calibration, &settings.report)?;
+    Ok(if settings.keep_report_samples { analysis } else { analysis.tables_only() })
 }
 
 /// An analysis whose corrected preset waits for a method handed off (see
@@ -207,7 +225,7 @@ fn finish_start(
     let report = run_report
         .then(|| {
             progress("report preset", 0.85);
-            report::analyze(capture, calibration, &settings.report)
+            report_preset(capture, calibration, &settings)
         })
         .transpose();
     // The report preset's error first, as when both run at once.

@@ -363,6 +363,9 @@ fn run_analyze(arguments: &[String]) -> std::result::Result<(), Failure> {
         settings.run_report = false;
     }
 
+    // The report preset's per-sample results only when they are written.
+    settings.keep_report_samples = settings.preset == Preset::Report && options.get("out").is_some();
+
     let mut inputs = vec![capture_path.as_str()];
     inputs.extend(options.get("calibration"));
     if let Some(out) = options.get("out") {

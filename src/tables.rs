@@ -163,7 +163,7 @@ pub fn report_error_tables(report: &ReportAnalysis) -> [Table; 2] {
         }
         table.note = Some(format!(
             "e = |x − b| / |b| against the trapezoid angles b, mean and MATLAB mode over {} samples; a ratio, which the report prints with \"%\". Offsets from {}.",
-            report.samples.len(),
+            report.time_s.len(),
             report.calibration_name
         ));
         table

@@ -90,3 +90,19 @@ fn rest_capture_acos_argument_leaves_its_domain_in_about_half_the_rows() {
     let outside = analysis.samples.quaternion.iter().filter(|q| q[3] == 0.0).count();
     assert!((300..=700).contains(&outside), "{outside} rows had c < −1");
 }
+
+#[test]
+fn without_its_per_sample_results_the_report_preset_gives_the_same_summary() {
+    use attitude_lab::analysis::Settings;
+    let lab = attitude_lab::simulate::simulate_lab(3, &attitude_lab::simulate::SimulatorSettings::default());
+    let (capture, rest) = (&lab[3].capture, &lab[0].capture);
+    let kept = attitude_lab::analysis::analyze(capture, Some(rest), &Settings::default()).unwrap();
+    let lean =
+        attitude_lab::analysis::analyze(capture, Some(rest), &Settings { keep_report_samples: false, ..Settings::default() }).unwrap();
+    assert_eq!(kept.report.as_ref().unwrap().samples.triad_deg.len(), capture.len());
+    let samples = &lean.report.as_ref().unwrap().samples;
+    assert!(samples.triad_deg.is_empty() && samples.trapezoid_deg.is_empty() && samples.quaternion.is_empty());
+    let summary = lean.summary(capture, Some(rest));
+    assert_eq!(summary, kept.summary(capture, Some(rest)));
+    assert!(summary.contains(&format!("over {} samples", capture.len())), "{summary}");
+}

@@ -117,6 +117,15 @@ pub struct ReportAnalysis {
     pub errors: ReportErrors,
 }
 
+impl ReportAnalysis {
+    /// The analysis without its per-sample results: what its tables show
+    /// (the offsets, the errors and the sample count, from its times), for a
+    /// caller that writes and draws none of them.
+    pub fn tables_only(self) -> ReportAnalysis {
+        ReportAnalysis { samples: ReportSamples::default(), ..self }
+    }
+}
+
 /// The report's "desvio" offsets, `ideal − mean`, in the sensors' own axes.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ReportOffsets {
