@@ -241,8 +241,8 @@ fn angle_percentile(negated: &mut [f64], p: f64) -> f64 {
         0 => 0.0,
         1 => angle_deg(negated[0]),
         n => crate::stats::interpolated(n, p, |below| {
-            let (_, &mut at, above) = negated.select_nth_unstable_by(below, f64::total_cmp);
-            (angle_deg(at), angle_deg(above.iter().copied().min_by(f64::total_cmp).unwrap_or(at)))
+            let (low, high) = crate::stats::adjacent_ranks(negated, below);
+            (angle_deg(low), angle_deg(high))
         }),
     }
 }

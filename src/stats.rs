@@ -27,13 +27,17 @@ pub fn percentile_in_place(values: &mut [f64], p: f64) -> f64 {
         1 => values[0],
         n => match few_distinct(values) {
             Some(counted) => percentile_of_counted(&counted, n, p),
-            None => interpolated(n, p, |below| {
-                let (_, &mut low, above) = values.select_nth_unstable_by(below, f64::total_cmp);
-                // The next rank is the least of what selection put above.
-                (low, above.iter().copied().min_by(f64::total_cmp).unwrap_or(low))
-            }),
+            None => interpolated(n, p, |below| adjacent_ranks(values, below)),
         },
     }
+}
+
+/// The `k`-th and `k + 1`-th smallest of `values` (the `k`-th twice when it
+/// is the last), by selection; reorders `values`. `k` must be a position in it.
+pub(crate) fn adjacent_ranks(values: &mut [f64], k: usize) -> (f64, f64) {
+    let (_, &mut low, above) = values.select_nth_unstable_by(k, f64::total_cmp);
+    // The next rank is the least of what selection put above.
+    (low, above.iter().copied().min_by(f64::total_cmp).unwrap_or(low))
 }
 
 /// The `p`-th percentile of `n ≥ 2` values by linear interpolation between
