@@ -41,6 +41,7 @@ use std::ops::Range;
 use nalgebra::{Matrix3, Rotation3, SMatrix, SVector, UnitQuaternion, Vector3};
 
 use super::{strapdown_step, Estimate, Flags, References, Setting, Tunable};
+use crate::attitude::PackedQuaternion;
 use crate::sensor::BodySeries;
 
 type Matrix6 = SMatrix<f64, 6, 6>;
@@ -206,12 +207,15 @@ impl Smoother {
         let pass = Pass { body, rest: &rest, field: &field, up };
 
         // Forward: the filter, keeping its state at the start of each
-        // segment. A short capture is one segment whose smoother gains are
-        // kept as they come; a long one keeps none and recomputes them a
-        // segment at a time on the way back (the same arithmetic, so the
-        // same numbers), so memory stays bounded: a gain is 288 bytes.
+        // segment. A short capture is one segment whose smoother gains and
+        // attitudes are kept as they come; a long one keeps neither and
+        // recomputes them a segment at a time on the way back (the same
+        // arithmetic, so the same numbers), so memory stays bounded: a gain
+        // is 288 bytes, an attitude 32 (the smoothed ones are kept packed,
+        // 16).
         let segment = segment.clamp(1, n);
-        let mut attitudes = Vec::with_capacity(n);
+        let whole = segment == n;
+        let mut forward = Vec::with_capacity(if whole { n } else { segment });
         let mut flags = Vec::with_capacity(n);
         let mut checkpoints = Vec::with_capacity(n.div_ceil(segment));
         let mut steps: Vec<Step> = Vec::with_capacity(segment);
@@ -219,33 +223,48 @@ impl Smoother {
             if k % segment == 0 {
                 checkpoints.push(filter);
             }
-            let (flag, step) = self.step(&pass, k, &mut filter, segment == n);
+            let (flag, step) = self.step(&pass, k, &mut filter, whole);
             steps.extend(step);
-            attitudes.push(filter.attitude);
+            if whole {
+                forward.push(filter.attitude);
+            }
             flags.push(flag);
         }
 
         // Backward: corrections from the future, one sample at a time; the
-        // step of sample j corrects sample j − 1.
+        // step of sample j corrects sample j − 1, so a segment's first step
+        // corrects the last sample of the segment before it, which is
+        // smoothed once that segment's attitudes are at hand. The last
+        // sample has nothing after it and keeps the filter's attitude.
+        let mut smoothed = vec![PackedQuaternion::default(); n];
         let mut error = Vector6::zeros();
+        let mut last_corrected = false;
         for (index, checkpoint) in checkpoints.iter().enumerate().rev() {
             let start = index * segment;
             let end = (start + segment).min(n);
-            if segment != n {
+            if !whole {
                 steps.clear();
+                forward.clear();
                 let mut filter = *checkpoint;
                 for k in start..end {
                     steps.extend(self.step(&pass, k, &mut filter, true).1);
+                    forward.push(filter.attitude);
                 }
             }
+            let last = end - 1;
+            smoothed[last] =
+                PackedQuaternion::new(&if last_corrected { apply(&forward[last - start], &error) } else { forward[last - start] });
             // `steps` holds samples max(start, 1)..end, in order.
             for (offset, step) in steps.iter().enumerate().rev() {
                 let sample = start.max(1) + offset - 1;
                 error = step.gain * (error + step.correction);
-                attitudes[sample] = apply(&attitudes[sample], &error);
+                if sample >= start && sample < last {
+                    smoothed[sample] = PackedQuaternion::new(&apply(&forward[sample - start], &error));
+                }
             }
+            last_corrected = true;
         }
-        Estimate { attitudes: attitudes.as_slice().into(), flags }
+        Estimate { attitudes: smoothed.into(), flags }
     }
 
     /// One sample of the forward filter: predicts `filter` to sample `k`
