@@ -122,7 +122,33 @@ fn command_usage(command: &str) -> String {
 const SHORT: [(&str, &str); 6] =
     [("-o", "out"), ("-c", "calibration"), ("-p", "preset"), ("-t", "truth"), ("-s", "set"), ("-m", "methods")];
 
+/// Asks glibc's allocator to serve every block of 1 MiB or more by its own
+/// mapping, given back to the system when freed. By default glibc raises
+/// that threshold to the largest block freed so far (up to 32 MiB), after
+/// which the analysis's many blocks of a few MiB (each method's attitudes,
+/// the readings' buffers) come from heaps that keep what is freed: at a
+/// million rows with every method the peak was 265 MiB with it, 226 MiB
+/// without, in the same time.
+#[cfg(all(target_os = "linux", target_env = "gnu"))]
+fn return_large_blocks_when_freed() {
+    // glibc's `mallopt` parameter for the mapping threshold (malloc.h).
+    const M_MMAP_THRESHOLD: i32 = -3;
+    extern "C" {
+        fn mallopt(parameter: i32, value: i32) -> i32;
+    }
+    // SAFETY: called first in `main`, before any other thread exists;
+    // `mallopt` only sets the allocator's parameter (it returns 0 if it
+    // refuses, which leaves the default: nothing to handle).
+    unsafe {
+        mallopt(M_MMAP_THRESHOLD, 1 << 20);
+    }
+}
+
+#[cfg(not(all(target_os = "linux", target_env = "gnu")))]
+fn return_large_blocks_when_freed() {}
+
 fn main() -> ExitCode {
+    return_large_blocks_when_freed();
     let arguments: Vec<String> = std::env::args().skip(1).collect();
     match run(&arguments) {
         Ok(()) => ExitCode::SUCCESS,
