@@ -54,8 +54,12 @@ fn main() {
     let corrected = &analysis.corrected;
     let body = corrected.calibrated_body(&motion.capture).unwrap();
     let windows = rest_windows(&body, &RestDetection::default());
-    let inputs =
-        Inputs { body: &body, references: corrected.references(), nominal_interval_s: median_interval_s(&body), rest_windows: &windows };
+    let inputs = Inputs {
+        body: (&body).into(),
+        references: corrected.references(),
+        nominal_interval_s: median_interval_s(&body),
+        rest_windows: &windows,
+    };
     for &method in Method::all() {
         let ms = median_ms(3, || {
             method.run(&inputs, &Default::default());

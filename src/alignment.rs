@@ -107,14 +107,15 @@ pub fn scored_samples(len: usize) -> Vec<usize> {
 /// `gyroscope_attitude` is the strapdown attitude at each of the
 /// [`scored_samples`] (starting at the identity over `reference_window`),
 /// `hard_iron_body` the magnetometer offset in gauss in the body frame of
-/// the configured map.
+/// the configured map, `peak_rate_deg_s` the capture's largest rotation
+/// rate ([`peak_rate_deg_s`]).
 pub fn check_alignment(
     capture: &Capture,
     sensor: &SensorModel,
     maps: &AxisMaps,
     hard_iron_body: Option<Vector3<f64>>,
     gyroscope_attitude: &[UnitQuaternion<f64>],
-    gyroscope_rates: &[Vector3<f64>],
+    peak_rate_deg_s: f64,
     reference_window: Range<usize>,
 ) -> AlignmentCheck {
     let hard_iron_sensor = hard_iron_body.map(|c| maps.magnetometer.inverse().apply(&c)).unwrap_or_else(Vector3::zeros);
@@ -152,8 +153,13 @@ pub fn check_alignment(
         (same_class(top.accelerometer, configured.accelerometer) && same_class(top.magnetometer, configured.magnetometer))
             || configured.median_deg <= top.median_deg + 0.5
     });
-    let peak_rate_deg_s = gyroscope_rates.iter().map(|w| w.norm().to_degrees()).fold(0.0, f64::max);
     AlignmentCheck { configured, best, peak_rate_deg_s, moving: peak_rate_deg_s >= MIN_PEAK_RATE_DEG_S, configured_is_best }
+}
+
+/// The largest of `rates` (rad/s), in °/s: whether the capture moved
+/// enough for [`check_alignment`] to judge the maps.
+pub fn peak_rate_deg_s(rates: &[Vector3<f64>]) -> f64 {
+    rates.iter().map(|w| w.norm().to_degrees()).fold(0.0, f64::max)
 }
 
 /// Every pair of rotations (accelerometer, magnetometer) scored as

@@ -324,7 +324,7 @@ impl AnalysedAgain {
     /// What the methods ran over, from the series computed again.
     fn inputs(&self) -> attitude_lab::estimators::Inputs<'_> {
         attitude_lab::estimators::Inputs {
-            body: &self.body,
+            body: (&self.body).into(),
             references: self.analysis.references(),
             nominal_interval_s: self.interval_s,
             rest_windows: &self.windows,
@@ -340,6 +340,33 @@ fn the_calibrated_series_computed_again_is_the_one_the_methods_ran_on() {
     for method in [Method::best(), Method::triad(), Method::strapdown()] {
         let estimate = method.run(&again.inputs(), &settings.methods);
         assert_eq!(estimate.attitudes, again.analysis.method(method).attitudes, "{}", method.key());
+    }
+}
+
+#[test]
+fn the_series_read_from_the_counts_is_the_held_one_to_the_bit_and_every_method_gives_the_same() {
+    use attitude_lab::estimators::{samples, Series};
+    let again = AnalysedAgain::new(5);
+    let from_counts = Series::FromCounts { counts: again.counts(), time_s: &again.body.time_s };
+    assert_eq!(from_counts.len(), again.body.len());
+    let (mut read, mut held) = (from_counts.samples_from(0), samples(&again.body));
+    for i in 0..again.body.len() {
+        let (a, b) = (read.next().unwrap(), held.next().unwrap());
+        assert_eq!(
+            [a.accelerometer, a.magnetometer, a.gyroscope].map(|v| v.map(f64::to_bits)),
+            [b.accelerometer, b.magnetometer, b.gyroscope].map(|v| v.map(f64::to_bits)),
+            "sample {i}"
+        );
+        assert_eq!(a.interval_s.to_bits(), b.interval_s.to_bits(), "sample {i}");
+    }
+    assert!(read.next().is_none() && held.next().is_none());
+    // From part way, as the smoother reads a segment again.
+    assert_eq!(from_counts.samples_from(700).next().unwrap().gyroscope, again.body.gyroscope[700]);
+    assert_eq!(from_counts.samples_from(again.body.len() + 3).count(), 0);
+    let settings = CorrectedSettings::default();
+    let inputs = attitude_lab::estimators::Inputs { body: from_counts, ..again.inputs() };
+    for &method in Method::all() {
+        assert_eq!(method.run(&inputs, &settings.methods), method.run(&again.inputs(), &settings.methods), "{}", method.key());
     }
 }
 

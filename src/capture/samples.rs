@@ -150,6 +150,7 @@ impl Samples {
     }
 
     /// Sample `index`. Panics when `index >= len()`, as indexing does.
+    #[inline]
     pub fn at(&self, index: usize) -> RawSample {
         let time_value = self.times.at(index);
         match &self.counts {

@@ -99,6 +99,22 @@ pub struct Counts<'a> {
     pub magnetometer: Option<(Vector3<f64>, Matrix3<f64>)>,
 }
 
+impl Counts<'_> {
+    /// Sample `index` of the calibrated series: specific force in g,
+    /// magnetic field in gauss and angular rate in rad/s, body frame; the
+    /// same arithmetic as [`BodySeries::from_samples`] then
+    /// [`crate::calibration::calibrate`], so the same numbers to the bit.
+    #[inline]
+    pub fn at(&self, index: usize) -> (Vector3<f64>, Vector3<f64>, Vector3<f64>) {
+        let (accelerometer, magnetometer, gyroscope) = crate::sensor::body_sample(&self.samples.at(index), self.sensor, self.maps);
+        let magnetometer = match &self.magnetometer {
+            Some((hard, soft)) => crate::calibration::corrected_field(&magnetometer, hard, soft),
+            None => magnetometer,
+        };
+        (accelerometer, magnetometer, gyroscope - self.gyroscope_bias)
+    }
+}
+
 /// `method` over `inputs` with the user's `settings`, as a job for
 /// [`run_job`], with a `share` of the reading for its worker when given.
 /// The series goes as the `counts` it was computed from (with the times of
@@ -144,7 +160,7 @@ pub fn job(method: Method, inputs: &Inputs, counts: &Counts, settings: &MethodSe
     }
     out.u64(if integers.is_some() { 0 } else { 1 });
     out.u64(n as u64);
-    out.f64s(&inputs.body.time_s);
+    out.f64s(inputs.body.time_s());
     match integers {
         Some(integers) => out.fixed(integers.iter(), |counts| *counts, i16::to_le_bytes),
         None => out.fixed(counts.samples.iter(), |sample| sample.channels(), f64::to_le_bytes),
@@ -260,7 +276,7 @@ impl Job {
     /// What its methods run on.
     pub fn inputs(&self) -> Inputs<'_> {
         Inputs {
-            body: &self.body,
+            body: (&self.body).into(),
             references: self.references,
             nominal_interval_s: self.nominal_interval_s,
             rest_windows: &self.rest_windows,

@@ -135,14 +135,70 @@ pub struct Estimate {
     pub flags: Vec<Flags>,
 }
 
+/// The calibrated body-frame series a method reads: held, or computed from
+/// the capture's counts as it is read ([`handoff::Counts::at`]), the same
+/// numbers either way. The counts take 72 bytes a sample less to hold than
+/// the series, for a few nanoseconds a sample each time they are read.
+#[derive(Debug, Clone, Copy)]
+pub enum Series<'a> {
+    /// The series as computed.
+    Held(&'a BodySeries),
+    /// The series' counts and calibration, with its times (s).
+    FromCounts {
+        /// What each sample is computed from.
+        counts: handoff::Counts<'a>,
+        /// The time of each sample, in s.
+        time_s: &'a [f64],
+    },
+}
+
+impl<'a> From<&'a BodySeries> for Series<'a> {
+    fn from(body: &'a BodySeries) -> Self {
+        Series::Held(body)
+    }
+}
+
+impl<'a> Series<'a> {
+    /// Number of samples.
+    pub fn len(&self) -> usize {
+        self.time_s().len()
+    }
+
+    /// Whether there are no samples.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// The time of each sample, in s.
+    pub fn time_s(&self) -> &'a [f64] {
+        match *self {
+            Series::Held(body) => &body.time_s,
+            Series::FromCounts { time_s, .. } => time_s,
+        }
+    }
+
+    /// Sample `index`: specific force (g), magnetic field (gauss) and
+    /// angular rate (rad/s), body frame.
+    pub fn at(&self, index: usize) -> (Vector3<f64>, Vector3<f64>, Vector3<f64>) {
+        match self {
+            Series::Held(body) => (body.accelerometer[index], body.magnetometer[index], body.gyroscope[index]),
+            Series::FromCounts { counts, .. } => counts.at(index),
+        }
+    }
+
+    /// The samples from `start` on, with intervals from the times.
+    pub fn samples_from(self, start: usize) -> impl Iterator<Item = Sample> + 'a {
+        let time_s = self.time_s();
+        (start.min(time_s.len())..time_s.len()).map(move |i| {
+            let (accelerometer, magnetometer, gyroscope) = self.at(i);
+            Sample { gyroscope, accelerometer, magnetometer, interval_s: if i == 0 { 0.0 } else { time_s[i] - time_s[i - 1] } }
+        })
+    }
+}
+
 /// The samples of a body series, with intervals from its times.
-pub fn samples(body: &BodySeries) -> impl Iterator<Item = Sample> + '_ {
-    (0..body.len()).map(move |i| Sample {
-        gyroscope: body.gyroscope[i],
-        accelerometer: body.accelerometer[i],
-        magnetometer: body.magnetometer[i],
-        interval_s: if i == 0 { 0.0 } else { body.time_s[i] - body.time_s[i - 1] },
-    })
+pub fn samples<'a>(body: impl Into<Series<'a>>) -> impl Iterator<Item = Sample> + 'a {
+    body.into().samples_from(0)
 }
 
 /// What [`run_online`] keeps of the attitudes as it goes.
@@ -152,7 +208,8 @@ enum Kept {
 }
 
 /// Runs a per-sample estimator over a whole series: the batch form.
-pub fn run_online(estimator: &mut dyn Estimator, body: &BodySeries) -> Estimate {
+pub fn run_online<'a>(estimator: &mut dyn Estimator, body: impl Into<Series<'a>>) -> Estimate {
+    let body = body.into();
     let n = body.len();
     let mut flags = Vec::new();
     let mut kept: Option<Kept> = None;

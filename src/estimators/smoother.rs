@@ -40,9 +40,8 @@ use std::ops::Range;
 
 use nalgebra::{Matrix3, Rotation3, SMatrix, SVector, UnitQuaternion, Vector3};
 
-use super::{strapdown_step, Estimate, Flags, References, Setting, Tunable};
+use super::{strapdown_step, Estimate, Flags, References, Sample, Series, Setting, Tunable};
 use crate::attitude::PackedQuaternion;
-use crate::sensor::BodySeries;
 
 type Matrix6 = SMatrix<f64, 6, 6>;
 type Vector6 = SVector<f64, 6>;
@@ -153,10 +152,9 @@ struct Filter {
     covariance: Matrix6,
 }
 
-/// What every step of one run reads.
+/// What every step of one run reads besides its sample.
 #[derive(Clone, Copy)]
 struct Pass<'a> {
-    body: &'a BodySeries,
     rest: &'a [bool],
     field: &'a FieldReference,
     up: Vector3<f64>,
@@ -183,7 +181,8 @@ impl Smoother {
 
     /// Runs it over the whole series: forward filter, backward smoother.
     /// `rest_windows` are the series' rest windows, where the rate is zero.
-    pub fn run(&self, body: &BodySeries, rest_windows: &[Range<usize>]) -> Estimate {
+    pub fn run<'a>(&self, body: impl Into<Series<'a>>, rest_windows: &[Range<usize>]) -> Estimate {
+        let body = body.into();
         let segment = if body.len() <= STORED_STEPS { body.len() } else { SEGMENT };
         self.run_in_segments(body, rest_windows, segment)
     }
@@ -191,7 +190,7 @@ impl Smoother {
     /// [`Smoother::run`] recomputing the smoother gains `segment` samples at
     /// a time on the way back (all kept from the forward pass when
     /// `segment` is the series' length).
-    fn run_in_segments(&self, body: &BodySeries, rest_windows: &[Range<usize>], segment: usize) -> Estimate {
+    fn run_in_segments(&self, body: Series, rest_windows: &[Range<usize>], segment: usize) -> Estimate {
         let n = body.len();
         if n == 0 {
             return Estimate::default();
@@ -204,7 +203,7 @@ impl Smoother {
         let mut filter = Filter { attitude: UnitQuaternion::identity(), bias: Vector3::zeros(), covariance: Matrix6::zeros() };
         filter.covariance.fixed_view_mut::<3, 3>(0, 0).fill_diagonal(s.initial_attitude_sigma_rad.powi(2));
         filter.covariance.fixed_view_mut::<3, 3>(3, 3).fill_diagonal(s.initial_bias_sigma.powi(2));
-        let pass = Pass { body, rest: &rest, field: &field, up };
+        let pass = Pass { rest: &rest, field: &field, up };
 
         // Forward: the filter, keeping its state at the start of each
         // segment. A short capture is one segment whose smoother gains and
@@ -219,11 +218,13 @@ impl Smoother {
         let mut flags = Vec::with_capacity(n);
         let mut checkpoints = Vec::with_capacity(n.div_ceil(segment));
         let mut steps: Vec<Step> = Vec::with_capacity(segment);
-        for k in 0..n {
+        let mut previous = None;
+        for (k, sample) in body.samples_from(0).enumerate() {
             if k % segment == 0 {
                 checkpoints.push(filter);
             }
-            let (flag, step) = self.step(&pass, k, &mut filter, whole);
+            let (flag, step) = self.step(&pass, k, &sample, previous, &mut filter, whole);
+            previous = Some(sample.gyroscope);
             steps.extend(step);
             if whole {
                 forward.push(filter.attitude);
@@ -246,8 +247,12 @@ impl Smoother {
                 steps.clear();
                 forward.clear();
                 let mut filter = *checkpoint;
-                for k in start..end {
-                    steps.extend(self.step(&pass, k, &mut filter, true).1);
+                // From the sample before the segment, for its rate.
+                let mut samples = body.samples_from(start.saturating_sub(1));
+                let mut previous = if start > 0 { samples.next().map(|s| s.gyroscope) } else { None };
+                for (k, sample) in (start..end).zip(samples) {
+                    steps.extend(self.step(&pass, k, &sample, previous, &mut filter, true).1);
+                    previous = Some(sample.gyroscope);
                     forward.push(filter.attitude);
                 }
             }
@@ -268,22 +273,32 @@ impl Smoother {
     }
 
     /// One sample of the forward filter: predicts `filter` to sample `k`
-    /// and updates it with that sample's measurements. Returns the sample's
-    /// flags and, when `with_gain` and `k > 0`, what the backward pass needs.
-    fn step(&self, pass: &Pass, k: usize, filter: &mut Filter, with_gain: bool) -> (Flags, Option<Step>) {
+    /// (`sample`, with `previous_gyroscope` the rate of the sample before,
+    /// rad/s) and updates it with that sample's measurements. Returns the
+    /// sample's flags and, when `with_gain` and `k > 0`, what the backward
+    /// pass needs.
+    fn step(
+        &self,
+        pass: &Pass,
+        k: usize,
+        sample: &Sample,
+        previous_gyroscope: Option<Vector3<f64>>,
+        filter: &mut Filter,
+        with_gain: bool,
+    ) -> (Flags, Option<Step>) {
         let s = &self.settings;
-        let Pass { body, rest, field, up } = *pass;
+        let Pass { rest, field, up } = *pass;
         let at_rest = rest[k];
         let (mut attitude, mut bias, covariance) = (filter.attitude, filter.bias, filter.covariance);
         let mut flag = Flags { rest: at_rest, ..Flags::default() };
         let mut predicted_covariance = covariance;
         // F = [[turn, −Δt·I], [0, I]], kept as its two parts.
         let (mut turn_matrix, mut step_s) = (Matrix3::identity(), 0.0);
-        if k > 0 {
-            let interval = body.time_s[k] - body.time_s[k - 1];
+        if let Some(previous_gyroscope) = previous_gyroscope {
+            let interval = sample.interval_s;
             let interval = if interval.is_finite() && interval > 0.0 { interval } else { 0.0 };
-            let previous_rate = body.gyroscope[k - 1] - bias;
-            let rate = body.gyroscope[k] - bias;
+            let previous_rate = previous_gyroscope - bias;
+            let rate = sample.gyroscope - bias;
             attitude = strapdown_step(&attitude, &previous_rate, &rate, interval);
             let mean_rate = 0.5 * (previous_rate + rate);
             turn_matrix = *Rotation3::from_scaled_axis(-mean_rate * interval).matrix();
@@ -301,13 +316,13 @@ impl Smoother {
         let mut updated = predicted_covariance;
 
         // Accelerometer: tilt.
-        let force = body.accelerometer[k];
+        let force = sample.accelerometer;
         let magnitude = force.norm();
         if magnitude > 0.0 && magnitude.is_finite() {
             let measured = force / magnitude;
             let predicted = attitude.inverse() * up;
             let departure = (magnitude / self.references.up_magnitude_g - 1.0).abs();
-            let rate = body.gyroscope[k].norm();
+            let rate = sample.gyroscope.norm();
             let sigma = if at_rest {
                 s.accelerometer_noise_rad
             } else {
@@ -331,7 +346,7 @@ impl Smoother {
         }
 
         // Magnetometer, when the field is undisturbed.
-        let m = body.magnetometer[k];
+        let m = sample.magnetometer;
         let corrected = apply(&attitude, &state);
         // The dip against the estimated vertical: the accelerometer's
         // own would read every acceleration as a disturbance.
@@ -356,7 +371,7 @@ impl Smoother {
         if at_rest {
             // H = [0, I]: H P Hᵀ is P's bias block, P Hᵀ its last three columns.
             let noise = s.rest_rate_noise.powi(2);
-            let residual = body.gyroscope[k] - bias - state.fixed_rows::<3>(3);
+            let residual = sample.gyroscope - bias - state.fixed_rows::<3>(3);
             let innovation = updated.fixed_view::<3, 3>(3, 3) + Matrix3::identity() * noise;
             if let Some(inverse) = innovation.try_inverse() {
                 let gain = updated.fixed_view::<6, 3>(0, 3) * inverse;
@@ -388,12 +403,12 @@ impl Smoother {
 
     /// The undisturbed field's norm and dip: medians over the capture (an
     /// offline estimator may look at all of it).
-    fn field_reference(&self, body: &BodySeries) -> FieldReference {
+    fn field_reference(&self, body: Series) -> FieldReference {
         let mut norms = Vec::with_capacity(body.len());
         let mut dips = Vec::with_capacity(body.len());
-        for (m, a) in body.magnetometer.iter().zip(&body.accelerometer) {
-            if let Some(dip) = dip(m, a) {
-                norms.push(m.norm());
+        for sample in body.samples_from(0) {
+            if let Some(dip) = dip(&sample.magnetometer, &sample.accelerometer) {
+                norms.push(sample.magnetometer.norm());
                 dips.push(dip);
             }
         }
@@ -574,11 +589,21 @@ mod tests {
         let body = analysis.calibrated_body(&motion.capture).unwrap();
         let windows = crate::calibration::rest_windows(&body, &Default::default());
         let smoother = Smoother::new(SmootherSettings::default(), analysis.references());
-        let whole = smoother.run_in_segments(&body, &windows, usize::MAX);
+        let whole = smoother.run_in_segments((&body).into(), &windows, usize::MAX);
         for segment in [1, 7, 256, 1000, 2999] {
-            let parts = smoother.run_in_segments(&body, &windows, segment);
+            let parts = smoother.run_in_segments((&body).into(), &windows, segment);
             assert_eq!(parts.attitudes, whole.attitudes, "segment {segment}");
             assert_eq!(parts.flags, whole.flags, "segment {segment}");
         }
+        // Read from the counts, segment by segment: the same again.
+        let counts = crate::estimators::handoff::Counts {
+            samples: &motion.capture.samples,
+            sensor: &analysis.settings.sensor,
+            maps: &analysis.settings.maps,
+            gyroscope_bias: analysis.gyroscope_bias,
+            magnetometer: analysis.magnetometer.as_ref().ok().map(|fit| (fit.hard_iron, fit.soft_iron)),
+        };
+        let parts = smoother.run_in_segments(Series::FromCounts { counts, time_s: &body.time_s }, &windows, 256);
+        assert_eq!(parts, whole);
     }
 }

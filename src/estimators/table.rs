@@ -8,19 +8,18 @@ use std::ops::Range;
 use nalgebra::UnitQuaternion;
 
 use super::{
-    run_online, Complementary, ComplementarySettings, Estimate, Estimator, Madgwick, MadgwickSettings, MethodSettings, References,
+    run_online, Complementary, ComplementarySettings, Estimate, Estimator, Madgwick, MadgwickSettings, MethodSettings, References, Series,
     SettingInfo, Smoother, SmootherSettings, Strapdown, Trapezoid, Triad, Tunable, Vqf, VqfSettings,
 };
 use crate::attitude::PackedQuaternion;
 use crate::keyed::Keyed;
-use crate::sensor::BodySeries;
 
 /// What every method runs over: the calibrated series and what the preset
 /// has already measured of it, computed once for all the methods.
 #[derive(Debug, Clone, Copy)]
 pub struct Inputs<'a> {
     /// The calibrated body-frame series.
-    pub body: &'a BodySeries,
+    pub body: Series<'a>,
     /// The reference frame measured at the start.
     pub references: References,
     /// The series' median sample interval, in s ([`super::median_interval_s`]).
@@ -57,7 +56,7 @@ pub enum Run {
     /// Sample by sample: it can run live.
     Online(fn(&Context) -> Box<dyn Estimator>),
     /// Over the whole capture at once.
-    Offline(fn(&Context, &BodySeries) -> Estimate),
+    Offline(fn(&Context, Series) -> Estimate),
 }
 
 /// One row of the table.

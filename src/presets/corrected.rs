@@ -15,7 +15,7 @@ use crate::capture::Capture;
 use crate::compare::AttitudeComparison;
 use crate::error::{Error, Result};
 use crate::estimators::{
-    far_enough_apart, handoff, median_interval_s, Estimate, Flags, Inputs, MethodSettings, References, TRIAD_MIN_ANGLE_DEG,
+    far_enough_apart, handoff, median_interval_s, Estimate, Flags, Inputs, MethodSettings, References, Series, TRIAD_MIN_ANGLE_DEG,
 };
 use crate::sensor::{AxisMaps, BodySeries, SensorModel};
 
@@ -276,6 +276,15 @@ impl Calibrated {
         }
     }
 
+    /// The calibrated series as the methods read it: `held`, or else from
+    /// `capture`'s counts (with its times, `time_s`), sample by sample.
+    fn series<'a>(&'a self, capture: &'a Capture, time_s: &'a [f64], held: Option<&'a BodySeries>) -> Series<'a> {
+        match held {
+            Some(body) => Series::Held(body),
+            None => Series::FromCounts { counts: self.counts(capture), time_s },
+        }
+    }
+
     /// What the calibrated series is computed from, for a job (see [`handoff::Counts`]).
     fn counts<'a>(&'a self, capture: &'a Capture) -> handoff::Counts<'a> {
         handoff::Counts {
@@ -288,7 +297,7 @@ impl Calibrated {
     }
 
     /// What the methods run on: `body` with these findings.
-    fn inputs<'a>(&'a self, body: &'a BodySeries) -> Inputs<'a> {
+    fn inputs<'a>(&'a self, body: Series<'a>) -> Inputs<'a> {
         Inputs { body, references: self.reference.references(), nominal_interval_s: self.interval_s, rest_windows: &self.windows }
     }
 }
@@ -332,8 +341,13 @@ pub fn start(
 #[derive(Debug)]
 pub struct Begun {
     calibrated: Calibrated,
-    /// The calibrated body-frame series the methods run on.
-    body: BodySeries,
+    /// The time of each sample, in s (the capture's, shared).
+    time_s: Shared<f64>,
+    /// The calibrated series, when the methods read it held rather than
+    /// from the capture's counts (see [`begin`]).
+    held: Option<BodySeries>,
+    /// The largest rotation rate, in °/s, for the alignment check.
+    peak_rate_deg_s: f64,
     /// The methods chosen, in table order.
     chosen: Vec<Method>,
     /// Those that run (a twin shares its method's result), in table order.
@@ -400,7 +414,17 @@ pub fn begin(
         notes,
     };
 
-    let inputs = calibrated.inputs(&body);
+    // Natively the methods read the series from the counts, so its sensor
+    // data (72 bytes a sample, most of what the analysis held while they
+    // ran) is done with here: every method at a million rows peaked at
+    // 201 instead of 265 MiB, the three of `--methods triad,quat,trapz` at
+    // 113 instead of 137, for about a tenth more time. The page's worker
+    // has the room (it stays within its memory at a million rows) and not
+    // the time to spare: there the series is held until the methods have run.
+    let peak_rate_deg_s = crate::alignment::peak_rate_deg_s(&body.gyroscope);
+    let time_s = body.time_s.clone();
+    let held = cfg!(target_arch = "wasm32").then_some(body);
+    let inputs = calibrated.inputs(calibrated.series(capture, &time_s, held.as_ref()));
     let chosen: Vec<Method> = Method::all().iter().copied().filter(|m| settings.only.is_empty() || settings.only.contains(m)).collect();
     if chosen.is_empty() {
         return Err(Error::setting("methods", "choose at least one method"));
@@ -421,7 +445,7 @@ pub fn begin(
         progress(method.label(), 0.1);
         (method, method.run(&inputs, &settings.methods))
     });
-    Ok(Begun { calibrated, body, chosen, to_run, handed, shared, first })
+    Ok(Begun { calibrated, time_s, held, peak_rate_deg_s, chosen, to_run, handed, shared, first })
 }
 
 /// What the other worker reads of the angles after answering for `handed`:
@@ -461,7 +485,7 @@ impl Begun {
     /// `None` when no first method ran.
     pub fn preview(&self) -> Option<CorrectedAnalysis> {
         let (method, estimate) = self.first.as_ref()?;
-        let time_s = &self.body.time_s;
+        let time_s = &self.time_s;
         let settings = &self.calibrated.settings;
         let mut result = method_result(*method, estimate.clone(), time_s);
         let mut pass = angles::Pass::new(result.attitudes.len(), None, result.attitudes.own_angles().cloned());
@@ -479,8 +503,8 @@ impl Begun {
     /// [`begin`] was given): what [`Waiting::finish`] completes.
     pub fn go_on(mut self, capture: &Capture, progress: &mut dyn FnMut(&str, f64)) -> Result<Waiting> {
         let settings = &self.calibrated.settings;
-        let (body, handed) = (&self.body, self.handed);
-        let inputs = self.calibrated.inputs(body);
+        let handed = self.handed;
+        let inputs = self.calibrated.inputs(self.calibrated.series(capture, &self.time_s, self.held.as_ref()));
         let ran_first = self.first.as_ref().map(|(m, _)| *m);
         let here: Vec<Method> = self.to_run.iter().copied().filter(|&m| Some(m) != handed && Some(m) != ran_first).collect();
         // The alignment check compares TRIAD with strapdown at the samples
@@ -489,7 +513,7 @@ impl Begun {
         // the methods, as it needs nothing they give).
         let check = |strapdown: Option<&Estimate>| {
             settings.check_alignment.then(|| {
-                let scored = crate::alignment::scored_samples(body.len());
+                let scored = crate::alignment::scored_samples(inputs.body.len());
                 let strapdown_attitudes: Vec<UnitQuaternion<f64>> = match strapdown {
                     Some(estimate) => scored.iter().map(|&i| estimate.attitudes.at(i)).collect(),
                     None => Method::strapdown().run_keeping(&inputs, &settings.methods, &scored),
@@ -500,7 +524,7 @@ impl Begun {
                     &settings.maps,
                     self.calibrated.magnetometer.as_ref().ok().map(|fit| fit.hard_iron),
                     &strapdown_attitudes,
-                    &body.gyroscope,
+                    self.peak_rate_deg_s,
                     self.calibrated.reference.window.clone(),
                 )
             })
@@ -536,13 +560,7 @@ impl Begun {
             check(estimates.iter().find(|(m, _)| *m == Method::strapdown()).and_then(|(_, e)| e.as_ref()))
         });
 
-        // The series' sensor data is done with once the methods have run (and
-        // is most of what it holds): only its times are kept. A method handed
-        // off and run here after all reads it again from the capture.
-        let BodySeries { time_s, accelerometer, magnetometer: field, gyroscope } = self.body;
-        drop((accelerometer, field, gyroscope));
-
-        Ok(Waiting { calibrated: self.calibrated, time_s, chosen: self.chosen, estimates, shared: self.shared, alignment })
+        Ok(Waiting { calibrated: self.calibrated, time_s: self.time_s, chosen: self.chosen, estimates, shared: self.shared, alignment })
     }
 }
 
@@ -605,7 +623,7 @@ impl Waiting {
                     }
                     progress(method.label(), 0.9);
                     let body = calibrated_body(capture, &calibrated.settings, &calibrated.gyroscope_bias, &calibrated.magnetometer)?;
-                    method.run(&calibrated.inputs(&body), &calibrated.settings.methods)
+                    method.run(&calibrated.inputs((&body).into()), &calibrated.settings.methods)
                 }
             });
         }
