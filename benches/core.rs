@@ -10,7 +10,7 @@ use attitude_lab::attitude::EulerSequence;
 use attitude_lab::calibration::{rest_windows, MagnetometerCalibration, RestDetection};
 use attitude_lab::capture::{parse, ParseOptions};
 use attitude_lab::compare::compare_attitudes;
-use attitude_lab::estimators::{median_interval_s, Inputs, Method};
+use attitude_lab::estimators::{median_interval_s, Inputs, Method, Series};
 use attitude_lab::live::{LiveSettings, LiveStream};
 use attitude_lab::plot::{draw_sensors, ChartStyle};
 use attitude_lab::presets::corrected::with_sequence;
@@ -60,6 +60,23 @@ fn main() {
         nominal_interval_s: median_interval_s(&body),
         rest_windows: &windows,
     };
+    // Reading the calibrated series, as the methods do: held, or computed
+    // from the capture's counts sample by sample (natively, the analysis's way).
+    let counts = attitude_lab::estimators::handoff::Counts {
+        samples: &motion.capture.samples,
+        sensor: &corrected.settings.sensor,
+        maps: &corrected.settings.maps,
+        gyroscope_bias: corrected.gyroscope_bias,
+        magnetometer: corrected.magnetometer.as_ref().ok().map(|fit| (fit.hard_iron, fit.soft_iron)),
+    };
+    let from_counts = Series::FromCounts { counts, time_s: &body.time_s };
+    for (name, series) in [("held", inputs.body), ("from the counts", from_counts)] {
+        let ms = median_ms(5, || {
+            let sum = series.samples_from(0).fold(0.0, |sum, s| sum + s.gyroscope.x + s.accelerometer.y + s.magnetometer.z);
+            std::hint::black_box(sum);
+        });
+        println!("the series read, {name:<15}{ms:8.1} ms  ({:.1} ns/sample)", ms * 1e6 / rows as f64);
+    }
     for &method in Method::all() {
         let ms = median_ms(3, || {
             method.run(&inputs, &Default::default());

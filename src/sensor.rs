@@ -69,7 +69,7 @@ impl AxisMap {
     }
 
     /// Applies the map to a sensor-frame vector.
-    #[inline]
+    #[inline(always)]
     pub fn apply(&self, sensor: &Vector3<f64>) -> Vector3<f64> {
         Vector3::from_fn(|i, _| if self.negative[i] { -sensor[self.axis[i]] } else { sensor[self.axis[i]] })
     }
@@ -227,7 +227,7 @@ pub struct BodySeries {
 
 /// One sample's counts in physical units in the body frame: specific force
 /// in g, magnetic field in gauss, angular rate in rad/s.
-#[inline]
+#[inline(always)]
 pub fn body_sample(sample: &RawSample, model: &SensorModel, maps: &AxisMaps) -> (Vector3<f64>, Vector3<f64>, Vector3<f64>) {
     (
         maps.accelerometer.apply(&(sample.accelerometer / model.accelerometer_lsb_per_g)),

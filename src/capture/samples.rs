@@ -159,6 +159,17 @@ impl Samples {
         }
     }
 
+    /// Sample `index`'s nine counts, as [`Samples::at`] gives them, with
+    /// the time column left at 0 (for the calibrated series, which reads the
+    /// times the capture computed from it). Panics when `index >= len()`.
+    #[inline(always)]
+    pub fn sensors_at(&self, index: usize) -> RawSample {
+        match &self.counts {
+            Counts::Integers(counts) => from_channels(counts[index].map(f64::from), 0.0),
+            Counts::Values(values) => from_channels(values[index], 0.0),
+        }
+    }
+
     /// The time column as written at sample `index`. Panics when `index >= len()`.
     pub fn time_value(&self, index: usize) -> f64 {
         self.times.at(index)

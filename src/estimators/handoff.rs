@@ -104,9 +104,9 @@ impl Counts<'_> {
     /// magnetic field in gauss and angular rate in rad/s, body frame; the
     /// same arithmetic as [`BodySeries::from_samples`] then
     /// [`crate::calibration::calibrate`], so the same numbers to the bit.
-    #[inline]
+    #[inline(always)]
     pub fn at(&self, index: usize) -> (Vector3<f64>, Vector3<f64>, Vector3<f64>) {
-        let (accelerometer, magnetometer, gyroscope) = crate::sensor::body_sample(&self.samples.at(index), self.sensor, self.maps);
+        let (accelerometer, magnetometer, gyroscope) = crate::sensor::body_sample(&self.samples.sensors_at(index), self.sensor, self.maps);
         let magnetometer = match &self.magnetometer {
             Some((hard, soft)) => crate::calibration::corrected_field(&magnetometer, hard, soft),
             None => magnetometer,
