@@ -251,7 +251,10 @@ fn fast_record(bytes: &[u8], start: usize, delimiter: u8, decimal_comma: bool) -
         if digits == 0 || digits > 15 {
             return None;
         }
-        let magnitude = if decimals == 0 { mantissa as f64 } else { mantissa as f64 / POWERS[decimals] };
+        // Through i64: exact either way (under 10¹⁵), and one instruction
+        // rather than the several an unsigned conversion takes on x86-64.
+        let mantissa_value = mantissa as i64 as f64;
+        let magnitude = if decimals == 0 { mantissa_value } else { mantissa_value / POWERS[decimals] };
         *value = if negative { -magnitude } else { magnitude };
         if column < 9 {
             integers &= decimals == 0 && !(negative && mantissa == 0);
