@@ -371,17 +371,17 @@ impl Smoother {
         if at_rest {
             // H = [0, I]: H P Hᵀ is P's bias block, P Hᵀ its last three columns.
             let noise = s.rest_rate_noise.powi(2);
-            let residual = sample.gyroscope - bias - state.fixed_rows::<3>(3);
-            let innovation = updated.fixed_view::<3, 3>(3, 3) + Matrix3::identity() * noise;
+            let residual = sample.gyroscope - bias - Vector3::new(state[3], state[4], state[5]);
+            let innovation = Matrix3::from_fn(|i, j| updated[(i + 3, j + 3)]) + Matrix3::identity() * noise;
             if let Some(inverse) = innovation.try_inverse() {
-                let gain = updated.fixed_view::<6, 3>(0, 3) * inverse;
+                let gain = blocks::Gain::from_fn(|i, j| updated[(i, j + 3)]) * inverse;
                 state += gain * residual;
                 updated = blocks::joseph_rate(&updated, &gain, noise);
             }
         }
 
         attitude = apply(&attitude, &state);
-        bias += state.fixed_rows::<3>(3);
+        bias += Vector3::new(state[3], state[4], state[5]);
         if k % 64 == 0 {
             attitude.renormalize();
         }
@@ -432,7 +432,7 @@ fn dip(m: &Vector3<f64>, a: &Vector3<f64>) -> Option<f64> {
 
 /// The attitude corrected by an error state's rotation part.
 fn apply(attitude: &UnitQuaternion<f64>, error: &Vector6) -> UnitQuaternion<f64> {
-    attitude * UnitQuaternion::from_scaled_axis(error.fixed_rows::<3>(0).into_owned())
+    attitude * UnitQuaternion::from_scaled_axis(Vector3::new(error[0], error[1], error[2]))
 }
 
 /// The covariance algebra of the filter by its 3×3 blocks: the error state
@@ -486,8 +486,10 @@ mod blocks {
     /// For `H = [X, 0]` (a direction measurement) and noise `r·I`: the
     /// innovation covariance `H P Hᵀ + R` and `P Hᵀ`.
     pub fn direction_innovation(p: &Matrix6, x: &Matrix3, r: f64) -> (Matrix3, SMatrix<f64, 6, 3>) {
-        let p_ht = p.fixed_view::<6, 3>(0, 0) * x.transpose();
-        let innovation = x * p_ht.fixed_rows::<3>(0) + Matrix3::identity() * r;
+        // Owned blocks rather than views: the same products, which the wasm
+        // build then inlines (a view's went through a generic call).
+        let p_ht = Gain::from_fn(|i, j| p[(i, j)]) * x.transpose();
+        let innovation = x * Matrix3::from_fn(|i, j| p_ht[(i, j)]) + Matrix3::identity() * r;
         (innovation, p_ht)
     }
 
@@ -496,8 +498,9 @@ mod blocks {
     /// `I − KH = [[U, 0], [V, I]]` with `U = I − K₁X`, `V = −K₂X`.
     pub fn joseph_direction(p: &Matrix6, k: &Gain, x: &Matrix3, r: f64) -> Matrix6 {
         let (a, b, c) = split(p);
-        let u = Matrix3::identity() - k.fixed_rows::<3>(0) * x;
-        let v = -(k.fixed_rows::<3>(3) * x);
+        let (k1, k2) = (Matrix3::from_fn(|i, j| k[(i, j)]), Matrix3::from_fn(|i, j| k[(i + 3, j)]));
+        let u = Matrix3::identity() - k1 * x;
+        let v = -(k2 * x);
         let ua = u * a;
         let va_bt = v * a + b.transpose();
         let top = ua * u.transpose();
@@ -510,8 +513,8 @@ mod blocks {
     /// `I − KH = [[I, U], [0, W]]` with `U = −K₁`, `W = I − K₂`.
     pub fn joseph_rate(p: &Matrix6, k: &Gain, r: f64) -> Matrix6 {
         let (a, b, c) = split(p);
-        let u = -k.fixed_rows::<3>(0).into_owned();
-        let w = Matrix3::identity() - k.fixed_rows::<3>(3);
+        let u = -Matrix3::from_fn(|i, j| k[(i, j)]);
+        let w = Matrix3::identity() - Matrix3::from_fn(|i, j| k[(i + 3, j)]);
         let b_uc = b + u * c;
         let top = a + u * b.transpose() + b_uc * u.transpose();
         let corner = b_uc * w.transpose();
