@@ -223,7 +223,7 @@ impl Smoother {
             if k % segment == 0 {
                 checkpoints.push(filter);
             }
-            let (flag, step) = self.step(&pass, k, &sample, previous, &mut filter, whole);
+            let (flag, step) = self.step(&pass, k, &sample, previous, None, &mut filter, whole);
             previous = Some(sample.gyroscope);
             steps.extend(step);
             if whole {
@@ -251,7 +251,9 @@ impl Smoother {
                 let mut samples = body.samples_from(start.saturating_sub(1));
                 let mut previous = if start > 0 { samples.next().map(|s| s.gyroscope) } else { None };
                 for (k, sample) in (start..end).zip(samples) {
-                    steps.extend(self.step(&pass, k, &sample, previous, &mut filter, true).1);
+                    // The field's verdict as the first pass found it (the same
+                    // sums on the same numbers), rather than its dip again.
+                    steps.extend(self.step(&pass, k, &sample, previous, Some(flags[k].magnetic_disturbance), &mut filter, true).1);
                     previous = Some(sample.gyroscope);
                     forward.push(filter.attitude);
                 }
@@ -274,7 +276,8 @@ impl Smoother {
 
     /// One sample of the forward filter: predicts `filter` to sample `k`
     /// (`sample`, with `previous_gyroscope` the rate of the sample before,
-    /// rad/s) and updates it with that sample's measurements. Returns the
+    /// rad/s) and updates it with that sample's measurements; whether the
+    /// field is disturbed there is `known_disturbance` when given. Returns the
     /// sample's flags and, when `with_gain` and `k > 0`, what the backward
     /// pass needs.
     fn step(
@@ -283,6 +286,7 @@ impl Smoother {
         k: usize,
         sample: &Sample,
         previous_gyroscope: Option<Vector3<f64>>,
+        known_disturbance: Option<bool>,
         filter: &mut Filter,
         with_gain: bool,
     ) -> (Flags, Option<Step>) {
@@ -350,7 +354,7 @@ impl Smoother {
         let corrected = apply(&attitude, &state);
         // The dip against the estimated vertical: the accelerometer's
         // own would read every acceleration as a disturbance.
-        let disturbed = !field.undisturbed(&m, &(corrected.inverse() * up), s);
+        let disturbed = known_disturbance.unwrap_or_else(|| !field.undisturbed(&m, &(corrected.inverse() * up), s));
         flag.magnetic_disturbance = disturbed;
         if !disturbed {
             let measured = m.normalize();
