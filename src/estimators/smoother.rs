@@ -152,6 +152,19 @@ struct Filter {
     covariance: Matrix6,
 }
 
+/// One sample as a step of the filter reads it.
+#[derive(Clone, Copy)]
+struct At<'a> {
+    /// Its index.
+    k: usize,
+    /// Its measurements.
+    sample: &'a Sample,
+    /// The rate of the sample before, rad/s (none for the first).
+    previous_gyroscope: Option<Vector3<f64>>,
+    /// Whether the field is disturbed there, when known already.
+    known_disturbance: Option<bool>,
+}
+
 /// What every step of one run reads besides its sample.
 #[derive(Clone, Copy)]
 struct Pass<'a> {
@@ -223,7 +236,8 @@ impl Smoother {
             if k % segment == 0 {
                 checkpoints.push(filter);
             }
-            let (flag, step) = self.step(&pass, k, &sample, previous, None, &mut filter, whole);
+            let at = At { k, sample: &sample, previous_gyroscope: previous, known_disturbance: None };
+            let (flag, step) = self.step(&pass, at, &mut filter, whole);
             previous = Some(sample.gyroscope);
             steps.extend(step);
             if whole {
@@ -253,7 +267,9 @@ impl Smoother {
                 for (k, sample) in (start..end).zip(samples) {
                     // The field's verdict as the first pass found it (the same
                     // sums on the same numbers), rather than its dip again.
-                    steps.extend(self.step(&pass, k, &sample, previous, Some(flags[k].magnetic_disturbance), &mut filter, true).1);
+                    let known_disturbance = Some(flags[k].magnetic_disturbance);
+                    let at = At { k, sample: &sample, previous_gyroscope: previous, known_disturbance };
+                    steps.extend(self.step(&pass, at, &mut filter, true).1);
                     previous = Some(sample.gyroscope);
                     forward.push(filter.attitude);
                 }
@@ -274,24 +290,14 @@ impl Smoother {
         Estimate { attitudes: smoothed.into(), flags }
     }
 
-    /// One sample of the forward filter: predicts `filter` to sample `k`
-    /// (`sample`, with `previous_gyroscope` the rate of the sample before,
-    /// rad/s) and updates it with that sample's measurements; whether the
-    /// field is disturbed there is `known_disturbance` when given. Returns the
+    /// One sample of the forward filter: predicts `filter` to sample
+    /// `at.k` and updates it with that sample's measurements. Returns the
     /// sample's flags and, when `with_gain` and `k > 0`, what the backward
     /// pass needs.
-    fn step(
-        &self,
-        pass: &Pass,
-        k: usize,
-        sample: &Sample,
-        previous_gyroscope: Option<Vector3<f64>>,
-        known_disturbance: Option<bool>,
-        filter: &mut Filter,
-        with_gain: bool,
-    ) -> (Flags, Option<Step>) {
+    fn step(&self, pass: &Pass, at: At, filter: &mut Filter, with_gain: bool) -> (Flags, Option<Step>) {
         let s = &self.settings;
         let Pass { rest, field, up } = *pass;
+        let At { k, sample, previous_gyroscope, known_disturbance } = at;
         let at_rest = rest[k];
         let (mut attitude, mut bias, covariance) = (filter.attitude, filter.bias, filter.covariance);
         let mut flag = Flags { rest: at_rest, ..Flags::default() };
