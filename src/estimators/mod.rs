@@ -179,6 +179,7 @@ impl<'a> Series<'a> {
 
     /// Sample `index`: specific force (g), magnetic field (gauss) and
     /// angular rate (rad/s), body frame.
+    #[inline]
     pub fn at(&self, index: usize) -> (Vector3<f64>, Vector3<f64>, Vector3<f64>) {
         match self {
             Series::Held(body) => (body.accelerometer[index], body.magnetometer[index], body.gyroscope[index]),
