@@ -371,6 +371,29 @@ fn the_series_read_from_the_counts_is_the_held_one_to_the_bit_and_every_method_g
 }
 
 #[test]
+fn each_online_method_s_batch_for_its_own_type_equals_the_one_through_the_trait_object() {
+    use attitude_lab::estimators::{run_online, Context, Run};
+    let again = AnalysedAgain::new(6);
+    let (settings, inputs) = (CorrectedSettings::default(), again.inputs());
+    let mut online = 0;
+    for &method in Method::all() {
+        let Run::Online(run) = method.info().run else { continue };
+        let context = Context {
+            references: inputs.references,
+            nominal_interval_s: inputs.nominal_interval_s,
+            rest_windows: inputs.rest_windows,
+            settings: &settings.methods,
+            key: method.key(),
+        };
+        let by_trait_object = run_online((run.start)(&context).as_mut(), inputs.body);
+        assert_eq!(method.run(&inputs, &settings.methods), by_trait_object, "{}", method.key());
+        online += 1;
+    }
+    assert_eq!(online, Method::all().iter().filter(|m| m.is_online()).count());
+    assert!(online >= 6);
+}
+
+#[test]
 fn every_method_handed_off_gives_the_estimate_run_here_in_its_own_form() {
     use attitude_lab::attitude::Attitudes;
     use attitude_lab::estimators::handoff::{job, read_estimate, run_job, Message};

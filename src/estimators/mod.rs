@@ -30,7 +30,7 @@ pub use madgwick::{Madgwick, MadgwickSettings};
 pub use settings::{MethodSettings, Setting, SettingInfo, Tunable};
 pub use smoother::{Smoother, SmootherSettings};
 pub use strapdown::{strapdown_step, Strapdown};
-pub use table::{Context, Inputs, Method, MethodInfo, Run, EULER};
+pub use table::{Context, Inputs, Method, MethodInfo, Online, Run, EULER};
 pub use trapezoid::Trapezoid;
 pub use triad::{far_enough_apart, Triad, MIN_ANGLE_DEG as TRIAD_MIN_ANGLE_DEG};
 pub use vqf::{Vqf, VqfSettings};
@@ -209,7 +209,7 @@ enum Kept {
 }
 
 /// Runs a per-sample estimator over a whole series: the batch form.
-pub fn run_online<'a>(estimator: &mut dyn Estimator, body: impl Into<Series<'a>>) -> Estimate {
+pub fn run_online<'a, E: Estimator + ?Sized>(estimator: &mut E, body: impl Into<Series<'a>>) -> Estimate {
     let body = body.into();
     let n = body.len();
     let mut flags = Vec::new();

@@ -54,9 +54,27 @@ impl Context<'_> {
 #[derive(Clone, Copy)]
 pub enum Run {
     /// Sample by sample: it can run live.
-    Online(fn(&Context) -> Box<dyn Estimator>),
+    Online(Online),
     /// Over the whole capture at once.
     Offline(fn(&Context, Series) -> Estimate),
+}
+
+/// A method that runs sample by sample.
+#[derive(Clone, Copy)]
+pub struct Online {
+    /// A new estimator, for live capture and a sample at a time.
+    pub start: fn(&Context) -> Box<dyn Estimator>,
+    /// Its batch form over a series: [`run_online`] for its own type, so
+    /// that each sample's update is called directly, not through the trait
+    /// object (the same numbers either way).
+    pub batch: fn(&Context, Series) -> Estimate,
+}
+
+/// [`Run::Online`] for an estimator made by `$make` from the context.
+macro_rules! online {
+    (|$context:pat_param| $make:expr) => {
+        Run::Online(Online { start: |$context| Box::new($make), batch: |$context, series| run_online(&mut $make, series) })
+    };
 }
 
 /// One row of the table.
@@ -117,7 +135,7 @@ static TABLE: [MethodInfo; 8] = [
         dashed: false,
         angle_names: EULER,
         settings: VqfSettings::describe,
-        run: Run::Online(|context| Box::new(Vqf::new(context.settings(), context.references, context.nominal_interval_s))),
+        run: online!(|context| Vqf::new(context.settings(), context.references, context.nominal_interval_s)),
         same_as: None,
     },
     MethodInfo {
@@ -129,7 +147,7 @@ static TABLE: [MethodInfo; 8] = [
         dashed: false,
         angle_names: EULER,
         settings: MadgwickSettings::describe,
-        run: Run::Online(|context| Box::new(Madgwick::new(context.settings(), context.references))),
+        run: online!(|context| Madgwick::new(context.settings(), context.references)),
         same_as: None,
     },
     MethodInfo {
@@ -141,9 +159,11 @@ static TABLE: [MethodInfo; 8] = [
         dashed: false,
         angle_names: EULER,
         settings: ComplementarySettings::describe,
-        run: Run::Online(|context| {
-            Box::new(Complementary::new(context.settings::<ComplementarySettings>(), context.references, UnitQuaternion::identity()))
-        }),
+        run: online!(|context| Complementary::new(
+            context.settings::<ComplementarySettings>(),
+            context.references,
+            UnitQuaternion::identity()
+        )),
         same_as: None,
     },
     MethodInfo {
@@ -155,7 +175,7 @@ static TABLE: [MethodInfo; 8] = [
         dashed: false,
         angle_names: EULER,
         settings: no_settings,
-        run: Run::Online(|_| Box::new(Strapdown::new(UnitQuaternion::identity()))),
+        run: online!(|_| Strapdown::new(UnitQuaternion::identity())),
         same_as: None,
     },
     MethodInfo {
@@ -167,7 +187,7 @@ static TABLE: [MethodInfo; 8] = [
         dashed: false,
         angle_names: EULER,
         settings: no_settings,
-        run: Run::Online(|context| Box::new(Triad::new(context.references))),
+        run: online!(|context| Triad::new(context.references)),
         same_as: None,
     },
     MethodInfo {
@@ -179,7 +199,7 @@ static TABLE: [MethodInfo; 8] = [
         dashed: true,
         angle_names: EULER,
         settings: no_settings,
-        run: Run::Online(|context| Box::new(Triad::new(context.references))),
+        run: online!(|context| Triad::new(context.references)),
         same_as: Some("triad"),
     },
     MethodInfo {
@@ -191,7 +211,7 @@ static TABLE: [MethodInfo; 8] = [
         dashed: false,
         angle_names: ["∫ωx (roll)", "∫ωy (pitch)", "∫ωz (yaw)"],
         settings: no_settings,
-        run: Run::Online(|_| Box::new(Trapezoid::default())),
+        run: online!(|_| Trapezoid::default()),
         same_as: None,
     },
 ];
@@ -270,7 +290,7 @@ impl Method {
     pub fn start(self, references: References, nominal_interval_s: f64, settings: &MethodSettings) -> Option<Box<dyn Estimator>> {
         let context = Context { references, nominal_interval_s, rest_windows: &[], settings, key: self.key() };
         match self.0.run {
-            Run::Online(start) => Some(start(&context)),
+            Run::Online(online) => Some((online.start)(&context)),
             Run::Offline(_) => None,
         }
     }
@@ -280,7 +300,7 @@ impl Method {
     /// there, without holding one per sample. An offline method runs whole.
     pub fn run_keeping(self, inputs: &Inputs, settings: &MethodSettings, samples: &[usize]) -> Vec<UnitQuaternion<f64>> {
         let context = self.context(inputs, settings);
-        let Run::Online(start) = self.0.run else {
+        let Run::Online(Online { start, .. }) = self.0.run else {
             let attitudes = self.run(inputs, settings).attitudes;
             return samples.iter().filter_map(|&i| attitudes.get(i)).collect();
         };
@@ -317,7 +337,7 @@ impl Method {
     pub fn run(self, inputs: &Inputs, settings: &MethodSettings) -> Estimate {
         let context = self.context(inputs, settings);
         match self.0.run {
-            Run::Online(start) => run_online(start(&context).as_mut(), inputs.body),
+            Run::Online(online) => (online.batch)(&context, inputs.body),
             Run::Offline(run) => run(&context, inputs.body),
         }
     }
