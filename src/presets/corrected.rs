@@ -418,9 +418,11 @@ pub fn begin(
     // data (72 bytes a sample, most of what the analysis held while they
     // ran) is done with here: every method at a million rows peaked at
     // 201 instead of 265 MiB, the three of `--methods triad,quat,trapz` at
-    // 113 instead of 137, for about a tenth more time. The page's worker
-    // has the room (it stays within its memory at a million rows) and not
-    // the time to spare: there the series is held until the methods have run.
+    // 113 instead of 137, each method reading a sample in 9 ns rather than
+    // 3 (a few per cent of the CLI's time). The page's worker has the room
+    // (it stays within its memory at a million rows) and not the time to
+    // spare: there the series is held until the methods have run (it is
+    // freed as `Begun::go_on` returns).
     let peak_rate_deg_s = crate::alignment::peak_rate_deg_s(&body.gyroscope);
     let time_s = body.time_s.clone();
     let held = cfg!(target_arch = "wasm32").then_some(body);
