@@ -62,14 +62,7 @@ fn main() {
     };
     // Reading the calibrated series, as the methods do: held, or computed
     // from the capture's counts sample by sample (natively, the analysis's way).
-    let counts = attitude_lab::estimators::handoff::Counts {
-        samples: &motion.capture.samples,
-        sensor: &corrected.settings.sensor,
-        maps: &corrected.settings.maps,
-        gyroscope_bias: corrected.gyroscope_bias,
-        magnetometer: corrected.magnetometer.as_ref().ok().map(|fit| (fit.hard_iron, fit.soft_iron)),
-    };
-    let from_counts = Series::FromCounts { counts, time_s: &body.time_s };
+    let from_counts = Series::FromCounts { counts: corrected.counts(&motion.capture), time_s: &body.time_s };
     for (name, series) in [("held", inputs.body), ("from the counts", from_counts)] {
         let ms = median_ms(5, || {
             let sum = series.samples_from(0).fold(0.0, |sum, s| sum + s.gyroscope.x + s.accelerometer.y + s.magnetometer.z);

@@ -312,13 +312,7 @@ impl AnalysedAgain {
 
     /// What a job computes the series from: the counts and what calibration found.
     fn counts(&self) -> attitude_lab::estimators::handoff::Counts<'_> {
-        attitude_lab::estimators::handoff::Counts {
-            samples: &self.capture.samples,
-            sensor: &self.analysis.settings.sensor,
-            maps: &self.analysis.settings.maps,
-            gyroscope_bias: self.analysis.gyroscope_bias,
-            magnetometer: self.analysis.magnetometer.as_ref().ok().map(|fit| (fit.hard_iron, fit.soft_iron)),
-        }
+        self.analysis.counts(&self.capture)
     }
 
     /// What the methods ran over, from the series computed again.

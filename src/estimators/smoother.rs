@@ -609,13 +609,7 @@ mod tests {
             assert_eq!(parts.flags, whole.flags, "segment {segment}");
         }
         // Read from the counts, segment by segment: the same again.
-        let counts = crate::estimators::handoff::Counts {
-            samples: &motion.capture.samples,
-            sensor: &analysis.settings.sensor,
-            maps: &analysis.settings.maps,
-            gyroscope_bias: analysis.gyroscope_bias,
-            magnetometer: analysis.magnetometer.as_ref().ok().map(|fit| (fit.hard_iron, fit.soft_iron)),
-        };
+        let counts = analysis.counts(&motion.capture);
         let parts = smoother.run_in_segments(Series::FromCounts { counts, time_s: &body.time_s }, &windows, 256);
         assert_eq!(parts, whole);
     }

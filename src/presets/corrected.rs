@@ -196,6 +196,12 @@ impl CorrectedAnalysis {
         calibrated_body(capture, &self.settings, &self.gyroscope_bias, &self.magnetometer)
     }
 
+    /// What that series is computed from, sample by sample ([`handoff::Counts`]):
+    /// `capture`'s counts with this analysis's scale factors, maps and calibration.
+    pub fn counts<'a>(&'a self, capture: &'a Capture) -> handoff::Counts<'a> {
+        counts(capture, &self.settings, self.gyroscope_bias, &self.magnetometer)
+    }
+
     /// The reference frame the methods share.
     pub fn references(&self) -> References {
         self.reference.references()
@@ -287,13 +293,7 @@ impl Calibrated {
 
     /// What the calibrated series is computed from, for a job (see [`handoff::Counts`]).
     fn counts<'a>(&'a self, capture: &'a Capture) -> handoff::Counts<'a> {
-        handoff::Counts {
-            samples: &capture.samples,
-            sensor: &self.settings.sensor,
-            maps: &self.settings.maps,
-            gyroscope_bias: self.gyroscope_bias,
-            magnetometer: self.magnetometer.as_ref().ok().map(|fit| (fit.hard_iron, fit.soft_iron)),
-        }
+        counts(capture, &self.settings, self.gyroscope_bias, &self.magnetometer)
     }
 
     /// What the methods run on: `body` with these findings.
@@ -744,6 +744,23 @@ fn calibrated_body(
     let mut body = BodySeries::from_capture(capture, &settings.sensor, &settings.maps)?;
     calibrate(&mut body, gyroscope_bias, magnetometer);
     Ok(body)
+}
+
+/// What `capture`'s calibrated series is computed from with the bias and
+/// the magnetometer calibration found (see [`handoff::Counts`]).
+fn counts<'a>(
+    capture: &'a Capture,
+    settings: &'a CorrectedSettings,
+    gyroscope_bias: Vector3<f64>,
+    magnetometer: &std::result::Result<MagnetometerFit, String>,
+) -> handoff::Counts<'a> {
+    handoff::Counts {
+        samples: &capture.samples,
+        sensor: &settings.sensor,
+        maps: &settings.maps,
+        gyroscope_bias,
+        magnetometer: magnetometer.as_ref().ok().map(|fit| (fit.hard_iron, fit.soft_iron)),
+    }
 }
 
 /// Removes the gyroscope bias (rad/s) from `body` and applies the
