@@ -112,7 +112,7 @@ fn the_share_of_the_angles_read_elsewhere_gives_the_analysis_read_here() {
         let (length, mut source) = message(&readings);
         read_readings(Message { source: &mut source, length }, methods, samples).unwrap_err().to_string()
     };
-    let n = job.body.len();
+    let n = job.len();
     assert!(refused(&methods, n + 1).contains(&format!("3 methods over {n} samples for 3 over {}", n + 1)));
     assert!(refused(&[methods[1], methods[0], methods[2]], n).contains("`strapdown` where `triad` was asked for"));
     assert!(refused(&methods[..2], n).contains("3 methods over"));
@@ -153,7 +153,7 @@ fn the_share_read_from_the_estimates_sent_is_the_share_run_there() {
     assert_eq!(read_with(&sent[..sent.len() - 5]), run_there);
     let refused = |bytes: &[u8], methods: &[Method]| {
         let (length, mut source) = message(bytes);
-        read_estimates(Message { source: &mut source, length }, methods, job.body.len()).unwrap_err().to_string()
+        read_estimates(Message { source: &mut source, length }, methods, job.len()).unwrap_err().to_string()
     };
     let methods: Vec<Method> = shared.iter().map(|(m, _)| *m).collect();
     let cut = refused(&sent[..sent.len() - 5], &methods);

@@ -49,11 +49,11 @@ use std::ops::Range;
 
 use nalgebra::{Matrix3, Unit, Vector3};
 
-use super::{Estimate, Flags, Inputs, Method, MethodSettings, References};
+use super::{Estimate, Flags, Inputs, Method, MethodSettings, References, Series};
 use crate::attitude::{Attitudes, EulerAngles, EulerSequence, PackedQuaternion};
 use crate::capture::Samples;
 use crate::error::{Error, Result};
-use crate::sensor::{AxisMap, AxisMaps, BodySeries, SensorModel};
+use crate::sensor::{AxisMap, AxisMaps, SensorModel};
 use crate::Shared;
 
 const JOB: &[u8] = b"attitude-lab method job 3\n";
@@ -81,7 +81,7 @@ pub struct Share {
 /// What a job's worker computes the calibrated series from, as the analysis
 /// did: the capture's counts, scaled and mapped into the body frame by
 /// `sensor` and `maps`, the gyroscope bias removed and the magnetometer
-/// calibration applied (see [`BodySeries::from_samples`] and
+/// calibration applied (see [`crate::sensor::BodySeries::from_samples`] and
 /// [`crate::calibration::calibrate`]). The same code on the same numbers gives the
 /// same series, and the counts (18 bytes a sample as integers, with the
 /// times' 8) are a third of the series' 80.
@@ -102,7 +102,7 @@ pub struct Counts<'a> {
 impl Counts<'_> {
     /// Sample `index` of the calibrated series: specific force in g,
     /// magnetic field in gauss and angular rate in rad/s, body frame; the
-    /// same arithmetic as [`BodySeries::from_samples`] then
+    /// same arithmetic as [`crate::sensor::BodySeries::from_samples`] then
     /// [`crate::calibration::calibrate`], so the same numbers to the bit.
     #[inline(always)]
     pub fn at(&self, index: usize) -> (Vector3<f64>, Vector3<f64>, Vector3<f64>) {
@@ -180,8 +180,20 @@ pub struct Job {
     pub method: Method,
     /// The settings of it and of the share's methods (the others' defaults).
     pub settings: MethodSettings,
-    /// The calibrated series.
-    pub body: BodySeries,
+    /// The capture's counts, which the calibrated series is computed from
+    /// as the methods read it ([`Job::counts`]): 18 bytes a sample held
+    /// rather than the series' 72.
+    pub samples: Samples,
+    /// The time of each sample, s.
+    pub time_s: Vec<f64>,
+    /// Counts per physical unit.
+    pub sensor: SensorModel,
+    /// Each sensor's axes into the body frame.
+    pub maps: AxisMaps,
+    /// The gyroscope bias, rad/s, body frame.
+    pub gyroscope_bias: Vector3<f64>,
+    /// The magnetometer calibration, hard iron (gauss) and soft iron, when there is one.
+    pub magnetometer: Option<(Vector3<f64>, Matrix3<f64>)>,
     /// The reference frame.
     pub references: References,
     /// The nominal sample interval, s.
@@ -267,16 +279,48 @@ impl Job {
         if let Some(window) = rest_windows.iter().find(|w| w.start > w.end || w.end > n) {
             return Err(input.error(&format!("rest window {}..{} is outside the {n} samples", window.start, window.end)));
         }
-        let mut body = BodySeries::from_samples(&samples, time_s.into(), &sensor, &maps)?;
-        drop(samples);
-        crate::calibration::calibrate(&mut body, &gyroscope_bias, magnetometer.as_ref().map(|(hard, soft)| (hard, soft)));
-        Ok(Job { method, settings, body, references, nominal_interval_s, rest_windows, share })
+        sensor.validate()?;
+        Ok(Job {
+            method,
+            settings,
+            samples,
+            time_s,
+            sensor,
+            maps,
+            gyroscope_bias,
+            magnetometer,
+            references,
+            nominal_interval_s,
+            rest_windows,
+            share,
+        })
     }
 
-    /// What its methods run on.
+    /// Number of samples.
+    pub fn len(&self) -> usize {
+        self.time_s.len()
+    }
+
+    /// Whether there are none.
+    pub fn is_empty(&self) -> bool {
+        self.time_s.is_empty()
+    }
+
+    /// What its calibrated series is computed from.
+    pub fn counts(&self) -> Counts<'_> {
+        Counts {
+            samples: &self.samples,
+            sensor: &self.sensor,
+            maps: &self.maps,
+            gyroscope_bias: self.gyroscope_bias,
+            magnetometer: self.magnetometer,
+        }
+    }
+
+    /// What its methods run on: the series read from the counts.
     pub fn inputs(&self) -> Inputs<'_> {
         Inputs {
-            body: (&self.body).into(),
+            body: Series::FromCounts { counts: self.counts(), time_s: &self.time_s },
             references: self.references,
             nominal_interval_s: self.nominal_interval_s,
             rest_windows: &self.rest_windows,

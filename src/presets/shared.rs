@@ -49,11 +49,11 @@ pub type MethodReading = (SequenceReading, Option<AttitudeComparison>);
 /// share's estimates are `given` as [`write_estimates`] wrote them, or run
 /// here when none are given or they cannot be read (the same estimates).
 pub fn read_share(job: &Job, estimate: &Estimate, given: Option<Message>) -> Vec<u8> {
-    let Some(share) = &job.share else { return readings_bytes(job.body.len(), &[]) };
-    let time_s = &job.body.time_s;
+    let Some(share) = &job.share else { return readings_bytes(job.len(), &[]) };
+    let time_s = &job.time_s;
     let inputs = job.inputs();
     let estimates = given
-        .and_then(|message| read_estimates(message, &share.methods, job.body.len()).ok())
+        .and_then(|message| read_estimates(message, &share.methods, job.len()).ok())
         .unwrap_or_else(|| share.methods.iter().map(|&m| m.run(&inputs, &job.settings)).collect());
     // The reference first, as in the analysis; then each method of the share.
     let mut methods = vec![method_result(job.method, estimate.clone(), time_s)];
@@ -64,7 +64,7 @@ pub fn read_share(job: &Job, estimate: &Estimate, given: Option<Message>) -> Vec
             .collect(),
         None => Vec::new(),
     };
-    readings_bytes(job.body.len(), &read)
+    readings_bytes(job.len(), &read)
 }
 
 /// How many bytes [`write_estimates`] writes for `estimates`.
