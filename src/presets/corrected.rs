@@ -391,18 +391,7 @@ pub fn begin(
 
     let reference = reference_vectors(capture, &body, &windows, settings, &mut notes)?;
 
-    // TRIAD needs two directions well apart: flag the samples where they
-    // are not, and say where (TRIAD holds its last good attitude there).
-    let degenerate: Vec<usize> = (0..body.len()).filter(|&i| !far_enough_apart(&body.accelerometer[i], &body.magnetometer[i])).collect();
-    if let Some(&first) = degenerate.first() {
-        notes.push(format!(
-            "{} samples, the first on line {}, have the accelerometer within {}° of the magnetometer (or one of them zero): TRIAD cannot separate the two directions there and holds its last good attitude.",
-            degenerate.len(),
-            capture.lines.at(first),
-            TRIAD_MIN_ANGLE_DEG
-        ));
-    }
-    let calibrated = Calibrated {
+    let mut calibrated = Calibrated {
         capture_name: capture.name.clone(),
         settings: settings.clone(),
         interval_s,
@@ -413,6 +402,38 @@ pub fn begin(
         reference,
         notes,
     };
+    let time_s = body.time_s.clone();
+    let chosen: Vec<Method> = Method::all().iter().copied().filter(|m| settings.only.is_empty() || settings.only.contains(m)).collect();
+    if chosen.is_empty() {
+        return Err(Error::setting("methods", "choose at least one method"));
+    }
+    // A method equal to one chosen before it (the quaternion view of TRIAD)
+    // shares that one's result instead of running again.
+    let to_run: Vec<Method> =
+        chosen.iter().enumerate().filter(|&(i, &m)| twin_among(chosen[..i].iter().copied(), m).is_none()).map(|(_, &m)| m).collect();
+    // The offline method goes first, as soon as calibration has found what
+    // it needs: in a page, the other worker runs it meanwhile, and it is
+    // what that page waits for last.
+    let handed = hand_off.and_then(|hand_off| {
+        let method = to_run.iter().copied().find(|m| !m.is_online())?;
+        let share = share_for(method, &chosen, &to_run, settings, &calibrated.reference.accelerometer);
+        let inputs = calibrated.inputs(Series::Held(&body));
+        hand_off(method, handoff::job(method, &inputs, &calibrated.counts(capture), &settings.methods, share.as_ref()))
+            .then(|| (method, share.map(|share| share.methods).unwrap_or_default()))
+    });
+    let (handed, shared) = handed.map_or((None, Vec::new()), |(method, shared)| (Some(method), shared));
+
+    // TRIAD needs two directions well apart: flag the samples where they
+    // are not, and say where (TRIAD holds its last good attitude there).
+    let degenerate: Vec<usize> = (0..body.len()).filter(|&i| !far_enough_apart(&body.accelerometer[i], &body.magnetometer[i])).collect();
+    if let Some(&first) = degenerate.first() {
+        calibrated.notes.push(format!(
+            "{} samples, the first on line {}, have the accelerometer within {}° of the magnetometer (or one of them zero): TRIAD cannot separate the two directions there and holds its last good attitude.",
+            degenerate.len(),
+            capture.lines.at(first),
+            TRIAD_MIN_ANGLE_DEG
+        ));
+    }
 
     // Natively the methods read the series from the counts, so its sensor
     // data (72 bytes a sample, most of what the analysis held while they
@@ -424,25 +445,8 @@ pub fn begin(
     // spare: there the series is held until the methods have run (it is
     // freed as `Begun::go_on` returns).
     let peak_rate_deg_s = crate::alignment::peak_rate_deg_s(&body.gyroscope);
-    let time_s = body.time_s.clone();
     let held = cfg!(target_arch = "wasm32").then_some(body);
     let inputs = calibrated.inputs(calibrated.series(capture, &time_s, held.as_ref()));
-    let chosen: Vec<Method> = Method::all().iter().copied().filter(|m| settings.only.is_empty() || settings.only.contains(m)).collect();
-    if chosen.is_empty() {
-        return Err(Error::setting("methods", "choose at least one method"));
-    }
-    // A method equal to one chosen before it (the quaternion view of TRIAD)
-    // shares that one's result instead of running again.
-    let to_run: Vec<Method> =
-        chosen.iter().enumerate().filter(|&(i, &m)| twin_among(chosen[..i].iter().copied(), m).is_none()).map(|(_, &m)| m).collect();
-    let handed = hand_off.and_then(|hand_off| {
-        let method = to_run.iter().copied().find(|m| !m.is_online())?;
-        let share = share_for(method, &chosen, &to_run, settings, &calibrated.reference.accelerometer);
-        let counts = calibrated.counts(capture);
-        hand_off(method, handoff::job(method, &inputs, &counts, &settings.methods, share.as_ref()))
-            .then(|| (method, share.map(|share| share.methods).unwrap_or_default()))
-    });
-    let (handed, shared) = handed.map_or((None, Vec::new()), |(method, shared)| (Some(method), shared));
     let first = first.filter(|m| to_run.contains(m) && Some(*m) != handed).map(|method| {
         progress(method.label(), 0.1);
         (method, method.run(&inputs, &settings.methods))
@@ -452,9 +456,9 @@ pub fn begin(
 
 /// What the other worker reads of the angles after answering for `handed`:
 /// when `handed` is the reference of the comparisons (the first chosen),
-/// the later half of the online methods (the simpler ones, which it runs
-/// again in a fraction of the time it takes to read them), so that both
-/// workers read about as long; otherwise nothing.
+/// the later half of the online methods (the simpler ones, whose estimates
+/// it is sent once they have run), so that both workers read about as
+/// long; otherwise nothing.
 fn share_for(
     handed: Method,
     chosen: &[Method],
