@@ -3,8 +3,9 @@
 //! A page has no threads that share memory without server headers, so its
 //! second core is another worker with a memory of its own. The corrected
 //! preset hands it an offline method (the smoother: the longest to run,
-//! needing nothing but the calibrated series, which the worker computes
-//! from the capture's counts as the analysis did) as a [`job`], goes on with
+//! needing nothing but the calibrated series, which the worker reads from
+//! the capture's counts as the analysis computed it, [`Counts::at`]) as a
+//! [`job`], goes on with
 //! the other methods, and reads the answer back with [`read_estimate`]. The
 //! worker runs it with [`run_job`]: the same code on the same numbers, so the
 //! same result, bit for bit, as running it in place.
