@@ -127,8 +127,8 @@ const SHORT: [(&str, &str); 6] =
 /// that threshold to the largest block freed so far (up to 32 MiB), after
 /// which the analysis's many blocks of a few MiB (each method's attitudes,
 /// the readings' buffers) come from heaps that keep what is freed: at a
-/// million rows with every method the peak was 265 MiB with it, 226 MiB
-/// without, in the same time.
+/// million rows with every method the peak was 265 MiB with glibc's
+/// default, 226 MiB with this, in the same time.
 #[cfg(all(target_os = "linux", target_env = "gnu"))]
 fn return_large_blocks_when_freed() {
     // glibc's `mallopt` parameter for the mapping threshold (malloc.h).

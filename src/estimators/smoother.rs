@@ -253,7 +253,6 @@ impl Smoother {
         // sample has nothing after it and keeps the filter's attitude.
         let mut smoothed = vec![PackedQuaternion::default(); n];
         let mut error = Vector6::zeros();
-        let mut last_corrected = false;
         for (index, checkpoint) in checkpoints.iter().enumerate().rev() {
             let start = index * segment;
             let end = (start + segment).min(n);
@@ -274,9 +273,9 @@ impl Smoother {
                     forward.push(filter.attitude);
                 }
             }
+            // A segment's last sample was corrected by the segment after it, if any.
             let last = end - 1;
-            smoothed[last] =
-                PackedQuaternion::new(&if last_corrected { apply(&forward[last - start], &error) } else { forward[last - start] });
+            smoothed[last] = PackedQuaternion::new(&if end < n { apply(&forward[last - start], &error) } else { forward[last - start] });
             // `steps` holds samples max(start, 1)..end, in order.
             for (offset, step) in steps.iter().enumerate().rev() {
                 let sample = start.max(1) + offset - 1;
@@ -285,7 +284,6 @@ impl Smoother {
                     smoothed[sample] = PackedQuaternion::new(&apply(&forward[sample - start], &error));
                 }
             }
-            last_corrected = true;
         }
         Estimate { attitudes: smoothed.into(), flags }
     }
