@@ -5,51 +5,123 @@ use nalgebra::{Quaternion, UnitQuaternion};
 use super::EulerAngles;
 use crate::Shared;
 
-/// A unit quaternion kept in 16 bytes instead of 32: each component a
-/// 32-bit integer in steps of 2⁻³⁰ (about 9.3·10⁻¹⁰), normalised again when
-/// read. The attitude read back is within about 2·10⁻⁹ rad (10⁻⁷ °) of the
-/// method's own, a hundred times finer than single precision and a million
-/// times finer than the board's gyroscope resolves in a sample; it halves
-/// the memory of every method's attitudes (6 × 16 MB at a million rows).
-/// The same attitude packs to the same integers, so a method run here or
-/// in another worker reads back the same to the bit.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub struct PackedQuaternion([i32; 4]);
+/// A unit quaternion kept in 12 bytes instead of 32: its largest
+/// component left out, the other three each a 32-bit integer in steps of
+/// 2⁻³⁰ (about 9.3·10⁻¹⁰), and the one left out found again from the unit
+/// norm when read, `√(1 − a² − b² − c²)`. Three bits say which component
+/// that is and its sign, so the quaternion reads back with its own sign.
+/// The three kept are at most 1/√2 in size (none is larger than the one
+/// left out), so each fits 31 bits with a bit to spare, and the one found
+/// again is at least ½, where the square root is well conditioned.
+///
+/// The attitude read back is within about 4·10⁻⁹ rad (2·10⁻⁷ °) of the
+/// method's own, fifty times finer than single precision and a million
+/// times finer than the board's gyroscope resolves in a sample; it takes a
+/// third of the memory of every method's attitudes (6 × 12 MB at a million
+/// rows). The same attitude packs to the same integers, so a method run
+/// here or in another worker reads back the same to the bit.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct PackedQuaternion([i32; 3]);
 
-/// Steps per unit of a packed component: 2³⁰, so ±1 (and a little more)
-/// fits an `i32`.
+/// Steps per unit of a packed component: 2³⁰, so ±1/√2 fits in 31 bits.
 const STEPS_PER_UNIT: f64 = (1u32 << 30) as f64;
 
+/// The largest size of a kept component, in steps: one step short of 2³⁰,
+/// so that −2³⁰ is free to mark a quaternion that is not a number.
+const LARGEST_STEPS: f64 = ((1u32 << 30) - 1) as f64;
+
+/// A kept component's value (its word but for its low bit) for a
+/// quaternion that is not a number.
+const LOST: i32 = -(1 << 30);
+
+/// `component` in steps, rounded to the nearest (a tie to the even one),
+/// clamped so that a quaternion a little off unit norm stays in range.
+/// Adding and taking away 1.5·2⁵² rounds so, in the default rounding mode,
+/// for anything smaller than 2⁵¹: two additions, where `round_ties_even`
+/// is a call to the C library's `rint` on x86-64 without SSE 4.1.
+fn steps(component: f64) -> i32 {
+    const ROUNDS: f64 = 6_755_399_441_055_744.0;
+    let steps = (component * STEPS_PER_UNIT).clamp(-LARGEST_STEPS, LARGEST_STEPS);
+    ((steps + ROUNDS) - ROUNDS) as i32
+}
+
+impl Default for PackedQuaternion {
+    /// A quaternion that is not a number, until one is written there.
+    fn default() -> Self {
+        PackedQuaternion([LOST << 1; 3])
+    }
+}
+
 impl PackedQuaternion {
-    /// `q` packed: its components `w, i, j, k` rounded to the nearest step
-    /// (a tie to the even one: in wasm, a single instruction).
-    /// A component that is not a number packs as 0, so a quaternion of
-    /// them reads back as one (0/0).
+    /// Bytes a packed quaternion takes, kept or written out.
+    pub const BYTES: usize = 12;
+
+    /// `q` packed: the largest of its components `w, i, j, k` (the first
+    /// of equals) left out, the others rounded to the nearest step (a tie
+    /// to the even one). A quaternion with a component that is not a
+    /// finite number packs as one that reads back as not a number.
     pub fn new(q: &UnitQuaternion<f64>) -> PackedQuaternion {
-        // `as` saturates and maps NaN to 0; unit components never reach ±2.
-        PackedQuaternion([q.w, q.i, q.j, q.k].map(|c| (c * STEPS_PER_UNIT).round_ties_even() as i32))
+        let [w, i, j, k] = [q.w, q.i, q.j, q.k];
+        let size = [w, i, j, k].map(f64::abs);
+        if !(size[0] + size[1] + size[2] + size[3]).is_finite() {
+            return PackedQuaternion::default();
+        }
+        let (first, first_at) = if size[1] > size[0] { (size[1], 1) } else { (size[0], 0) };
+        let (second, second_at) = if size[3] > size[2] { (size[3], 3) } else { (size[2], 2) };
+        let largest = if second > first { second_at } else { first_at };
+        let (kept, left_out) = match largest {
+            0 => ([i, j, k], w),
+            1 => ([w, j, k], i),
+            2 => ([w, i, k], j),
+            _ => ([w, i, j], k),
+        };
+        // Bits 0–1: which component is left out; bit 2: whether it is negative.
+        let tag = largest | i32::from(left_out < 0.0) << 2;
+        PackedQuaternion(std::array::from_fn(|slot| steps(kept[slot]) << 1 | (tag >> slot & 1)))
     }
 
-    /// Its components `[w, i, j, k]` as integers, for writing out.
-    pub fn to_integers(self) -> [i32; 4] {
+    /// Its three words, as they are kept, for writing out.
+    pub fn to_integers(self) -> [i32; 3] {
         self.0
     }
 
-    /// A packed quaternion from the integers [`PackedQuaternion::to_integers`] gave.
-    pub fn from_integers(integers: [i32; 4]) -> PackedQuaternion {
+    /// A packed quaternion from the words [`PackedQuaternion::to_integers`] gave.
+    pub fn from_integers(integers: [i32; 3]) -> PackedQuaternion {
         PackedQuaternion(integers)
     }
 
     /// The unit quaternion it holds.
     pub fn unpack(self) -> UnitQuaternion<f64> {
-        let [w, i, j, k] = self.0.map(|c| c as f64 / STEPS_PER_UNIT);
-        UnitQuaternion::new_normalize(Quaternion::new(w, i, j, k))
+        let [a, b, c] = self.0;
+        if a >> 1 == LOST {
+            return UnitQuaternion::new_unchecked(Quaternion::new(f64::NAN, f64::NAN, f64::NAN, f64::NAN));
+        }
+        let tag = (a & 1) | (b & 1) << 1 | (c & 1) << 2;
+        let kept = [a, b, c].map(|word| f64::from(word >> 1) / STEPS_PER_UNIT);
+        let squares = kept[0] * kept[0] + kept[1] * kept[1] + kept[2] * kept[2];
+        let left_out = (1.0 - squares).max(0.0).sqrt();
+        let left_out = if tag & 4 == 0 { left_out } else { -left_out };
+        let [x, y, z] = kept;
+        let [w, i, j, k] = match tag & 3 {
+            0 => [left_out, x, y, z],
+            1 => [x, left_out, y, z],
+            2 => [x, y, left_out, z],
+            _ => [x, y, z, left_out],
+        };
+        let quaternion = Quaternion::new(w, i, j, k);
+        // Of unit norm to rounding already, the left-out component made it
+        // so; but for words no packing gave, whose three are too large.
+        if squares <= 1.0 {
+            UnitQuaternion::new_unchecked(quaternion)
+        } else {
+            UnitQuaternion::new_normalize(quaternion)
+        }
     }
 }
 
 /// A method's attitude body → reference at every sample, shared.
 ///
-/// Most methods give a quaternion a sample, kept packed (16 B, see
+/// Most methods give a quaternion a sample, kept packed (12 B, see
 /// [`PackedQuaternion`]). A method whose attitude
 /// follows from angles of its own, the lab's per-axis trapezoid, keeps only
 /// those (24 B a sample): each attitude is composed from them when it is
@@ -173,9 +245,10 @@ mod tests {
     }
 
     #[test]
-    fn a_packed_quaternion_reads_back_within_two_nanoradians_and_packs_again_within_a_step() {
-        // Attitudes spread over the sphere of rotations, both signs of w,
-        // and the identity and half turns, whose components sit on steps.
+    fn a_packed_quaternion_reads_back_within_four_nanoradians_with_its_sign_and_packs_again_the_same() {
+        // Attitudes spread over the sphere of rotations, both signs of
+        // every component, and the identity, half turns and equal
+        // components, which sit on steps or tie for the largest.
         let mut worst = 0.0f64;
         let mut given: Vec<UnitQuaternion<f64>> = (0..20_000)
             .map(|k| {
@@ -188,21 +261,43 @@ mod tests {
                 ))
             })
             .collect();
-        given.extend([UnitQuaternion::identity(), UnitQuaternion::from_euler_angles(std::f64::consts::PI, 0.0, 0.0)]);
+        given.extend([
+            UnitQuaternion::identity(),
+            UnitQuaternion::from_euler_angles(std::f64::consts::PI, 0.0, 0.0),
+            UnitQuaternion::new_unchecked(Quaternion::new(-0.5, 0.5, -0.5, 0.5)),
+            UnitQuaternion::new_unchecked(Quaternion::new(0.0, 0.0, 0.0, -1.0)),
+        ]);
+        let mut left_out = [0; 4];
         for q in &given {
             let packed = PackedQuaternion::new(q);
             let read = packed.unpack();
             assert!((read.norm() - 1.0).abs() < 1e-15);
+            // Component by component, so with the quaternion's own sign.
+            let apart = (read.coords - q.coords).norm();
+            assert!(apart < 2e-9, "{q:?} read as {read:?}");
             worst = worst.max(read.angle_to(q));
-            // Normalised again when read, it may pack one step away, no more.
-            let again = PackedQuaternion::new(&read).to_integers();
-            assert!(again.iter().zip(packed.to_integers()).all(|(a, b)| (a - b).abs() <= 1), "{q:?}");
+            let mut sizes = q.coords.map(f64::abs).as_slice().to_vec();
+            let largest = (0..4).fold(0, |m, k| if sizes[k] > sizes[m] { k } else { m });
+            left_out[largest] += 1;
+            // The kept components read back on their steps, so packing the
+            // attitude read gives the same words, but where the largest two
+            // components tie to within the packing's error.
+            sizes.sort_by(|a, b| b.total_cmp(a));
+            if sizes[0] - sizes[1] > 1e-8 {
+                assert_eq!(PackedQuaternion::new(&read), packed, "{q:?}");
+            }
             assert_eq!(PackedQuaternion::from_integers(packed.to_integers()), packed);
         }
-        assert!(worst < 2e-9 && worst > 1e-11, "worst {worst} rad");
-        assert_eq!(PackedQuaternion::new(&UnitQuaternion::identity()).to_integers(), [1 << 30, 0, 0, 0]);
-        // A method gone to NaN stays NaN, not a made-up attitude.
-        let lost = UnitQuaternion::new_unchecked(Quaternion::new(f64::NAN, f64::NAN, f64::NAN, f64::NAN));
-        assert!(PackedQuaternion::new(&lost).unpack().w.is_nan());
+        assert!(worst < 4e-9 && worst > 1e-11, "worst {worst} rad");
+        assert!(left_out.iter().all(|&n| n > 1000), "each component left out in turn: {left_out:?}");
+        assert_eq!(PackedQuaternion::new(&UnitQuaternion::identity()).to_integers(), [0, 0, 0]);
+        // A method gone to NaN stays NaN, not a made-up attitude, and so
+        // does a place no attitude was written to yet.
+        let lost = UnitQuaternion::new_unchecked(Quaternion::new(f64::NAN, 0.0, 0.0, 1.0));
+        assert!(PackedQuaternion::new(&lost).unpack().coords.iter().all(|c| c.is_nan()));
+        assert!(PackedQuaternion::default().unpack().w.is_nan());
+        // Words from elsewhere that do not make a unit quaternion still read as one.
+        let far = PackedQuaternion::from_integers([i32::MAX, i32::MAX, i32::MAX]).unpack();
+        assert!((far.norm() - 1.0).abs() < 1e-15);
     }
 }

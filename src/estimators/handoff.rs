@@ -28,10 +28,11 @@
 //!           the counts' form (u64: 0 integers, 1 as read), n (u64), time
 //!           (n f64, s), counts (9n i16 or 9n f64: ax, ay, az, mx, my, mz,
 //!           gx, gy, gz)
-//! estimate: "attitude-lab estimate 4\n", n, flags count,
+//! estimate: "attitude-lab estimate 5\n", n, flags count,
 //!           form (u64 each; form: 0 quaternions, 1 the method's own angles),
-//!           attitudes (4n i32: w, i, j, k packed, in steps of 2⁻³⁰, as
-//!           `PackedQuaternion` keeps them) or own angles (3n f64: roll,
+//!           attitudes (3n i32: the words `PackedQuaternion` keeps, three
+//!           components in steps of 2⁻³⁰ with a bit each of which one is
+//!           left out and its sign) or own angles (3n f64: roll,
 //!           pitch, yaw, rad), flags (one byte each: rest 1, magnetic
 //!           disturbance 2, accelerometer rejected 4)
 //! ```
@@ -58,7 +59,7 @@ use crate::sensor::{AxisMap, AxisMaps, SensorModel};
 use crate::Shared;
 
 const JOB: &[u8] = b"attitude-lab method job 3\n";
-const ESTIMATE: &[u8] = b"attitude-lab estimate 4\n";
+const ESTIMATE: &[u8] = b"attitude-lab estimate 5\n";
 /// The form of an estimate's attitudes: quaternions, or the method's own angles.
 const QUATERNIONS: u64 = 0;
 const OWN_ANGLES: u64 = 1;
@@ -344,7 +345,7 @@ pub fn estimate_bytes(estimate: &Estimate) -> Vec<u8> {
 /// How many bytes [`estimate_bytes`] gives for `estimate`.
 pub(crate) fn estimate_length(estimate: &Estimate) -> usize {
     let per_sample = match &estimate.attitudes {
-        Attitudes::Quaternions(_) => 16,
+        Attitudes::Quaternions(_) => PackedQuaternion::BYTES,
         Attitudes::FromAngles(_) => 24,
     };
     ESTIMATE.len() + 24 + per_sample * estimate.attitudes.len() + estimate.flags.len()
@@ -365,7 +366,7 @@ pub(crate) fn write_estimate(estimate: &Estimate, out: &mut dyn FnMut(&[u8])) {
         Attitudes::Quaternions(quaternions) => {
             block.u64(QUATERNIONS);
             emit(&mut block);
-            for chunk in quaternions.chunks(BLOCK / 16) {
+            for chunk in quaternions.chunks(BLOCK / PackedQuaternion::BYTES) {
                 block.packed(chunk);
                 emit(&mut block);
             }
@@ -409,7 +410,7 @@ pub fn read_estimate(message: Message, samples: usize) -> Result<Estimate> {
 /// [`estimate_bytes`] lays it out, read from `input`.
 pub(crate) fn read_estimate_from(input: &mut Reader, samples: usize) -> Result<Estimate> {
     input.magic(ESTIMATE)?;
-    let n = input.count("the attitude count", 16)?;
+    let n = input.count("the attitude count", PackedQuaternion::BYTES)?;
     let flag_count = input.count("the flag count", 1)?;
     let form = input.u64("the attitudes' form")?;
     if n != samples || (flag_count != 0 && flag_count != n) {
@@ -418,8 +419,8 @@ pub(crate) fn read_estimate_from(input: &mut Reader, samples: usize) -> Result<E
     let attitudes = match form {
         QUATERNIONS => {
             let mut attitudes = Vec::with_capacity(n);
-            input.each::<16>(n, "the attitudes", |c| {
-                let integers = [0, 4, 8, 12].map(|at| i32::from_le_bytes([c[at], c[at + 1], c[at + 2], c[at + 3]]));
+            input.each::<{ PackedQuaternion::BYTES }>(n, "the attitudes", |c| {
+                let integers = [0, 4, 8].map(|at| i32::from_le_bytes([c[at], c[at + 1], c[at + 2], c[at + 3]]));
                 // As kept: the same integers, so the same attitudes read back.
                 attitudes.push(PackedQuaternion::from_integers(integers));
             })?;
