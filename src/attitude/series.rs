@@ -6,7 +6,8 @@ use super::EulerAngles;
 use crate::Shared;
 
 /// A unit quaternion kept in 12 bytes instead of 32: its largest
-/// component left out, the other three each a 32-bit integer in steps of
+/// component left out, the other three (in turn after it, `w, i, j, k`
+/// round) each a 32-bit integer in steps of
 /// 2⁻³⁰ (about 9.3·10⁻¹⁰), and the one left out found again from the unit
 /// norm when read, `√(1 − a² − b² − c²)`. Three bits say which component
 /// that is and its sign, so the quaternion reads back with its own sign.
@@ -61,23 +62,19 @@ impl PackedQuaternion {
     /// to the even one). A quaternion with a component that is not a
     /// finite number packs as one that reads back as not a number.
     pub fn new(q: &UnitQuaternion<f64>) -> PackedQuaternion {
-        let [w, i, j, k] = [q.w, q.i, q.j, q.k];
-        let size = [w, i, j, k].map(f64::abs);
+        let components = [q.w, q.i, q.j, q.k];
+        let size = components.map(f64::abs);
         if !(size[0] + size[1] + size[2] + size[3]).is_finite() {
             return PackedQuaternion::default();
         }
         let (first, first_at) = if size[1] > size[0] { (size[1], 1) } else { (size[0], 0) };
         let (second, second_at) = if size[3] > size[2] { (size[3], 3) } else { (size[2], 2) };
         let largest = if second > first { second_at } else { first_at };
-        let (kept, left_out) = match largest {
-            0 => ([i, j, k], w),
-            1 => ([w, j, k], i),
-            2 => ([w, i, k], j),
-            _ => ([w, i, j], k),
-        };
+        // The one left out first, then the three kept in turn after it, `w, i, j, k` round.
+        let turned = rotated(largest, components);
         // Bits 0–1: which component is left out; bit 2: whether it is negative.
-        let tag = largest | i32::from(left_out < 0.0) << 2;
-        PackedQuaternion(std::array::from_fn(|slot| steps(kept[slot]) << 1 | (tag >> slot & 1)))
+        let tag = largest as i32 | i32::from(turned[0] < 0.0) << 2;
+        PackedQuaternion(std::array::from_fn(|slot| steps(turned[slot + 1]) << 1 | (tag >> slot & 1)))
     }
 
     /// Its three words, as they are kept, for writing out.
@@ -99,23 +96,36 @@ impl PackedQuaternion {
         let tag = (a & 1) | (b & 1) << 1 | (c & 1) << 2;
         let kept = [a, b, c].map(|word| f64::from(word >> 1) / STEPS_PER_UNIT);
         let squares = kept[0] * kept[0] + kept[1] * kept[1] + kept[2] * kept[2];
-        let left_out = (1.0 - squares).max(0.0).sqrt();
-        let left_out = if tag & 4 == 0 { left_out } else { -left_out };
-        let [x, y, z] = kept;
-        let [w, i, j, k] = match tag & 3 {
-            0 => [left_out, x, y, z],
-            1 => [x, left_out, y, z],
-            2 => [x, y, left_out, z],
-            _ => [x, y, z, left_out],
-        };
-        let quaternion = Quaternion::new(w, i, j, k);
-        // Of unit norm to rounding already, the left-out component made it
-        // so; but for words no packing gave, whose three are too large.
-        if squares <= 1.0 {
-            UnitQuaternion::new_unchecked(quaternion)
-        } else {
-            UnitQuaternion::new_normalize(quaternion)
+        if squares > 1.0 {
+            return from_too_large(tag, kept);
         }
+        let left_out = (1.0 - squares).sqrt();
+        let left_out = if tag & 4 == 0 { left_out } else { -left_out };
+        let [w, i, j, k] = rotated((4 - (tag & 3)) as usize, [left_out, kept[0], kept[1], kept[2]]);
+        // Of unit norm to rounding already: the left-out component made it so.
+        UnitQuaternion::new_unchecked(Quaternion::new(w, i, j, k))
+    }
+}
+
+/// The quaternion of words no packing gave, whose three kept components
+/// are too large for a unit quaternion: the one left out is 0, the rest
+/// normalised.
+#[cold]
+fn from_too_large(tag: i32, kept: [f64; 3]) -> UnitQuaternion<f64> {
+    let [w, i, j, k] = rotated((4 - (tag & 3)) as usize, [0.0, kept[0], kept[1], kept[2]]);
+    UnitQuaternion::new_normalize(Quaternion::new(w, i, j, k))
+}
+
+/// `values` turned left by `by` places (0 to 4): element `by` first. By
+/// two choices of halves rather than an index, so that it compiles to
+/// selects, with no copy through memory.
+#[inline(always)]
+fn rotated(by: usize, [a, b, c, d]: [f64; 4]) -> [f64; 4] {
+    let [a, b, c, d] = if by & 2 == 0 { [a, b, c, d] } else { [c, d, a, b] };
+    if by & 1 == 0 {
+        [a, b, c, d]
+    } else {
+        [b, c, d, a]
     }
 }
 
