@@ -146,7 +146,8 @@ fn read_chunk(
     let mut line = first_line - 1;
     while start < bytes.len() {
         line += 1;
-        let (values, counts) = match fast_record(bytes, start, delimiter, decimal_comma) {
+        let record = integer_record(bytes, start, delimiter).or_else(|| fast_record(bytes, start, delimiter, decimal_comma));
+        let (values, counts) = match record {
             Some(FastRecord { values, counts, next }) => {
                 start = next;
                 (values, counts)
@@ -198,6 +199,72 @@ struct FastRecord {
     counts: Option<[i16; 9]>,
     /// Where the next line starts.
     next: usize,
+}
+
+/// [`fast_record`] for the commonest line, as the board writes it: ten
+/// plain integers (an optional sign, 1 to 15 digits, not `-0`), with no
+/// spaces, ending in LF, CRLF or the end of the file, every count one its
+/// chip can output. The same values, in about half the work: no decimals,
+/// padding or sign of zero to look for. `None` for anything else, which
+/// [`fast_record`] then reads.
+fn integer_record(bytes: &[u8], start: usize, delimiter: u8) -> Option<FastRecord> {
+    let line = &bytes[start..];
+    let mut integers = [0i64; 10];
+    let mut at = 0;
+    for (column, integer) in integers.iter_mut().enumerate() {
+        let sign = *line.get(at)?;
+        let negative = sign == b'-';
+        at += usize::from(negative || sign == b'+');
+        let first = at;
+        let mut magnitude = 0i64;
+        while let Some(digit) = line.get(at).map(|c| c.wrapping_sub(b'0')).filter(|&d| d <= 9) {
+            magnitude = magnitude * 10 + i64::from(digit);
+            at += 1;
+            // More than 15 digits could overflow, and are not exact in f64.
+            if at - first > 15 {
+                return None;
+            }
+        }
+        if at == first || (negative && magnitude == 0) {
+            return None;
+        }
+        *integer = if negative { -magnitude } else { magnitude };
+        let next = line.get(at).copied();
+        if column < 9 {
+            if next != Some(delimiter) {
+                return None;
+            }
+            at += 1;
+        } else {
+            at += usize::from(next == Some(b'\r'));
+            // The end of the file counts as the line's end, one past it as
+            // for an LF (where the next line would start).
+            match line.get(at) {
+                Some(b'\n') => at += 1,
+                None if next.is_none() => at += 1,
+                _ => return None,
+            }
+        }
+    }
+    // Exact in f64: under 10¹⁵.
+    let values = integers.map(|integer| integer as f64);
+    in_range(&values)?;
+    // In range, every count fits in 16 bits.
+    let counts = std::array::from_fn(|column| integers[column] as i16);
+    Some(FastRecord { values, counts: Some(counts), next: start + at })
+}
+
+/// `Some` when the nine counts of `values` are each one its chip can output
+/// (a magnetometer's overflow included).
+fn in_range(values: &[f64; 10]) -> Option<()> {
+    let within = |range: std::ops::Range<usize>, low: f64, high: f64| values[range].iter().all(|&v| (low..=high).contains(&v));
+    let magnetometer_ok = values[3..6]
+        .iter()
+        .all(|&v| (limits::MAGNETOMETER_MIN..=limits::MAGNETOMETER_MAX).contains(&v) || v == limits::MAGNETOMETER_OVERFLOW);
+    (within(0..3, -limits::ACCELEROMETER, limits::ACCELEROMETER)
+        && magnetometer_ok
+        && within(6..9, limits::GYROSCOPE_MIN, limits::GYROSCOPE_MAX))
+    .then_some(())
 }
 
 /// The ten values of the line starting at `start`, and where the next line
@@ -280,14 +347,8 @@ fn fast_record(bytes: &[u8], start: usize, delimiter: u8, decimal_comma: bool) -
             i += 1;
         }
     }
-    let within = |range: std::ops::Range<usize>, low: f64, high: f64| values[range].iter().all(|&v| (low..=high).contains(&v));
-    let magnetometer_ok = values[3..6]
-        .iter()
-        .all(|&v| (limits::MAGNETOMETER_MIN..=limits::MAGNETOMETER_MAX).contains(&v) || v == limits::MAGNETOMETER_OVERFLOW);
-    (within(0..3, -limits::ACCELEROMETER, limits::ACCELEROMETER)
-        && magnetometer_ok
-        && within(6..9, limits::GYROSCOPE_MIN, limits::GYROSCOPE_MAX))
-    .then_some(FastRecord { values, counts: integers.then_some(counts), next: start + i })
+    in_range(&values)?;
+    Some(FastRecord { values, counts: integers.then_some(counts), next: start + i })
 }
 
 /// Reads a data line field by field, naming the field at fault.
@@ -471,5 +532,76 @@ pub(crate) fn quote(text: &str) -> String {
         format!("`{text}`")
     } else {
         format!("`{}…` ({count} characters)", text.chars().take(40).collect::<String>())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A line of ten fields from `pick`'s choices, with `ending` after it.
+    fn line(fields: &[&str], delimiter: u8, ending: &str) -> Vec<u8> {
+        let mut bytes = fields.join(&(delimiter as char).to_string()).into_bytes();
+        bytes.extend_from_slice(ending.as_bytes());
+        bytes
+    }
+
+    #[test]
+    fn the_integer_path_reads_what_the_general_fast_path_reads_or_leaves_the_line_to_it() {
+        // Fields a board writes, and ones only the general path (or the
+        // field-by-field reading) takes: a sign of zero, decimals, padding,
+        // too many digits, out of a chip's range, empty.
+        let choices = [
+            "0",
+            "7",
+            "-7",
+            "+7",
+            "255",
+            "-255",
+            "007",
+            "-0",
+            "+0",
+            "1.5",
+            "-2.25",
+            " 3",
+            "4 ",
+            "",
+            "-",
+            "+",
+            "512",
+            "-4096",
+            "2047",
+            "-2048",
+            "32767",
+            "40000",
+            "123456789012345",
+            "1234567890123456",
+            "4817",
+            "-32768",
+        ];
+        let endings = ["\n", "\r\n", "", "\r", "\n\n", "x"];
+        let mut state = 12345u64;
+        let mut next = |n: usize| {
+            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (state >> 33) as usize % n
+        };
+        let (mut integer_lines, mut general_only) = (0, 0);
+        for round in 0..20_000 {
+            let delimiter = [b',', b';', b'\t'][round % 3];
+            // Mostly plain integers, as a capture is; the other choices now and then.
+            let fields: Vec<&str> = (0..10).map(|_| if next(4) > 0 { choices[next(6)] } else { choices[next(choices.len())] }).collect();
+            let bytes = line(&fields, delimiter, endings[next(endings.len())]);
+            let general = fast_record(&bytes, 0, delimiter, false);
+            match integer_record(&bytes, 0, delimiter) {
+                Some(record) => {
+                    integer_lines += 1;
+                    let general = general.unwrap_or_else(|| panic!("{:?}", String::from_utf8_lossy(&bytes)));
+                    assert_eq!(record.values.map(f64::to_bits), general.values.map(f64::to_bits));
+                    assert_eq!((record.counts, record.next), (general.counts, general.next), "{:?}", String::from_utf8_lossy(&bytes));
+                }
+                None => general_only += usize::from(general.is_some()),
+            }
+        }
+        assert!(integer_lines > 2000 && general_only > 500, "{integer_lines} integer lines, {general_only} for the general path only");
     }
 }
