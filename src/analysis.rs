@@ -71,14 +71,15 @@ pub fn analyze(capture: &Capture, calibration: Option<&Capture>, settings: &Sett
 /// About how many bytes an analysis of a capture of `samples` samples
 /// holds at its peak, with the capture itself: per sample, the capture (30
 /// bytes: counts in 16 bits, the time column, the time), the body-frame
-/// series (72), each method run (24: its attitude packed, 16, or the
+/// series (72), each method run (24: its attitude packed, 12, or the
 /// trapezoid's angles, 24, and its flags while it runs; nothing for a
 /// method that shares its twin's series), the report preset's samples (80)
 /// and what reading the angles and comparing them holds for a while (60:
 /// the reference's angles, the rotation errors kept for their quantiles,
 /// the extremes); and the smoother's gains (340) when it keeps them all (up
-/// to 2^18 samples). Measured: 1 000 000 samples with every method take 283
-/// bytes a sample of a page's memory, and this says 410: the body-frame
+/// to 2^18 samples). Measured: 1 000 000 samples with every method take 261
+/// bytes a sample of a page's memory (283 with 16-byte attitudes), and this
+/// says 410: the body-frame
 /// series is freed once the methods have run, before the peak, but counting
 /// it keeps the estimate on the safe side of what the page can hold.
 pub fn estimated_bytes(samples: usize, settings: &Settings) -> usize {

@@ -245,7 +245,7 @@ mod tests {
         assert_eq!((from_angles.len(), kept.len()), (50, 50));
         assert_eq!(from_angles.to_vec(), quaternions);
         // Packed: within the packing's bound of the quaternions kept.
-        assert!(kept.iter().zip(&quaternions).all(|(read, given)| read.angle_to(given) < 2e-9));
+        assert!(kept.iter().zip(&quaternions).all(|(read, given)| read.angle_to(given) < 4e-9));
         assert_eq!(from_angles.get(49), Some(quaternions[49]));
         assert_eq!((from_angles.get(50), kept.get(50)), (None, None));
         assert_eq!(from_angles.own_angles().map(|a| a.as_slice()), Some(angles.as_slice()));

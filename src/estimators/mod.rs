@@ -319,8 +319,8 @@ mod tests {
         // Angles that stop coming: quaternions from then on, the same attitudes.
         let stopping = run_online(&mut AnglesThatStop { trapezoid: Trapezoid::default(), updates: 0, for_samples: 17 }, &body);
         assert!(matches!(stopping.attitudes, Attitudes::Quaternions(_)));
-        // Kept packed: the same attitudes within the packing's 2 nrad.
-        assert!(stopping.attitudes.iter().zip(&expected).all(|(kept, given)| kept.angle_to(given) < 2e-9));
+        // Kept packed: the same attitudes within the packing's 4 nrad.
+        assert!(stopping.attitudes.iter().zip(&expected).all(|(kept, given)| kept.angle_to(given) < 4e-9));
         assert!(stopping.flags.is_empty() && kept.flags.is_empty());
     }
 }
