@@ -539,7 +539,7 @@ pub(crate) fn quote(text: &str) -> String {
 mod tests {
     use super::*;
 
-    /// A line of ten fields from `pick`'s choices, with `ending` after it.
+    /// The line of `fields` joined by `delimiter`, with `ending` after it.
     fn line(fields: &[&str], delimiter: u8, ending: &str) -> Vec<u8> {
         let mut bytes = fields.join(&(delimiter as char).to_string()).into_bytes();
         bytes.extend_from_slice(ending.as_bytes());
