@@ -454,3 +454,24 @@ fn an_analysis_handing_the_smoother_to_another_worker_gives_the_same_results() {
     // A broken job is an error, not a result.
     assert!(message(HelperJob::new(b"attitude-lab method job 3\n").err().unwrap()).contains("ends before the method"));
 }
+
+#[wasm_bindgen_test]
+fn memory_reserved_is_the_allocators_to_hand_out_again() {
+    let size = || core::arch::wasm32::memory_size(0) * 65536;
+    let before = size();
+    // More than the whole memory holds now, so it must grow for it.
+    let bytes = before + (16 << 20);
+    attitude_lab::web::reserve_memory(bytes as f64);
+    let grown = size();
+    assert!(grown > before, "{before} → {grown} bytes");
+    // What it wrote is free again: a block of (almost) that size comes
+    // from it without growing the memory; without the reservation it
+    // would have to grow.
+    let block: Vec<u8> = vec![1; bytes - (1 << 20)];
+    assert_eq!(size(), grown);
+    drop(block);
+    // Sizes that are none: nothing.
+    attitude_lab::web::reserve_memory(-5.0);
+    attitude_lab::web::reserve_memory(f64::NAN);
+    assert_eq!(size(), grown);
+}

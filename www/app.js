@@ -398,7 +398,14 @@ async function addFiles(files) {
 }
 
 function wire() {
-  setupFileDrop({ zone: $('drop-zone'), button: $('choose-files'), input: $('file-input'), onFiles: addFiles });
+  setupFileDrop({
+    zone: $('drop-zone'),
+    button: $('choose-files'),
+    input: $('file-input'),
+    onFiles: addFiles,
+    // The workers make room for the files while this thread reads them.
+    onStart: (bytes) => session.prepare(bytes).catch(() => {}),
+  });
   $('load-sample').addEventListener('click', () => act(() => session.loadSample(1)));
   $('live-method').addEventListener('change', (event) => act(() => session.setSetting('live-method', event.target.value)));
   watchSettings($('settings'), async (name, value) => {

@@ -7,11 +7,14 @@ export function readFiles(fileList) {
 
 /**
  * Calls `onFiles([{name, bytes}])` with the contents of files dropped on
- * `zone` or chosen with `button` (which opens `input`).
+ * `zone` or chosen with `button` (which opens `input`), and before reading
+ * them `onStart(bytes)` with their total size.
  */
-export function setupFileDrop({ zone, button, input, onFiles }) {
+export function setupFileDrop({ zone, button, input, onFiles, onStart = () => {} }) {
   const read = async (fileList) => {
-    const loaded = await readFiles(fileList);
+    const files = [...fileList];
+    if (files.length > 0) onStart(files.reduce((total, file) => total + file.size, 0));
+    const loaded = await readFiles(files);
     if (loaded.length > 0) onFiles(loaded);
   };
 

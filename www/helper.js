@@ -6,7 +6,7 @@
 // which it has run), while the analysis worker reads the others.
 // It holds no workspace: one job in, an answer and readings out.
 
-import init, { HelperJob } from './pkg/attitude_lab.js';
+import init, { HelperJob, reserveMemory } from './pkg/attitude_lab.js';
 
 const ready = init();
 
@@ -16,7 +16,13 @@ let held = null;
 
 // Each job comes with a port of its own, on which its answer goes back
 // and its share's estimates come (null: none, its methods run here).
-self.onmessage = async ({ data: { job: bytes }, ports: [reply] }) => {
+// Or, before a job, room to make for it (see reserveMemory), in bytes.
+self.onmessage = async ({ data: { job: bytes, prepare }, ports: [reply] }) => {
+  if (prepare !== undefined) {
+    await ready;
+    reserveMemory(prepare);
+    return;
+  }
   held?.free();
   held = null;
   let job = null;

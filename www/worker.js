@@ -5,7 +5,7 @@
 // An analysis hands its offline method to a second worker (helper.js), so
 // the two run on two cores.
 
-import init, { Session } from './pkg/attitude_lab.js';
+import init, { Session, reserveMemory } from './pkg/attitude_lab.js';
 
 let session = null;
 let loadError = null;
@@ -22,6 +22,8 @@ const message = (error) => (error instanceof Error ? error.message : String(erro
 const RECYCLE_BYTES = 8 << 20;
 
 let helper = null;
+// The helpers running a job.
+const working = new WeakSet();
 const spawnHelper = () => {
   try {
     helper = new Worker(new URL('./helper.js', import.meta.url), { type: 'module' });
@@ -44,6 +46,8 @@ spawnHelper();
  */
 function runElsewhere(job) {
   const current = helper;
+  if (prepared === current) prepared = null;
+  working.add(current);
   const recycle = job.byteLength > RECYCLE_BYTES;
   const { port1, port2 } = new MessageChannel();
   let answered;
@@ -58,6 +62,7 @@ function runElsewhere(job) {
     finish = (value) => {
       if (!finish) return;
       finish = null;
+      working.delete(current);
       port1.close();
       current.removeEventListener('error', failed);
       if (recycle || value === null) replace(current);
@@ -181,8 +186,44 @@ function bitmap(key, draw, width, height, ratio) {
   }
 }
 
+// When files are dropped, both workers write once to each page of the
+// memory they will soon need (see reserveMemory): a page first written
+// costs a fault, and faults in the two workers, which share the page's
+// process, slow each other. Here, while the page's thread reads the files,
+// what reading them takes (at a million rows the file's bytes, its counts
+// and its times: about twice the file); in the helper, which waits for its
+// job meanwhile, most of what the job takes (its counts and the smoother's
+// state: 144 MiB at a million rows, 3.9 times the file). In eight rounds of
+// drops of a million rows the raw sensors came 0.065 s sooner, TRIAD's
+// chart 0.061 s and everything 0.25 s (medians of the paired differences).
+// In bytes a byte of file:
+const RESERVE_HERE = 2;
+const RESERVE_HELPER = 3.5;
+// A helper made ready that no job came to in this long is replaced, so
+// that the memory goes back to the browser (ms).
+const PREPARED_HELPER_MS = 10000;
+let prepared = null;
+
+/** Makes room in both workers for files of `bytes` about to be read. */
+function prepare(bytes) {
+  // A helper at work on a job is left to it (a big one replaces it after).
+  if (helper && !working.has(helper)) {
+    helper.postMessage({ prepare: RESERVE_HELPER * bytes });
+    const made = helper;
+    prepared = made;
+    setTimeout(() => {
+      if (prepared === made) {
+        prepared = null;
+        replace(made);
+      }
+    }, PREPARED_HELPER_MS);
+  }
+  reserveMemory(RESERVE_HERE * bytes);
+}
+
 // Calls that need the worker's side: canvases, progress messages, the helper.
 const local = {
+  prepare,
   // The helper runs the warm-up's offline method and reads its share too;
   // what it answers is dropped.
   warmUp: (rows) => {

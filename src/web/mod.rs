@@ -907,3 +907,36 @@ impl HelperJob {
         with_message(estimates, |given| crate::presets::shared::read_share(&self.job, estimate, given))
     }
 }
+
+/// The most [`reserve_memory`] writes in one call, in bytes.
+const LARGEST_RESERVATION: usize = 1 << 30;
+
+/// Bytes in a page of the memory the browser maps for this module.
+const SYSTEM_PAGE_BYTES: usize = 4096;
+
+/// Has this worker's memory hold `bytes` (up to 1 GiB) that the allocator
+/// can hand out, each page of them written once, so that what is allocated
+/// there next is written at full speed. A wasm memory only grows, and a
+/// page of it first written costs a fault (the system maps and clears it):
+/// under Node the first analysis of a million rows after the page's
+/// warm-up took 3.97–4.33 s, and 3.73–3.85 s with 300 MB written first
+/// (which took 0.15–0.19 s). The page calls this when files are dropped,
+/// in time its workers would otherwise wait (see `www/worker.js`). A hint:
+/// when the memory cannot grow that far, nothing happens.
+///
+/// ```js
+/// reserveMemory(2 * file.size);
+/// ```
+#[wasm_bindgen(js_name = reserveMemory)]
+pub fn reserve_memory(bytes: f64) {
+    let bytes = bytes.clamp(0.0, LARGEST_RESERVATION as f64) as usize;
+    let mut block: Vec<u8> = Vec::new();
+    if block.try_reserve_exact(bytes).is_err() {
+        return;
+    }
+    for page in block.spare_capacity_mut().chunks_mut(SYSTEM_PAGE_BYTES) {
+        page[0].write(0);
+    }
+    // The writes are the point: kept, though nothing reads them.
+    std::hint::black_box(&mut block);
+}
