@@ -193,9 +193,11 @@ function bitmap(key, draw, width, height, ratio) {
 // what reading them takes (at a million rows the file's bytes, its counts
 // and its times: about twice the file); in the helper, which waits for its
 // job meanwhile, most of what the job takes (its counts and the smoother's
-// state: 144 MiB at a million rows, 3.9 times the file). In eight rounds of
-// drops of a million rows the raw sensors came 0.065 s sooner, TRIAD's
-// chart 0.061 s and everything 0.25 s (medians of the paired differences).
+// state: 144 MiB at a million rows, 3.9 times the file). Drops of a
+// million rows, medians of the paired differences: in eight rounds on a
+// busy machine the raw sensors came 0.065 s sooner, TRIAD's chart 0.061 s
+// and everything 0.25 s; in six calm rounds the first charts came 0.012 to
+// 0.015 s later and everything at the same time (0.005 s later).
 // In bytes a byte of file:
 const RESERVE_HERE = 2;
 const RESERVE_HELPER = 3.5;
