@@ -46,7 +46,7 @@ spawnHelper();
  */
 function runElsewhere(job) {
   const current = helper;
-  if (prepared === current) prepared = null;
+  if (prepared?.helper === current) prepared = null;
   working.add(current);
   const recycle = job.byteLength > RECYCLE_BYTES;
   const { port1, port2 } = new MessageChannel();
@@ -204,6 +204,7 @@ const RESERVE_HELPER = 3.5;
 // A helper made ready that no job came to in this long is replaced, so
 // that the memory goes back to the browser (ms).
 const PREPARED_HELPER_MS = 10000;
+// The last drop's mark, `{helper}`, until that helper gets a job.
 let prepared = null;
 
 /** Makes room in both workers for files of `bytes` about to be read. */
@@ -211,12 +212,13 @@ function prepare(bytes) {
   // A helper at work on a job is left to it (a big one replaces it after).
   if (helper && !working.has(helper)) {
     helper.postMessage({ prepare: RESERVE_HELPER * bytes });
-    const made = helper;
-    prepared = made;
+    // Each drop's own mark: a later drop's makes a new wait.
+    const mine = { helper };
+    prepared = mine;
     setTimeout(() => {
-      if (prepared === made) {
+      if (prepared === mine) {
         prepared = null;
-        replace(made);
+        replace(mine.helper);
       }
     }, PREPARED_HELPER_MS);
   }
