@@ -188,16 +188,18 @@ function bitmap(key, draw, width, height, ratio) {
 
 // When files are dropped, both workers write once to each page of the
 // memory they will soon need (see reserveMemory): a page first written
-// costs a fault, and faults in the two workers, which share the page's
-// process, slow each other. Here, while the page's thread reads the files,
-// what reading them takes (at a million rows the file's bytes, its counts
-// and its times: about twice the file); in the helper, which waits for its
-// job meanwhile, most of what the job takes (its counts and the smoother's
-// state: 144 MiB at a million rows, 3.9 times the file). Drops of a
-// million rows, medians of the paired differences: in eight rounds on a
-// busy machine the raw sensors came 0.065 s sooner, TRIAD's chart 0.061 s
-// and everything 0.25 s; in six calm rounds the first charts came 0.012 to
-// 0.015 s later and everything at the same time (0.005 s later).
+// costs a fault. Here, while the page's thread reads the files, what
+// reading them takes (at a million rows the file's bytes, its counts and
+// its times: about twice the file); in the helper, once a file is read and
+// while it waits for its job, most of what the job takes (its counts and
+// the smoother's state: 144 MiB at a million rows, 3.9 times the file).
+// Drops of a million rows, medians of the paired differences: with the
+// helper writing at once, in eight rounds on a busy machine the raw
+// sensors came 0.065 s sooner, TRIAD's chart 0.061 s and everything
+// 0.25 s, but in calm ones the first charts came from 0.004 s sooner to
+// 0.015 s later; with it writing once the file is read, in twelve calm
+// rounds the first charts came 0.006 to 0.007 s sooner and everything
+// 0.032 to 0.036 s sooner.
 // In bytes a byte of file:
 const RESERVE_HERE = 2;
 const RESERVE_HELPER = 3.5;
@@ -207,11 +209,24 @@ const PREPARED_HELPER_MS = 10000;
 // The last drop's mark, `{helper}`, until that helper gets a job.
 let prepared = null;
 
-/** Makes room in both workers for files of `bytes` about to be read. */
+// The helper's share of the memory for the files being read, told it once
+// they are (while they are, the page's thread and this worker are busy,
+// and a third thread writing would slow them on two cores).
+let helperBytes = 0;
+
+/** Makes room here for files of `bytes` about to be read, and keeps the helper's share. */
 function prepare(bytes) {
+  helperBytes += RESERVE_HELPER * bytes;
+  reserveMemory(RESERVE_HERE * bytes);
+}
+
+/** Has the helper make its room, now that a file is read. */
+function prepareHelper() {
+  const bytes = helperBytes;
+  helperBytes = 0;
   // A helper at work on a job is left to it (a big one replaces it after).
-  if (helper && !working.has(helper)) {
-    helper.postMessage({ prepare: RESERVE_HELPER * bytes });
+  if (bytes > 0 && helper && !working.has(helper)) {
+    helper.postMessage({ prepare: bytes });
     // Each drop's own mark: a later drop's makes a new wait.
     const mine = { helper };
     prepared = mine;
@@ -222,7 +237,6 @@ function prepare(bytes) {
       }
     }, PREPARED_HELPER_MS);
   }
-  reserveMemory(RESERVE_HERE * bytes);
 }
 
 // Calls that need the worker's side: canvases, progress messages, the helper.
@@ -260,6 +274,8 @@ async function answer({ id, name, args }) {
     postMessage({ id, result }, result?.bitmap instanceof ImageBitmap ? [result.bitmap] : []);
   } catch (error) {
     postMessage({ id, error: message(error) });
+  } finally {
+    if (name === 'addFile') prepareHelper();
   }
 }
 
