@@ -197,9 +197,9 @@ function bitmap(key, draw, width, height, ratio) {
 // helper writing at once, in eight rounds on a busy machine the raw
 // sensors came 0.065 s sooner, TRIAD's chart 0.061 s and everything
 // 0.25 s, but in calm ones the first charts came from 0.004 s sooner to
-// 0.015 s later; with it writing once the file is read, in twelve calm
-// rounds the first charts came 0.006 to 0.007 s sooner and everything
-// 0.032 to 0.036 s sooner.
+// 0.015 s later; with it writing once the file is read, in twenty calm
+// rounds (three sets) the first charts came from 0.007 s sooner to 0.007 s
+// later and everything 0.017 to 0.036 s sooner.
 // In bytes a byte of file:
 const RESERVE_HERE = 2;
 const RESERVE_HELPER = 3.5;
