@@ -11,6 +11,7 @@
 use nalgebra::{UnitQuaternion, Vector3};
 
 use super::{strapdown_step, Estimator, Flags, References, Sample, Setting, Tunable};
+use crate::attitude::from_rotation_vector;
 
 /// Settings of the complementary filter.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -147,7 +148,7 @@ impl Estimator for Complementary {
         let interval = sample.interval_s;
         self.attitude = strapdown_step(&self.attitude, &(previous - self.bias), &(sample.gyroscope - self.bias), interval);
         let correction = self.vector_error(sample);
-        self.attitude *= UnitQuaternion::from_scaled_axis(self.settings.gain * correction * interval);
+        self.attitude *= from_rotation_vector(&(self.settings.gain * correction * interval));
         self.bias -= self.settings.bias_gain * correction * interval;
         self.steps += 1;
         if self.steps % 64 == 0 {

@@ -14,6 +14,7 @@
 use nalgebra::{UnitQuaternion, Vector3};
 
 use super::{strapdown_step, Estimator, References, Sample, Setting, Tunable};
+use crate::attitude::from_rotation_vector;
 
 /// Settings of the Madgwick filter.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -82,7 +83,7 @@ impl Estimator for Madgwick {
         };
         let predicted = strapdown_step(&attitude, &self.previous_rate, &sample.gyroscope, sample.interval_s);
         let step = -2.0 * self.settings.beta_rad_s * Self::gradient(&predicted, sample) * sample.interval_s;
-        let mut next = predicted * UnitQuaternion::from_scaled_axis(step);
+        let mut next = predicted * from_rotation_vector(&step);
         self.steps += 1;
         if self.steps % 64 == 0 {
             next.renormalize();

@@ -38,10 +38,10 @@
 
 use std::ops::Range;
 
-use nalgebra::{Matrix3, Rotation3, SMatrix, SVector, UnitQuaternion, Vector3};
+use nalgebra::{Matrix3, SMatrix, SVector, UnitQuaternion, Vector3};
 
 use super::{strapdown_step, Estimate, Flags, References, Sample, Series, Setting, Tunable};
-use crate::attitude::PackedQuaternion;
+use crate::attitude::{from_rotation_vector, PackedQuaternion};
 
 type Matrix6 = SMatrix<f64, 6, 6>;
 type Vector6 = SVector<f64, 6>;
@@ -300,8 +300,8 @@ impl Smoother {
         let (mut attitude, mut bias, covariance) = (filter.attitude, filter.bias, filter.covariance);
         let mut flag = Flags { rest: at_rest, ..Flags::default() };
         let mut predicted_covariance = covariance;
-        // F = [[turn, −Δt·I], [0, I]], kept as its two parts.
-        let (mut turn_matrix, mut step_s) = (Matrix3::identity(), 0.0);
+        // F P, for F = [[turn, −Δt·I], [0, I]] (the identity at the first sample).
+        let mut forward = covariance;
         if let Some(previous_gyroscope) = previous_gyroscope {
             let interval = sample.interval_s;
             let interval = if interval.is_finite() && interval > 0.0 { interval } else { 0.0 };
@@ -309,10 +309,10 @@ impl Smoother {
             let rate = sample.gyroscope - bias;
             attitude = strapdown_step(&attitude, &previous_rate, &rate, interval);
             let mean_rate = 0.5 * (previous_rate + rate);
-            turn_matrix = *Rotation3::from_scaled_axis(-mean_rate * interval).matrix();
-            step_s = interval;
+            let turn_matrix = *from_rotation_vector(&(-mean_rate * interval)).to_rotation_matrix().matrix();
+            forward = blocks::transition_times(&covariance, &turn_matrix, interval);
             predicted_covariance = blocks::predict(
-                &covariance,
+                &forward,
                 &turn_matrix,
                 interval,
                 s.gyroscope_noise.powi(2) * interval,
@@ -346,7 +346,7 @@ impl Smoother {
                 if distance <= s.accelerometer_gate || at_rest {
                     let gain = covariance_ht * inverse;
                     state += gain * residual;
-                    updated = blocks::joseph_direction(&updated, &gain, &x, sigma.powi(2));
+                    updated = blocks::updated(&updated, &gain, &covariance_ht);
                 } else {
                     flag.accelerometer_rejected = true;
                 }
@@ -371,7 +371,7 @@ impl Smoother {
             if let Some(inverse) = innovation.try_inverse() {
                 let gain = covariance_ht * inverse;
                 state += gain * residual;
-                updated = blocks::joseph_direction(&updated, &gain, &x, noise);
+                updated = blocks::updated(&updated, &gain, &covariance_ht);
             }
         }
 
@@ -382,9 +382,10 @@ impl Smoother {
             let residual = sample.gyroscope - bias - Vector3::new(state[3], state[4], state[5]);
             let innovation = Matrix3::from_fn(|i, j| updated[(i + 3, j + 3)]) + Matrix3::identity() * noise;
             if let Some(inverse) = innovation.try_inverse() {
-                let gain = blocks::Gain::from_fn(|i, j| updated[(i, j + 3)]) * inverse;
+                let covariance_ht = blocks::Gain::from_fn(|i, j| updated[(i, j + 3)]);
+                let gain = covariance_ht * inverse;
                 state += gain * residual;
-                updated = blocks::joseph_rate(&updated, &gain, noise);
+                updated = blocks::updated(&updated, &gain, &covariance_ht);
             }
         }
 
@@ -396,7 +397,6 @@ impl Smoother {
         let step = (k > 0 && with_gain).then(|| {
             // C = P Fᵀ P_pred⁻¹, as Cᵀ = P_pred⁻¹ (F P): both symmetric,
             // so a Cholesky solve instead of an inverse.
-            let forward = blocks::transition_times(&covariance, &turn_matrix, step_s);
             let smoother_gain = match predicted_covariance.cholesky() {
                 Some(cholesky) => cholesky.solve(&forward).transpose(),
                 None => forward.transpose() * predicted_covariance.pseudo_inverse(1e-30).unwrap_or_default(),
@@ -440,7 +440,7 @@ fn dip(m: &Vector3<f64>, a: &Vector3<f64>) -> Option<f64> {
 
 /// The attitude corrected by an error state's rotation part.
 fn apply(attitude: &UnitQuaternion<f64>, error: &Vector6) -> UnitQuaternion<f64> {
-    attitude * UnitQuaternion::from_scaled_axis(Vector3::new(error[0], error[1], error[2]))
+    attitude * from_rotation_vector(&Vector3::new(error[0], error[1], error[2]))
 }
 
 /// The covariance algebra of the filter by its 3×3 blocks: the error state
@@ -482,13 +482,15 @@ mod blocks {
         join(&(r * a - b.transpose() * dt), &(r * b - c * dt), &b.transpose(), &c)
     }
 
-    /// `F P Fᵀ + diag(q_attitude·I, q_bias·I)`.
-    pub fn predict(p: &Matrix6, r: &Matrix3, dt: f64, q_attitude: f64, q_bias: f64) -> Matrix6 {
-        let (a, b, c) = split(p);
-        let rb = r * b;
-        let top = r * a * r.transpose() - (rb + rb.transpose()) * dt + c * (dt * dt) + Matrix3::identity() * q_attitude;
-        let corner = rb - c * dt;
-        join(&top, &corner, &corner.transpose(), &(c + Matrix3::identity() * q_bias))
+    /// `F P Fᵀ + diag(q_attitude·I, q_bias·I)` from `F P` (which the
+    /// smoother's gain needs too): with `F P = [[X, Y], [Bᵀ, C]]` it is
+    /// `[[X Rᵀ − Δt·Y, Y], [Yᵀ, C]]` plus the noise, the first block's
+    /// upper triangle mirrored so that the result is exactly symmetric.
+    pub fn predict(forward: &Matrix6, r: &Matrix3, dt: f64, q_attitude: f64, q_bias: f64) -> Matrix6 {
+        let (x, y, c) = split(forward);
+        let top = x * r.transpose() - y * dt;
+        let top = Matrix3::from_fn(|i, j| if i <= j { top[(i, j)] } else { top[(j, i)] }) + Matrix3::identity() * q_attitude;
+        join(&top, &y, &y.transpose(), &(c + Matrix3::identity() * q_bias))
     }
 
     /// For `H = [X, 0]` (a direction measurement) and noise `r·I`: the
@@ -501,33 +503,20 @@ mod blocks {
         (innovation, p_ht)
     }
 
-    /// The Joseph form `(I − KH) P (I − KH)ᵀ + K R Kᵀ` (symmetric and
-    /// positive under rounding) for `H = [X, 0]`, `R = r·I`:
-    /// `I − KH = [[U, 0], [V, I]]` with `U = I − K₁X`, `V = −K₂X`.
-    pub fn joseph_direction(p: &Matrix6, k: &Gain, x: &Matrix3, r: f64) -> Matrix6 {
-        let (a, b, c) = split(p);
-        let (k1, k2) = (Matrix3::from_fn(|i, j| k[(i, j)]), Matrix3::from_fn(|i, j| k[(i + 3, j)]));
-        let u = Matrix3::identity() - k1 * x;
-        let v = -(k2 * x);
-        let ua = u * a;
-        let va_bt = v * a + b.transpose();
-        let top = ua * u.transpose();
-        let corner = ua * v.transpose() + u * b;
-        let bottom = va_bt * v.transpose() + v * b + c;
-        join(&top, &corner, &corner.transpose(), &bottom) + k * k.transpose() * r
-    }
-
-    /// The Joseph form for `H = [0, I]` (the rate at rest), `R = r·I`:
-    /// `I − KH = [[I, U], [0, W]]` with `U = −K₁`, `W = I − K₂`.
-    pub fn joseph_rate(p: &Matrix6, k: &Gain, r: f64) -> Matrix6 {
-        let (a, b, c) = split(p);
-        let u = -Matrix3::from_fn(|i, j| k[(i, j)]);
-        let w = Matrix3::identity() - Matrix3::from_fn(|i, j| k[(i + 3, j)]);
-        let b_uc = b + u * c;
-        let top = a + u * b.transpose() + b_uc * u.transpose();
-        let corner = b_uc * w.transpose();
-        let bottom = w * c * w.transpose();
-        join(&top, &corner, &corner.transpose(), &bottom) + k * k.transpose() * r
+    /// The updated covariance `P − K (P Hᵀ)ᵀ` for the gain `K` and `P Hᵀ`
+    /// of any measurement: `K (P Hᵀ)ᵀ = P Hᵀ S⁻¹ H P` is symmetric, so only
+    /// the upper triangle is computed and then mirrored, which keeps the
+    /// covariance exactly symmetric.
+    pub fn updated(p: &Matrix6, k: &Gain, p_ht: &Gain) -> Matrix6 {
+        let mut updated = *p;
+        for j in 0..6 {
+            for i in 0..=j {
+                let reduction = k[(i, 0)] * p_ht[(j, 0)] + k[(i, 1)] * p_ht[(j, 1)] + k[(i, 2)] * p_ht[(j, 2)];
+                updated[(i, j)] = p[(i, j)] - reduction;
+                updated[(j, i)] = updated[(i, j)];
+            }
+        }
+        updated
     }
 
     #[cfg(test)]
@@ -552,7 +541,9 @@ mod blocks {
             f.fixed_view_mut::<3, 3>(0, 3).copy_from(&(-Matrix3::identity() * dt));
             let q = Matrix6::from_diagonal(&nalgebra::SVector::<f64, 6>::from([1e-6, 1e-6, 1e-6, 1e-9, 1e-9, 1e-9]));
             assert_relative_eq!(transition_times(&p, &r, dt), f * p, epsilon = 1e-15);
-            assert_relative_eq!(predict(&p, &r, dt, 1e-6, 1e-9), f * p * f.transpose() + q, epsilon = 1e-15);
+            let predicted = predict(&transition_times(&p, &r, dt), &r, dt, 1e-6, 1e-9);
+            assert_relative_eq!(predicted, f * p * f.transpose() + q, epsilon = 1e-15);
+            assert_eq!(predicted, predicted.transpose());
 
             // A direction measurement, H = [X, 0].
             let x = Vector3::new(0.1, -0.2, 0.97).cross_matrix();
@@ -563,17 +554,24 @@ mod blocks {
             assert_relative_eq!(innovation, h * p * h.transpose() + Matrix3::identity() * noise, epsilon = 1e-15);
             assert_relative_eq!(p_ht, p * h.transpose(), epsilon = 1e-15);
             let k = p_ht * innovation.try_inverse().unwrap();
-            let dense = |h: &SMatrix<f64, 3, 6>, k: &Gain| {
+            // With the optimal gain the short form equals the Joseph form
+            // `(I − KH) P (I − KH)ᵀ + K R Kᵀ`, dense.
+            let joseph = |h: &SMatrix<f64, 3, 6>, k: &Gain| {
                 let a = Matrix6::identity() - k * h;
                 a * p * a.transpose() + k * (Matrix3::identity() * noise) * k.transpose()
             };
-            assert_relative_eq!(joseph_direction(&p, &k, &x, noise), dense(&h, &k), epsilon = 1e-14);
+            let short = updated(&p, &k, &p_ht);
+            assert_relative_eq!(short, joseph(&h, &k), epsilon = 1e-14);
+            assert_eq!(short, short.transpose());
 
             // The rate at rest, H = [0, I].
             let mut h = SMatrix::<f64, 3, 6>::zeros();
             h.fixed_view_mut::<3, 3>(0, 3).copy_from(&Matrix3::identity());
-            let k = p * h.transpose() * (h * p * h.transpose() + Matrix3::identity() * noise).try_inverse().unwrap();
-            assert_relative_eq!(joseph_rate(&p, &k, noise), dense(&h, &k), epsilon = 1e-14);
+            let p_ht = p * h.transpose();
+            let k = p_ht * (h * p * h.transpose() + Matrix3::identity() * noise).try_inverse().unwrap();
+            let short = updated(&p, &k, &p_ht);
+            assert_relative_eq!(short, joseph(&h, &k), epsilon = 1e-14);
+            assert_eq!(short, short.transpose());
         }
     }
 }

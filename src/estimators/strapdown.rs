@@ -4,6 +4,7 @@
 use nalgebra::{UnitQuaternion, Vector3};
 
 use super::{Estimator, Sample};
+use crate::attitude::from_rotation_vector;
 
 /// One strapdown step with the trapezoid-average rate:
 /// `q ← q ⊗ exp(½ ω̄ Δt)`, `ω̄ = ½(ω_previous + ω)` (rates in rad/s, body
@@ -15,7 +16,7 @@ pub fn strapdown_step(
     interval_s: f64,
 ) -> UnitQuaternion<f64> {
     let mean_rate = 0.5 * (previous_rate + rate);
-    attitude * UnitQuaternion::from_scaled_axis(mean_rate * interval_s)
+    attitude * from_rotation_vector(&(mean_rate * interval_s))
 }
 
 /// Strapdown integration from the identity (the board's attitude at the
