@@ -83,8 +83,8 @@ fn the_share_of_the_angles_read_elsewhere_gives_the_analysis_read_here() {
         let job = Job::read(&jobs[0].1).unwrap();
         let share = job.share.as_ref().expect("the job names a share");
         let keys: Vec<&str> = share.methods.iter().map(|m| m.key()).collect();
-        // The later half of the online methods (the quaternion view shares TRIAD's).
-        assert_eq!(keys, ["strapdown", "triad", "trapz"]);
+        // The online methods but the first third (the quaternion view shares TRIAD's).
+        assert_eq!(keys, ["complementary", "strapdown", "triad", "trapz"]);
         let estimate = job.run();
         let answer = estimate_bytes(&estimate);
         let (length, mut source) = message(&answer);
@@ -113,9 +113,9 @@ fn the_share_of_the_angles_read_elsewhere_gives_the_analysis_read_here() {
         read_readings(Message { source: &mut source, length }, methods, samples).unwrap_err().to_string()
     };
     let n = job.len();
-    assert!(refused(&methods, n + 1).contains(&format!("3 methods over {n} samples for 3 over {}", n + 1)));
-    assert!(refused(&[methods[1], methods[0], methods[2]], n).contains("`strapdown` where `triad` was asked for"));
-    assert!(refused(&methods[..2], n).contains("3 methods over"));
+    assert!(refused(&methods, n + 1).contains(&format!("4 methods over {n} samples for 4 over {}", n + 1)));
+    assert!(refused(&[methods[0], methods[2], methods[1], methods[3]], n).contains("`strapdown` where `triad` was asked for"));
+    assert!(refused(&methods[..3], n).contains("4 methods over"));
 }
 
 #[test]
@@ -126,7 +126,7 @@ fn the_share_read_from_the_estimates_sent_is_the_share_run_there() {
     let estimate = job.run();
     let shared = waiting.shared_estimates();
     let keys: Vec<&str> = shared.iter().map(|(m, _)| m.key()).collect();
-    assert_eq!(keys, ["strapdown", "triad", "trapz"]);
+    assert_eq!(keys, ["complementary", "strapdown", "triad", "trapz"]);
     let mut sent = Vec::new();
     write_estimates(&shared, &mut |block| {
         assert!(block.len() <= 1 << 16, "a block of {} bytes", block.len());
@@ -146,7 +146,11 @@ fn the_share_read_from_the_estimates_sent_is_the_share_run_there() {
     let elsewhere = start(&other[3].capture, Some(&other[0].capture), &settings, Some(&mut ignored), &mut |_, _| {}).unwrap();
     let mut theirs = Vec::new();
     write_estimates(&elsewhere.shared_estimates(), &mut |block| theirs.extend_from_slice(block));
-    assert_eq!(theirs.len(), sent.len());
+    // As many samples of the same methods (their flags, and so their
+    // bytes, differ): read, not refused and run there.
+    let (length, mut source) = message(&theirs);
+    let methods: Vec<Method> = shared.iter().map(|(m, _)| *m).collect();
+    assert_eq!(read_estimates(Message { source: &mut source, length }, &methods, job.len()).unwrap().len(), 4);
     assert_ne!(read_with(&theirs), run_there);
 
     // Estimates that cannot be read are run there instead: the same readings.
@@ -155,11 +159,10 @@ fn the_share_read_from_the_estimates_sent_is_the_share_run_there() {
         let (length, mut source) = message(bytes);
         read_estimates(Message { source: &mut source, length }, methods, job.len()).unwrap_err().to_string()
     };
-    let methods: Vec<Method> = shared.iter().map(|(m, _)| *m).collect();
     let cut = refused(&sent[..sent.len() - 5], &methods);
     assert!(cut.ends_with("it ends before the angles"), "{cut}");
-    assert!(refused(&sent, &[methods[1], methods[0], methods[2]]).contains("`strapdown` where `triad` was asked for"));
-    assert!(refused(&sent, &methods[..2]).contains("they hold 3 methods for 2"));
+    assert!(refused(&sent, &[methods[0], methods[2], methods[1], methods[3]]).contains("`strapdown` where `triad` was asked for"));
+    assert!(refused(&sent, &methods[..2]).contains("they hold 4 methods for 2"));
 }
 
 #[test]
@@ -261,7 +264,7 @@ fn a_change_while_waiting_forgets_the_started_analysis() {
         shares.push(estimates.iter().map(|(m, e)| (m.key(), e.attitudes.len())).collect::<Vec<_>>())
     };
     assert!(workspace.start_analysis(&mut hand_off, &mut share, &mut |_, _| {}).unwrap());
-    assert_eq!(shares, [[("strapdown", samples), ("triad", samples), ("trapz", samples)]]);
+    assert_eq!(shares, [[("complementary", samples), ("strapdown", samples), ("triad", samples), ("trapz", samples)]]);
     // Back to the default before the answer comes: that answer is for
     // nothing any more, and is not used.
     workspace.set_setting("smoother.gyroscope_noise", "0.005").unwrap();

@@ -114,13 +114,13 @@ fn warming_up_leaves_the_workspace_as_it_was_and_offers_one_job_that_runs() {
     let answer = job.answer();
     let message = attitude_lab::estimators::handoff::Message { source: &mut &answer[..], length: answer.len() };
     assert_eq!(attitude_lab::estimators::handoff::read_estimate(message, 2000).unwrap().attitudes.len(), 2000);
-    // Its share of the angles too, the simpler half of the online methods:
+    // Its share of the angles too, the simpler two thirds of the online methods:
     // of the estimates sent, the same readings as of those methods run there.
     let readings = job.readings(Some(js_sys::Uint8Array::from(estimates.get(0))));
     assert_eq!(readings, job.readings(None));
     let message = attitude_lab::estimators::handoff::Message { source: &mut &readings[..], length: readings.len() };
-    let shared: Vec<Method> = ["strapdown", "triad", "trapz"].map(|k| k.parse().unwrap()).into();
-    assert_eq!(attitude_lab::presets::shared::read_readings(message, &shared, 2000).unwrap().len(), 3);
+    let shared: Vec<Method> = ["complementary", "strapdown", "triad", "trapz"].map(|k| k.parse().unwrap()).into();
+    assert_eq!(attitude_lab::presets::shared::read_readings(message, &shared, 2000).unwrap().len(), 4);
     assert_eq!(session.save_workspace(), before);
 }
 

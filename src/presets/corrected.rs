@@ -456,9 +456,13 @@ pub fn begin(
 
 /// What the other worker reads of the angles after answering for `handed`:
 /// when `handed` is the reference of the comparisons (the first chosen),
-/// the later half of the online methods (the simpler ones, whose estimates
-/// it is sent once they have run), so that both workers read about as
-/// long; otherwise nothing.
+/// the online methods but the first third of them (the simpler ones,
+/// whose estimates it is sent once they have run), so that both workers
+/// end about together: the analysis worker runs the other methods and the
+/// report preset meanwhile. (With the later half, three of the six run
+/// beside the smoother by default, everything was drawn 0.05 s later at a
+/// million rows in the page, in eight alternating pairs on 2026-12-24,
+/// once the smoother had become faster: the second worker sat idle.)
 fn share_for(
     handed: Method,
     chosen: &[Method],
@@ -470,7 +474,7 @@ fn share_for(
         return None;
     }
     let online: Vec<Method> = to_run.iter().copied().filter(|m| m.is_online()).collect();
-    let methods = online[online.len() - online.len() / 2..].to_vec();
+    let methods = online[online.len() / 3..].to_vec();
     (!methods.is_empty()).then(|| handoff::Share {
         methods,
         sequence: settings.euler_sequence,
