@@ -1,6 +1,8 @@
 //! Comparing attitude series: the report's relative-error study, and
 //! attitude errors in degrees.
 
+use std::f64::consts::FRAC_1_SQRT_2;
+
 use nalgebra::{Unit, UnitQuaternion, Vector3};
 
 use crate::attitude::{EulerAngles, EulerSequence};
@@ -144,15 +146,34 @@ pub fn heading_inclination(estimate: &UnitQuaternion<f64>, reference: &UnitQuate
 /// The total error angle `2·atan2(|q_e.xyz|, |w|)` with its heading and
 /// inclination parts (see [`heading_inclination`]), from one error
 /// rotation; in rad.
+///
+/// Each is computed as `2·asin` of its half-angle's sine where that is at
+/// most √½ (an angle up to 90°, where asin is well conditioned and costs a
+/// third of an atan2), else by the formula above: for the unit error
+/// quaternion `sin(total/2) = |v|`, `sin(heading/2) = |v·u| / √(w² + (v·u)²)`
+/// and `sin(inclination/2) = |v − (v·u)u|`, the part of `v` across the
+/// vertical `u` (which also keeps a small inclination exact, where
+/// `acos(√(w² + (v·u)²))` of a number near 1 would not).
 pub fn error_angles(estimate: &UnitQuaternion<f64>, reference: &UnitQuaternion<f64>, vertical: &Unit<Vector3<f64>>) -> (f64, f64, f64) {
     let error = estimate * reference.inverse();
     let w = error.scalar().abs();
     let vector = error.vector();
     let along = vector.dot(vertical);
-    let total = 2.0 * vector.norm().atan2(w);
-    let heading = 2.0 * along.abs().atan2(w);
-    let inclination = 2.0 * (w * w + along * along).sqrt().min(1.0).acos();
+    let length = vector.norm();
+    let total = twice_asin_or(length, || 2.0 * length.atan2(w));
+    let heading = twice_asin_or(along.abs() / (w * w + along * along).sqrt(), || 2.0 * along.abs().atan2(w));
+    let across = (vector - vertical.into_inner() * along).norm();
+    let inclination = twice_asin_or(across, || 2.0 * (w * w + along * along).sqrt().min(1.0).acos());
     (total, heading, inclination)
+}
+
+/// `2·asin(sine)` for a sine up to √½, else (NaN included) `otherwise`.
+fn twice_asin_or(sine: f64, otherwise: impl Fn() -> f64) -> f64 {
+    if sine <= FRAC_1_SQRT_2 {
+        2.0 * sine.asin()
+    } else {
+        otherwise()
+    }
 }
 
 /// Compares two attitude series sample by sample. Both must have the same length.
@@ -311,6 +332,30 @@ mod tests {
         let error = relative_error(&[1.0, 3.0, 5.0], &[0.0, 2.0, 4.0]);
         assert_relative_eq!(error.mean, (0.0 + 0.5 + 0.25) / 3.0);
         assert_eq!(error.mode, 0.0);
+    }
+
+    #[test]
+    fn error_angles_by_asin_agree_with_the_plain_formulas_and_keep_small_tilts() {
+        let up = Vector3::z_axis();
+        let reference = UnitQuaternion::from_euler_angles(0.3, -0.2, 1.0);
+        // Errors on both sides of 90° (where each angle leaves asin for the
+        // plain formula), about axes from the vertical to the horizontal.
+        for angle in [1e-6f64, 0.01, 0.5, 1.5, 1.5707, 1.5709, 2.0, 3.0, 3.14159] {
+            for axis in [Vector3::new(0.0, 0.0, 1.0), Vector3::new(0.3, -0.4, 0.8), Vector3::new(1.0, 0.5, 0.0)] {
+                let estimate: UnitQuaternion<f64> = UnitQuaternion::from_scaled_axis(axis.normalize() * angle) * reference;
+                let error = estimate * reference.inverse();
+                let (w, v) = (error.scalar().abs(), error.vector());
+                let along = v.dot(&up);
+                let (total, heading, inclination) = error_angles(&estimate, &reference, &up);
+                assert_relative_eq!(total, 2.0 * v.norm().atan2(w), epsilon = 1e-12);
+                assert_relative_eq!(heading, 2.0 * along.abs().atan2(w), epsilon = 1e-12);
+                // The plain inclination is acos of a number near 1: good to 10⁻⁸ only.
+                assert_relative_eq!(inclination, 2.0 * (w * w + along * along).sqrt().min(1.0).acos(), epsilon = 1e-7);
+            }
+        }
+        // A tilt of 10⁻⁹ rad, which acos(√(w² + (v·u)²)) would round away.
+        let tilted = UnitQuaternion::from_axis_angle(&Vector3::x_axis(), 1e-9) * reference;
+        assert_relative_eq!(error_angles(&tilted, &reference, &up).2, 1e-9, max_relative = 1e-6);
     }
 
     #[test]

@@ -21,7 +21,7 @@
 //! - **Units**: internally s, g, gauss and rad/s; degrees only at the edges
 //!   (Euler angles for display, error tables).
 //! - **Euler angles**: roll about x, pitch about y, yaw about z, in the 3-2-1
-//!   (default) or 1-2-3 sequence, by atan2.
+//!   (default) or 1-2-3 sequence, by atan2 (roll, yaw) and asin (pitch).
 //!
 //! The lab report's own pipeline, mistakes included, is [`presets::report`].
 

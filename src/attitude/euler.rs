@@ -1,4 +1,4 @@
-//! Euler angles by atan2 in the 3-2-1 and 1-2-3 sequences.
+//! Euler angles by atan2 (roll, yaw) and asin (pitch) in the 3-2-1 and 1-2-3 sequences.
 
 use std::fmt;
 use std::str::FromStr;
@@ -60,17 +60,17 @@ impl EulerAngles {
     /// Reads a body → reference attitude in the given sequence.
     pub fn from_rotation(rotation: &Rotation3<f64>, sequence: EulerSequence) -> EulerAngles {
         let r: &Matrix3<f64> = rotation.matrix();
+        // The pitch from its sine alone: an asin costs a third of an atan2
+        // with its hypot, and loses only near ±90° (an error of ε/cos θ:
+        // 10⁻¹⁴ rad at 1° from gimbal lock, where roll and yaw are flagged).
+        let pitch = |sine: f64| sine.clamp(-1.0, 1.0).asin();
         match sequence {
-            EulerSequence::ZyxYawPitchRoll => EulerAngles {
-                roll: r[(2, 1)].atan2(r[(2, 2)]),
-                pitch: (-r[(2, 0)]).atan2(r[(0, 0)].hypot(r[(1, 0)])),
-                yaw: r[(1, 0)].atan2(r[(0, 0)]),
-            },
-            EulerSequence::XyzRollPitchYaw => EulerAngles {
-                roll: (-r[(1, 2)]).atan2(r[(2, 2)]),
-                pitch: r[(0, 2)].atan2(r[(0, 0)].hypot(r[(0, 1)])),
-                yaw: (-r[(0, 1)]).atan2(r[(0, 0)]),
-            },
+            EulerSequence::ZyxYawPitchRoll => {
+                EulerAngles { roll: r[(2, 1)].atan2(r[(2, 2)]), pitch: pitch(-r[(2, 0)]), yaw: r[(1, 0)].atan2(r[(0, 0)]) }
+            }
+            EulerSequence::XyzRollPitchYaw => {
+                EulerAngles { roll: (-r[(1, 2)]).atan2(r[(2, 2)]), pitch: pitch(r[(0, 2)]), yaw: (-r[(0, 1)]).atan2(r[(0, 0)]) }
+            }
         }
     }
 
