@@ -340,7 +340,8 @@ mod tests {
         let reference = UnitQuaternion::from_euler_angles(0.3, -0.2, 1.0);
         // Errors on both sides of 90° (where each angle leaves asin for the
         // plain formula), about axes from the vertical to the horizontal.
-        for angle in [1e-6f64, 0.01, 0.5, 1.5, 1.5707, 1.5709, 2.0, 3.0, 3.14159] {
+        let right = std::f64::consts::FRAC_PI_2;
+        for angle in [1e-6f64, 0.01, 0.5, 1.5, right - 1e-4, right + 1e-4, 2.0, 3.0, std::f64::consts::PI - 1e-5] {
             for axis in [Vector3::new(0.0, 0.0, 1.0), Vector3::new(0.3, -0.4, 0.8), Vector3::new(1.0, 0.5, 0.0)] {
                 let estimate: UnitQuaternion<f64> = UnitQuaternion::from_scaled_axis(axis.normalize() * angle) * reference;
                 let error = estimate * reference.inverse();
