@@ -136,8 +136,7 @@ pub enum ReportMethod {
 
 /// Where the report's middle angle (phi = asin R31) is within `margin_deg` of ±90°.
 pub(super) fn report_gimbal_spans(analysis: &ReportAnalysis, margin_deg: f64) -> Vec<TimeRange> {
-    let flags: Vec<bool> = analysis.samples.triad_deg.iter().map(|a| a[1].abs() >= 90.0 - margin_deg).collect();
-    spans(&analysis.time_s, &flags)
+    spans(&analysis.time_s, analysis.samples.triad_deg.iter().map(|a| a[1].abs() >= 90.0 - margin_deg))
 }
 
 /// Draws one of the report's methods as the report plotted it: theta, phi and

@@ -353,11 +353,13 @@ pub fn decimate(points: &[(f64, f64)], max_points: usize) -> Vec<(f64, f64)> {
     kept
 }
 
-/// Contiguous runs of `true` as time spans `(start, end)` in s.
-pub fn spans(time_s: &[f64], flags: &[bool]) -> Vec<(f64, f64)> {
+/// Contiguous runs of `true` as time spans `(start, end)` in s, the flags
+/// one a sample as they come (no list of them need be built first).
+pub fn spans(time_s: &[f64], flags: impl IntoIterator<Item = bool>) -> Vec<(f64, f64)> {
     let mut result = Vec::new();
     let mut start: Option<usize> = None;
-    for (i, &flag) in flags.iter().enumerate() {
+    let mut count = 0;
+    for (i, flag) in flags.into_iter().enumerate() {
         match (flag, start) {
             (true, None) => start = Some(i),
             (false, Some(s)) => {
@@ -366,9 +368,10 @@ pub fn spans(time_s: &[f64], flags: &[bool]) -> Vec<(f64, f64)> {
             }
             _ => {}
         }
+        count = i + 1;
     }
     if let Some(s) = start {
-        result.push((time_s[s], time_s[flags.len() - 1]));
+        result.push((time_s[s], time_s[count - 1]));
     }
     result
 }
@@ -618,8 +621,8 @@ mod tests {
     #[test]
     fn spans_cover_runs_of_flags() {
         let time = [0.0, 1.0, 2.0, 3.0, 4.0, 5.0];
-        assert_eq!(spans(&time, &[false, true, true, false, true, true]), vec![(1.0, 2.0), (4.0, 5.0)]);
-        assert!(spans(&time, &[false; 6]).is_empty());
+        assert_eq!(spans(&time, [false, true, true, false, true, true]), vec![(1.0, 2.0), (4.0, 5.0)]);
+        assert!(spans(&time, [false; 6]).is_empty());
     }
 
     #[test]

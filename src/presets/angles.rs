@@ -182,7 +182,7 @@ impl Pass {
         };
         let reading = SequenceReading {
             extremes: Arc::new(extremes),
-            gimbal_spans: Arc::new(spans(time_s, &self.locked)),
+            gimbal_spans: Arc::new(spans(time_s, self.locked.iter().copied())),
             gimbal_samples: self.locked.iter().filter(|&&f| f).count(),
         };
         (reading, self.sums.map(ComparisonSums::finish))

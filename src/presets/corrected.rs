@@ -800,7 +800,7 @@ pub(super) fn method_result(method: Method, estimate: Estimate, time_s: &[f64]) 
 /// disturbance, accelerometer rejected.
 fn flag_spans(time_s: &[f64], flags: &[Flags]) -> std::sync::Arc<[Vec<crate::plot::TimeRange>; 3]> {
     let picks: [fn(&Flags) -> bool; 3] = [|f| f.rest, |f| f.magnetic_disturbance, |f| f.accelerometer_rejected];
-    std::sync::Arc::new(picks.map(|pick| crate::plot::spans(time_s, &flags.iter().map(pick).collect::<Vec<bool>>())))
+    std::sync::Arc::new(picks.map(|pick| crate::plot::spans(time_s, flags.iter().map(pick))))
 }
 
 /// Every method's angles read in `sequence` (in the order of `methods`; a
