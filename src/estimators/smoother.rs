@@ -395,12 +395,10 @@ impl Smoother {
             attitude.renormalize();
         }
         let step = (k > 0 && with_gain).then(|| {
-            // C = P Fᵀ P_pred⁻¹, as Cᵀ = P_pred⁻¹ (F P): both symmetric,
-            // so a Cholesky solve instead of an inverse.
-            let smoother_gain = match predicted_covariance.cholesky() {
-                Some(cholesky) => cholesky.solve(&forward).transpose(),
-                None => forward.transpose() * predicted_covariance.pseudo_inverse(1e-30).unwrap_or_default(),
-            };
+            // C = P Fᵀ P_pred⁻¹, as Cᵀ = P_pred⁻¹ (F P) (both symmetric),
+            // solved by blocks.
+            let smoother_gain = blocks::smoother_gain(&predicted_covariance, &forward)
+                .unwrap_or_else(|| forward.transpose() * predicted_covariance.pseudo_inverse(1e-30).unwrap_or_default());
             Step { gain: smoother_gain, correction: state }
         });
         filter.covariance = updated;
@@ -493,6 +491,27 @@ mod blocks {
         join(&top, &y, &y.transpose(), &(c + Matrix3::identity() * q_bias))
     }
 
+    /// The smoother gain `C = P Fᵀ P_pred⁻¹` from `P_pred` and `F P`, as
+    /// the transpose of the solution `X` of `P_pred X = F P`, by blocks:
+    /// with `P_pred = [[A, B], [Bᵀ, D]]` and `F P` split into its upper and
+    /// lower three rows `M₁`, `M₂`, `W = A⁻¹B` and the Schur complement
+    /// `S = D − Bᵀ W`, `X₂ = S⁻¹ (M₂ − Wᵀ M₁)` and `X₁ = A⁻¹ M₁ − W X₂`:
+    /// two 3×3 inverses and 3×3 products, where a 6×6 Cholesky solve of six
+    /// right-hand sides went through generic code that cost the page's
+    /// module a sixth of the smoother's time. `None` when `A` or `S` is
+    /// not invertible.
+    pub fn smoother_gain(predicted: &Matrix6, forward: &Matrix6) -> Option<Matrix6> {
+        let (a, b, d) = split(predicted);
+        let a_inverse = a.try_inverse()?;
+        let w = a_inverse * b;
+        let schur_inverse = (d - b.transpose() * w).try_inverse()?;
+        let rows = |first: usize| SMatrix::<f64, 3, 6>::from_fn(|i, j| forward[(first + i, j)]);
+        let (upper, lower) = (rows(0), rows(3));
+        let x2 = schur_inverse * (lower - w.transpose() * upper);
+        let x1 = a_inverse * upper - w * x2;
+        Some(Matrix6::from_fn(|i, j| if j < 3 { x1[(j, i)] } else { x2[(j - 3, i)] }))
+    }
+
     /// For `H = [X, 0]` (a direction measurement) and noise `r·I`: the
     /// innovation covariance `H P Hᵀ + R` and `P Hᵀ`.
     pub fn direction_innovation(p: &Matrix6, x: &Matrix3, r: f64) -> (Matrix3, SMatrix<f64, 6, 3>) {
@@ -544,6 +563,10 @@ mod blocks {
             let predicted = predict(&transition_times(&p, &r, dt), &r, dt, 1e-6, 1e-9);
             assert_relative_eq!(predicted, f * p * f.transpose() + q, epsilon = 1e-15);
             assert_eq!(predicted, predicted.transpose());
+            // The gain against the dense inverse.
+            let gain = smoother_gain(&predicted, &transition_times(&p, &r, dt)).unwrap();
+            assert_relative_eq!(gain, p * f.transpose() * predicted.try_inverse().unwrap(), epsilon = 1e-13);
+            assert!(smoother_gain(&Matrix6::zeros(), &p).is_none());
 
             // A direction measurement, H = [X, 0].
             let x = Vector3::new(0.1, -0.2, 0.97).cross_matrix();
