@@ -224,7 +224,7 @@ impl Smoother {
         // recomputes them a segment at a time on the way back (the same
         // arithmetic, so the same numbers), so memory stays bounded: a gain
         // is 288 bytes, an attitude 32 (the smoothed ones are kept packed,
-        // 16).
+        // 12).
         let segment = segment.clamp(1, n);
         let whole = segment == n;
         let mut forward = Vec::with_capacity(if whole { n } else { segment });
