@@ -101,7 +101,11 @@ impl AngleSeries {
         let degrees = radians.to_degrees();
         self.sum += degrees;
         self.squares += degrees * degrees;
-        self.max = self.max.max(degrees);
+        // A comparison rather than `f64::max`, a library call in wasm (a
+        // NaN is passed over either way).
+        if degrees > self.max {
+            self.max = degrees;
+        }
         self.degrees.push(degrees as f32);
     }
 
@@ -274,7 +278,9 @@ impl AxisSums {
         self.count += 1;
         self.absolute += error_deg.abs();
         self.squares += error_deg * error_deg;
-        self.max = self.max.max(error_deg.abs());
+        if error_deg.abs() > self.max {
+            self.max = error_deg.abs();
+        }
     }
 
     fn finish(self) -> AxisError {
