@@ -152,8 +152,9 @@ pub fn heading_inclination(estimate: &UnitQuaternion<f64>, reference: &UnitQuate
 /// rotation; in rad.
 ///
 /// Each is computed as `2·asin` of its half-angle's sine where that is at
-/// most √½ (an angle up to 90°, where asin is well conditioned and costs a
-/// third of an atan2), else by the formula above: for the unit error
+/// most √½ (an angle up to 90°, where asin is well conditioned and costs
+/// two thirds of an atan2 in the page's module, a third natively), else by
+/// the formula above: for the unit error
 /// quaternion `sin(total/2) = |v|`, `sin(heading/2) = |v·u| / √(w² + (v·u)²)`
 /// and `sin(inclination/2) = |v − (v·u)u|`, the part of `v` across the
 /// vertical `u` (which also keeps a small inclination exact, where

@@ -60,8 +60,8 @@ impl EulerAngles {
     /// Reads a body → reference attitude in the given sequence.
     pub fn from_rotation(rotation: &Rotation3<f64>, sequence: EulerSequence) -> EulerAngles {
         let r: &Matrix3<f64> = rotation.matrix();
-        // The pitch from its sine alone: an asin costs a third of an atan2
-        // with its hypot, and loses only near ±90° (an error of ε/cos θ:
+        // The pitch from its sine alone: an asin costs less than half of an
+        // atan2 with its hypot, and loses only near ±90° (an error of ε/cos θ:
         // 10⁻¹⁴ rad at 1° from gimbal lock, where roll and yaw are flagged).
         let pitch = |sine: f64| sine.clamp(-1.0, 1.0).asin();
         match sequence {

@@ -10,8 +10,9 @@ const SERIES_BELOW: f64 = 0.01;
 /// `UnitQuaternion::from_scaled_axis` gives it, but for angles under 0.1
 /// rad from the Taylor series of `cos(θ/2)` and `sin(θ/2)/θ` in `θ²`
 /// instead of a square root, a sine and a cosine: a filter's step and its
-/// corrections are such angles, and in the page's module those three calls
-/// cost more than the rest of the rotation. With terms up to `θ⁸` the first
+/// corrections are such angles, and sines and cosines were 6 % of the
+/// smoother's time in the page's module (and 8.6 % of a CLI run of the
+/// smoother alone). With terms up to `θ⁸` the first
 /// term left out is below 10⁻¹⁹ of the result there, well under the
 /// rounding of the sum itself; larger angles take the library's path.
 pub fn from_rotation_vector(v: &Vector3<f64>) -> UnitQuaternion<f64> {
