@@ -276,11 +276,12 @@ struct AxisSums {
 
 impl AxisSums {
     fn add(&mut self, error_deg: f64) {
+        let size = error_deg.abs();
         self.count += 1;
-        self.absolute += error_deg.abs();
+        self.absolute += size;
         self.squares += error_deg * error_deg;
-        if error_deg.abs() > self.max {
-            self.max = error_deg.abs();
+        if size > self.max {
+            self.max = size;
         }
     }
 
