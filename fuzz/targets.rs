@@ -4,13 +4,21 @@
 //! and checks what must hold for any input.
 
 use attitude_lab::analysis::{analyze, Settings};
-use attitude_lab::capture::{parse, ParseOptions};
+use attitude_lab::capture::{parse, CaptureReader, ParseOptions};
 use attitude_lab::serial::{FramerSettings, LineFramer};
 use attitude_lab::workspace::Workspace;
 
-/// Bytes → capture: an error or a capture whose times are finite and in order.
+/// Bytes → capture: an error or a capture whose times are finite and in
+/// order; and the same answer when the bytes come in chunks.
 pub fn capture_parser(data: &[u8]) {
-    if let Ok(capture) = parse("fuzz.csv", data, ParseOptions::default()) {
+    let whole = parse("fuzz.csv", data, ParseOptions::default());
+    for size in [1, 7, data.len() / 3 + 1] {
+        let mut reader = CaptureReader::new("fuzz.csv", ParseOptions::default(), data.len());
+        let fed = data.chunks(size).try_for_each(|chunk| reader.feed(chunk));
+        let chunked = fed.and_then(|()| reader.finish());
+        assert_eq!(chunked, whole, "in chunks of {size} bytes");
+    }
+    if let Ok(capture) = whole {
         assert_eq!(capture.samples.len(), capture.time_s.len());
         assert_eq!(capture.samples.len(), capture.lines.len());
         assert!(capture.time_s.iter().all(|t| t.is_finite()));

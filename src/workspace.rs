@@ -10,7 +10,7 @@ use plotters::prelude::{DrawingArea, DrawingBackend};
 use crate::alignment::MIN_PEAK_RATE_DEG_S;
 use crate::analysis::{self, Analysis, Settings};
 use crate::attitude::EulerSequence;
-use crate::capture::{Capture, TimingDiagnostics};
+use crate::capture::{Capture, CaptureReader, ParseOptions, TimingDiagnostics};
 use crate::error::{Error, Result};
 use crate::keyed::Keyed;
 use crate::live::{LiveSettings, LiveStream};
@@ -143,6 +143,68 @@ pub enum Added {
     Workspace,
     /// A truth file, attached to the capture at this index.
     Truth(usize),
+}
+
+/// A file being added as its bytes come, in file order (a page reads a
+/// large file from disk in chunks): a capture's lines are read as they come
+/// (see [`CaptureReader`]); a saved workspace or a truth file, told apart by
+/// its first 4096 bytes as [`Workspace::add_file`] tells them, is kept and
+/// read whole at the end. [`Workspace::add_incoming`] then adds it, with
+/// the same outcome as [`Workspace::add_file`] of the whole file.
+#[derive(Debug)]
+pub struct IncomingFile {
+    name: String,
+    options: ParseOptions,
+    size: usize,
+    state: Incoming,
+}
+
+/// The first bytes of an [`IncomingFile`] that tell what it is.
+const KIND_BYTES: usize = 4096;
+
+#[derive(Debug)]
+enum Incoming {
+    /// The bytes so far, until they tell what the file is.
+    Start(Vec<u8>),
+    /// Every byte so far: not a capture.
+    Whole(Vec<u8>),
+    /// A capture, read as it comes.
+    Capture(CaptureReader),
+}
+
+impl IncomingFile {
+    /// The file `name`, of `size` bytes (0 when unknown), about to come.
+    pub fn new(name: &str, options: ParseOptions, size: usize) -> IncomingFile {
+        IncomingFile { name: name.to_string(), options, size, state: Incoming::Start(Vec::new()) }
+    }
+
+    /// Reads the next `chunk`. A capture's error comes as soon as its
+    /// chunk is read (then nothing more is read); any other file's, once
+    /// the file is added.
+    pub fn feed(&mut self, chunk: &[u8]) -> Result<()> {
+        match &mut self.state {
+            Incoming::Capture(reader) => reader.feed(chunk),
+            Incoming::Whole(bytes) => {
+                bytes.extend_from_slice(chunk);
+                Ok(())
+            }
+            Incoming::Start(bytes) => {
+                bytes.extend_from_slice(chunk);
+                if bytes.len() < KIND_BYTES {
+                    return Ok(());
+                }
+                let start = std::mem::take(bytes);
+                if crate::saved::looks_like_workspace(&start) || crate::truth::looks_like_truth(&start) {
+                    self.state = Incoming::Whole(start);
+                    return Ok(());
+                }
+                let mut reader = CaptureReader::new(&self.name, self.options, self.size);
+                let read = reader.feed(&start);
+                self.state = Incoming::Capture(reader);
+                read
+            }
+        }
+    }
 }
 
 /// Rows of the results file in each of [`Workspace::results_csv_part`]'s
@@ -724,6 +786,18 @@ impl Workspace {
             .ok_or_else(|| Error::Analysis(format!("{name} is a truth file: load its capture first, then the truth")))?;
         self.attach_truth(index, name, bytes)?;
         Ok(Added::Truth(index))
+    }
+
+    /// Adds a file that came in chunks: what [`Workspace::add_file`] of the
+    /// whole file does.
+    pub fn add_incoming(&mut self, file: IncomingFile) -> Result<Added> {
+        match file.state {
+            Incoming::Start(bytes) | Incoming::Whole(bytes) => self.add_file(&file.name, &bytes, file.options),
+            Incoming::Capture(reader) => {
+                let capture = reader.finish()?;
+                Ok(Added::Capture(self.add(capture)))
+            }
+        }
     }
 
     /// Attaches a truth file to capture `index`; it needs one row per capture row.

@@ -146,6 +146,34 @@ fn a_bad_file_is_refused_and_the_others_stay() {
 }
 
 #[wasm_bindgen_test]
+fn a_file_fed_in_chunks_is_added_as_the_whole_file_is_and_an_error_names_its_line() {
+    let lab = attitude_lab::simulate::simulate_lab(3, &Default::default());
+    let motion = lab[3].lab_format();
+    let (mut whole, mut chunked) = (Session::new(), Session::new());
+    let added = whole.add_file("motion.csv", motion.as_bytes()).unwrap();
+    chunked.begin_file("motion.csv", motion.len() as f64);
+    for chunk in motion.as_bytes().chunks(10_000) {
+        chunked.feed_file(chunk).unwrap();
+    }
+    let ended = chunked.end_file().unwrap();
+    assert_eq!((text(&ended, "kind"), get(&ended, "index").as_f64()), (text(&added, "kind"), get(&added, "index").as_f64()));
+    assert_eq!(chunked.capture_csv(0).unwrap(), whole.capture_csv(0).unwrap());
+    assert!(chunked.end_file().is_err(), "one file begun, one ended");
+
+    // A bad line far into the file: its chunk says so, as the whole file would.
+    let lines: Vec<&str> = motion.lines().collect();
+    let bad = format!("{}\n1,2,3,4,5,6,7,8,nine,33\n{}\n", lines[..lines.len() - 10].join("\n"), lines[lines.len() - 10..].join("\n"));
+    let expected = message(whole.add_file("broken.csv", bad.as_bytes()).unwrap_err());
+    assert!(expected.starts_with(&format!("broken.csv: line {}, column 9 (gz)", lines.len() - 9)), "{expected}");
+    chunked.begin_file("broken.csv", bad.len() as f64);
+    let failed = bad.as_bytes().chunks(10_000).find_map(|chunk| chunked.feed_file(chunk).err()).expect("refused");
+    assert_eq!(message(failed), expected);
+    chunked.drop_file();
+    assert!(chunked.feed_file(b"1,2,3").is_err(), "nothing begun");
+    assert_eq!(chunked.capture_count(), 1);
+}
+
+#[wasm_bindgen_test]
 fn roles_selection_calibration_and_removal() {
     let mut session = sample();
     session.set_role(1, "rest").unwrap();

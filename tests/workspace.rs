@@ -3,10 +3,11 @@
 
 mod common;
 
+use attitude_lab::capture::ParseOptions;
 use attitude_lab::plot::ChartStyle;
 use attitude_lab::presets::Preset;
 use attitude_lab::simulate::{simulate_lab, SimulatorSettings};
-use attitude_lab::workspace::{CalibrationChoice, Chart, Role, Workspace};
+use attitude_lab::workspace::{Added, CalibrationChoice, Chart, IncomingFile, Role, Workspace};
 use plotters::prelude::*;
 
 /// Sample `k` of a method's angles in °: its own (the trapezoid's), else its
@@ -648,4 +649,41 @@ fn reading_ahead_stops_at_any_change_and_waits_for_an_analysis() {
     assert!(fresh.corrected.other_comparisons.is_none());
     while workspace.read_ahead() {}
     assert!(workspace.analysis().unwrap().corrected.other_comparisons.is_some());
+}
+
+/// Adds `bytes` as `name` in chunks of `size` bytes, or says why not.
+fn add_in_chunks(workspace: &mut Workspace, name: &str, bytes: &[u8], size: usize) -> attitude_lab::error::Result<Added> {
+    let mut file = IncomingFile::new(name, ParseOptions::default(), bytes.len());
+    bytes.chunks(size).try_for_each(|chunk| file.feed(chunk))?;
+    workspace.add_incoming(file)
+}
+
+#[test]
+fn a_file_added_in_chunks_is_what_it_is_added_whole() {
+    use attitude_lab::saved::save;
+    let lab = simulate_lab(1, &SimulatorSettings::default());
+    let truth = lab[3].truth_csv();
+    let motion = lab[3].lab_format();
+    assert!(motion.len() > 20_000 && truth.len() > 20_000, "{} and {} bytes", motion.len(), truth.len());
+    let mut broken = motion.clone();
+    let at = broken.len() * 2 / 3;
+    broken.insert_str(at + broken[at..].find('\n').unwrap() + 1, "1,2,3\n");
+    let saved = save(&sample());
+    let files: [(&str, &[u8]); 5] = [
+        ("lab.attitudelab", saved.as_bytes()),
+        ("sim_motion.csv", motion.as_bytes()),
+        ("sim_motion.truth.csv", truth.as_bytes()),
+        ("broken.csv", broken.as_bytes()),
+        ("short.csv", b"1,2,3,4,5,6,7,8,9,5\n"),
+    ];
+    for size in [1000, 65_536, usize::MAX] {
+        let (mut whole, mut chunked) = (Workspace::new(), Workspace::new());
+        for (name, bytes) in files {
+            let expected = whole.add_file(name, bytes, ParseOptions::default());
+            assert_eq!(add_in_chunks(&mut chunked, name, bytes, size), expected, "{name} in chunks of {size} bytes");
+        }
+        let state = |w: &Workspace| w.captures().iter().map(|c| (c.capture.clone(), c.role, c.truth.clone())).collect::<Vec<_>>();
+        assert_eq!(state(&chunked), state(&whole));
+        assert!(whole.captures().iter().any(|c| c.truth.is_some()) && whole.captures().len() == 6);
+    }
 }

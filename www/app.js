@@ -4,7 +4,7 @@
 import { renderCaptures, showFileError } from './captures.js';
 import { layoutCharts } from './charts.js';
 import { canvasDataUrl, saveBlob, saveText } from './download.js';
-import { readFiles, setupFileDrop } from './files.js';
+import { setupFileDrop } from './files.js';
 import { setupLive } from './live.js';
 import { setupNavigation } from './navigate.js';
 import { setupPlayer } from './player.js';
@@ -384,11 +384,12 @@ const captureActions = {
   },
 };
 
+/** Adds `files` (File objects: the worker reads them) in turn, then shows the result. */
 async function addFiles(files) {
-  for (const { name, bytes } of files) {
-    showProgress(`reading ${name}`, 0);
+  for (const file of files) {
+    showProgress(`reading ${file.name}`, 0);
     try {
-      await session.addFile(name, bytes);
+      await session.addFile(file.name, file);
     } catch (error) {
       // The other captures stay loaded; the error stays until dismissed.
       showFileError($('file-errors'), errorText(error));
@@ -455,7 +456,7 @@ function wire() {
   $('open-workspace').addEventListener('click', () => $('workspace-input').click());
   $('workspace-input').addEventListener('change', async () => {
     const input = $('workspace-input');
-    const files = await readFiles(input.files);
+    const files = [...input.files];
     input.value = '';
     addFiles(files);
   });

@@ -1,21 +1,16 @@
-// The drop zone and the file picker: files in, bytes out.
-
-/** The files of a picker or a drop as `[{name, bytes}]`. */
-export function readFiles(fileList) {
-  return Promise.all([...fileList].map(async (file) => ({ name: file.name, bytes: new Uint8Array(await file.arrayBuffer()) })));
-}
+// The drop zone and the file picker: files in, handed on unread (the
+// analysis worker reads each one as it comes from disk).
 
 /**
- * Calls `onFiles([{name, bytes}])` with the contents of files dropped on
- * `zone` or chosen with `button` (which opens `input`), and before reading
- * them `onStart(bytes)` with their total size.
+ * Calls `onFiles([File])` with the files dropped on `zone` or chosen with
+ * `button` (which opens `input`), after `onStart(bytes)` with their total size.
  */
 export function setupFileDrop({ zone, button, input, onFiles, onStart = () => {} }) {
-  const read = async (fileList) => {
+  const read = (fileList) => {
     const files = [...fileList];
-    if (files.length > 0) onStart(files.reduce((total, file) => total + file.size, 0));
-    const loaded = await readFiles(files);
-    if (loaded.length > 0) onFiles(loaded);
+    if (files.length === 0) return;
+    onStart(files.reduce((total, file) => total + file.size, 0));
+    onFiles(files);
   };
 
   button.addEventListener('click', () => input.click());

@@ -188,20 +188,24 @@ function bitmap(key, draw, width, height, ratio) {
 
 // When files are dropped, both workers write once to each page of the
 // memory they will soon need (see reserveMemory): a page first written
-// costs a fault. Here, while the page's thread reads the files, what
-// reading them takes (at a million rows the file's bytes, its counts and
-// its times: about twice the file); in the helper, once a file is read and
-// while it waits for its job, most of what the job takes (its counts and
-// the smoother's state: 144 MiB at a million rows, 3.9 times the file).
-// Drops of a million rows, medians of the paired differences: with the
-// helper writing at once, in eight rounds on a busy machine the raw
-// sensors came 0.065 s sooner, TRIAD's chart 0.061 s and everything
-// 0.25 s, but in calm ones the first charts came from 0.004 s sooner to
-// 0.015 s later; with it writing once the file is read, in twenty calm
-// rounds (three sets) the first charts came from 0.007 s sooner to 0.007 s
-// later and everything 0.017 to 0.036 s sooner.
+// costs a fault. Here, before the files are read (as they come, see
+// addFile), what reading them takes: their counts and times, 0.6 of the
+// file at a million rows (the file's bytes never all come here). In the
+// helper, once a file is read and while it waits for its job, most of what
+// the job takes (its counts and the smoother's state: 144 MiB at a million
+// rows, 3.9 times the file). Drops of a million rows, medians of the paired
+// differences: with the helper writing at once, in eight rounds on a busy
+// machine the raw sensors came 0.065 s sooner, TRIAD's chart 0.061 s and
+// everything 0.25 s, but in calm ones the first charts came from 0.004 s
+// sooner to 0.015 s later; with it writing once the file is read, in twenty
+// calm rounds (three sets) the first charts came from 0.007 s sooner to
+// 0.007 s later and everything 0.017 to 0.036 s sooner. Here, since this
+// worker reads the files itself, writing twice the file first (as when the
+// page's thread read them) took 26 ms before the reading could begin, 0.6
+// of it 4 ms; in five paired drops everything was drawn 0.035 s sooner
+// (median of the differences) with 0.6 than with nothing written first.
 // In bytes a byte of file:
-const RESERVE_HERE = 2;
+const RESERVE_HERE = 0.6;
 const RESERVE_HELPER = 3.5;
 // A helper made ready that no job came to in this long is replaced, so
 // that the memory goes back to the browser (ms).
@@ -210,8 +214,8 @@ const PREPARED_HELPER_MS = 10000;
 let prepared = null;
 
 // The helper's share of the memory for the files being read, told it once
-// they are (while they are, the page's thread and this worker are busy,
-// and a third thread writing would slow them on two cores).
+// they are (while they are, this worker and the browser's reading of the
+// disk are busy, and a third thread writing would slow them on two cores).
 let helperBytes = 0;
 
 /** Makes room here for files of `bytes` about to be read, and keeps the helper's share. */
@@ -239,9 +243,40 @@ function prepareHelper() {
   }
 }
 
+/**
+ * Adds `file` as `name` (see Session.addFile): a File is read here as it
+ * comes from disk, its chunks handed to the session as they come, so that
+ * a capture's lines are read while the rest is on its way; bytes are
+ * added at once.
+ */
+async function addFile(name, file) {
+  if (!(file instanceof Blob)) return session.addFile(name, file);
+  session.beginFile(name, file.size);
+  const reader = file.stream().getReader();
+  for (;;) {
+    let read;
+    try {
+      read = await reader.read();
+    } catch (error) {
+      session.dropFile();
+      throw new Error(`${name} could not be read: ${message(error)}`);
+    }
+    if (read.done) break;
+    try {
+      session.feedFile(read.value);
+    } catch (error) {
+      session.dropFile();
+      reader.cancel().catch(() => {});
+      throw error;
+    }
+  }
+  return session.endFile();
+}
+
 // Calls that need the worker's side: canvases, progress messages, the helper.
 const local = {
   prepare,
+  addFile,
   // The helper runs the warm-up's offline method and reads its share too;
   // what it answers is dropped.
   warmUp: (rows) => {

@@ -6,12 +6,14 @@
 
 mod lines;
 pub(crate) mod parse;
+mod reader;
 mod samples;
 mod time;
 mod write;
 
 pub use lines::LineNumbers;
 pub use parse::{parse, ParseOptions};
+pub use reader::CaptureReader;
 pub use samples::Samples;
 pub use time::{Gap, TimeColumn, TimingDiagnostics, MAX_GAP_FACTOR, MAX_INTERVAL_S, MIN_GAP_S};
 pub use write::to_lab_format;

@@ -11,7 +11,7 @@ pub struct ParseOptions {
     pub time_column: Option<TimeColumn>,
 }
 
-const UTF8_BOM: &[u8] = b"\xEF\xBB\xBF";
+pub(super) const UTF8_BOM: &[u8] = b"\xEF\xBB\xBF";
 
 /// Parses a capture file.
 ///
@@ -43,9 +43,13 @@ pub fn parse(name: &str, bytes: &[u8], options: ParseOptions) -> Result<Capture>
         bytes
     };
     let delimiter = detect_delimiter(bytes);
-    let decimal_comma = delimiter != b',';
+    let lines = read_lines(name, bytes, delimiter, delimiter != b',')?;
+    finish(name, lines, options)
+}
 
-    let Lines { mut samples, lines, comments, header, overflows } = read_lines(name, bytes, delimiter, decimal_comma)?;
+/// The capture of the records of a whole file: overflows held, the time column read.
+pub(super) fn finish(name: &str, lines: Lines, options: ParseOptions) -> Result<Capture> {
+    let Lines { mut samples, lines, comments, header, overflows } = lines;
     let mut warnings = Vec::new();
     for i in overflows {
         // A saturated axis is no reading: hold the last good field.
@@ -73,13 +77,26 @@ pub fn parse(name: &str, bytes: &[u8], options: ParseOptions) -> Result<Capture>
 }
 
 /// The records of a file, in file order.
-struct Lines {
+#[derive(Debug, Default)]
+pub(super) struct Lines {
     samples: Samples,
     lines: LineNumbers,
     comments: Vec<String>,
     header: Option<Vec<String>>,
     /// The positions (into `samples`) of the samples with a magnetometer overflow, in order.
     overflows: Vec<usize>,
+}
+
+impl Lines {
+    /// None yet, with room for `capacity` samples.
+    pub(super) fn with_capacity(capacity: usize) -> Lines {
+        Lines { samples: Samples::with_capacity(capacity), ..Lines::default() }
+    }
+
+    /// Whether a header may still come: before the first sample, and once.
+    fn header_may_come(&self) -> bool {
+        self.samples.is_empty() && self.header.is_none()
+    }
 }
 
 /// Files larger than this are read in two halves at once where threads exist.
@@ -97,9 +114,13 @@ fn read_lines(name: &str, bytes: &[u8], delimiter: u8, decimal_comma: bool) -> R
             let front_lines = memchr::memchr_iter(b'\n', front).count();
             let back_lines = memchr::memchr_iter(b'\n', back).count() + 1;
             let (front, back) = std::thread::scope(|scope| {
-                let back = scope.spawn(|| read_chunk(name, back, front_lines as u64 + 1, false, delimiter, decimal_comma, back_lines));
+                let back = scope.spawn(|| {
+                    let mut lines = Lines::with_capacity(back_lines);
+                    read_chunk(name, back, front_lines as u64 + 1, false, delimiter, decimal_comma, &mut lines).map(|_| lines)
+                });
                 // Room for both halves, so joining them copies the second once.
-                let front = read_chunk(name, front, 1, true, delimiter, decimal_comma, front_lines + back_lines);
+                let mut lines = Lines::with_capacity(front_lines + back_lines);
+                let front = read_chunk(name, front, 1, true, delimiter, decimal_comma, &mut lines).map(|_| lines);
                 // A panic in the reader is a bug; it surfaces as one here.
                 (front, back.join().unwrap_or_else(|panic| std::panic::resume_unwind(panic)))
             });
@@ -117,7 +138,9 @@ fn read_lines(name: &str, bytes: &[u8], delimiter: u8, decimal_comma: bool) -> R
             }
         }
     }
-    read_chunk(name, bytes, 1, true, delimiter, decimal_comma, memchr::memchr_iter(b'\n', bytes).count() + 1)
+    let mut lines = Lines::with_capacity(memchr::memchr_iter(b'\n', bytes).count() + 1);
+    read_chunk(name, bytes, 1, true, delimiter, decimal_comma, &mut lines)?;
+    Ok(lines)
 }
 
 /// Reads the lines of `bytes`, the first of them line `first_line` of the
@@ -126,22 +149,20 @@ fn read_lines(name: &str, bytes: &[u8], delimiter: u8, decimal_comma: bool) -> R
 /// stray inside a field's padding, is trimmed with the field, so line
 /// numbers count LFs only. Most lines take the fast path; any line it does
 /// not accept is read field by field, which gives the same values or names
-/// the field at fault. A header is looked for only when `header_allowed`.
-/// `capacity` samples are reserved at once.
-fn read_chunk(
+/// the field at fault. A header is looked for only when `header_allowed`,
+/// and then only before `into`'s first sample. The records go to the end of
+/// `into`; answers the number of the last line read (`first_line − 1` for
+/// none): the lines of `bytes` that end in an LF, and one more if the last
+/// does not.
+pub(super) fn read_chunk(
     name: &str,
     bytes: &[u8],
     first_line: u64,
     header_allowed: bool,
     delimiter: u8,
     decimal_comma: bool,
-    capacity: usize,
-) -> Result<Lines> {
-    let mut samples = Samples::with_capacity(capacity);
-    let mut overflows = Vec::new();
-    let mut lines = LineNumbers::new();
-    let mut comments = Vec::new();
-    let mut header = None;
+    into: &mut Lines,
+) -> Result<u64> {
     let mut start = 0;
     let mut line = first_line - 1;
     while start < bytes.len() {
@@ -163,31 +184,27 @@ fn read_chunk(
                 if let Some(comment) = fields[0].strip_prefix(b"#") {
                     // The comment is the whole line after its `#`, separators and all.
                     let whole = text.trim_ascii_start().strip_prefix(b"#").unwrap_or(comment);
-                    comments.push(String::from_utf8_lossy(whole).trim_end_matches('\r').to_string());
+                    into.comments.push(String::from_utf8_lossy(whole).trim_end_matches('\r').to_string());
                     continue;
                 }
-                if header_allowed
-                    && samples.is_empty()
-                    && header.is_none()
-                    && fields.iter().all(|field| parse_number(field, decimal_comma).is_err())
-                {
-                    header = Some(fields.iter().map(|field| String::from_utf8_lossy(field).into_owned()).collect());
+                if header_allowed && into.header_may_come() && fields.iter().all(|field| parse_number(field, decimal_comma).is_err()) {
+                    into.header = Some(fields.iter().map(|field| String::from_utf8_lossy(field).into_owned()).collect());
                     continue;
                 }
                 (slow_record(name, line, &fields, decimal_comma)?, None)
             }
         };
         if values[3..6].contains(&limits::MAGNETOMETER_OVERFLOW) {
-            overflows.push(samples.len());
+            into.overflows.push(into.samples.len());
         }
         let [ax, ay, az, mx, my, mz, gx, gy, gz, time_value] = values;
         match counts {
-            Some(counts) => samples.push_counts(counts, time_value),
-            None => samples.push_values([ax, ay, az, mx, my, mz, gx, gy, gz], time_value),
+            Some(counts) => into.samples.push_counts(counts, time_value),
+            None => into.samples.push_values([ax, ay, az, mx, my, mz, gx, gy, gz], time_value),
         }
-        lines.push(line);
+        into.lines.push(line);
     }
-    Ok(Lines { samples, lines, comments, header, overflows })
+    Ok(line)
 }
 
 /// What the fast path read of one line.
@@ -372,7 +389,7 @@ fn slow_record(name: &str, line: u64, fields: &[&[u8]], decimal_comma: bool) -> 
 }
 
 /// Refuses text that is not ASCII or UTF-8, saying what it is.
-fn check_encoding(name: &str, bytes: &[u8]) -> Result<()> {
+pub(super) fn check_encoding(name: &str, bytes: &[u8]) -> Result<()> {
     let refuse = |message: &str| Err(Error::Capture { file: name.to_string(), message: message.to_string() });
     if bytes.starts_with(b"\xFF\xFE") || bytes.starts_with(b"\xFE\xFF") {
         return refuse("the file is UTF-16 text (it starts with a UTF-16 byte order mark): save it as UTF-8 or ASCII and load it again");
@@ -486,7 +503,7 @@ fn sample_times(name: &str, samples: &Samples, lines: &LineNumbers, kind: TimeCo
 }
 
 /// `;` or tab when the first data line has one, else `,`.
-fn detect_delimiter(bytes: &[u8]) -> u8 {
+pub(super) fn detect_delimiter(bytes: &[u8]) -> u8 {
     let first_data_line =
         bytes.split(|&b| b == b'\n').find(|line| !line.starts_with(b"#") && line.iter().any(|b| !b.is_ascii_whitespace())).unwrap_or(&[]);
     if first_data_line.contains(&b';') {

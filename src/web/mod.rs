@@ -16,7 +16,7 @@ use crate::capture::{parse, to_lab_format, ParseOptions};
 use crate::estimators::{handoff, Method};
 use crate::plot::ChartStyle;
 use crate::simulate::{simulate, simulate_lab, Scenario, SimulatorSettings};
-use crate::workspace::{Added, CalibrationChoice, Chart, Effect, Role, Workspace};
+use crate::workspace::{Added, CalibrationChoice, Chart, Effect, IncomingFile, Role, Workspace};
 use convert::{array, object};
 
 fn js_error(error: crate::Error) -> JsError {
@@ -72,6 +72,16 @@ fn shared(share: Option<&js_sys::Function>, estimates: &[(Method, &crate::estima
     }
 }
 
+/// What a file added became, for the page: `{kind: "capture" | "truth" | "workspace", index}`.
+fn added(added: Added) -> JsValue {
+    let (kind, index) = match added {
+        Added::Capture(index) => ("capture", index),
+        Added::Truth(index) => ("truth", index),
+        Added::Workspace => ("workspace", 0),
+    };
+    object(&[("kind", kind.into()), ("index", index.into())])
+}
+
 /// `progress(stage, fraction)` as the core's progress callback.
 fn reporter(progress: &js_sys::Function) -> impl FnMut(&str, f64) + '_ {
     |stage: &str, fraction: f64| {
@@ -113,6 +123,8 @@ const PAGE_MEMORY_BUDGET: usize = 3 << 30;
 #[wasm_bindgen]
 pub struct Session {
     workspace: Workspace,
+    /// A file begun with `beginFile` and not ended yet.
+    incoming: Option<IncomingFile>,
 }
 
 impl Default for Session {
@@ -132,7 +144,7 @@ impl Session {
     pub fn new() -> Session {
         let mut workspace = Workspace::new();
         workspace.set_memory_budget(Some(PAGE_MEMORY_BUDGET));
-        Session { workspace }
+        Session { workspace, incoming: None }
     }
 
     /// Adds the simulator's four lab captures (rest, phone, clap, motion) for
@@ -214,12 +226,47 @@ impl Session {
     /// ```
     #[wasm_bindgen(js_name = addFile)]
     pub fn add_file(&mut self, name: &str, bytes: &[u8]) -> Result<JsValue, JsError> {
-        let (kind, index) = match self.workspace.add_file(name, bytes, ParseOptions::default()).map_err(js_error)? {
-            Added::Capture(index) => ("capture", index),
-            Added::Truth(index) => ("truth", index),
-            Added::Workspace => ("workspace", 0),
-        };
-        Ok(object(&[("kind", kind.into()), ("index", index.into())]))
+        self.workspace.add_file(name, bytes, ParseOptions::default()).map(added).map_err(js_error)
+    }
+
+    /// Begins adding the file `name` of `size` bytes as its bytes come
+    /// (`feedFile`, then `endFile`, which answers as `addFile` does): a
+    /// capture's lines are read while the next chunk is on its way from
+    /// disk. A file begun before and not ended is dropped.
+    ///
+    /// ```js
+    /// session.beginFile(file.name, file.size);
+    /// const reader = file.stream().getReader();
+    /// for (let read = await reader.read(); !read.done; read = await reader.read()) session.feedFile(read.value);
+    /// const { kind, index } = session.endFile();
+    /// ```
+    #[wasm_bindgen(js_name = beginFile)]
+    pub fn begin_file(&mut self, name: &str, size: f64) {
+        // A size that is no byte count only loses the room made at once.
+        let size = if size.is_finite() && size >= 0.0 { size as usize } else { 0 };
+        self.incoming = Some(IncomingFile::new(name, ParseOptions::default(), size));
+    }
+
+    /// Reads the next chunk of the file begun. A capture's first error
+    /// comes with the chunk that holds it; then `dropFile`.
+    #[wasm_bindgen(js_name = feedFile)]
+    pub fn feed_file(&mut self, chunk: &[u8]) -> Result<(), JsError> {
+        let incoming = self.incoming.as_mut().ok_or_else(|| JsError::new("no file begun: call beginFile first"))?;
+        incoming.feed(chunk).map_err(js_error)
+    }
+
+    /// Adds the file begun, every chunk of it read: `{kind, index}` as
+    /// `addFile` answers.
+    #[wasm_bindgen(js_name = endFile)]
+    pub fn end_file(&mut self) -> Result<JsValue, JsError> {
+        let incoming = self.incoming.take().ok_or_else(|| JsError::new("no file begun: call beginFile first"))?;
+        self.workspace.add_incoming(incoming).map(added).map_err(js_error)
+    }
+
+    /// Drops the file begun, if any (its reading failed): nothing of it is added.
+    #[wasm_bindgen(js_name = dropFile)]
+    pub fn drop_file(&mut self) {
+        self.incoming = None;
     }
 
     /// Attaches a truth file to capture `index` (one row per capture row).

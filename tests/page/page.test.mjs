@@ -214,6 +214,8 @@ test('hostile files each get a clear message, and every other capture stays', as
   const binary = Array.from({ length: 3000 }, (_, i) => (i * 37) % 256);
   const impossible = rest.repeat(10) + '-26,2147483648,278,308,-8,-139,-42,39,6,33\n';
   const slowClock = rest.repeat(20) + '-26,-18,278,308,-8,-139,-42,39,6,1e23\n' + rest.repeat(20);
+  // Read as it comes (over 4096 bytes): the line still named.
+  const late = rest.repeat(2499) + '-26,-18,278,308,-8,-139,-42,3 9,6,33\n' + rest.repeat(500);
   await dropFiles(page, [
     { name: 'empty.csv', text: '' },
     { name: 'binary.csv', bytes: binary },
@@ -221,15 +223,17 @@ test('hostile files each get a clear message, and every other capture stays', as
     { name: 'long.csv', text: `1,2,3,4,5,6,7,8,${'9'.repeat(10_000_000)},33\n` },
     { name: 'impossible.csv', text: impossible },
     { name: 'clock.csv', text: slowClock },
+    { name: 'late.csv', text: late },
   ]);
   const messages = await page.$$eval('#file-errors li span', (items) => items.map((i) => i.textContent));
-  assert.equal(messages.length, 5, messages.join('\n'));
+  assert.equal(messages.length, 6, messages.join('\n'));
   const expect = [
     ['empty.csv', /no samples found/],
     ['binary.csv', /binary data/],
     ['utf16.csv', /UTF-16/],
     ['long.csv', /line 1, column 9 \(gz\).*10000000 characters/],
     ['impossible.csv', /line 11, column 2 \(ay\): `2147483648` is not a reading the ADXL345 can output/],
+    ['late.csv', /line 2500, column 8 \(gy\): expected a number, found `3 9`/],
   ];
   for (const [name, pattern] of expect) {
     const message = messages.find((m) => m.startsWith(`${name}:`));

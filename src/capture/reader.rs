@@ -1,0 +1,359 @@
+//! Reading a capture file as its bytes come: a page reads a large file
+//! from disk in chunks, and reads the lines of each chunk while the next
+//! one is on its way, instead of all of them once the last has come.
+
+use super::parse::{self, Lines};
+use super::{Capture, ParseOptions};
+use crate::error::{Error, Result};
+
+/// The bytes of a file's start that [`parse`](super::parse) looks at
+/// before reading its lines (for zero bytes).
+const HEAD_BYTES: usize = 4096;
+
+/// A start this long with no whole data line in it: the file is read
+/// whole once it has come, as [`parse`](super::parse) reads it.
+const MAX_HEAD_BYTES: usize = 1 << 20;
+
+/// A capture file read chunk by chunk, in file order.
+///
+/// [`CaptureReader::finish`] answers what [`parse`](super::parse) answers
+/// for the whole file: the same capture and warnings, or the same first
+/// error; an error in a line comes as soon as its chunk is read. The start
+/// of the file settles how it is read: once it holds the first 4096 bytes
+/// and the first data line whole, every later line is read as it comes;
+/// a file whose start never settles that (a short one, old Mac line ends,
+/// a megabyte without a data line) is kept and read whole at the end.
+///
+/// ```
+/// use attitude_lab::capture::{parse, CaptureReader, ParseOptions};
+/// let text = b"# bench\n-26,-18,278,308,-8,-139,-42,39,6,5\n-25,-9,281,308,-8,-139,-41,39,7,32\n";
+/// let mut reader = CaptureReader::new("bench.csv", ParseOptions::default(), text.len());
+/// for chunk in text.chunks(7) {
+///     reader.feed(chunk).unwrap();
+/// }
+/// assert_eq!(reader.finish().unwrap(), parse("bench.csv", text, ParseOptions::default()).unwrap());
+/// ```
+#[derive(Debug)]
+pub struct CaptureReader {
+    name: String,
+    options: ParseOptions,
+    /// The file's size in bytes as told (room for its samples is made
+    /// once, from it and the start's lines); 0 when unknown.
+    size: usize,
+    state: State,
+}
+
+#[derive(Debug)]
+enum State {
+    /// The bytes so far, until they settle how the file is read.
+    Start(Start),
+    /// Every byte so far, to be read whole at the end.
+    Whole(Vec<u8>),
+    /// Read line by line.
+    Lines(Box<LinesSoFar>),
+    /// Read up to this error, which every later call answers.
+    Failed(Error),
+}
+
+/// The start of a file, until it settles how the file is read.
+#[derive(Debug, Default)]
+struct Start {
+    bytes: Vec<u8>,
+    /// Whether its first bytes passed the encoding check.
+    encoding_checked: bool,
+    /// Where the first line not looked at yet begins (after a byte order
+    /// mark): none before it is a data line.
+    looked: usize,
+    /// How far an LF was looked for from there, in vain.
+    searched: usize,
+}
+
+#[derive(Debug)]
+struct LinesSoFar {
+    delimiter: u8,
+    decimal_comma: bool,
+    lines: Lines,
+    /// The number of the last line read.
+    line: u64,
+    /// The start of a line whose end has not come yet.
+    partial: Vec<u8>,
+}
+
+impl CaptureReader {
+    /// A reader for the file `name` of `size` bytes (0 when unknown: then
+    /// the samples' room grows as they come).
+    pub fn new(name: &str, options: ParseOptions, size: usize) -> CaptureReader {
+        CaptureReader { name: name.to_string(), options, size, state: State::Start(Start::default()) }
+    }
+
+    /// The file's name.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// Reads the next `chunk` of the file. An error is the first the file
+    /// has, as [`parse`](super::parse) would name it; once one came, the
+    /// reader reads nothing more.
+    pub fn feed(&mut self, chunk: &[u8]) -> Result<()> {
+        let read = match &mut self.state {
+            State::Failed(error) => return Err(error.clone()),
+            State::Whole(bytes) => {
+                bytes.extend_from_slice(chunk);
+                return Ok(());
+            }
+            State::Lines(so_far) => so_far.read(&self.name, chunk),
+            State::Start(start) => {
+                start.bytes.extend_from_slice(chunk);
+                match start.settle(&self.name) {
+                    Settled::NotYet => return Ok(()),
+                    Settled::Whole => {
+                        self.state = State::Whole(std::mem::take(&mut start.bytes));
+                        return Ok(());
+                    }
+                    Settled::Failed(error) => Err(error),
+                    Settled::Lines { delimiter } => {
+                        let start = std::mem::take(&mut start.bytes);
+                        let body = start.strip_prefix(parse::UTF8_BOM).unwrap_or(&start);
+                        let mut so_far = Box::new(LinesSoFar {
+                            delimiter,
+                            decimal_comma: delimiter != b',',
+                            lines: Lines::with_capacity(expected_samples(body, self.size)),
+                            line: 0,
+                            partial: Vec::new(),
+                        });
+                        let read = so_far.read(&self.name, body);
+                        self.state = State::Lines(so_far);
+                        read
+                    }
+                }
+            }
+        };
+        read.inspect_err(|error| self.state = State::Failed(error.clone()))
+    }
+
+    /// The capture, once every chunk is read: what
+    /// [`parse`](super::parse) answers for the whole file.
+    pub fn finish(self) -> Result<Capture> {
+        match self.state {
+            State::Failed(error) => Err(error),
+            State::Start(Start { bytes, .. }) | State::Whole(bytes) => super::parse(&self.name, &bytes, self.options),
+            State::Lines(mut so_far) => {
+                // The last line, when no LF ends it.
+                let last = std::mem::take(&mut so_far.partial);
+                if !last.is_empty() {
+                    so_far.read_lines(&self.name, &last)?;
+                }
+                parse::finish(&self.name, so_far.lines, self.options)
+            }
+        }
+    }
+}
+
+/// What the start of a file settles.
+enum Settled {
+    /// Nothing yet: more bytes are needed.
+    NotYet,
+    /// It is to be read whole at the end.
+    Whole,
+    /// Its lines can be read as they come, with this separator.
+    Lines { delimiter: u8 },
+    /// It is refused, as [`parse`](super::parse) refuses it.
+    Failed(Error),
+}
+
+impl Start {
+    /// What these first bytes of a file settle: its lines can be read as
+    /// they come once [`parse`](super::parse)'s checks of the whole file
+    /// have their answer in them — the encoding (the first 4096 bytes after
+    /// a byte order mark), the line ends (an LF anywhere means no old Mac
+    /// ones) and the separator (from the first data line, whole). Each byte
+    /// is looked at once however small the chunks.
+    fn settle(&mut self, name: &str) -> Settled {
+        let body = self.bytes.strip_prefix(parse::UTF8_BOM).unwrap_or(&self.bytes);
+        if body.len() < HEAD_BYTES {
+            return Settled::NotYet;
+        }
+        if !self.encoding_checked {
+            if let Err(error) = parse::check_encoding(name, body) {
+                return Settled::Failed(error);
+            }
+            self.encoding_checked = true;
+        }
+        while let Some(end) = memchr::memchr(b'\n', &body[self.searched.max(self.looked)..]).map(|at| self.searched.max(self.looked) + at) {
+            let line = &body[self.looked..end];
+            if !line.starts_with(b"#") && line.iter().any(|b| !b.is_ascii_whitespace()) {
+                return Settled::Lines { delimiter: parse::detect_delimiter(body) };
+            }
+            self.looked = end + 1;
+        }
+        self.searched = body.len();
+        if body.len() > MAX_HEAD_BYTES {
+            Settled::Whole
+        } else {
+            Settled::NotYet
+        }
+    }
+}
+
+/// How many samples a file of `size` bytes starting with `body` will
+/// likely hold: its lines at the start's bytes a line, and a thirty-second
+/// more (room only; the samples grow past it if they must).
+fn expected_samples(body: &[u8], size: usize) -> usize {
+    let lines = memchr::memchr_iter(b'\n', body).count().max(1);
+    let expected = size as f64 * lines as f64 / body.len().max(1) as f64;
+    (expected * (1.0 + 1.0 / 32.0)) as usize + 16
+}
+
+impl LinesSoFar {
+    /// Reads the lines `chunk` ends, keeping the start of one it does not.
+    fn read(&mut self, name: &str, chunk: &[u8]) -> Result<()> {
+        let mut rest = chunk;
+        if !self.partial.is_empty() {
+            let Some(end) = memchr::memchr(b'\n', chunk) else {
+                self.partial.extend_from_slice(chunk);
+                return Ok(());
+            };
+            let mut line = std::mem::take(&mut self.partial);
+            line.extend_from_slice(&chunk[..=end]);
+            self.read_lines(name, &line)?;
+            // Its room serves the next line begun.
+            line.clear();
+            self.partial = line;
+            rest = &chunk[end + 1..];
+        }
+        let ended = memchr::memrchr(b'\n', rest).map_or(0, |end| end + 1);
+        self.read_lines(name, &rest[..ended])?;
+        self.partial.extend_from_slice(&rest[ended..]);
+        Ok(())
+    }
+
+    /// Reads `bytes`, whole lines but for the file's last.
+    fn read_lines(&mut self, name: &str, bytes: &[u8]) -> Result<()> {
+        if !bytes.is_empty() {
+            self.line = parse::read_chunk(name, bytes, self.line + 1, true, self.delimiter, self.decimal_comma, &mut self.lines)?;
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::capture::parse;
+
+    /// `text` read by a reader in chunks of the sizes `sizes` gives in turn.
+    fn read_in_chunks(text: &[u8], mut sizes: impl FnMut() -> usize) -> Result<Capture> {
+        let mut reader = CaptureReader::new("chunks.csv", ParseOptions::default(), text.len());
+        let mut at = 0;
+        while at < text.len() {
+            let end = (at + sizes().max(1)).min(text.len());
+            if let Err(error) = reader.feed(&text[at..end]) {
+                // Every later call answers the same error.
+                assert_eq!(reader.feed(b"1,2,3\n").unwrap_err(), error);
+                assert_eq!(reader.finish().unwrap_err(), error);
+                return Err(error);
+            }
+            at = end;
+        }
+        reader.finish()
+    }
+
+    /// A long capture with the lab's quirks in it: a byte order mark,
+    /// comments, blank lines, a header, CRLF ends, decimals, padding, an
+    /// overflow, and whatever `change` makes of line `k`.
+    fn capture_text(rows: usize, delimiter: char, change: impl Fn(usize, String) -> String) -> Vec<u8> {
+        let mut text = String::from("\u{feff}# a capture\n\n");
+        text += &["ax", "ay", "az", "mx", "my", "mz", "gx", "gy", "gz", "dt"].join(&delimiter.to_string());
+        text += "\r\n";
+        for k in 0..rows {
+            let fields: Vec<String> = (0..10)
+                .map(|c| match (c, k % 97) {
+                    (3, 50) => "-4096".to_string(),
+                    (9, _) => {
+                        if k % 13 == 0 {
+                            "10".to_string()
+                        } else {
+                            "5".to_string()
+                        }
+                    }
+                    (_, 7) if delimiter == ';' => format!("{},5", (k * 7 + c) % 200),
+                    (_, 8) => format!(" {} ", (k * 3 + c) % 300),
+                    _ => format!("{}", ((k * 31 + c * 17) % 401) as i64 - 200),
+                })
+                .collect();
+            text += &change(k, fields.join(&delimiter.to_string()));
+            text += if k % 5 == 0 { "\r\n" } else { "\n" };
+            if k % 1000 == 999 {
+                text += "# a note\n\n";
+            }
+        }
+        text.into_bytes()
+    }
+
+    fn sizes(seed: u64, largest: usize) -> impl FnMut() -> usize {
+        let mut state = seed;
+        move || {
+            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (state >> 33) as usize % largest + 1
+        }
+    }
+
+    #[test]
+    fn chunks_of_any_size_read_what_the_whole_file_reads() {
+        let plain = capture_text(5000, ',', |_, line| line);
+        let semicolons = capture_text(3000, ';', |_, line| line);
+        let no_final_end = capture_text(2000, '\t', |_, line| line).strip_suffix(b"\n").unwrap().to_vec();
+        for text in [&plain, &semicolons, &no_final_end] {
+            let whole = parse("chunks.csv", text, ParseOptions::default()).unwrap();
+            assert!(whole.len() > 1000 && whole.header.is_some() && !whole.comments.is_empty() && !whole.warnings.is_empty());
+            for (seed, largest) in [(1, 1), (2, 3), (3, 50), (4, 4096), (5, 70_000), (6, usize::MAX >> 1)] {
+                assert_eq!(read_in_chunks(text, sizes(seed, largest)).unwrap(), whole, "chunks up to {largest} bytes");
+            }
+        }
+    }
+
+    #[test]
+    fn an_error_comes_with_its_chunk_and_names_what_the_whole_file_names() {
+        // A bad field late in the file, a header after the first sample, a
+        // field too many, and a time that steps back in an interval column.
+        type Change = Box<dyn Fn(usize, String) -> String>;
+        let cases: [(&str, Change); 4] = [
+            ("a bad field", Box::new(|k, line| if k == 3500 { line.replacen('5', "x", 1) } else { line })),
+            ("a late header", Box::new(|k, line| if k == 2000 { "ax,ay,az,mx,my,mz,gx,gy,gz,dt".to_string() } else { line })),
+            ("a field too many", Box::new(|k, line| if k == 4100 { line + ",7" } else { line })),
+            (
+                "a negative interval",
+                Box::new(|k, line| if k == 3999 { line.rsplit_once(',').unwrap().0.to_string() + ",-5" } else { line }),
+            ),
+        ];
+        for (what, change) in cases {
+            let text = capture_text(5000, ',', change);
+            let whole = parse("chunks.csv", &text, ParseOptions::default()).unwrap_err();
+            for (seed, largest) in [(7, 2), (8, 999), (9, 65_536)] {
+                assert_eq!(read_in_chunks(&text, sizes(seed, largest)).unwrap_err(), whole, "{what}, chunks up to {largest} bytes");
+            }
+        }
+    }
+
+    #[test]
+    fn a_start_that_does_not_settle_how_to_read_is_read_whole() {
+        let rows: String = (0..400).map(|k| format!("{k},1,2,3,4,5,6,7,8,5\r")).collect();
+        let long_comment = format!("# {}\n1,2,3,4,5,6,7,8,9,5\n2,2,3,4,5,6,7,8,9,5\n", "x".repeat(MAX_HEAD_BYTES + 10));
+        let binary = [b"1,2,3\n".as_slice(), &[0u8; 5000]].concat();
+        let short = b"1,2,3,4,5,6,7,8,9,5\n".to_vec();
+        for text in [rows.into_bytes(), long_comment.into_bytes(), binary, short, Vec::new()] {
+            let whole = parse("chunks.csv", &text, ParseOptions::default());
+            for largest in [1, 1000, 1 << 21] {
+                assert_eq!(read_in_chunks(&text, sizes(10, largest)), whole);
+            }
+        }
+    }
+
+    #[test]
+    fn room_is_made_for_about_the_samples_a_file_holds() {
+        let text = capture_text(20_000, ',', |_, line| line);
+        let body = &text[..8192];
+        let expected = expected_samples(body, text.len());
+        assert!((20_000..21_500).contains(&expected), "{expected}");
+    }
+}
