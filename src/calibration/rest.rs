@@ -63,12 +63,38 @@ impl<'a> SlidingSums<'a> {
         }
     }
 
-    /// The largest per-axis standard deviation over the window.
-    fn max_std(&self) -> f64 {
+    /// Whether every axis's standard deviation over the window is within
+    /// the limit whose [`variance_limit`] is `variance_limit`: each
+    /// variance (a negative one, rounding's, or NaN read as 0) compared
+    /// with it, with no square root per axis and sample.
+    fn within(&self, variance_limit: f64) -> bool {
         let n = self.length as f64;
         let mean = self.sum / n;
-        (self.sum_of_squares / n - mean.component_mul(&mean)).map(|v| v.max(0.0).sqrt()).max()
+        let variance = self.sum_of_squares / n - mean.component_mul(&mean);
+        // A comparison rather than `f64::max`, a library call in wasm.
+        variance.iter().all(|&v| (if v > 0.0 { v } else { 0.0 }) <= variance_limit)
     }
+}
+
+/// The largest variance whose square root is within `std_limit` (≥ 0):
+/// `√v ≤ std_limit` exactly when `v ≤ variance_limit(std_limit)`, as the
+/// square root is correctly rounded and never decreases.
+fn variance_limit(std_limit: f64) -> f64 {
+    let mut limit = std_limit * std_limit;
+    while limit.sqrt() > std_limit {
+        limit = neighbour(limit, false);
+    }
+    while neighbour(limit, true).sqrt() <= std_limit && neighbour(limit, true).is_finite() {
+        limit = neighbour(limit, true);
+    }
+    limit
+}
+
+/// The next double above (`up`) or below a non-negative finite `value`
+/// (below only when it is above 0): for non-negative doubles the order of
+/// their bits is their order.
+fn neighbour(value: f64, up: bool) -> f64 {
+    f64::from_bits(if up { value.to_bits() + 1 } else { value.to_bits() - 1 })
 }
 
 /// The stretches of samples at rest, in order: every sample covered by a
@@ -90,7 +116,8 @@ pub fn rest_windows_at(series: &BodySeries, settings: &RestDetection, interval_s
     let length = ((settings.window_s * rate).round() as usize).clamp(3, n);
     let mut gyroscope = SlidingSums::new(&series.gyroscope, length);
     let mut accelerometer = SlidingSums::new(&series.accelerometer, length);
-    let gyroscope_limit = settings.gyroscope_std_max_deg_s.to_radians();
+    let gyroscope_limit = variance_limit(settings.gyroscope_std_max_deg_s.to_radians());
+    let accelerometer_limit = variance_limit(settings.accelerometer_std_max_g);
 
     // The union of the quiet windows: a quiet window that starts inside
     // (or right after) the current stretch extends it.
@@ -100,7 +127,7 @@ pub fn rest_windows_at(series: &BodySeries, settings: &RestDetection, interval_s
             gyroscope.advance(start);
             accelerometer.advance(start);
         }
-        if gyroscope.max_std() <= gyroscope_limit && accelerometer.max_std() <= settings.accelerometer_std_max_g {
+        if gyroscope.within(gyroscope_limit) && accelerometer.within(accelerometer_limit) {
             match windows.last_mut() {
                 Some(last) if start <= last.end => last.end = start + length,
                 _ => windows.push(start..start + length),
@@ -122,6 +149,18 @@ pub fn mean_over(values: &[Vector3<f64>], range: Range<usize>) -> Vector3<f64> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_variance_is_within_its_limit_exactly_when_its_square_root_is() {
+        for limit in [0.0, 0.05, 0.5f64.to_radians(), 1e-300, 3.0, 1e150, f64::MAX.sqrt()] {
+            let variance = variance_limit(limit);
+            let (below, above) = (if variance > 0.0 { neighbour(variance, false) } else { 0.0 }, neighbour(variance, true));
+            assert!(variance.sqrt() <= limit && above.sqrt() > limit, "{limit}: {variance}");
+            for v in [below, variance, above, limit * limit, 0.0, -1e-20, f64::NAN] {
+                assert_eq!((if v > 0.0 { v } else { 0.0 }) <= variance, v.max(0.0).sqrt() <= limit, "{limit}, {v}");
+            }
+        }
+    }
 
     /// At rest at 30 Hz, with a shake from `shake.start` to `shake.end` and a
     /// gap of `gap_s` after sample 100.
