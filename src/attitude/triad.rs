@@ -37,8 +37,27 @@ pub fn triad_to(reference: &Matrix3<f64>, body_primary: &Vector3<f64>, body_seco
 /// The orthonormal triad `[t1 t2 t3]` as columns; `None` when the pair is
 /// parallel or a vector is zero.
 pub fn triad_frame(primary: &Vector3<f64>, secondary: &Vector3<f64>) -> Option<Matrix3<f64>> {
-    let t1 = primary.try_normalize(f64::EPSILON)?;
-    let t2 = primary.cross(secondary).try_normalize(1e-12 * primary.norm() * secondary.norm())?;
+    let cross = primary.cross(secondary);
+    triad_frame_from(primary, &cross, primary.norm(), secondary.norm(), cross.norm())
+}
+
+/// [`triad_frame`] from the primary vector, its cross product with the
+/// secondary and the three norms (`|primary|`, `|secondary|`,
+/// `|primary × secondary|`), for a caller that needs them too: the same
+/// frame, bit for bit.
+pub fn triad_frame_from(
+    primary: &Vector3<f64>,
+    cross: &Vector3<f64>,
+    primary_norm: f64,
+    secondary_norm: f64,
+    cross_norm: f64,
+) -> Option<Matrix3<f64>> {
+    // As nalgebra's `try_normalize` tests and divides.
+    if primary_norm <= f64::EPSILON || cross_norm <= 1e-12 * primary_norm * secondary_norm {
+        return None;
+    }
+    let t1 = primary.unscale(primary_norm);
+    let t2 = cross.unscale(cross_norm);
     let t3 = t1.cross(&t2);
     Some(Matrix3::from_columns(&[t1, t2, t3]))
 }

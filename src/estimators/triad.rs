@@ -1,6 +1,6 @@
 //! TRIAD as an estimator: each sample on its own, no memory.
 
-use nalgebra::{Matrix3, UnitQuaternion, Vector3};
+use nalgebra::{Matrix3, Rotation3, UnitQuaternion, Vector3};
 
 use super::{Estimator, References, Sample};
 
@@ -34,16 +34,66 @@ impl Triad {
     }
 }
 
+/// [`crate::attitude::triad_to`] where [`far_enough_apart`] holds, else
+/// `None`: the same rotation, with each norm computed once for both (three
+/// square roots a sample instead of seven).
+pub fn triad_if_apart(reference: &Matrix3<f64>, a: &Vector3<f64>, m: &Vector3<f64>) -> Option<Rotation3<f64>> {
+    let (a_norm, m_norm) = (a.norm(), m.norm());
+    let cross = a.cross(m);
+    let cross_norm = cross.norm();
+    let scale = a_norm * m_norm;
+    if !(scale > 0.0 && cross_norm >= MIN_ANGLE_DEG.to_radians().sin() * scale) {
+        return None;
+    }
+    let body = crate::attitude::triad_frame_from(a, &cross, a_norm, m_norm, cross_norm)?;
+    Some(Rotation3::from_matrix_unchecked(reference * body.transpose()))
+}
+
 impl Estimator for Triad {
     fn update(&mut self, sample: &Sample) {
-        let (a, m) = (&sample.accelerometer, &sample.magnetometer);
         let Some(reference) = &self.reference else { return };
-        if let Some(rotation) = crate::attitude::triad_to(reference, a, m).filter(|_| far_enough_apart(a, m)) {
+        if let Some(rotation) = triad_if_apart(reference, &sample.accelerometer, &sample.magnetometer) {
             self.attitude = UnitQuaternion::from_rotation_matrix(&rotation);
         }
     }
 
     fn attitude(&self) -> UnitQuaternion<f64> {
         self.attitude
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sharing_the_norms_gives_the_same_rotation_and_the_same_refusals() {
+        let reference = crate::attitude::triad_frame(&Vector3::z(), &Vector3::new(0.3, 0.0, -0.8)).unwrap();
+        let mut state = 99u64;
+        let mut next = || {
+            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            ((state >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+        };
+        let mut vectors: Vec<Vector3<f64>> = (0..2000).map(|_| Vector3::new(next(), next(), next()) * 10f64.powf(3.0 * next())).collect();
+        vectors.extend([Vector3::zeros(), Vector3::new(f64::NAN, 0.0, 1.0), Vector3::new(1e-300, 0.0, 0.0), Vector3::x()]);
+        let (mut kept, mut refused) = (0, 0);
+        for (k, a) in vectors.iter().enumerate() {
+            // Some pairs near parallel, some at the 10° edge, most at random.
+            let m = match k % 4 {
+                0 => a * 2.0 + Vector3::new(1e-9, 0.0, 0.0),
+                1 => nalgebra::Rotation3::from_axis_angle(&Vector3::x_axis(), 0.17453) * a,
+                _ => vectors[(k * 7 + 3) % vectors.len()],
+            };
+            let shared = triad_if_apart(&reference, a, &m);
+            let apart = crate::attitude::triad_to(&reference, a, &m).filter(|_| far_enough_apart(a, &m));
+            let bits = |r: Option<Rotation3<f64>>| r.map(|r| r.matrix().map(f64::to_bits));
+            assert_eq!(bits(shared), bits(apart), "{a:?}, {m:?}");
+            if shared.is_some() {
+                kept += 1
+            } else {
+                refused += 1
+            }
+        }
+        assert!(kept > 800 && refused > 800, "{kept} kept, {refused} refused");
     }
 }
