@@ -246,29 +246,32 @@ function prepareHelper() {
 /**
  * Adds `file` as `name` (see Session.addFile): a File is read here as it
  * comes from disk, its chunks handed to the session as they come, so that
- * a capture's lines are read while the rest is on its way; bytes are
- * added at once.
+ * a capture's lines are read while the rest is on its way (the progress
+ * bar shows how much is read); bytes are added at once.
  */
 async function addFile(name, file) {
   if (!(file instanceof Blob)) return session.addFile(name, file);
   session.beginFile(name, file.size);
   const reader = file.stream().getReader();
+  let read = 0;
   for (;;) {
-    let read;
+    let chunk;
     try {
-      read = await reader.read();
+      chunk = await reader.read();
     } catch (error) {
       session.dropFile();
       throw new Error(`${name} could not be read: ${message(error)}`);
     }
-    if (read.done) break;
+    if (chunk.done) break;
     try {
-      session.feedFile(read.value);
+      session.feedFile(chunk.value);
     } catch (error) {
       session.dropFile();
       reader.cancel().catch(() => {});
       throw error;
     }
+    read += chunk.value.length;
+    report(`reading ${name}`, read / Math.max(1, file.size));
   }
   return session.endFile();
 }
