@@ -303,7 +303,10 @@ mod tests {
         let plain = capture_text(5000, ',', |_, line| line);
         let semicolons = capture_text(3000, ';', |_, line| line);
         let no_final_end = capture_text(2000, '\t', |_, line| line).strip_suffix(b"\n").unwrap().to_vec();
-        for text in [&plain, &semicolons, &no_final_end] {
+        // Comments longer than the bytes the start is checked over, before the header.
+        let notes: String = (0..200).map(|k| format!("# note {k}: {}\n", "-".repeat(40))).collect();
+        let long_start = [notes.as_bytes(), plain.strip_prefix("\u{feff}".as_bytes()).unwrap()].concat();
+        for text in [&plain, &semicolons, &no_final_end, &long_start] {
             let whole = parse("chunks.csv", text, ParseOptions::default()).unwrap();
             assert!(whole.len() > 1000 && whole.header.is_some() && !whole.comments.is_empty() && !whole.warnings.is_empty());
             for (seed, largest) in [(1, 1), (2, 3), (3, 50), (4, 4096), (5, 70_000), (6, usize::MAX >> 1)] {
