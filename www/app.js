@@ -404,7 +404,7 @@ function wire() {
     button: $('choose-files'),
     input: $('file-input'),
     onFiles: addFiles,
-    // The workers make room for the files while this thread reads them.
+    // The workers make room for the files before the analysis worker reads them.
     onStart: (bytes) => session.prepare(bytes).catch(() => {}),
   });
   $('load-sample').addEventListener('click', () => act(() => session.loadSample(1)));
