@@ -475,17 +475,19 @@ fn sample_times(name: &str, samples: &Samples, lines: &LineNumbers, kind: TimeCo
     }
     let mut times = Vec::with_capacity(samples.len());
     let mut elapsed_ms = if kind == TimeColumn::Timestamp { value(0) } else { 0.0 };
-    for (i, line) in lines.iter().enumerate().take(samples.len()) {
+    // A sample's line is looked up only for a warning: walking the lines
+    // beside the samples cost more than the rest of this loop.
+    for i in 0..samples.len().min(lines.len()) {
         let interval = interval(i);
         let read = if i > 0 && interval < 0.0 {
             warnings.push(Warning {
-                line,
+                line: lines.at(i),
                 message: format!("the timestamp steps back by {} ms: read as one median interval ({median} ms)", -interval),
             });
             median
         } else if interval > limit_ms {
             warnings.push(Warning {
-                line,
+                line: lines.at(i),
                 message: format!(
                     "an interval of {} ms, {} times the median ({median} ms): read as a break in the log, one median interval long",
                     quote(&short_number(interval)),
