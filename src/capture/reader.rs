@@ -86,11 +86,6 @@ impl CaptureReader {
         CaptureReader { name: name.to_string(), options, size, state: State::Start(Start::default()) }
     }
 
-    /// The file's name.
-    pub fn name(&self) -> &str {
-        &self.name
-    }
-
     /// Reads the next `chunk` of the file. An error is the first the file
     /// has, as [`parse`](super::parse) would name it; once one came, the
     /// reader reads nothing more.
