@@ -1,5 +1,6 @@
 // The page's handle on the analysis worker: every Session method, called by
-// name, answers a promise. Byte arrays are handed over, not copied.
+// name, answers a promise. Byte arrays are handed over, not copied; a File
+// goes as a handle, and the worker reads it.
 
 /**
  * Starts the worker. `onProgress({stage, fraction})` hears what a long call
