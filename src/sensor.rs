@@ -245,16 +245,19 @@ impl BodySeries {
     /// [`BodySeries::from_capture`] from a capture's samples and times (s).
     pub fn from_samples(samples: &Samples, time_s: crate::Shared<f64>, model: &SensorModel, maps: &AxisMaps) -> Result<BodySeries> {
         model.validate()?;
-        // One sensor a pass: each vector is sized once and filled without
-        // a check of its room per sample.
-        let n = samples.len();
-        let accelerometer =
-            (0..n).map(|i| maps.accelerometer.apply(&(samples.sensors_at(i).accelerometer / model.accelerometer_lsb_per_g))).collect();
-        let magnetometer =
-            (0..n).map(|i| maps.magnetometer.apply(&(samples.sensors_at(i).magnetometer / model.magnetometer_lsb_per_gauss))).collect();
-        let per_count = 1.0f64.to_radians() / model.gyroscope_lsb_per_deg_s;
-        let gyroscope = (0..n).map(|i| maps.gyroscope.apply(&(samples.sensors_at(i).gyroscope * per_count))).collect();
-        Ok(BodySeries { time_s, accelerometer, magnetometer, gyroscope })
+        let mut series = BodySeries {
+            time_s,
+            accelerometer: Vec::with_capacity(samples.len()),
+            magnetometer: Vec::with_capacity(samples.len()),
+            gyroscope: Vec::with_capacity(samples.len()),
+        };
+        for sample in samples.iter() {
+            let (accelerometer, magnetometer, gyroscope) = body_sample(&sample, model, maps);
+            series.accelerometer.push(accelerometer);
+            series.magnetometer.push(magnetometer);
+            series.gyroscope.push(gyroscope);
+        }
+        Ok(series)
     }
 
     /// Number of samples.
