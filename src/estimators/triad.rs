@@ -12,8 +12,12 @@ pub const MIN_ANGLE_DEG: f64 = 10.0;
 /// parallel (either way round), and neither is zero: what TRIAD needs.
 /// The sine of the angle is `|a × m| / (|a| |m|)`: no inverse trigonometry per sample.
 pub fn far_enough_apart(a: &Vector3<f64>, m: &Vector3<f64>) -> bool {
-    let scale = a.norm() * m.norm();
-    scale > 0.0 && a.cross(m).norm() >= MIN_ANGLE_DEG.to_radians().sin() * scale
+    apart(a.norm() * m.norm(), a.cross(m).norm())
+}
+
+/// [`far_enough_apart`] from `|a| |m|` and `|a × m|`.
+fn apart(scale: f64, cross_norm: f64) -> bool {
+    scale > 0.0 && cross_norm >= MIN_ANGLE_DEG.to_radians().sin() * scale
 }
 
 /// TRIAD from the accelerometer (primary) and the magnetometer, as a unit
@@ -41,8 +45,7 @@ pub fn triad_if_apart(reference: &Matrix3<f64>, a: &Vector3<f64>, m: &Vector3<f6
     let (a_norm, m_norm) = (a.norm(), m.norm());
     let cross = a.cross(m);
     let cross_norm = cross.norm();
-    let scale = a_norm * m_norm;
-    if !(scale > 0.0 && cross_norm >= MIN_ANGLE_DEG.to_radians().sin() * scale) {
+    if !apart(a_norm * m_norm, cross_norm) {
         return None;
     }
     let body = crate::attitude::triad_frame_from(a, &cross, a_norm, m_norm, cross_norm)?;
