@@ -15,4 +15,4 @@ pub use euler::{EulerAngles, EulerSequence};
 pub use integrate::{strapdown, trapezoid_per_axis};
 pub use rotation::from_rotation_vector;
 pub use series::{from_own_angles, Attitudes, PackedQuaternion};
-pub use triad::{triad, triad_frame, triad_frame_from, triad_to};
+pub use triad::{triad, triad_between, triad_frame, triad_frame_from, triad_to};

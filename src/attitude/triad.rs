@@ -30,8 +30,13 @@ pub fn triad(
 /// [`triad`] against a reference triad computed once by [`triad_frame`],
 /// as an estimator does for every sample.
 pub fn triad_to(reference: &Matrix3<f64>, body_primary: &Vector3<f64>, body_secondary: &Vector3<f64>) -> Option<Rotation3<f64>> {
-    let body = triad_frame(body_primary, body_secondary)?;
-    Some(Rotation3::from_matrix_unchecked(reference * body.transpose()))
+    Some(triad_between(reference, &triad_frame(body_primary, body_secondary)?))
+}
+
+/// The rotation body → reference that maps the `body` triad onto the
+/// `reference` triad (both from [`triad_frame`] or [`triad_frame_from`]).
+pub fn triad_between(reference: &Matrix3<f64>, body: &Matrix3<f64>) -> Rotation3<f64> {
+    Rotation3::from_matrix_unchecked(reference * body.transpose())
 }
 
 /// The orthonormal triad `[t1 t2 t3]` as columns; `None` when the pair is

@@ -49,7 +49,7 @@ pub fn triad_if_apart(reference: &Matrix3<f64>, a: &Vector3<f64>, m: &Vector3<f6
         return None;
     }
     let body = crate::attitude::triad_frame_from(a, &cross, a_norm, m_norm, cross_norm)?;
-    Some(Rotation3::from_matrix_unchecked(reference * body.transpose()))
+    Some(crate::attitude::triad_between(reference, &body))
 }
 
 impl Estimator for Triad {
