@@ -184,22 +184,78 @@ pub fn min_max(values: &[f64]) -> (f64, f64) {
 }
 
 /// MATLAB's `mode`: the most frequent value; among equally frequent values
-/// the smallest. `None` for an empty slice. O(n): a radix sort of a copy
-/// (−0 and 0 end up side by side and count as one value, as in MATLAB),
-/// then one pass over the runs.
+/// the smallest. `None` for an empty slice. −0 and 0 count as one value, as
+/// in MATLAB; a NaN is never equal to anything, so it is never the mode
+/// unless every value occurs once (then the smallest in IEEE total order
+/// is, as MATLAB's sort would have it). O(n) (see [`matlab_mode_in_place`]).
 pub fn matlab_mode(values: &[f64]) -> Option<f64> {
     matlab_mode_in_place(&mut values.to_vec())
 }
 
-/// [`matlab_mode`] sorting `values` themselves rather than a copy.
-pub fn matlab_mode_in_place(sorted: &mut [f64]) -> Option<f64> {
-    radsort::sort(sorted);
+/// [`matlab_mode`] reordering `values` themselves rather than a copy.
+///
+/// Only a value that occurs twice can be the mode unless none does, and
+/// the relative errors it is asked for are nearly all distinct: so a first
+/// pass marks each value's bucket in a table of bits (16 buckets a value),
+/// a second gathers the values whose bucket was hit twice or more (every
+/// copy of a repeated value, and the few that merely share a bucket), and
+/// only those are sorted, by radix, and scanned for their runs. With no
+/// run longer than one, the smallest value is the mode.
+pub fn matlab_mode_in_place(values: &mut [f64]) -> Option<f64> {
+    if values.len() <= DIRECT_MODE {
+        return mode_of_sorted_runs(values);
+    }
+    let bits = (values.len() * 16).next_power_of_two().trailing_zeros();
+    let bucket = |value: f64| {
+        // −0 and 0 are one value: they must share a bucket.
+        let key = if value == 0.0 { 0 } else { value.to_bits() };
+        (key.wrapping_mul(0x9E37_79B9_7F4A_7C15) >> (64 - bits)) as usize
+    };
+    let words = (1usize << bits) / 64;
+    let (mut seen, mut again) = (vec![0u64; words], vec![0u64; words]);
+    for &value in values.iter() {
+        let at = bucket(value);
+        let (word, bit) = (at / 64, 1u64 << (at % 64));
+        again[word] |= seen[word] & bit;
+        seen[word] |= bit;
+    }
+    let mut smallest = values[0];
+    let mut kept = 0;
+    for i in 0..values.len() {
+        let value = values[i];
+        if value.total_cmp(&smallest).is_lt() {
+            smallest = value;
+        }
+        let at = bucket(value);
+        if again[at / 64] & (1u64 << (at % 64)) != 0 {
+            values.swap(kept, i);
+            kept += 1;
+        }
+    }
+    match most_frequent_run(&mut values[..kept]) {
+        Some((value, count)) if count > 1 => Some(value),
+        _ => Some(if smallest == 0.0 { 0.0 } else { smallest }),
+    }
+}
+
+/// At most this many values are sorted whole for their mode.
+const DIRECT_MODE: usize = 1024;
+
+/// The mode by sorting every value and scanning its runs.
+fn mode_of_sorted_runs(values: &mut [f64]) -> Option<f64> {
+    most_frequent_run(values).map(|(value, _)| value)
+}
+
+/// Sorts `values` (IEEE total order) and returns the first of its longest
+/// runs of equal values (−0 as 0) with its length.
+fn most_frequent_run(values: &mut [f64]) -> Option<(f64, usize)> {
+    radsort::sort(values);
     let mut best: Option<(f64, usize)> = None;
     let mut i = 0;
-    while i < sorted.len() {
-        let value = sorted[i];
+    while i < values.len() {
+        let value = values[i];
         let mut j = i + 1;
-        while j < sorted.len() && sorted[j] == value {
+        while j < values.len() && values[j] == value {
             j += 1;
         }
         // Strictly greater: on a tie the earlier (smaller) value stays.
@@ -208,7 +264,7 @@ pub fn matlab_mode_in_place(sorted: &mut [f64]) -> Option<f64> {
         }
         i = j;
     }
-    best.map(|(value, _)| value)
+    best
 }
 
 #[cfg(test)]
@@ -250,6 +306,48 @@ mod tests {
         assert_eq!(matlab_mode(&[7.0, 7.0, -1.0, -1.0, 3.0]), Some(-1.0));
         // −0 and 0 are one value, as MATLAB compares them.
         assert_eq!(matlab_mode(&[1.0, -0.0, 1.0, 0.0, 2.0]), Some(0.0));
+    }
+
+    #[test]
+    fn mode_by_candidates_is_the_mode_of_every_value_sorted() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_pcg::Pcg64::seed_from_u64(9);
+        let specials = [0.0, -0.0, f64::NAN, -f64::NAN, f64::INFINITY, f64::NEG_INFINITY, 1e-300, -2.5];
+        for size in [DIRECT_MODE + 1, 3000, 20_000, 200_000] {
+            // From every value distinct to a few values many times, with
+            // the special values mixed in or not.
+            for distinct in [usize::MAX, size, size / 2, 50, 3, 1] {
+                for special_share in [0.0, 0.001, 0.3] {
+                    let values: Vec<f64> = (0..size)
+                        .map(|_| {
+                            if rng.random::<f64>() < special_share {
+                                specials[rng.random_range(0..specials.len())]
+                            } else if distinct == usize::MAX {
+                                rng.random::<f64>() * 4.0 - 1.0
+                            } else {
+                                (rng.random_range(0..distinct) as f64 - 1.0) * 0.37
+                            }
+                        })
+                        .collect();
+                    let by_candidates = matlab_mode(&values).unwrap();
+                    let by_sorting = mode_of_sorted_runs(&mut values.clone()).unwrap();
+                    assert_eq!(
+                        by_candidates.to_bits(),
+                        by_sorting.to_bits(),
+                        "{size} values, {distinct} distinct, {special_share} special: {by_candidates} against {by_sorting}"
+                    );
+                }
+            }
+        }
+        // A value that occurs twice among a million distinct ones, and its tie.
+        let mut values: Vec<f64> = (0..1_000_000).map(|i| 1.0 + i as f64 * 1e-7).collect();
+        values[999_999] = values[400_000];
+        assert_eq!(matlab_mode(&values), Some(values[400_000]));
+        values[0] = values[500_000];
+        assert_eq!(matlab_mode(&values), Some(values[400_000]));
+        values[1] = -0.0;
+        values[2] = 0.0;
+        assert_eq!(matlab_mode(&values).map(f64::to_bits), Some(0.0f64.to_bits()));
     }
 
     #[test]
