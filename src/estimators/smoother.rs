@@ -237,9 +237,8 @@ impl Smoother {
                 checkpoints.push(filter);
             }
             let at = At { k, sample: &sample, previous_gyroscope: previous, known_disturbance: None };
-            let (flag, step) = self.step(&pass, at, &mut filter, whole);
+            let flag = self.step(&pass, at, &mut filter, whole.then_some(&mut steps));
             previous = Some(sample.gyroscope);
-            steps.extend(step);
             if whole {
                 forward.push(filter.attitude);
             }
@@ -268,7 +267,7 @@ impl Smoother {
                     // sums on the same numbers), rather than its dip again.
                     let known_disturbance = Some(flags[k].magnetic_disturbance);
                     let at = At { k, sample: &sample, previous_gyroscope: previous, known_disturbance };
-                    steps.extend(self.step(&pass, at, &mut filter, true).1);
+                    self.step(&pass, at, &mut filter, Some(&mut steps));
                     previous = Some(sample.gyroscope);
                     forward.push(filter.attitude);
                 }
@@ -290,38 +289,45 @@ impl Smoother {
 
     /// One sample of the forward filter: predicts `filter` to sample
     /// `at.k` and updates it with that sample's measurements. Returns the
-    /// sample's flags and, when `with_gain` and `k > 0`, what the backward
-    /// pass needs.
-    fn step(&self, pass: &Pass, at: At, filter: &mut Filter, with_gain: bool) -> (Flags, Option<Step>) {
+    /// sample's flags; when `k > 0`, adds what the backward pass needs to
+    /// `steps`, if given.
+    fn step(&self, pass: &Pass, at: At, filter: &mut Filter, steps: Option<&mut Vec<Step>>) -> Flags {
         let s = &self.settings;
         let Pass { rest, field, up } = *pass;
         let At { k, sample, previous_gyroscope, known_disturbance } = at;
         let at_rest = rest[k];
-        let (mut attitude, mut bias, covariance) = (filter.attitude, filter.bias, filter.covariance);
+        let (mut attitude, mut bias) = (filter.attitude, filter.bias);
         let mut flag = Flags { rest: at_rest, ..Flags::default() };
-        let mut predicted_covariance = covariance;
-        // F P, for F = [[turn, −Δt·I], [0, I]] (the identity at the first sample).
-        let mut forward = covariance;
-        if let Some(previous_gyroscope) = previous_gyroscope {
-            let interval = sample.interval_s;
-            let interval = if interval.is_finite() && interval > 0.0 { interval } else { 0.0 };
-            let previous_rate = previous_gyroscope - bias;
-            let rate = sample.gyroscope - bias;
-            attitude = strapdown_step(&attitude, &previous_rate, &rate, interval);
-            let mean_rate = 0.5 * (previous_rate + rate);
-            let turn_matrix = *from_rotation_vector(&(-mean_rate * interval)).to_rotation_matrix().matrix();
-            forward = blocks::transition_times(&covariance, &turn_matrix, interval);
-            predicted_covariance = blocks::predict(
-                &forward,
-                &turn_matrix,
-                interval,
-                s.gyroscope_noise.powi(2) * interval,
-                s.bias_random_walk.powi(2) * interval,
-            );
-        }
+        // The predicted covariance, and F P for F = [[turn, −Δt·I], [0, I]]
+        // (the identity at the first sample), each built where it is kept:
+        // a covariance is 288 bytes, and copies of them were a tenth of a
+        // step's time.
+        let (predicted_covariance, forward) = match previous_gyroscope {
+            Some(previous_gyroscope) => {
+                let interval = sample.interval_s;
+                let interval = if interval.is_finite() && interval > 0.0 { interval } else { 0.0 };
+                let previous_rate = previous_gyroscope - bias;
+                let rate = sample.gyroscope - bias;
+                attitude = strapdown_step(&attitude, &previous_rate, &rate, interval);
+                let mean_rate = 0.5 * (previous_rate + rate);
+                let turn_matrix = *from_rotation_vector(&(-mean_rate * interval)).to_rotation_matrix().matrix();
+                let forward = blocks::transition_times(&filter.covariance, &turn_matrix, interval);
+                let predicted = blocks::predict(
+                    &forward,
+                    &turn_matrix,
+                    interval,
+                    s.gyroscope_noise.powi(2) * interval,
+                    s.bias_random_walk.powi(2) * interval,
+                );
+                (predicted, forward)
+            }
+            None => (filter.covariance, filter.covariance),
+        };
 
         let mut state = Vector6::zeros();
-        let mut updated = predicted_covariance;
+        // The covariance updated in place, measurement by measurement.
+        filter.covariance = predicted_covariance;
+        let updated = &mut filter.covariance;
 
         // Accelerometer: tilt.
         let force = sample.accelerometer;
@@ -340,13 +346,13 @@ impl Smoother {
             let residual = measured - predicted;
             // The residual along `predicted` is second order: keep the
             // innovation covariance invertible with the full noise.
-            let (innovation, covariance_ht) = blocks::direction_innovation(&updated, &x, sigma.powi(2));
+            let (innovation, covariance_ht) = blocks::direction_innovation(updated, &x, sigma.powi(2));
             if let Some(inverse) = innovation.try_inverse() {
                 let distance = (residual.transpose() * inverse * residual)[0];
                 if distance <= s.accelerometer_gate || at_rest {
                     let gain = covariance_ht * inverse;
                     state += gain * residual;
-                    updated = blocks::updated(&updated, &gain, &covariance_ht);
+                    blocks::update(updated, &gain, &covariance_ht);
                 } else {
                     flag.accelerometer_rejected = true;
                 }
@@ -367,11 +373,11 @@ impl Smoother {
             // The residual about the state corrected so far.
             let residual = measured - predicted;
             let noise = s.magnetometer_noise_rad.powi(2);
-            let (innovation, covariance_ht) = blocks::direction_innovation(&updated, &x, noise);
+            let (innovation, covariance_ht) = blocks::direction_innovation(updated, &x, noise);
             if let Some(inverse) = innovation.try_inverse() {
                 let gain = covariance_ht * inverse;
                 state += gain * residual;
-                updated = blocks::updated(&updated, &gain, &covariance_ht);
+                blocks::update(updated, &gain, &covariance_ht);
             }
         }
 
@@ -385,7 +391,7 @@ impl Smoother {
                 let covariance_ht = blocks::Gain::from_fn(|i, j| updated[(i, j + 3)]);
                 let gain = covariance_ht * inverse;
                 state += gain * residual;
-                updated = blocks::updated(&updated, &gain, &covariance_ht);
+                blocks::update(updated, &gain, &covariance_ht);
             }
         }
 
@@ -394,17 +400,16 @@ impl Smoother {
         if k % 64 == 0 {
             attitude.renormalize();
         }
-        let step = (k > 0 && with_gain).then(|| {
+        if let Some(steps) = steps.filter(|_| k > 0) {
             // C = P Fᵀ P_pred⁻¹, as Cᵀ = P_pred⁻¹ (F P) (both symmetric),
             // solved by blocks.
             let smoother_gain = blocks::smoother_gain(&predicted_covariance, &forward)
                 .unwrap_or_else(|| forward.transpose() * predicted_covariance.pseudo_inverse(1e-30).unwrap_or_default());
-            Step { gain: smoother_gain, correction: state }
-        });
-        filter.covariance = updated;
+            steps.push(Step { gain: smoother_gain, correction: state });
+        }
         filter.attitude = attitude;
         filter.bias = bias;
-        (flag, step)
+        flag
     }
 
     /// The undisturbed field's norm and dip: medians over the capture (an
@@ -522,20 +527,19 @@ mod blocks {
         (innovation, p_ht)
     }
 
-    /// The updated covariance `P − K (P Hᵀ)ᵀ` for the gain `K` and `P Hᵀ`
-    /// of any measurement: `K (P Hᵀ)ᵀ = P Hᵀ S⁻¹ H P` is symmetric, so only
-    /// the upper triangle is computed and then mirrored, which keeps the
-    /// covariance exactly symmetric.
-    pub fn updated(p: &Matrix6, k: &Gain, p_ht: &Gain) -> Matrix6 {
-        let mut updated = *p;
+    /// Updates the covariance `P` to `P − K (P Hᵀ)ᵀ` for the gain `K` and
+    /// `P Hᵀ` of any measurement: `K (P Hᵀ)ᵀ = P Hᵀ S⁻¹ H P` is symmetric,
+    /// so only the upper triangle is computed and then mirrored, which
+    /// keeps the covariance exactly symmetric (and each element is read
+    /// before it is written, so it can be done in place).
+    pub fn update(p: &mut Matrix6, k: &Gain, p_ht: &Gain) {
         for j in 0..6 {
             for i in 0..=j {
                 let reduction = k[(i, 0)] * p_ht[(j, 0)] + k[(i, 1)] * p_ht[(j, 1)] + k[(i, 2)] * p_ht[(j, 2)];
-                updated[(i, j)] = p[(i, j)] - reduction;
-                updated[(j, i)] = updated[(i, j)];
+                p[(i, j)] -= reduction;
+                p[(j, i)] = p[(i, j)];
             }
         }
-        updated
     }
 
     #[cfg(test)]
@@ -583,7 +587,8 @@ mod blocks {
                 let a = Matrix6::identity() - k * h;
                 a * p * a.transpose() + k * (Matrix3::identity() * noise) * k.transpose()
             };
-            let short = updated(&p, &k, &p_ht);
+            let mut short = p;
+            update(&mut short, &k, &p_ht);
             assert_relative_eq!(short, joseph(&h, &k), epsilon = 1e-14);
             assert_eq!(short, short.transpose());
 
@@ -592,7 +597,8 @@ mod blocks {
             h.fixed_view_mut::<3, 3>(0, 3).copy_from(&Matrix3::identity());
             let p_ht = p * h.transpose();
             let k = p_ht * (h * p * h.transpose() + Matrix3::identity() * noise).try_inverse().unwrap();
-            let short = updated(&p, &k, &p_ht);
+            let mut short = p;
+            update(&mut short, &k, &p_ht);
             assert_relative_eq!(short, joseph(&h, &k), epsilon = 1e-14);
             assert_eq!(short, short.transpose());
         }
