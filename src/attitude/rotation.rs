@@ -21,12 +21,21 @@ pub fn from_rotation_vector(v: &Vector3<f64>) -> UnitQuaternion<f64> {
     if squared >= SERIES_BELOW || squared.is_nan() {
         return UnitQuaternion::from_scaled_axis(*v);
     }
-    // h = θ/2, h² = θ²/4; cos h = Σ (−h²)ⁿ/(2n)!, sin h/θ = ½ Σ (−h²)ⁿ/(2n+1)!.
+    // h = θ/2, h² = θ²/4; cos h = Σ (−h²)ⁿ/(2n)!, sin h/θ = ½ Σ (−h²)ⁿ/(2n+1)!,
+    // by Horner's rule in h².
     let h2 = 0.25 * squared;
-    let cos = 1.0 - h2 / 2.0 * (1.0 - h2 / 12.0 * (1.0 - h2 / 30.0 * (1.0 - h2 / 56.0)));
-    let sin_over_angle = 0.5 * (1.0 - h2 / 6.0 * (1.0 - h2 / 20.0 * (1.0 - h2 / 42.0 * (1.0 - h2 / 72.0))));
-    UnitQuaternion::new_unchecked(Quaternion::from_parts(cos, v * sin_over_angle))
+    let horner = |c: &[f64; 5]| c[0] + h2 * (c[1] + h2 * (c[2] + h2 * (c[3] + h2 * c[4])));
+    UnitQuaternion::new_unchecked(Quaternion::from_parts(horner(&COSINE), v * horner(&SINE_OVER_ANGLE)))
 }
+
+/// `cos h`'s coefficients in `h²`, `(−1)ⁿ/(2n)!`. Constants to multiply
+/// by: a division by a constant stays a division (its rounding differs
+/// from a multiplication's), and a chain of eight of them was most of what
+/// a small rotation cost.
+const COSINE: [f64; 5] = [1.0, -1.0 / 2.0, 1.0 / 24.0, -1.0 / 720.0, 1.0 / 40_320.0];
+
+/// `sin h / θ`'s coefficients in `h²`, `½ (−1)ⁿ/(2n+1)!`.
+const SINE_OVER_ANGLE: [f64; 5] = [0.5, -0.5 / 6.0, 0.5 / 120.0, -0.5 / 5_040.0, 0.5 / 362_880.0];
 
 #[cfg(test)]
 mod tests {
