@@ -29,7 +29,7 @@ pub use complementary::{Complementary, ComplementarySettings};
 pub use madgwick::{Madgwick, MadgwickSettings};
 pub use settings::{MethodSettings, Setting, SettingInfo, Tunable};
 pub use smoother::{Smoother, SmootherSettings};
-pub use strapdown::{strapdown_step, Strapdown};
+pub use strapdown::{strapdown_step, strapdown_turn, Strapdown};
 pub use table::{Context, Inputs, Method, MethodInfo, Online, Run, EULER};
 pub use trapezoid::Trapezoid;
 pub use triad::{far_enough_apart, Triad, MIN_ANGLE_DEG as TRIAD_MIN_ANGLE_DEG};

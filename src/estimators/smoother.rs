@@ -40,7 +40,7 @@ use std::ops::Range;
 
 use nalgebra::{Matrix3, SMatrix, SVector, UnitQuaternion, Vector3};
 
-use super::{strapdown_step, Estimate, Flags, References, Sample, Series, Setting, Tunable};
+use super::{strapdown_turn, Estimate, Flags, References, Sample, Series, Setting, Tunable};
 use crate::attitude::{from_rotation_vector, PackedQuaternion};
 
 type Matrix6 = SMatrix<f64, 6, 6>;
@@ -308,9 +308,10 @@ impl Smoother {
                 let interval = if interval.is_finite() && interval > 0.0 { interval } else { 0.0 };
                 let previous_rate = previous_gyroscope - bias;
                 let rate = sample.gyroscope - bias;
-                attitude = strapdown_step(&attitude, &previous_rate, &rate, interval);
-                let mean_rate = 0.5 * (previous_rate + rate);
-                let turn_matrix = *from_rotation_vector(&(-mean_rate * interval)).to_rotation_matrix().matrix();
+                // The strapdown step, and the error's turn over it, its inverse.
+                let turn = strapdown_turn(&previous_rate, &rate, interval);
+                attitude *= turn;
+                let turn_matrix = *turn.inverse().to_rotation_matrix().matrix();
                 let forward = blocks::transition_times(&filter.covariance, &turn_matrix, interval);
                 let predicted = blocks::predict(
                     &forward,
@@ -342,11 +343,10 @@ impl Smoother {
             } else {
                 s.accelerometer_noise_rad + s.acceleration_noise_rad_per_g * departure + s.rotation_noise_rad_per_rad_s * rate
             };
-            let x = predicted.cross_matrix();
             let residual = measured - predicted;
             // The residual along `predicted` is second order: keep the
             // innovation covariance invertible with the full noise.
-            let (innovation, covariance_ht) = blocks::direction_innovation(updated, &x, sigma.powi(2));
+            let (innovation, covariance_ht) = blocks::direction_innovation(updated, &predicted, sigma.powi(2));
             if let Some(inverse) = innovation.try_inverse() {
                 let distance = (residual.transpose() * inverse * residual)[0];
                 if distance <= s.accelerometer_gate || at_rest {
@@ -369,11 +369,10 @@ impl Smoother {
         if !disturbed {
             let measured = m.normalize();
             let predicted = corrected.inverse() * self.references.field.into_inner();
-            let x = predicted.cross_matrix();
             // The residual about the state corrected so far.
             let residual = measured - predicted;
             let noise = s.magnetometer_noise_rad.powi(2);
-            let (innovation, covariance_ht) = blocks::direction_innovation(updated, &x, noise);
+            let (innovation, covariance_ht) = blocks::direction_innovation(updated, &predicted, noise);
             if let Some(inverse) = innovation.try_inverse() {
                 let gain = covariance_ht * inverse;
                 state += gain * residual;
@@ -452,7 +451,7 @@ fn apply(attitude: &UnitQuaternion<f64>, error: &Vector6) -> UnitQuaternion<f64>
 /// (the same sums but for the terms that are exactly zero).
 mod blocks {
     use super::Matrix6;
-    use nalgebra::SMatrix;
+    use nalgebra::{SMatrix, Vector3};
 
     type Matrix3 = nalgebra::Matrix3<f64>;
 
@@ -517,13 +516,28 @@ mod blocks {
         Some(Matrix6::from_fn(|i, j| if j < 3 { x1[(j, i)] } else { x2[(j - 3, i)] }))
     }
 
-    /// For `H = [X, 0]` (a direction measurement) and noise `r·I`: the
-    /// innovation covariance `H P Hᵀ + R` and `P Hᵀ`.
-    pub fn direction_innovation(p: &Matrix6, x: &Matrix3, r: f64) -> (Matrix3, SMatrix<f64, 6, 3>) {
-        // Owned blocks rather than views: the same products, which the wasm
-        // build then inlines (a view's went through a generic call).
-        let p_ht = Gain::from_fn(|i, j| p[(i, j)]) * x.transpose();
-        let innovation = x * Matrix3::from_fn(|i, j| p_ht[(i, j)]) + Matrix3::identity() * r;
+    /// For `H = [X, 0]` with `X = [v]×` (a direction measurement, `v` the
+    /// predicted direction) and noise `r·I`: the innovation covariance
+    /// `H P Hᵀ + R` and `P Hᵀ`. Products with `X` are cross products with
+    /// `v`, each a third cheaper than the product with the matrix and the
+    /// same sums (the matrix's zeros add nothing): row `i` of `P Hᵀ` is
+    /// `v × (row i of P's first three columns)`, and column `j` of
+    /// `X (P Hᵀ)`'s upper block is `v ×` its column `j`.
+    pub fn direction_innovation(p: &Matrix6, v: &Vector3<f64>, r: f64) -> (Matrix3, SMatrix<f64, 6, 3>) {
+        let mut p_ht = Gain::zeros();
+        for i in 0..6 {
+            let row = v.cross(&Vector3::new(p[(i, 0)], p[(i, 1)], p[(i, 2)]));
+            p_ht[(i, 0)] = row.x;
+            p_ht[(i, 1)] = row.y;
+            p_ht[(i, 2)] = row.z;
+        }
+        let mut innovation = Matrix3::identity() * r;
+        for j in 0..3 {
+            let column = v.cross(&Vector3::new(p_ht[(0, j)], p_ht[(1, j)], p_ht[(2, j)]));
+            innovation[(0, j)] += column.x;
+            innovation[(1, j)] += column.y;
+            innovation[(2, j)] += column.z;
+        }
         (innovation, p_ht)
     }
 
@@ -546,7 +560,7 @@ mod blocks {
     mod tests {
         use super::*;
         use approx::assert_relative_eq;
-        use nalgebra::{Rotation3, Vector3};
+        use nalgebra::Rotation3;
 
         /// A covariance with every block full, from a fixed pseudo-random matrix.
         fn covariance() -> Matrix6 {
@@ -573,13 +587,19 @@ mod blocks {
             assert!(smoother_gain(&Matrix6::zeros(), &p).is_none());
 
             // A direction measurement, H = [X, 0].
-            let x = Vector3::new(0.1, -0.2, 0.97).cross_matrix();
+            let v = Vector3::new(0.1, -0.2, 0.97);
+            let x = v.cross_matrix();
             let mut h = SMatrix::<f64, 3, 6>::zeros();
             h.fixed_view_mut::<3, 3>(0, 0).copy_from(&x);
             let noise = 0.03f64.powi(2);
-            let (innovation, p_ht) = direction_innovation(&p, &x, noise);
+            let (innovation, p_ht) = direction_innovation(&p, &v, noise);
             assert_relative_eq!(innovation, h * p * h.transpose() + Matrix3::identity() * noise, epsilon = 1e-15);
             assert_relative_eq!(p_ht, p * h.transpose(), epsilon = 1e-15);
+            // The cross products make the same sums as the products with
+            // the cross matrix's block, to the bit.
+            let by_matrix = Gain::from_fn(|i, j| p[(i, j)]) * x.transpose();
+            assert_eq!(p_ht, by_matrix);
+            assert_eq!(innovation, x * Matrix3::from_fn(|i, j| by_matrix[(i, j)]) + Matrix3::identity() * noise);
             let k = p_ht * innovation.try_inverse().unwrap();
             // With the optimal gain the short form equals the Joseph form
             // `(I − KH) P (I − KH)ᵀ + K R Kᵀ`, dense.

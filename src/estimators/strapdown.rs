@@ -15,8 +15,13 @@ pub fn strapdown_step(
     rate: &Vector3<f64>,
     interval_s: f64,
 ) -> UnitQuaternion<f64> {
+    attitude * strapdown_turn(previous_rate, rate, interval_s)
+}
+
+/// The body's turn over one [`strapdown_step`], `exp(½ ω̄ Δt)`.
+pub fn strapdown_turn(previous_rate: &Vector3<f64>, rate: &Vector3<f64>, interval_s: f64) -> UnitQuaternion<f64> {
     let mean_rate = 0.5 * (previous_rate + rate);
-    attitude * from_rotation_vector(&(mean_rate * interval_s))
+    from_rotation_vector(&(mean_rate * interval_s))
 }
 
 /// Strapdown integration from the identity (the board's attitude at the
