@@ -205,7 +205,9 @@ pub fn matlab_mode_in_place(values: &mut [f64]) -> Option<f64> {
     if values.len() <= DIRECT_MODE {
         return mode_of_sorted_runs(values);
     }
-    let bits = (values.len() * 16).next_power_of_two().trailing_zeros();
+    // The table's size in bits, a power of two (the largest an index allows
+    // for a count beyond that, which no memory could hold anyway).
+    let bits = values.len().saturating_mul(16).checked_next_power_of_two().map_or(usize::BITS - 1, usize::trailing_zeros);
     let bucket = |value: f64| {
         // −0 and 0 are one value: they must share a bucket.
         let key = if value == 0.0 { 0 } else { value.to_bits() };

@@ -300,8 +300,8 @@ impl Smoother {
         let mut flag = Flags { rest: at_rest, ..Flags::default() };
         // The predicted covariance, and F P for F = [[turn, −Δt·I], [0, I]]
         // (the identity at the first sample), each built where it is kept:
-        // a covariance is 288 bytes, and copies of them were a tenth of a
-        // step's time.
+        // a covariance is 288 bytes, and copies of them took some 8 % of the
+        // smoother's time.
         let (predicted_covariance, forward) = match previous_gyroscope {
             Some(previous_gyroscope) => {
                 let interval = sample.interval_s;
