@@ -76,18 +76,25 @@ impl<'a> SlidingSums<'a> {
     }
 }
 
-/// The largest variance whose square root is within `std_limit` (≥ 0):
+/// The largest variance whose square root is within `std_limit`:
 /// `√v ≤ std_limit` exactly when `v ≤ variance_limit(std_limit)`, as the
-/// square root is correctly rounded and never decreases.
+/// square root is correctly rounded and never decreases. A negative or NaN
+/// limit is its own: no variance (read as at least 0) is within it.
 fn variance_limit(std_limit: f64) -> f64 {
+    if std_limit < 0.0 || std_limit.is_nan() {
+        return std_limit;
+    }
     let mut limit = std_limit * std_limit;
     while limit.sqrt() > std_limit {
         limit = neighbour(limit, false);
     }
-    while neighbour(limit, true).sqrt() <= std_limit && neighbour(limit, true).is_finite() {
-        limit = neighbour(limit, true);
+    loop {
+        let above = neighbour(limit, true);
+        if !(above.is_finite() && above.sqrt() <= std_limit) {
+            return limit;
+        }
+        limit = above;
     }
-    limit
 }
 
 /// The next double above (`up`) or below a non-negative finite `value`
@@ -152,11 +159,15 @@ mod tests {
 
     #[test]
     fn a_variance_is_within_its_limit_exactly_when_its_square_root_is() {
-        for limit in [0.0, 0.05, 0.5f64.to_radians(), 1e-300, 3.0, 1e150, f64::MAX.sqrt()] {
+        for limit in [0.0, -0.0, 0.05, 0.5f64.to_radians(), 1e-300, 3.0, 1e150, f64::MAX.sqrt(), -0.5, f64::NAN] {
             let variance = variance_limit(limit);
-            let (below, above) = (if variance > 0.0 { neighbour(variance, false) } else { 0.0 }, neighbour(variance, true));
-            assert!(variance.sqrt() <= limit && above.sqrt() > limit, "{limit}: {variance}");
-            for v in [below, variance, above, limit * limit, 0.0, -1e-20, f64::NAN] {
+            let mut values = vec![limit * limit, 0.0, 1e-20, -1e-20, 0.25, f64::NAN];
+            if variance >= 0.0 {
+                let (below, above) = (if variance > 0.0 { neighbour(variance, false) } else { 0.0 }, neighbour(variance, true));
+                assert!(variance.sqrt() <= limit && above.sqrt() > limit, "{limit}: {variance}");
+                values.extend([below, variance, above]);
+            }
+            for v in values {
                 assert_eq!((if v > 0.0 { v } else { 0.0 }) <= variance, v.max(0.0).sqrt() <= limit, "{limit}, {v}");
             }
         }
