@@ -58,10 +58,13 @@ pub struct Score {
     pub heading_deg: Vec<f64>,
 }
 
+/// The bytes of a file's start that [`looks_like_truth`] looks at.
+pub const TRUTH_HEAD_BYTES: usize = 4096;
+
 /// Whether `bytes` look like a truth file: the first line that is not a
-/// comment names the column `qw`.
+/// comment (within the first [`TRUTH_HEAD_BYTES`]) names the column `qw`.
 pub fn looks_like_truth(bytes: &[u8]) -> bool {
-    let head = &bytes[..bytes.len().min(4096)];
+    let head = &bytes[..bytes.len().min(TRUTH_HEAD_BYTES)];
     let text = String::from_utf8_lossy(head);
     text.lines()
         .map(|l| l.trim_start_matches('\u{feff}').trim())

@@ -159,8 +159,16 @@ pub struct IncomingFile {
     state: Incoming,
 }
 
-/// The first bytes of an [`IncomingFile`] that tell what it is.
-const KIND_BYTES: usize = 4096;
+/// The first bytes of an [`IncomingFile`] that tell what it is: as many
+/// as [`is_capture`] looks at.
+const KIND_BYTES: usize = crate::truth::TRUTH_HEAD_BYTES;
+
+/// Whether a file starting with `start` is read as a capture: it is
+/// neither a saved workspace (told by its first line) nor a truth file
+/// (told by its first [`crate::truth::TRUTH_HEAD_BYTES`]).
+fn is_capture(start: &[u8]) -> bool {
+    !crate::saved::looks_like_workspace(start) && !crate::truth::looks_like_truth(start)
+}
 
 #[derive(Debug)]
 enum Incoming {
@@ -194,7 +202,7 @@ impl IncomingFile {
                     return Ok(());
                 }
                 let start = std::mem::take(bytes);
-                if crate::saved::looks_like_workspace(&start) || crate::truth::looks_like_truth(&start) {
+                if !is_capture(&start) {
                     self.state = Incoming::Whole(start);
                     return Ok(());
                 }
@@ -772,7 +780,7 @@ impl Workspace {
             *self = crate::saved::load(name, bytes)?;
             return Ok(Added::Workspace);
         }
-        if !crate::truth::looks_like_truth(bytes) {
+        if is_capture(bytes) {
             let capture = crate::capture::parse(name, bytes, options)?;
             return Ok(Added::Capture(self.add(capture)));
         }

@@ -388,13 +388,17 @@ fn slow_record(name: &str, line: u64, fields: &[&[u8]], decimal_comma: bool) -> 
     Ok(values)
 }
 
-/// Refuses text that is not ASCII or UTF-8, saying what it is.
+/// The bytes of a file's start that [`check_encoding`] looks at.
+pub(super) const ENCODING_HEAD_BYTES: usize = 4096;
+
+/// Refuses text that is not ASCII or UTF-8, saying what it is (from its
+/// first [`ENCODING_HEAD_BYTES`]).
 pub(super) fn check_encoding(name: &str, bytes: &[u8]) -> Result<()> {
     let refuse = |message: &str| Err(Error::Capture { file: name.to_string(), message: message.to_string() });
     if bytes.starts_with(b"\xFF\xFE") || bytes.starts_with(b"\xFE\xFF") {
         return refuse("the file is UTF-16 text (it starts with a UTF-16 byte order mark): save it as UTF-8 or ASCII and load it again");
     }
-    let head = &bytes[..bytes.len().min(4096)];
+    let head = &bytes[..bytes.len().min(ENCODING_HEAD_BYTES)];
     let zeros = head.iter().filter(|&&b| b == 0).count();
     if zeros > 0 {
         // UTF-16 text without a mark has a zero byte beside each ASCII character.
@@ -505,9 +509,18 @@ fn sample_times(name: &str, samples: &Samples, lines: &LineNumbers, kind: TimeCo
 }
 
 /// `;` or tab when the first data line has one, else `,`.
-pub(super) fn detect_delimiter(bytes: &[u8]) -> u8 {
-    let first_data_line =
-        bytes.split(|&b| b == b'\n').find(|line| !line.starts_with(b"#") && line.iter().any(|b| !b.is_ascii_whitespace())).unwrap_or(&[]);
+fn detect_delimiter(bytes: &[u8]) -> u8 {
+    delimiter_of(bytes.split(|&b| b == b'\n').find(|line| is_data_line(line)).unwrap_or(&[]))
+}
+
+/// Whether a line (without its LF) is neither a comment nor blank.
+pub(super) fn is_data_line(line: &[u8]) -> bool {
+    !line.starts_with(b"#") && line.iter().any(|b| !b.is_ascii_whitespace())
+}
+
+/// The separator a file's first data line says: `;` or tab when it has
+/// one (a tab only without a comma), else `,`.
+pub(super) fn delimiter_of(first_data_line: &[u8]) -> u8 {
     if first_data_line.contains(&b';') {
         b';'
     } else if first_data_line.contains(&b'\t') && !first_data_line.contains(&b',') {

@@ -8,7 +8,7 @@ use crate::error::{Error, Result};
 
 /// The bytes of a file's start that [`parse`](super::parse) looks at
 /// before reading its lines (for zero bytes).
-const HEAD_BYTES: usize = 4096;
+const HEAD_BYTES: usize = parse::ENCODING_HEAD_BYTES;
 
 /// A start this long with no whole data line in it: the file is read
 /// whole once it has come, as [`parse`](super::parse) reads it.
@@ -174,10 +174,13 @@ impl Start {
             }
             self.encoding_checked = true;
         }
-        while let Some(end) = memchr::memchr(b'\n', &body[self.searched.max(self.looked)..]).map(|at| self.searched.max(self.looked) + at) {
+        loop {
+            let from = self.searched.max(self.looked);
+            let Some(end) = memchr::memchr(b'\n', &body[from..]).map(|at| from + at) else { break };
+            // The first data line: the one `parse` reads the separator from.
             let line = &body[self.looked..end];
-            if !line.starts_with(b"#") && line.iter().any(|b| !b.is_ascii_whitespace()) {
-                return Settled::Lines { delimiter: parse::detect_delimiter(body) };
+            if parse::is_data_line(line) {
+                return Settled::Lines { delimiter: parse::delimiter_of(line) };
             }
             self.looked = end + 1;
         }
