@@ -11,7 +11,7 @@ mod rotation;
 mod series;
 mod triad;
 
-pub use euler::{EulerAngles, EulerSequence};
+pub use euler::{EulerAngles, EulerSequence, GimbalLockTest, ORDER_KEY_TOLERANCE};
 pub use integrate::{strapdown, trapezoid_per_axis};
 pub use rotation::from_rotation_vector;
 pub use series::{from_own_angles, Attitudes, PackedQuaternion};

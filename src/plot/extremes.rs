@@ -87,6 +87,45 @@ impl BlockExtremes {
         }
     }
 
+    /// [`BlockExtremes::extend_channels`] for values that cost much more
+    /// than a key that orders them (an angle's atan2 against a ratio):
+    /// `keys(i)` gives sample `i`'s keys, `value(i, channel)` one of its
+    /// values. A key that is not NaN must belong to a finite value, and two
+    /// keys more than `tolerance` apart must order their values strictly the
+    /// same way; a NaN key says nothing, and its value is computed. A value
+    /// is computed only where a key comes within `tolerance` of a block's
+    /// lowest or highest so far, and for each block's extremes once it is
+    /// done, so the result is the same as that of `extend_channels` over the
+    /// values, ties included (the earliest wins), for a few values a block
+    /// instead of each.
+    pub fn extend_channels_keyed<const N: usize>(
+        all: &mut [BlockExtremes; N],
+        count: usize,
+        until: usize,
+        tolerance: f64,
+        mut keys: impl FnMut(usize) -> [f64; N],
+        value: impl Fn(usize, usize) -> f64,
+    ) {
+        let start = all.first().map_or(0, |e| e.blocks.len());
+        for block in start..until.min(count).div_ceil(BLOCK) {
+            let mut extremes = [[None::<Candidate>; 2]; N];
+            for i in block * BLOCK..((block + 1) * BLOCK).min(count) {
+                for (channel, (pair, key)) in extremes.iter_mut().zip(keys(i)).enumerate() {
+                    let [low, high] = pair;
+                    Candidate::offer(low, i, key, tolerance, std::cmp::Ordering::Less, |j| value(j, channel));
+                    Candidate::offer(high, i, key, tolerance, std::cmp::Ordering::Greater, |j| value(j, channel));
+                }
+            }
+            for (channel, (series, [low, high])) in all.iter_mut().zip(extremes).enumerate() {
+                let settle = |c: Option<Candidate>, none: f64| {
+                    c.map_or((NONE, none), |c| (c.index as u32, c.value.unwrap_or_else(|| value(c.index, channel))))
+                };
+                let ((low, low_value), (high, high_value)) = (settle(low, f64::INFINITY), settle(high, f64::NEG_INFINITY));
+                series.blocks.push(Block { low, high, low_value, high_value });
+            }
+        }
+    }
+
     /// How many samples it summarises at most.
     pub fn capacity(&self) -> usize {
         self.blocks.len() * BLOCK
@@ -109,6 +148,55 @@ impl BlockExtremes {
         valid.then(|| BlockExtremes {
             blocks: blocks.into_iter().map(|(low, high, low_value, high_value)| Block { low, high, low_value, high_value }).collect(),
         })
+    }
+}
+
+/// A block's lowest or highest so far in
+/// [`BlockExtremes::extend_channels_keyed`]: the sample, its key, and its
+/// value once computed.
+#[derive(Debug, Clone, Copy)]
+struct Candidate {
+    index: usize,
+    key: f64,
+    value: Option<f64>,
+}
+
+impl Candidate {
+    /// Offers sample `index` with `key` to `best`, kept when its value is
+    /// strictly `beyond` (less, for the lowest; greater, for the highest)
+    /// the best's, as `extend_channels` keeps it; `value` computes a
+    /// sample's value where the keys cannot tell.
+    fn offer(
+        best: &mut Option<Candidate>,
+        index: usize,
+        key: f64,
+        tolerance: f64,
+        beyond: std::cmp::Ordering,
+        value: impl Fn(usize) -> f64,
+    ) {
+        let Some(current) = best else {
+            if !key.is_nan() {
+                *best = Some(Candidate { index, key, value: None });
+            } else {
+                let v = value(index);
+                *best = v.is_finite().then_some(Candidate { index, key, value: Some(v) });
+            }
+            return;
+        };
+        // How far `key` is beyond the best's, in the direction that keeps it.
+        let ahead = if beyond == std::cmp::Ordering::Greater { key - current.key } else { current.key - key };
+        if ahead > tolerance {
+            *best = Some(Candidate { index, key, value: None });
+        } else if ahead < -tolerance {
+            // Certainly not beyond it.
+        } else {
+            // Too close to tell by the keys, or a NaN key: the values decide.
+            let v = value(index);
+            let held = *current.value.get_or_insert_with(|| value(current.index));
+            if v.is_finite() && v.partial_cmp(&held) == Some(beyond) {
+                *best = Some(Candidate { index, key, value: Some(v) });
+            }
+        }
     }
 }
 
@@ -221,6 +309,45 @@ mod tests {
         let empty = BlockExtremes::new(64, |_| f64::NAN);
         assert_eq!(empty.blocks().next(), Some((NONE, NONE, f64::INFINITY, f64::NEG_INFINITY)));
         assert_eq!(BlockExtremes::from_blocks(64, empty.blocks().collect()), Some(empty));
+    }
+
+    #[test]
+    fn extremes_by_keys_are_those_of_every_value_ties_and_gaps_included() {
+        // Values with runs of ties, NaN and infinite gaps; keys that order
+        // them only to within 1 (whole numbers below the values), or say
+        // nothing (NaN) now and then.
+        let values: Vec<f64> = (0..1000)
+            .map(|i| match i % 97 {
+                0..=4 => f64::NAN,
+                5 => f64::INFINITY,
+                _ if (300..340).contains(&i) => 2.5,
+                _ => ((i * 7919) % 200) as f64 * 0.25 - 20.0,
+            })
+            .collect();
+        let key = |i: usize| match values[i] {
+            v if !v.is_finite() || i % 11 == 0 => f64::NAN,
+            v => v.floor(),
+        };
+        let plain = BlockExtremes::new(values.len(), |i| values[i]);
+        for tolerance in [1.0, 3.0, 1e9] {
+            // In one run, and in runs that stop part-way through a block.
+            for until in [values.len(), 100, 640] {
+                let mut keyed = [BlockExtremes::with_room(values.len())];
+                let computed = std::cell::Cell::new(0);
+                let value = |i: usize, _| {
+                    computed.set(computed.get() + 1);
+                    values[i]
+                };
+                BlockExtremes::extend_channels_keyed(&mut keyed, values.len(), until, tolerance, |i| [key(i)], value);
+                BlockExtremes::extend_channels_keyed(&mut keyed, values.len(), values.len(), tolerance, |i| [key(i)], value);
+                assert_eq!(keyed[0], plain, "tolerance {tolerance}, until {until}");
+                // Coarse as the keys are, fewer values are computed than
+                // there are samples (each offered as a lowest and a highest).
+                if tolerance == 1.0 {
+                    assert!(computed.get() < values.len(), "{} values computed", computed.get());
+                }
+            }
+        }
     }
 
     /// The same reduction by reading every sample of each bucket.

@@ -15,7 +15,7 @@ use std::sync::Arc;
 
 use nalgebra::{Unit, UnitQuaternion, Vector3};
 
-use crate::attitude::{Attitudes, EulerAngles, EulerSequence};
+use crate::attitude::{Attitudes, EulerAngles, EulerSequence, GimbalLockTest, ORDER_KEY_TOLERANCE};
 use crate::compare::{AttitudeComparison, ComparisonSums};
 use crate::plot::{spans, BlockExtremes, TimeRange};
 
@@ -140,7 +140,29 @@ impl Pass {
     /// Reads `attitudes` in `sequence` up to the block that holds sample
     /// `until` (the reference's angles read that far already).
     pub fn read(&mut self, until: usize, attitudes: &Attitudes, sequence: EulerSequence, margin_rad: f64, reference: Option<&Reference>) {
-        self.advance(until, |i| attitudes.at(i), |q, _| EulerAngles::from_quaternion(q, sequence), margin_rad, reference);
+        if self.sums.is_none() && own_in_pass(&self.own, self.count).is_none() {
+            self.read_extremes(until, attitudes, sequence, margin_rad);
+        } else {
+            self.advance(until, |i| attitudes.at(i), |q, _| EulerAngles::from_quaternion(q, sequence), margin_rad, reference);
+        }
+    }
+
+    /// [`Pass::read`] with nothing to compare, where only the extremes and
+    /// the gimbal lock are wanted: found from keys that order the angles
+    /// (see [`EulerAngles::order_keys`]), the angles computed only for a
+    /// few samples a block, with the same result as reading every angle
+    /// (TRIAD's first chart at a million rows waited for three inverse
+    /// trigonometric functions a sample).
+    fn read_extremes(&mut self, until: usize, attitudes: &Attitudes, sequence: EulerSequence, margin_rad: f64) {
+        let Pass { count, locked, extremes, .. } = self;
+        let lock = GimbalLockTest::new(margin_rad);
+        let keys = |i| {
+            let keys = EulerAngles::order_keys(&attitudes.at(i).to_rotation_matrix(), sequence);
+            locked.push(lock.is_near(keys[1]));
+            keys
+        };
+        let degrees = |i, channel| EulerAngles::from_quaternion(&attitudes.at(i), sequence).degrees()[channel];
+        BlockExtremes::extend_channels_keyed(extremes, *count, until, ORDER_KEY_TOLERANCE, keys, degrees);
     }
 
     /// [`Pass::read`] of the reference method itself, whose angles it has.
@@ -186,5 +208,43 @@ impl Pass {
             gimbal_samples: self.locked.iter().filter(|&&f| f).count(),
         };
         (reading, self.sums.map(ComparisonSums::finish))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn extremes_read_by_keys_are_those_of_every_angle() {
+        // A tumble through every roll and yaw, across ±180° and up to and
+        // past ±90° of pitch, with a run held still (ties), a half turn
+        // (elements of exactly zero) and a partial last block.
+        let quaternions: Vec<UnitQuaternion<f64>> = (0..5000)
+            .map(|i| {
+                let t = f64::from(i) * 0.01;
+                match i {
+                    1000..=1199 => UnitQuaternion::from_euler_angles(0.3, 1.2, -2.0),
+                    1200..=1210 => UnitQuaternion::from_axis_angle(&Vector3::z_axis(), std::f64::consts::PI),
+                    1211..=1220 => UnitQuaternion::identity(),
+                    _ => UnitQuaternion::from_euler_angles(1.7 * t, 1.58 * (0.9 * t).sin(), -2.3 * t),
+                }
+            })
+            .collect();
+        let attitudes = Attitudes::from(&quaternions[..]);
+        for sequence in [EulerSequence::ZyxYawPitchRoll, EulerSequence::XyzRollPitchYaw] {
+            for margin_deg in [10.0f64, 1.0, 0.0, -1.0] {
+                let margin = margin_deg.to_radians();
+                let mut keyed = Pass::new(attitudes.len(), None, None);
+                // In two runs, the first stopping part-way through a block.
+                keyed.read(1500, &attitudes, sequence, margin, None);
+                keyed.read(usize::MAX, &attitudes, sequence, margin, None);
+                let mut every = Pass::new(attitudes.len(), None, None);
+                every.advance(usize::MAX, |i| attitudes.at(i), |q, _| EulerAngles::from_quaternion(q, sequence), margin, None);
+                assert_eq!(keyed.locked, every.locked, "{sequence}, {margin_deg}°");
+                assert_eq!(keyed.extremes, every.extremes, "{sequence}, {margin_deg}°");
+                assert_eq!(every.locked.iter().any(|&l| l), margin_deg > 0.0, "{sequence}, {margin_deg}°");
+            }
+        }
     }
 }
