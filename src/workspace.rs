@@ -61,18 +61,19 @@ crate::keyed_text!(Role, display);
 pub fn guess_role(capture: &Capture, model: &SensorModel) -> Role {
     // The rate at rest is the median of at most 100 000 evenly spaced
     // samples: enough for a guess, and a large capture loads sooner.
+    // (Reading the picked samples alone, the three axes in one pass: a
+    // sample iterator stepped by `step_by` would read every one it skips.)
     let step = capture.len().div_ceil(100_000).max(1);
-    let mut medians = [0.0; 3];
-    for (axis, median) in medians.iter_mut().enumerate() {
-        let mut values: Vec<f64> = capture.samples.iter().step_by(step).map(|s| s.gyroscope[axis]).collect();
-        *median = crate::stats::median_in_place(&mut values);
+    let gyroscope = |i: usize| capture.samples.sensors_at(i).gyroscope;
+    let mut axes: [Vec<f64>; 3] = std::array::from_fn(|_| Vec::with_capacity(capture.len().div_ceil(step)));
+    for i in (0..capture.len()).step_by(step) {
+        let rate = gyroscope(i);
+        axes.iter_mut().zip(rate.iter()).for_each(|(values, &value)| values.push(value));
     }
+    let medians = nalgebra::Vector3::from(axes.map(|mut values| crate::stats::median_in_place(&mut values)));
     // Moving as soon as one sample turns fast enough: a motion capture is
     // told from its first turn, not from a pass over all of it.
-    let moving = capture.samples.iter().any(|s| {
-        let d = s.gyroscope - nalgebra::Vector3::from(medians);
-        d.norm() / model.gyroscope_lsb_per_deg_s >= MIN_PEAK_RATE_DEG_S
-    });
+    let moving = (0..capture.len()).any(|i| (gyroscope(i) - medians).norm() / model.gyroscope_lsb_per_deg_s >= MIN_PEAK_RATE_DEG_S);
     if moving {
         return Role::Motion;
     }
