@@ -84,9 +84,11 @@ pub struct AngleStats {
 /// MB instead of 24 is much of what bounds a page's memory then. A median
 /// or 95th percentile moves by at most 6·10⁻⁸ of itself (10⁻⁷ ° at 2°),
 /// what the packed attitudes carry, and far below what the tables print.
+/// (Each is kept as the integer that orders as it does, which selection
+/// compares faster.)
 #[derive(Debug)]
 struct AngleSeries {
-    degrees: Vec<f32>,
+    degrees: Vec<stats::OrderedF32>,
     sum: f64,
     squares: f64,
     max: f64,
@@ -106,7 +108,7 @@ impl AngleSeries {
         if degrees > self.max {
             self.max = degrees;
         }
-        self.degrees.push(degrees as f32);
+        self.degrees.push(stats::OrderedF32::from(degrees as f32));
     }
 
     fn finish(mut self) -> AngleStats {
