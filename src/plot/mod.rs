@@ -103,8 +103,10 @@ impl ChartStyle {
         (css_pixels * self.scale).round().max(1.0) as u32
     }
 
-    fn font(&self, css_pixels: f64) -> (&'static str, f64) {
-        ("sans-serif", css_pixels * self.scale)
+    fn font(&self, css_pixels: f64) -> (FontFamily<'static>, f64) {
+        // The family itself, not its name: plotters lowercases a name to
+        // look it up, which put Unicode's case tables in the page's module.
+        (FontFamily::SansSerif, css_pixels * self.scale)
     }
 }
 
