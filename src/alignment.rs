@@ -141,12 +141,19 @@ pub fn check_alignment(
     };
 
     let configured = score(maps.accelerometer, maps.magnetometer, &all);
-    let mut candidates = search(&vectors, &subset);
-    candidates.sort_by(|a, b| a.median_deg.total_cmp(&b.median_deg));
-    candidates.truncate(3);
+    // The three best of the search, in order (the earlier of equals
+    // first, as a stable sort would leave them).
+    let mut candidates: Vec<AlignmentScore> = Vec::with_capacity(4);
+    for candidate in search(&vectors, &subset) {
+        let at = candidates.partition_point(|kept| kept.median_deg.total_cmp(&candidate.median_deg).is_le());
+        if at < 3 {
+            candidates.insert(at, candidate);
+            candidates.truncate(3);
+        }
+    }
     // Rescore the winners on every sample, so they compare fairly with the configured maps.
     let mut best: Vec<AlignmentScore> = candidates.iter().map(|c| score(c.accelerometer, c.magnetometer, &all)).collect();
-    best.sort_by(|a, b| a.median_deg.total_cmp(&b.median_deg));
+    crate::stats::sort_few_by(&mut best, |a, b| a.median_deg.total_cmp(&b.median_deg).is_lt());
 
     let same_class = |a: AxisMap, b: AxisMap| a == b || a == b.negated();
     let configured_is_best = best.first().is_some_and(|top| {

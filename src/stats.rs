@@ -146,6 +146,20 @@ impl Ranked for OrderedF32 {
     }
 }
 
+/// Sorts a few values (a few dozen at most: it takes time growing as the
+/// square of their count) by `less`, stably, by insertion: each type the
+/// standard library's sorts are given adds their 3 to 6 KB to the page's
+/// module, for these a handful of values each.
+pub fn sort_few_by<T>(values: &mut [T], less: impl Fn(&T, &T) -> bool) {
+    for i in 1..values.len() {
+        let mut j = i;
+        while j > 0 && less(&values[j], &values[j - 1]) {
+            values.swap(j, j - 1);
+            j -= 1;
+        }
+    }
+}
+
 /// The median (the mean of the middle two for an even count); 0 for an
 /// empty slice. Reorders `values`; O(n).
 pub fn median_in_place(values: &mut [f64]) -> f64 {
@@ -197,7 +211,7 @@ fn few_distinct(values: &[f64]) -> Option<Vec<(f64, usize)>> {
             return None;
         }
     }
-    distinct.sort_by(|a, b| a.0.total_cmp(&b.0));
+    sort_few_by(&mut distinct, |a, b| a.0.total_cmp(&b.0).is_lt());
     Some(distinct)
 }
 
@@ -333,6 +347,21 @@ mod tests {
         assert_eq!(percentiles_in_place(&mut single.clone(), ps), percentiles_in_place(&mut double.clone(), ps));
         assert_eq!(percentiles_in_place(&mut [2.5f32], [50.0]), [2.5]);
         assert_eq!(percentiles_in_place(&mut Vec::<f32>::new(), [50.0]), [0.0]);
+    }
+
+    #[test]
+    fn a_few_sorted_by_insertion_are_as_a_stable_sort_leaves_them() {
+        // Pairs of a key with many equals and their first position, so
+        // that stability shows; NaN and the zeros among the keys.
+        let keys = [3.0, -0.0, 1.0, f64::NAN, 0.0, 3.0, -2.0, 1.0, 1.0, f64::INFINITY, -2.0, 0.0];
+        for count in 0..=keys.len() {
+            let mut few: Vec<(f64, usize)> = keys[..count].iter().copied().zip(0..).collect();
+            let mut stable = few.clone();
+            stable.sort_by(|a, b| a.0.total_cmp(&b.0));
+            sort_few_by(&mut few, |a, b| a.0.total_cmp(&b.0).is_lt());
+            let bits = |v: &[(f64, usize)]| v.iter().map(|(k, i)| (k.to_bits(), *i)).collect::<Vec<_>>();
+            assert_eq!(bits(&few), bits(&stable), "{count} values");
+        }
     }
 
     #[test]

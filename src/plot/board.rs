@@ -208,7 +208,7 @@ fn draw_pose<DB: DrawingBackend>(
             visible.push((depth, world.iter().map(&screen).collect(), color));
         }
     }
-    visible.sort_by(|a, b| a.0.total_cmp(&b.0));
+    crate::stats::sort_few_by(&mut visible, |a, b| a.0.total_cmp(&b.0).is_lt());
     for (_, points, color) in visible {
         area.draw(&Polygon::new(points.clone(), color.filled())).map_err(chart_error)?;
         let mut outline = points;

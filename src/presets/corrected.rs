@@ -732,7 +732,7 @@ impl Finishing {
                 .read(&missing, &self.methods, &self.time_s, margin, Some(&vertical), &mut |stage, done| progress(stage, 0.9 + 0.1 * done))
         });
         self.read.extend(missing.into_iter().zip(got));
-        self.read.sort_by_key(|(i, _)| *i);
+        crate::stats::sort_few_by(&mut self.read, |a, b| a.0 < b.0);
         let (readings, comparisons) = reading.assemble(std::mem::take(&mut self.read).into_iter().map(|(_, one)| one).collect(), None);
         for (result, reading) in self.methods.iter_mut().zip(readings) {
             result.reading = reading;
