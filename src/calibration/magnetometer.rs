@@ -133,7 +133,7 @@ impl MagnetometerCalibration {
             ));
         }
         let n = points.len() as f64;
-        let mean_norm = points.iter().map(|p| p.norm()).sum::<f64>() / n;
+        let mean_norm = sphere.mean_magnitude;
         let raw_spread = (points.iter().map(|p| (p.norm() - mean_norm).powi(2)).sum::<f64>() / n).sqrt();
         if fit.residual_rms > self.max_residual_ratio * raw_spread {
             return Err(format!(
@@ -169,9 +169,10 @@ pub fn fit_ellipsoid(points: &[Vector3<f64>], spread: f64) -> Result<Magnetomete
             2.0 * d.y,
             2.0 * d.z,
         ]);
-        normal += row * row.transpose();
+        super::sphere::add_outer_product(&mut normal, &row);
         rhs += row;
     }
+    normal.fill_lower_triangle_with_upper_triangle();
     let u = normal.cholesky().ok_or_else(undetermined)?.solve(&rhs);
     let m = Matrix3::new(u[0], u[3], u[4], u[3], u[1], u[5], u[4], u[5], u[2]);
     let v = Vector3::new(u[6], u[7], u[8]);

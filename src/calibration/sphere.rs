@@ -1,6 +1,6 @@
 //! Hard-iron magnetometer calibration: a least-squares sphere fit.
 
-use nalgebra::{Matrix3, Matrix4, Vector3, Vector4};
+use nalgebra::{Matrix3, Matrix4, SMatrix, SVector, Vector3, Vector4};
 
 use crate::error::{Error, Result};
 
@@ -18,6 +18,21 @@ pub struct SphereFit {
     /// rotation covered the sphere. (Not of the fitted radius: a blob of
     /// noise at rest fits a tiny sphere and would look well covered.)
     pub spread: f64,
+    /// The samples' mean magnitude, in their unit.
+    pub mean_magnitude: f64,
+}
+
+/// Adds `row · rowᵀ` to the upper triangle of `normal` (the lower one is
+/// left for [`nalgebra::Matrix::fill_lower_triangle_with_upper_triangle`] once every
+/// row is in): the same sums, each product computed once instead of twice
+/// (the magnetometer's fits over a million samples are on the way to the
+/// page's first charts).
+pub(crate) fn add_outer_product<const N: usize>(normal: &mut SMatrix<f64, N, N>, row: &SVector<f64, N>) {
+    for i in 0..N {
+        for j in i..N {
+            normal[(i, j)] += row[i] * row[j];
+        }
+    }
 }
 
 /// Fits `|p − c|² = r²` by linear least squares (`|p|² = 2 p·c + (r² − |c|²)`).
@@ -35,13 +50,17 @@ pub fn fit_sphere(points: &[Vector3<f64>], min_spread: f64) -> Result<SphereFit>
     let mut normal = Matrix4::zeros();
     let mut rhs = Vector4::zeros();
     let mut scatter = Matrix3::zeros();
+    let mut magnitudes = 0.0;
     for p in points {
+        magnitudes += p.norm();
         let d = p - mean;
         let row = Vector4::new(2.0 * d.x, 2.0 * d.y, 2.0 * d.z, 1.0);
-        normal += row * row.transpose();
+        add_outer_product(&mut normal, &row);
         rhs += row * d.norm_squared();
-        scatter += d * d.transpose();
+        add_outer_product(&mut scatter, &d);
     }
+    normal.fill_lower_triangle_with_upper_triangle();
+    scatter.fill_lower_triangle_with_upper_triangle();
     let solution =
         normal.lu().solve(&rhs).ok_or_else(|| Error::Analysis("the magnetometer samples do not determine a sphere".to_string()))?;
     let center_offset = Vector3::new(solution[0], solution[1], solution[2]);
@@ -52,7 +71,7 @@ pub fn fit_sphere(points: &[Vector3<f64>], min_spread: f64) -> Result<SphereFit>
     let radius = radius_squared.sqrt();
     let center = mean + center_offset;
     let thinnest = (scatter / n).symmetric_eigenvalues().min().max(0.0).sqrt();
-    let mean_magnitude = points.iter().map(|p| p.norm()).sum::<f64>() / n;
+    let mean_magnitude = magnitudes / n;
     let spread = if mean_magnitude > 0.0 { thinnest / mean_magnitude } else { 0.0 };
     if spread < min_spread {
         return Err(Error::Analysis(format!(
@@ -61,7 +80,7 @@ pub fn fit_sphere(points: &[Vector3<f64>], min_spread: f64) -> Result<SphereFit>
         )));
     }
     let residual_rms = (points.iter().map(|p| ((p - center).norm() - radius).powi(2)).sum::<f64>() / n).sqrt();
-    Ok(SphereFit { center, radius, residual_rms, spread })
+    Ok(SphereFit { center, radius, residual_rms, spread, mean_magnitude })
 }
 
 #[cfg(test)]
