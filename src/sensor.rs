@@ -251,8 +251,9 @@ impl BodySeries {
             magnetometer: Vec::with_capacity(samples.len()),
             gyroscope: Vec::with_capacity(samples.len()),
         };
-        for sample in samples.iter() {
-            let (accelerometer, magnetometer, gyroscope) = body_sample(&sample, model, maps);
+        // The counts alone: the times are given.
+        for i in 0..samples.len() {
+            let (accelerometer, magnetometer, gyroscope) = body_sample(&samples.sensors_at(i), model, maps);
             series.accelerometer.push(accelerometer);
             series.magnetometer.push(magnetometer);
             series.gyroscope.push(gyroscope);
