@@ -83,8 +83,9 @@ fn diamond((y, x): (f64, f64)) -> f64 {
 #[derive(Debug, Clone, Copy)]
 pub struct GimbalLockTest {
     margin: f64,
-    /// The sine of the pitch limit, when that limit lies in [0, π/2]
-    /// (a sine beyond it is then certainly past the limit).
+    /// The sine of the pitch limit, when that limit lies in [0, π/2] (a
+    /// sine beyond it by more than the tolerance is then certainly past
+    /// the limit, one short of it by as much certainly not).
     limit_sine: Option<f64>,
 }
 
