@@ -25,7 +25,7 @@ pub fn percentile_in_place(values: &mut [f64], p: f64) -> f64 {
     match values.len() {
         0 => 0.0,
         1 => values[0],
-        n => match few_distinct(values) {
+        n => match few_distinct(values.iter().copied()) {
             Some(counted) => percentile_of_counted(&counted, n, p),
             None => interpolated(n, p, |below| adjacent_ranks(values, below)),
         },
@@ -169,7 +169,7 @@ pub fn median_in_place(values: &mut [f64]) -> f64 {
 /// The median of a copy of `values` (none is made when they hold at most
 /// 16 distinct values, as sample intervals do); O(n).
 pub fn median(values: &[f64]) -> f64 {
-    match few_distinct(values) {
+    match few_distinct(values.iter().copied()) {
         Some(counted) if values.len() > 1 => percentile_of_counted(&counted, values.len(), 50.0),
         _ => median_in_place(&mut values.to_vec()),
     }
@@ -182,9 +182,26 @@ pub fn lower_median_in_place(values: &mut [f64]) -> f64 {
         return 0.0;
     }
     let k = (values.len() - 1) / 2;
-    match few_distinct(values) {
+    match few_distinct(values.iter().copied()) {
         Some(counted) => ranked(&counted, k),
         None => *values.select_nth_unstable_by(k, f64::total_cmp).1,
+    }
+}
+
+/// [`lower_median_in_place`] of `values` as they come: counted as they
+/// come when they hold at most 16 distinct values (as sample intervals
+/// do), with none kept; else kept and selected.
+pub fn lower_median_of(values: impl Iterator<Item = f64> + Clone) -> f64 {
+    match few_distinct(values.clone()) {
+        Some(counted) => {
+            let n: usize = counted.iter().map(|&(_, count)| count).sum();
+            if n == 0 {
+                0.0
+            } else {
+                ranked(&counted, (n - 1) / 2)
+            }
+        }
+        None => lower_median_in_place(&mut values.collect::<Vec<f64>>()),
     }
 }
 
@@ -192,11 +209,11 @@ pub fn lower_median_in_place(values: &mut [f64]) -> f64 {
 /// `f64::total_cmp`'s order, when there are at most 16 of them (a capture's
 /// sample intervals in ms, say); `None` as soon as a 17th turns up (for
 /// readings that vary, within the first few dozen values).
-fn few_distinct(values: &[f64]) -> Option<Vec<(f64, usize)>> {
+fn few_distinct(values: impl IntoIterator<Item = f64>) -> Option<Vec<(f64, usize)>> {
     const MOST: usize = 16;
     let mut distinct: Vec<(f64, usize)> = Vec::with_capacity(MOST);
     let mut last = 0;
-    for &value in values {
+    for value in values {
         // Most values repeat the one before: look there first.
         let same = |&(seen, _): &(f64, usize)| seen.to_bits() == value.to_bits();
         if distinct.get(last).is_some_and(same) {
@@ -474,6 +491,7 @@ mod tests {
 
     #[test]
     fn quantiles_of_few_distinct_values_are_the_sorted_ones() {
+        assert_eq!(lower_median_of(std::iter::empty()), 0.0);
         // Sample intervals in ms: a few values (and -0, 0, NaN), many times
         // each, against a full sort; then 17 distinct values (selection).
         for distinct in [1u64, 3, 16, 17] {
@@ -489,6 +507,8 @@ mod tests {
                 sorted.sort_by(f64::total_cmp);
                 let median = lower_median_in_place(&mut values.clone());
                 assert_eq!(median.to_bits(), sorted[(n - 1) / 2].to_bits(), "{distinct} values, n = {n}");
+                // The same from the values as they come, kept or not.
+                assert_eq!(lower_median_of(values.iter().copied()).to_bits(), median.to_bits(), "{distinct} values, n = {n}");
                 // Percentiles and the median, interpolated between the sorted ranks.
                 let finite: Vec<f64> = values.iter().copied().filter(|v| !v.is_nan()).collect();
                 let mut sorted = finite.clone();

@@ -457,8 +457,10 @@ fn sample_times(name: &str, samples: &Samples, lines: &LineNumbers, kind: TimeCo
         TimeColumn::Timestamp if i == 0 => 0.0,
         TimeColumn::Timestamp => value(i) - value(i - 1),
     };
-    let mut steps: Vec<f64> = (1..samples.len()).map(interval).filter(|d| *d > 0.0).collect();
-    if steps.is_empty() && samples.len() > 1 {
+    // The positive steps, read as they come (not kept, when they take a
+    // few values, as they do).
+    let steps = (1..samples.len()).map(interval).filter(|d| *d > 0.0);
+    if steps.clone().next().is_none() && samples.len() > 1 {
         return Err(Error::Capture {
             file: name.to_string(),
             message: format!("no usable time: the {} column never advances (every interval is 0 ms)", kind.name()),
@@ -466,7 +468,7 @@ fn sample_times(name: &str, samples: &Samples, lines: &LineNumbers, kind: TimeCo
     }
     // The lower median: of two steps, the smaller, so one absurd value
     // cannot set the scale it is judged by.
-    let median = crate::stats::lower_median_in_place(&mut steps);
+    let median = crate::stats::lower_median_of(steps);
     let limit_ms = (MAX_GAP_FACTOR * median).clamp(MIN_GAP_S * 1000.0, MAX_INTERVAL_S * 1000.0);
     if median > limit_ms {
         return Err(Error::Capture {
