@@ -178,13 +178,9 @@ pub fn median(values: &[f64]) -> f64 {
 /// The lower median: of the middle two, the smaller; 0 for an empty slice.
 /// Reorders `values`; O(n).
 pub fn lower_median_in_place(values: &mut [f64]) -> f64 {
-    if values.is_empty() {
-        return 0.0;
-    }
-    let k = (values.len() - 1) / 2;
     match few_distinct(values.iter().copied()) {
-        Some(counted) => ranked(&counted, k),
-        None => *values.select_nth_unstable_by(k, f64::total_cmp).1,
+        Some(counted) => lower_median_of_counted(&counted),
+        None => lower_median_by_selection(values),
     }
 }
 
@@ -193,16 +189,22 @@ pub fn lower_median_in_place(values: &mut [f64]) -> f64 {
 /// do), with none kept; else kept and selected.
 pub fn lower_median_of(values: impl Iterator<Item = f64> + Clone) -> f64 {
     match few_distinct(values.clone()) {
-        Some(counted) => {
-            let n: usize = counted.iter().map(|&(_, count)| count).sum();
-            if n == 0 {
-                0.0
-            } else {
-                ranked(&counted, (n - 1) / 2)
-            }
-        }
-        None => lower_median_in_place(&mut values.collect::<Vec<f64>>()),
+        Some(counted) => lower_median_of_counted(&counted),
+        None => lower_median_by_selection(&mut values.collect::<Vec<f64>>()),
     }
+}
+
+/// The lower median of the values [`few_distinct`] counted; 0 for none.
+fn lower_median_of_counted(counted: &[(f64, usize)]) -> f64 {
+    match counted.iter().map(|&(_, count)| count).sum::<usize>() {
+        0 => 0.0,
+        n => ranked(counted, (n - 1) / 2),
+    }
+}
+
+/// The lower median of `values` (at least one) by selection; reorders them.
+fn lower_median_by_selection(values: &mut [f64]) -> f64 {
+    *values.select_nth_unstable_by((values.len() - 1) / 2, f64::total_cmp).1
 }
 
 /// The distinct values of `values` with how often each occurs, in
