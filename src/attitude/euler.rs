@@ -58,6 +58,17 @@ fn arguments(r: &Matrix3<f64>, sequence: EulerSequence) -> ((f64, f64), f64, (f6
     }
 }
 
+/// Angle `axis` (0 roll, 1 pitch, 2 yaw), in rad, from what [`arguments`]
+/// read: atan2 for roll and yaw, asin of the clamped sine for the pitch.
+#[inline(always)]
+fn angle_from(&((roll_y, roll_x), pitch_sine, (yaw_y, yaw_x)): &((f64, f64), f64, (f64, f64)), axis: usize) -> f64 {
+    match axis {
+        0 => roll_y.atan2(roll_x),
+        1 => pitch_sine.clamp(-1.0, 1.0).asin(),
+        _ => yaw_y.atan2(yaw_x),
+    }
+}
+
 /// The diamond angle of `(y, x)` in [−2, 2], rising with `atan2(y, x)` and
 /// matching it at the signed zeros (see [`EulerAngles::order_keys`]).
 fn diamond((y, x): (f64, f64)) -> f64 {
@@ -129,8 +140,15 @@ impl EulerAngles {
         // The pitch from its sine alone: an asin costs less than half of an
         // atan2 with its hypot, and loses only near ±90° (an error of ε/cos θ:
         // 10⁻¹⁴ rad at 1° from gimbal lock, where roll and yaw are flagged).
-        let ((roll_y, roll_x), pitch_sine, (yaw_y, yaw_x)) = arguments(rotation.matrix(), sequence);
-        EulerAngles { roll: roll_y.atan2(roll_x), pitch: pitch_sine.clamp(-1.0, 1.0).asin(), yaw: yaw_y.atan2(yaw_x) }
+        let read = arguments(rotation.matrix(), sequence);
+        EulerAngles { roll: angle_from(&read, 0), pitch: angle_from(&read, 1), yaw: angle_from(&read, 2) }
+    }
+
+    /// One angle of [`EulerAngles::from_rotation`] alone, in rad: `axis` 0
+    /// for roll, 1 for pitch, 2 for yaw (one inverse trigonometric function
+    /// where a reading of one angle needs no other).
+    pub fn angle_from_rotation(rotation: &Rotation3<f64>, sequence: EulerSequence, axis: usize) -> f64 {
+        angle_from(&arguments(rotation.matrix(), sequence), axis)
     }
 
     /// Keys that order each angle (roll, pitch, yaw) of attitudes read in

@@ -161,7 +161,7 @@ impl Pass {
             locked.push(lock.is_near(keys[1]));
             keys
         };
-        let degrees = |i, channel| EulerAngles::from_quaternion(&attitudes.at(i), sequence).degrees()[channel];
+        let degrees = |i, channel| EulerAngles::angle_from_rotation(&attitudes.at(i).to_rotation_matrix(), sequence, channel).to_degrees();
         BlockExtremes::extend_channels_keyed(extremes, *count, until, ORDER_KEY_TOLERANCE, keys, degrees);
     }
 
