@@ -183,6 +183,16 @@ fn twice_asin_or(sine: f64, otherwise: impl Fn() -> f64) -> f64 {
     }
 }
 
+impl AttitudeComparison {
+    /// A series compared with itself (a method sharing the reference's
+    /// series): every error zero. Computing them would give only the
+    /// rounding of `q ⊗ q⁻¹`, some 10⁻¹⁴ °, at the cost of a comparison.
+    pub fn identical() -> AttitudeComparison {
+        let zero = AngleStats::default();
+        AttitudeComparison { axes: [AxisError::default(); 3], total: zero, heading: zero, inclination: zero }
+    }
+}
+
 /// Compares two attitude series sample by sample. Both must have the same length.
 pub fn compare_attitudes(
     estimate: &[UnitQuaternion<f64>],

@@ -6,7 +6,7 @@ mod common;
 
 use approx::assert_relative_eq;
 use attitude_lab::attitude::{EulerAngles, EulerSequence};
-use attitude_lab::compare::compare_attitudes;
+use attitude_lab::compare::{compare_attitudes, AttitudeComparison};
 use attitude_lab::presets::corrected::{analyze, BiasSource, CorrectedAnalysis, CorrectedSettings, Method};
 use attitude_lab::sensor::AxisMaps;
 use attitude_lab::simulate::{simulate, simulate_lab, BoardErrors, Scenario, SimulatorSettings};
@@ -211,6 +211,26 @@ fn real_rest_captures_are_not_alignment_checked_and_keep_a_rest_bias() {
         // At rest every method stays near the identity.
         let triad = &analysis.comparisons[0].1;
         assert!(triad.total.p95_deg < 3.0, "{file}: {:?}", triad.total);
+    }
+}
+
+#[test]
+fn a_twin_of_the_reference_is_compared_as_identical_and_computing_it_gives_only_rounding() {
+    let lab = simulate_lab(2, &SimulatorSettings::default());
+    // TRIAD first, the tables' reference, as `--methods triad,quat,trapz` makes it.
+    let settings = CorrectedSettings { only: vec![method("triad"), method("quat"), method("trapz")], ..Default::default() };
+    let analysis = analyze(&lab[3].capture, Some(&lab[0].capture), &settings).unwrap();
+    assert_eq!(analysis.methods[0].method.key(), "triad");
+    let (twin, comparison) =
+        analysis.comparisons.iter().find(|(m, _)| m.key() == "quat").expect("the quaternion view of TRIAD is compared");
+    assert_eq!(*comparison, AttitudeComparison::identical(), "{twin}");
+    // What comparing the two series sample by sample computes: zero but for
+    // the rounding of q ⊗ q⁻¹.
+    let (quat, triad) = (analysis.method(method("quat")).attitudes.to_vec(), analysis.method(method("triad")).attitudes.to_vec());
+    let computed = compare_attitudes(&quat, &triad, EulerSequence::default(), &analysis.reference.accelerometer);
+    assert!(computed.axes.iter().all(|axis| axis.max_deg == 0.0), "{:?}", computed.axes);
+    for stats in [computed.total, computed.heading, computed.inclination] {
+        assert!(stats.max_deg < 1e-9, "{stats:?}");
     }
 }
 

@@ -121,10 +121,10 @@ impl Pass {
     }
 
     /// A pass over the reference method itself (with `own` angles or none),
-    /// compared with itself when `with_itself`: for a method sharing its
-    /// series, the rotation errors about the vertical it holds, if any.
-    pub fn itself(reference: &Reference, with_itself: Option<Option<&Unit<Vector3<f64>>>>, own: Option<Arc<Vec<EulerAngles>>>) -> Pass {
-        Pass::new(reference.attitudes.len(), with_itself.map(|vertical| (reference, vertical)), own)
+    /// compared with nothing: a method sharing its series is compared with
+    /// it by [`AttitudeComparison::identical`].
+    pub fn itself(reference: &Reference, own: Option<Arc<Vec<EulerAngles>>>) -> Pass {
+        Pass::new(reference.attitudes.len(), None, own)
     }
 
     /// Whether every sample is read.

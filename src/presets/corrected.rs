@@ -805,8 +805,8 @@ fn flag_spans(time_s: &[f64], flags: &[Flags]) -> std::sync::Arc<[Vec<crate::plo
 
 /// Every method's angles read in `sequence` (in the order of `methods`; a
 /// twin shares its method's reading) and every method after the first
-/// compared with the first in it. A twin of the first is compared too: the
-/// first's own pass compares it with itself for it. The comparisons'
+/// compared with the first in it. A twin of the first shares its series:
+/// its errors are all zero ([`AttitudeComparison::identical`]). The comparisons'
 /// rotation errors (about `vertical`) are taken from `known` comparisons
 /// (in another sequence) when given, else computed. `progress` hears each
 /// method's stage before it, with the fraction of them done.
@@ -832,8 +832,6 @@ pub(super) struct Reading {
     keys: Vec<Method>,
     /// The methods read, by position: those that are no twin.
     distinct: Vec<usize>,
-    /// Whether a twin of the first method is among them.
-    first_twinned: bool,
     reference: angles::Reference,
 }
 
@@ -850,9 +848,8 @@ impl Reading {
         let keys: Vec<Method> = methods.iter().map(|m| m.method).collect();
         let twin = |i: usize| twin_among(keys[..i].iter().copied(), keys[i]);
         let distinct = (0..methods.len()).filter(|&i| twin(i).is_none()).collect();
-        let first_twinned = (1..methods.len()).any(|i| twin(i) == Some(0));
         let reference = angles::Reference::begin(first.attitudes.clone(), sequence);
-        Some(Reading { keys, distinct, first_twinned, reference })
+        Some(Reading { keys, distinct, reference })
     }
 
     fn twin(&self, i: usize) -> Option<usize> {
@@ -895,7 +892,7 @@ impl Reading {
     fn pass(&self, i: usize, methods: &[MethodResult], about: Option<&Unit<Vector3<f64>>>) -> angles::Pass {
         let own = methods[i].attitudes.own_angles().cloned();
         if i == 0 {
-            angles::Pass::itself(&self.reference, self.first_twinned.then_some(about), own)
+            angles::Pass::itself(&self.reference, own)
         } else {
             angles::Pass::new(methods[i].attitudes.len(), Some((&self.reference, about)), own)
         }
@@ -921,21 +918,15 @@ impl Reading {
         let mut read = read.into_iter();
         let mut readings: Vec<angles::SequenceReading> = Vec::with_capacity(self.keys.len());
         let mut compared: Vec<Option<AttitudeComparison>> = Vec::with_capacity(self.keys.len());
-        let mut first_with_itself = None;
         for i in 0..self.keys.len() {
             if let Some(t) = self.twin(i) {
                 readings.push(readings[t].clone());
-                compared.push(if t == 0 { first_with_itself.clone() } else { compared[t].clone() });
+                compared.push(if t == 0 { Some(AttitudeComparison::identical()) } else { compared[t].clone() });
                 continue;
             }
             let Some((reading, comparison)) = read.next() else { break };
             readings.push(reading);
-            if i == 0 {
-                first_with_itself = comparison;
-                compared.push(None);
-            } else {
-                compared.push(comparison);
-            }
+            compared.push(comparison);
         }
         let mut comparisons: Vec<(Method, AttitudeComparison)> =
             self.keys.iter().zip(compared).skip(1).filter_map(|(&method, c)| Some((method, c?))).collect();
