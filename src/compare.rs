@@ -255,12 +255,25 @@ impl ComparisonSums {
         reference: &UnitQuaternion<f64>,
         reference_euler: &EulerAngles,
     ) {
+        let errors = self.vertical().map(|vertical| error_angles(estimate, reference, &vertical));
+        self.add_measured(estimate_euler, reference_euler, errors);
+    }
+
+    /// The vertical the rotation errors are split about, when they are kept.
+    pub(crate) fn vertical(&self) -> Option<Unit<Vector3<f64>>> {
+        self.vertical
+    }
+
+    /// [`ComparisonSums::add`] with the sample's rotation errors already
+    /// computed by [`error_angles`] about [`ComparisonSums::vertical`]
+    /// (`None` when there is none), as a pass computing many samples at
+    /// once gives them: the same sums, added in the same order.
+    pub(crate) fn add_measured(&mut self, estimate_euler: &EulerAngles, reference_euler: &EulerAngles, errors: Option<(f64, f64, f64)>) {
         let (ea, eb) = (estimate_euler.degrees(), reference_euler.degrees());
         for (axis, sums) in self.axes.iter_mut().enumerate() {
             sums.add(wrap_degrees(ea[axis] - eb[axis]));
         }
-        if let Some(vertical) = &self.vertical {
-            let (total, heading, inclination) = error_angles(estimate, reference, vertical);
+        if let (Some((total, heading, inclination)), Some(_)) = (errors, self.vertical) {
             self.totals.push(total);
             self.headings.push(heading);
             self.inclinations.push(inclination);

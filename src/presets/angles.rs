@@ -16,8 +16,8 @@ use std::sync::Arc;
 use nalgebra::{Unit, UnitQuaternion, Vector3};
 
 use crate::attitude::{Attitudes, EulerAngles, EulerSequence, GimbalLockTest, ORDER_KEY_TOLERANCE};
-use crate::compare::{AttitudeComparison, ComparisonSums};
-use crate::plot::{spans, BlockExtremes, TimeRange};
+use crate::compare::{error_angles, AttitudeComparison, ComparisonSums};
+use crate::plot::{spans, BlockExtremes, TimeRange, BLOCK};
 
 /// What the charts and tables show of a method's angles in one sequence.
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -98,6 +98,14 @@ pub struct Pass {
     own: Option<Arc<Vec<EulerAngles>>>,
 }
 
+/// A sample's angles (rad) and, when they are kept, its rotation errors
+/// against the reference (total, heading, inclination; rad).
+type Measured = (EulerAngles, Option<(f64, f64, f64)>);
+
+/// Samples a spread pass computes at once, in two halves, before adding
+/// them up: whole blocks, 1.5 MB of angles and errors.
+const SPREAD_RUN: usize = BLOCK * 512;
+
 /// `own` angles when there is one a sample of `count`: those a pass reads
 /// as it goes (others are charted from a pass of their own).
 fn own_in_pass(own: &Option<Arc<Vec<EulerAngles>>>, count: usize) -> Option<&[EulerAngles]> {
@@ -138,12 +146,25 @@ impl Pass {
     }
 
     /// Reads `attitudes` in `sequence` up to the block that holds sample
-    /// `until` (the reference's angles read that far already).
-    pub fn read(&mut self, until: usize, attitudes: &Attitudes, sequence: EulerSequence, margin_rad: f64, reference: Option<&Reference>) {
+    /// `until` (the reference's angles read that far already). With
+    /// `spread`, natively, the angles and errors of each run of samples are
+    /// computed in two halves at once (for a pass that would otherwise
+    /// leave a core idle), then added up in order as without: the same
+    /// result to the bit.
+    pub fn read(
+        &mut self,
+        until: usize,
+        attitudes: &Attitudes,
+        sequence: EulerSequence,
+        margin_rad: f64,
+        reference: Option<&Reference>,
+        spread: bool,
+    ) {
         if self.sums.is_none() && own_in_pass(&self.own, self.count).is_none() {
             self.read_extremes(until, attitudes, sequence, margin_rad);
         } else {
-            self.advance(until, |i| attitudes.at(i), |q, _| EulerAngles::from_quaternion(q, sequence), margin_rad, reference);
+            let attitude = |i| attitudes.at(i);
+            self.advance(until, attitude, |q, _| EulerAngles::from_quaternion(q, sequence), margin_rad, reference, spread);
         }
     }
 
@@ -167,7 +188,7 @@ impl Pass {
 
     /// [`Pass::read`] of the reference method itself, whose angles it has.
     pub fn read_itself(&mut self, until: usize, reference: &Reference, margin_rad: f64) {
-        self.advance(until, |i| reference.attitudes.at(i), |_, i| reference.angles[i], margin_rad, Some(reference));
+        self.advance(until, |i| reference.attitudes.at(i), |_, i| reference.angles[i], margin_rad, Some(reference), false);
     }
 
     /// [`Pass::read`] with each sample's attitude and its Euler angles
@@ -175,23 +196,49 @@ impl Pass {
     fn advance(
         &mut self,
         until: usize,
-        attitude: impl Fn(usize) -> UnitQuaternion<f64>,
-        angle: impl Fn(&UnitQuaternion<f64>, usize) -> EulerAngles,
+        attitude: impl Fn(usize) -> UnitQuaternion<f64> + Sync,
+        angle: impl Fn(&UnitQuaternion<f64>, usize) -> EulerAngles + Sync,
         margin_rad: f64,
         reference: Option<&Reference>,
+        spread: bool,
     ) {
         let Pass { count, compared, locked, sums, extremes, own } = self;
-        let (count, compared, own) = (*count, *compared, own_in_pass(own, *count));
-        BlockExtremes::extend_channels(extremes, count, until, |i| {
+        let (count, compared, own, read_so_far) = (*count, *compared, own_in_pass(own, *count), locked.len());
+        let vertical = sums.as_ref().and_then(ComparisonSums::vertical);
+        let compare = reference.filter(|_| sums.is_some());
+        // What a sample costs: its angles and its rotation errors (when kept).
+        let measure = |i: usize| -> Measured {
             let q = attitude(i);
-            let angles = angle(&q, i);
+            let errors = compare.zip(vertical).filter(|_| i < compared).map(|(r, v)| error_angles(&q, &r.attitudes.at(i), &v));
+            (angle(&q, i), errors)
+        };
+        // What follows from it, in sample order.
+        let mut add = |i: usize, (angles, errors): &Measured| {
             locked.push(angles.near_gimbal_lock(margin_rad));
             if let (Some(sums), Some(reference)) = (sums.as_mut(), reference.filter(|_| i < compared)) {
-                sums.add(&q, &angles, &reference.attitudes.at(i), &reference.angles[i]);
+                sums.add_measured(angles, &reference.angles[i], *errors);
             }
             // A method's own angles are charted, not its attitudes' Euler angles.
             own.map_or_else(|| angles.degrees(), |own| own[i].degrees())
-        });
+        };
+        let end = until.min(count).div_ceil(BLOCK).saturating_mul(BLOCK).min(count);
+        if !spread || cfg!(target_arch = "wasm32") {
+            BlockExtremes::extend_channels(extremes, count, end, |i| add(i, &measure(i)));
+            return;
+        }
+        let mut measured: Vec<Measured> = Vec::new();
+        let mut start = read_so_far;
+        while start < end {
+            let stop = (start + SPREAD_RUN).min(end);
+            let middle = start + (stop - start) / 2 / BLOCK * BLOCK;
+            measured.clear();
+            measured.resize(stop - start, Measured::default());
+            let (first, second) = measured.split_at_mut(middle - start);
+            let fill = |part: &mut [Measured], from: usize| part.iter_mut().zip(from..).for_each(|(slot, i)| *slot = measure(i));
+            super::beside(|| fill(first, start), || fill(second, middle));
+            BlockExtremes::extend_channels(extremes, count, stop, |i| add(i, &measured[i - start]));
+            start = stop;
+        }
     }
 
     /// The reading and comparison, once every sample is read, the gimbal
@@ -237,13 +284,50 @@ mod tests {
                 let margin = margin_deg.to_radians();
                 let mut keyed = Pass::new(attitudes.len(), None, None);
                 // In two runs, the first stopping part-way through a block.
-                keyed.read(1500, &attitudes, sequence, margin, None);
-                keyed.read(usize::MAX, &attitudes, sequence, margin, None);
+                keyed.read(1500, &attitudes, sequence, margin, None, false);
+                keyed.read(usize::MAX, &attitudes, sequence, margin, None, false);
                 let mut every = Pass::new(attitudes.len(), None, None);
-                every.advance(usize::MAX, |i| attitudes.at(i), |q, _| EulerAngles::from_quaternion(q, sequence), margin, None);
+                every.advance(usize::MAX, |i| attitudes.at(i), |q, _| EulerAngles::from_quaternion(q, sequence), margin, None, false);
                 assert_eq!(keyed.locked, every.locked, "{sequence}, {margin_deg}°");
                 assert_eq!(keyed.extremes, every.extremes, "{sequence}, {margin_deg}°");
                 assert_eq!(every.locked.iter().any(|&l| l), margin_deg > 0.0, "{sequence}, {margin_deg}°");
+            }
+        }
+    }
+
+    #[test]
+    fn a_spread_pass_is_the_pass_read_in_order_to_the_bit() {
+        // Runs of every length around the spread's: whole ones, a cut last
+        // block, and a reference shorter than the method (fewer compared).
+        let turning = |n: usize, rate: f64| -> Vec<UnitQuaternion<f64>> {
+            (0..n)
+                .map(|i| UnitQuaternion::from_euler_angles(rate * i as f64, 1.6 * (1e-4 * i as f64).sin(), -0.7 * rate * i as f64))
+                .collect()
+        };
+        let n = 2 * SPREAD_RUN + 3 * BLOCK + 17;
+        let quaternions = turning(n, 3e-4);
+        let own: Vec<EulerAngles> = (0..n).map(|i| EulerAngles { roll: 1e-4 * i as f64, pitch: 0.4, yaw: -2e-4 * i as f64 }).collect();
+        let methods = [Attitudes::from(&turning(n, 3.1e-4)[..]), Attitudes::FromAngles(crate::Shared::new(own))];
+        for sequence in [EulerSequence::ZyxYawPitchRoll, EulerSequence::XyzRollPitchYaw] {
+            for reference_rows in [n, n - SPREAD_RUN / 3] {
+                let mut reference = Reference::begin(Attitudes::from(&quaternions[..reference_rows]), sequence);
+                reference.extend(usize::MAX);
+                let vertical = Vector3::z_axis();
+                for attitudes in &methods {
+                    let read = |spread: bool, about: Option<&Unit<Vector3<f64>>>| {
+                        let mut pass = Pass::new(n, Some((&reference, about)), attitudes.own_angles().cloned());
+                        // In two runs, the first ending part-way through a spread run.
+                        pass.read(SPREAD_RUN + 5 * BLOCK + 3, attitudes, sequence, 0.2, Some(&reference), spread);
+                        pass.read(usize::MAX, attitudes, sequence, 0.2, Some(&reference), spread);
+                        let locked = pass.locked.clone();
+                        (locked, pass.finish(&(0..n).map(|i| i as f64 * 0.01).collect::<Vec<_>>()))
+                    };
+                    for about in [Some(&vertical), None] {
+                        let (in_order, spread) = (read(false, about), read(true, about));
+                        assert_eq!(in_order, spread, "{sequence}, {reference_rows} reference rows");
+                        assert!(in_order.1 .1.as_ref().is_some_and(|c| c.axes[0].max_deg > 0.0), "{sequence}: something is compared");
+                    }
+                }
             }
         }
     }

@@ -500,7 +500,7 @@ impl Begun {
         let mut result = method_result(*method, estimate.clone(), time_s);
         let mut pass = angles::Pass::new(result.attitudes.len(), None, result.attitudes.own_angles().cloned());
         let margin = settings.gimbal_lock_margin_deg.to_radians();
-        pass.read(usize::MAX, &result.attitudes, settings.euler_sequence, margin, None);
+        pass.read(usize::MAX, &result.attitudes, settings.euler_sequence, margin, None, false);
         result.reading = pass.finish(time_s).0;
         let mut methods = vec![result];
         for &twin in self.chosen.iter().filter(|&&m| twin_among([*method], m).is_some()) {
@@ -868,13 +868,18 @@ impl Reading {
         about: Option<&Unit<Vector3<f64>>>,
         progress: &mut dyn FnMut(&str, f64),
     ) -> Vec<(angles::SequenceReading, Option<AttitudeComparison>)> {
-        each(indices, |&i| self.one(i, methods, time_s, margin_rad, about), &mut |done, &i| {
+        // Fewer passes than cores beside the reference's own (which only
+        // reads the angles it has): each spreads over two.
+        let others = indices.iter().filter(|&&i| i != 0).count();
+        let spread = others > 0 && others < cores();
+        each(indices, |&i| self.one(i, methods, time_s, margin_rad, about, spread), &mut |done, &i| {
             progress(&format!("angles and comparisons: {}", methods[i].method.label()), done as f64 / indices.len() as f64)
         })
     }
 
     /// Method `i`'s reading, and its comparison with the first (computing
-    /// the rotation errors about `about` when given).
+    /// the rotation errors about `about` when given; `spread`: see
+    /// [`angles::Pass::read`]).
     pub(super) fn one(
         &self,
         i: usize,
@@ -882,9 +887,10 @@ impl Reading {
         time_s: &[f64],
         margin_rad: f64,
         about: Option<&Unit<Vector3<f64>>>,
+        spread: bool,
     ) -> (angles::SequenceReading, Option<AttitudeComparison>) {
         let mut pass = self.pass(i, methods, about);
-        self.advance(&mut pass, i, methods, usize::MAX, margin_rad);
+        self.advance(&mut pass, i, methods, usize::MAX, margin_rad, spread);
         pass.finish(time_s)
     }
 
@@ -899,12 +905,12 @@ impl Reading {
     }
 
     /// Method `i`'s pass read up to the block that holds sample `until`.
-    fn advance(&self, pass: &mut angles::Pass, i: usize, methods: &[MethodResult], until: usize, margin_rad: f64) {
+    fn advance(&self, pass: &mut angles::Pass, i: usize, methods: &[MethodResult], until: usize, margin_rad: f64, spread: bool) {
         if i == 0 {
             // Its angles are read already.
             pass.read_itself(until, &self.reference, margin_rad);
         } else {
-            pass.read(until, &methods[i].attitudes, self.reference.sequence(), margin_rad, Some(&self.reference));
+            pass.read(until, &methods[i].attitudes, self.reference.sequence(), margin_rad, Some(&self.reference), spread);
         }
     }
 
@@ -990,7 +996,7 @@ impl CorrectedAnalysis {
         }
         if let Some(&i) = reading.distinct.get(read.len()) {
             let pass = current.get_or_insert_with(|| reading.pass(i, &self.methods, None));
-            reading.advance(pass, i, &self.methods, pass.read_so_far() + step.max(1), margin);
+            reading.advance(pass, i, &self.methods, pass.read_so_far() + step.max(1), margin, false);
             if !pass.is_complete() {
                 return true;
             }
@@ -1050,6 +1056,14 @@ pub fn with_sequence(mut analysis: CorrectedAnalysis, sequence: EulerSequence, p
 /// the other, telling `progress` before each. As many threads as cores, not
 /// one an item: with every method at a million rows the CLI took 0.89 of
 /// the time (fewer switches between threads on the same core).
+/// The cores work is spread over: natively the machine's, in wasm one.
+fn cores() -> usize {
+    #[cfg(not(target_arch = "wasm32"))]
+    return std::thread::available_parallelism().map_or(2, |n| n.get());
+    #[cfg(target_arch = "wasm32")]
+    return 1;
+}
+
 fn each<T: Sync, R: Send>(items: &[T], work: impl Fn(&T) -> R + Sync, progress: &mut dyn FnMut(usize, &T)) -> Vec<R> {
     #[cfg(not(target_arch = "wasm32"))]
     {
@@ -1057,7 +1071,7 @@ fn each<T: Sync, R: Send>(items: &[T], work: impl Fn(&T) -> R + Sync, progress: 
         if let Some(first) = items.first() {
             progress(0, first);
         }
-        let threads = std::thread::available_parallelism().map_or(2, |n| n.get()).min(items.len());
+        let threads = cores().min(items.len());
         let next = AtomicUsize::new(0);
         let mut done: Vec<(usize, R)> = std::thread::scope(|scope| {
             let (work, next) = (&work, &next);

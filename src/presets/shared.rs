@@ -60,7 +60,7 @@ pub fn read_share(job: &Job, estimate: &Estimate, given: Option<Message>) -> Vec
     methods.extend(share.methods.iter().zip(estimates).map(|(&m, estimate)| method_result(m, estimate, time_s)));
     let read: Vec<(Method, MethodReading)> = match Reading::new(share.sequence, &methods) {
         Some(reading) => (1..methods.len())
-            .map(|i| (methods[i].method, reading.one(i, &methods, time_s, share.margin_rad, Some(&share.vertical))))
+            .map(|i| (methods[i].method, reading.one(i, &methods, time_s, share.margin_rad, Some(&share.vertical), false)))
             .collect(),
         None => Vec::new(),
     };
