@@ -103,7 +103,7 @@ pub struct Pass {
 type Measured = (EulerAngles, Option<(f64, f64, f64)>);
 
 /// Samples a spread pass computes at once, in two halves, before adding
-/// them up: whole blocks, 1.5 MB of angles and errors.
+/// them up: whole blocks, 1.8 MB of angles and errors.
 const SPREAD_RUN: usize = BLOCK * 512;
 
 /// `own` angles when there is one a sample of `count`: those a pass reads
