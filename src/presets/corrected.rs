@@ -1050,12 +1050,6 @@ pub fn with_sequence(mut analysis: CorrectedAnalysis, sequence: EulerSequence, p
     analysis
 }
 
-/// `work` on every item, the results in order of the items: natively on a
-/// thread a core, each thread taking the next item not yet taken (the first
-/// items first: the table puts the longest method first), in wasm one after
-/// the other, telling `progress` before each. As many threads as cores, not
-/// one an item: with every method at a million rows the CLI took 0.89 of
-/// the time (fewer switches between threads on the same core).
 /// The cores work is spread over: natively the machine's, in wasm one.
 fn cores() -> usize {
     #[cfg(not(target_arch = "wasm32"))]
@@ -1064,6 +1058,12 @@ fn cores() -> usize {
     return 1;
 }
 
+/// `work` on every item, the results in order of the items: natively on a
+/// thread a core, each thread taking the next item not yet taken (the first
+/// items first: the table puts the longest method first), in wasm one after
+/// the other, telling `progress` before each. As many threads as cores, not
+/// one an item: with every method at a million rows the CLI took 0.89 of
+/// the time (fewer switches between threads on the same core).
 fn each<T: Sync, R: Send>(items: &[T], work: impl Fn(&T) -> R + Sync, progress: &mut dyn FnMut(usize, &T)) -> Vec<R> {
     #[cfg(not(target_arch = "wasm32"))]
     {
