@@ -189,10 +189,10 @@ impl Begun {
     }
 
     /// The other methods, the alignment check and the report preset, with
-    /// `capture` and `calibration` those [`begin`] was given. The estimates
-    /// of the share of the reading the other worker does go to `share`
-    /// before the report preset runs, so that worker has them when it has
-    /// answered.
+    /// `capture` and `calibration` those [`begin`] was given. The share of
+    /// the reading the other worker does runs first, and its estimates go
+    /// to `share` before the other methods and the report preset run, so
+    /// that worker has them when it has answered.
     pub fn go_on(
         self,
         capture: &Capture,
@@ -201,13 +201,7 @@ impl Begun {
         progress: &mut dyn FnMut(&str, f64),
     ) -> Result<Waiting> {
         let settings = self.settings;
-        let corrected = self.corrected.go_on(capture, progress);
-        if let Ok(waiting) = &corrected {
-            let estimates = waiting.shared_estimates();
-            if !estimates.is_empty() {
-                share(&estimates);
-            }
-        }
+        let corrected = self.corrected.go_on(capture, Some(share), progress);
         finish_start(capture, calibration, settings, corrected, progress)
     }
 }

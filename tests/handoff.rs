@@ -166,6 +166,38 @@ fn the_share_read_from_the_estimates_sent_is_the_share_run_there() {
 }
 
 #[test]
+fn the_shares_methods_run_first_and_their_estimates_go_before_the_others_run() {
+    // So that the other worker, once it has answered, reads them while
+    // this one runs the rest, rather than waiting for all of it.
+    let lab = lab();
+    let events = std::cell::RefCell::new(Vec::<String>::new());
+    let mut sent = Vec::new();
+    let mut hand_off = |_: Method, _: Vec<u8>| true;
+    let mut share = |estimates: &[(Method, &attitude_lab::estimators::Estimate)]| {
+        events.borrow_mut().push("shared".to_string());
+        write_estimates(estimates, &mut |block| sent.extend_from_slice(block));
+    };
+    let mut progress = |stage: &str, _: f64| events.borrow_mut().push(stage.to_string());
+    let settings = attitude_lab::analysis::Settings::default();
+    attitude_lab::analysis::start(&lab[3].capture, Some(&lab[0].capture), &settings, &mut hand_off, &mut share, &mut progress).unwrap();
+    let events = events.into_inner();
+    let at = |stage: &str| events.iter().position(|e| e == stage).unwrap_or_else(|| panic!("`{stage}` in {events:?}"));
+    let label = |key: &str| Method::all().iter().find(|m| m.key() == key).unwrap().label();
+    assert_eq!(events.iter().filter(|e| *e == "shared").count(), 1, "{events:?}");
+    // Natively each run of methods tells its first one.
+    assert!(at(label("complementary")) < at("shared"), "{events:?}");
+    for later in [label("vqf"), "alignment check", "report preset"] {
+        assert!(at("shared") < at(later), "`{later}` in {events:?}");
+    }
+    // The estimates the analysis has once every method has run.
+    let (waiting, _) = started(&CorrectedSettings::default());
+    let mut expected = Vec::new();
+    write_estimates(&waiting.shared_estimates(), &mut |block| expected.extend_from_slice(block));
+    assert!(!expected.is_empty());
+    assert_eq!(sent, expected);
+}
+
+#[test]
 fn without_an_answer_or_with_a_broken_one_the_method_runs_here() {
     let lab = lab();
     let settings = CorrectedSettings::default();

@@ -124,8 +124,8 @@ function analyseFirst() {
 /** Analyses, handing the offline method to the helper while the rest runs here. */
 async function analyse() {
   let waiting;
-  // The share's estimates go to the helper as soon as they have run (before
-  // the report preset here), so that it has them once it has answered.
+  // The share's estimates go to the helper as soon as they have run (its
+  // methods run first here), so that it has them once it has answered.
   let shared = false;
   const share = (estimates) => {
     shared = true;

@@ -332,7 +332,7 @@ pub fn start(
     hand_off: Option<HandOff>,
     progress: &mut dyn FnMut(&str, f64),
 ) -> Result<Waiting> {
-    begin(capture, calibration, settings, hand_off, None, progress)?.go_on(capture, progress)
+    begin(capture, calibration, settings, hand_off, None, progress)?.go_on(capture, None, progress)
 }
 
 /// The corrected analysis begun (see [`begin`]): calibrated, the reference
@@ -454,6 +454,12 @@ pub fn begin(
     Ok(Begun { calibrated, time_s, held, peak_rate_deg_s, chosen, to_run, handed, shared, first })
 }
 
+/// The estimates of the `shared` methods, in order, as `estimate` finds
+/// them: none unless every one is found.
+fn share_estimates<'a>(shared: &[Method], estimate: impl Fn(Method) -> Option<&'a Estimate>) -> Vec<(Method, &'a Estimate)> {
+    shared.iter().map(|&method| estimate(method).map(|e| (method, e))).collect::<Option<Vec<_>>>().unwrap_or_default()
+}
+
 /// What the other worker reads of the angles after answering for `handed`:
 /// when `handed` is the reference of the comparisons (the first chosen),
 /// the online methods but the first third of them (the simpler ones,
@@ -510,8 +516,10 @@ impl Begun {
     }
 
     /// The other methods and the alignment check (`capture` the one
-    /// [`begin`] was given): what [`Waiting::finish`] completes.
-    pub fn go_on(mut self, capture: &Capture, progress: &mut dyn FnMut(&str, f64)) -> Result<Waiting> {
+    /// [`begin`] was given): what [`Waiting::finish`] completes. The share
+    /// of the reading the other worker does runs first, and its estimates
+    /// go to `share` before the rest run (see [`Waiting::shared_estimates`]).
+    pub fn go_on(mut self, capture: &Capture, share: Option<ShareOut>, progress: &mut dyn FnMut(&str, f64)) -> Result<Waiting> {
         let settings = &self.calibrated.settings;
         let handed = self.handed;
         let inputs = self.calibrated.inputs(self.calibrated.series(capture, &self.time_s, self.held.as_ref()));
@@ -540,15 +548,32 @@ impl Begun {
             })
         };
         let alone = cfg!(not(target_arch = "wasm32")) && !self.to_run.contains(&Method::strapdown());
+        // The share's methods first, so that the other worker has their
+        // estimates once it has answered, rather than waiting for the rest
+        // (the page's helper sat idle 0.19 s at a million rows).
+        let (early, late): (Vec<Method>, Vec<Method>) = here.iter().partition(|m| self.shared.contains(m));
+        let (shared, first) = (&self.shared, &self.first);
         let (ran, checked) = super::beside(
             || {
-                each(&here, |&method: &Method| method.run(&inputs, &settings.methods), &mut |done, method: &Method| {
-                    progress(method.label(), 0.1 + 0.7 * done as f64 / here.len() as f64)
-                })
+                let run = |&method: &Method| method.run(&inputs, &settings.methods);
+                let fraction = |done: usize| 0.1 + 0.7 * done as f64 / here.len() as f64;
+                let mut ran: Vec<(Method, Estimate)> =
+                    early.iter().copied().zip(each(&early, run, &mut |done, method| progress(method.label(), fraction(done)))).collect();
+                if let Some(share) = share {
+                    let estimates = share_estimates(shared, |method| {
+                        first.iter().chain(&ran).find(|(m, _)| *m == method).map(|(_, estimate)| estimate)
+                    });
+                    if !estimates.is_empty() {
+                        share(&estimates);
+                    }
+                }
+                let later = each(&late, run, &mut |done, method| progress(method.label(), fraction(early.len() + done)));
+                ran.extend(late.iter().copied().zip(later));
+                ran
             },
             || alone.then(|| check(None)),
         );
-        let mut ran = ran.into_iter();
+        let mut ran: Vec<(Method, Option<Estimate>)> = ran.into_iter().map(|(m, e)| (m, Some(e))).collect();
         let mut first = self.first.take().map(|(_, e)| e);
         let estimates: Vec<(Method, Option<Estimate>)> = self
             .to_run
@@ -559,7 +584,7 @@ impl Begun {
                 } else if Some(m) == ran_first {
                     first.take()
                 } else {
-                    ran.next()
+                    ran.iter_mut().find(|(k, _)| *k == m).and_then(|(_, e)| e.take())
                 };
                 (m, estimate)
             })
@@ -584,12 +609,7 @@ impl Waiting {
     /// (see [`crate::presets::shared`]), in its order, for it to read rather
     /// than run again; none when there is no share.
     pub fn shared_estimates(&self) -> Vec<(Method, &Estimate)> {
-        let found: Option<Vec<(Method, &Estimate)>> = self
-            .shared
-            .iter()
-            .map(|&method| self.estimates.iter().find(|(m, _)| *m == method).and_then(|(_, e)| e.as_ref()).map(|e| (method, e)))
-            .collect();
-        found.unwrap_or_default()
+        share_estimates(&self.shared, |method| self.estimates.iter().find(|(m, _)| *m == method).and_then(|(_, e)| e.as_ref()))
     }
 
     /// The whole analysis of `capture` (the capture [`start`] was given),
