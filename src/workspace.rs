@@ -126,11 +126,14 @@ impl LoadedCapture {
     fn sensor_extremes(&self) -> &[plot::BlockExtremes; 9] {
         self.sensor_extremes.get_or_init(|| {
             let samples = &self.capture.samples;
-            std::sync::Arc::new(plot::BlockExtremes::of_channels(samples.len(), |i| {
-                let s = samples.at(i);
-                let (a, m, g) = (&s.accelerometer, &s.magnetometer, &s.gyroscope);
-                [a[0], a[1], a[2], m[0], m[1], m[2], g[0], g[1], g[2]]
-            }))
+            std::sync::Arc::new(match samples.integer_counts() {
+                Some(counts) => plot::BlockExtremes::of_integer_channels(counts),
+                None => plot::BlockExtremes::of_channels(samples.len(), |i| {
+                    let s = samples.at(i);
+                    let (a, m, g) = (&s.accelerometer, &s.magnetometer, &s.gyroscope);
+                    [a[0], a[1], a[2], m[0], m[1], m[2], g[0], g[1], g[2]]
+                }),
+            })
         })
     }
 }

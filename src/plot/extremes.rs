@@ -56,6 +56,40 @@ impl BlockExtremes {
         all
     }
 
+    /// [`BlockExtremes::of_channels`] of integer channels, one row a sample
+    /// (a capture's counts): the same blocks, found comparing the integers
+    /// (every one finite), without a float per value (the raw sensors'
+    /// chart of a million rows waited 35 ms for them).
+    pub fn of_integer_channels<const N: usize>(rows: &[[i16; N]]) -> [BlockExtremes; N] {
+        let mut all: [BlockExtremes; N] = std::array::from_fn(|_| BlockExtremes::with_room(rows.len()));
+        for (block, chunk) in rows.chunks(BLOCK).enumerate() {
+            // The first value is each channel's lowest and highest so far;
+            // a later one replaces it only when strictly beyond (the earliest wins).
+            let (mut low, mut high) = (chunk[0], chunk[0]);
+            let (mut low_at, mut high_at) = ([0usize; N], [0usize; N]);
+            for (k, row) in chunk.iter().enumerate().skip(1) {
+                for c in 0..N {
+                    if row[c] < low[c] {
+                        (low[c], low_at[c]) = (row[c], k);
+                    }
+                    if row[c] > high[c] {
+                        (high[c], high_at[c]) = (row[c], k);
+                    }
+                }
+            }
+            let start = block * BLOCK;
+            for (c, series) in all.iter_mut().enumerate() {
+                series.blocks.push(Block {
+                    low: (start + low_at[c]) as u32,
+                    high: (start + high_at[c]) as u32,
+                    low_value: f64::from(low[c]),
+                    high_value: f64::from(high[c]),
+                });
+            }
+        }
+        all
+    }
+
     /// [`BlockExtremes::of_channels`] a run of blocks at a time: adds to
     /// `all` the blocks from where they end up to the one that holds sample
     /// `until` (whole blocks, the last of `count` samples cut short), so that
@@ -288,6 +322,27 @@ pub fn reduce_with(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn integer_channels_give_the_blocks_their_values_give() {
+        // Rows with ties (a channel held still, another of few values),
+        // both ends of i16, and a last block cut short; and no rows.
+        let mut state = 7u32;
+        let rows: Vec<[i16; 4]> = (0..3 * BLOCK + 17)
+            .map(|i| {
+                state = state.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
+                let ends = [i16::MIN, i16::MAX, 0][i % 3];
+                [(state >> 16) as i16, 5, ((state >> 8) % 3) as i16 - 1, if i % 7 == 0 { ends } else { (i as i16) % 40 - 20 }]
+            })
+            .collect();
+        for rows in [&rows[..], &rows[..BLOCK], &rows[..1], &[]] {
+            let by_values = BlockExtremes::of_channels(rows.len(), |i| rows[i].map(f64::from));
+            assert_eq!(BlockExtremes::of_integer_channels(rows), by_values, "{} rows", rows.len());
+        }
+        // The ties went to the earliest sample, as for the values.
+        let [_, held, ..] = BlockExtremes::of_integer_channels(&rows);
+        assert!(held.blocks().enumerate().all(|(k, (low, high, _, _))| low as usize == k * BLOCK && high as usize == k * BLOCK));
+    }
 
     #[test]
     fn blocks_sent_elsewhere_come_back_the_same_and_nothing_out_of_place_is_taken() {
