@@ -59,7 +59,8 @@ impl BlockExtremes {
     /// [`BlockExtremes::of_channels`] of integer channels, one row a sample
     /// (a capture's counts): the same blocks, found comparing the integers
     /// (every one finite), without a float per value (the raw sensors'
-    /// chart of a million rows waited 35 ms for them).
+    /// chart of a million rows waited 35 to 44 ms for them in the page's
+    /// module, 19 ms since).
     pub fn of_integer_channels<const N: usize>(rows: &[[i16; N]]) -> [BlockExtremes; N] {
         let mut all: [BlockExtremes; N] = std::array::from_fn(|_| BlockExtremes::with_room(rows.len()));
         for (block, chunk) in rows.chunks(BLOCK).enumerate() {
