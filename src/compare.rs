@@ -273,7 +273,7 @@ impl ComparisonSums {
         for (axis, sums) in self.axes.iter_mut().enumerate() {
             sums.add(wrap_degrees(ea[axis] - eb[axis]));
         }
-        if let (Some((total, heading, inclination)), Some(_)) = (errors, self.vertical) {
+        if let Some((total, heading, inclination)) = errors {
             self.totals.push(total);
             self.headings.push(heading);
             self.inclinations.push(inclination);
