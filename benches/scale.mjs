@@ -150,8 +150,8 @@ async function page(browser, base, file, { warmed = false } = {}) {
   const longestMs = await tab.evaluate(() => window.__longest);
   const memoryMb = Number(await tab.evaluate(() => document.body.dataset.memory)) / 2 ** 20;
   // The interactions below are measured once the page has read the other
-  // Euler sequence ahead, while idle (an input before then waits for one
-  // method's reading at most).
+  // Euler sequence ahead and drawn its charts, while idle (an input before
+  // then waits for one method's reading or one chart's drawing at most).
   await tab.waitForFunction(() => document.body.dataset.readAhead === document.body.dataset.ready, null, { timeout: 600000, polling: 10 });
   const readAhead = ((await tab.evaluate(() => window.__load.ahead)) - load.done) / 1000;
   // In the page's own clock, from the input event to the charts shown (the
@@ -174,6 +174,10 @@ async function page(browser, base, file, { warmed = false } = {}) {
   await waitReady(again);
   const changed = await marks();
   const redraw = (changed.ready - changed.input) / 1000;
+  // Each interaction after the page's idle work (reading and drawing the
+  // other sequence ahead) is done, as a user's next input would come.
+  const idle = () => tab.waitForFunction(() => document.body.dataset.readAhead === document.body.dataset.ready, null, { timeout: 600000, polling: 10 });
+  await idle();
   // Another Euler sequence: read ahead already (the same attitudes read as
   // angles, the comparisons after them), so the tables and the charts that
   // show angles are drawn again.
@@ -182,6 +186,7 @@ async function page(browser, base, file, { warmed = false } = {}) {
   await waitReady(sequenceReady);
   const sequenceMarks = await marks();
   const sequence = (sequenceMarks.ready - sequenceMarks.input) / 1000;
+  await idle();
   // And back: that sequence's reading was kept.
   const backReady = await ready();
   await tab.selectOption('select[name="euler"]', '3-2-1');

@@ -381,12 +381,12 @@ pub struct Workspace {
     live_role: Option<Role>,
     recordings: usize,
     /// Changes with everything a chart shows but the display settings (see
-    /// [`Effect::Display`]), which the stamps add themselves, and the Euler
-    /// sequence, which has its own.
+    /// [`Effect::Display`]) and the Euler sequence, which the stamps add
+    /// themselves (only the charts that show angles change with the
+    /// sequence; the same revision and sequence show the same angles, so a
+    /// chart can be drawn in the other sequence ahead, see
+    /// [`Workspace::draw_ahead`]).
     revision: u64,
-    /// Changes with the Euler sequence the corrected preset's angles are
-    /// read in: only the charts that show them are drawn again.
-    sequence_revision: u64,
     /// The time span the time charts show (`None`: the whole capture).
     view: Option<TimeRange>,
     /// The cursor's time, in s, where the board view shows the attitude
@@ -440,6 +440,11 @@ impl Workspace {
     /// a chart whose stamp it already shows (a display-only change such as
     /// the methods shown redraws only the charts that show them).
     pub fn chart_stamp(&self, chart: Chart) -> String {
+        self.chart_stamp_in(chart, self.settings.corrected.euler_sequence)
+    }
+
+    /// [`Workspace::chart_stamp`] as it would be in Euler sequence `sequence`.
+    fn chart_stamp_in(&self, chart: Chart, sequence: EulerSequence) -> String {
         let view = match (chart.is_time(), self.view) {
             (true, Some((start, end))) => format!("@{start}..{end}"),
             _ => String::new(),
@@ -448,7 +453,7 @@ impl Workspace {
         // study and the Allan deviation do not depend on the Euler sequence.
         let revision = match chart {
             Chart::Sensors | Chart::ReportMethod(_) | Chart::Interference | Chart::Allan => self.revision.to_string(),
-            _ => format!("{}.{}", self.revision, self.sequence_revision),
+            _ => format!("{}.{sequence}", self.revision),
         };
         if chart == Chart::Board {
             let methods: Vec<&str> = self.board_methods().iter().map(|m| m.key()).collect();
@@ -711,7 +716,6 @@ impl Workspace {
                 return Ok(Effect::Display);
             }
             self.settings = settings;
-            self.sequence_revision = next_revision();
             self.reangle = true;
             return Ok(Effect::Angles);
         }
@@ -1160,6 +1164,47 @@ impl Workspace {
                 let panels = self.panels(chart, self.view)?;
                 plot::draw_stacked(area, &panels, style)
             }
+        }
+    }
+
+    /// Draws `chart` as it would be drawn in the other Euler sequence, for a
+    /// page to draw while idle what a switch would show: its stamp then
+    /// (see [`Workspace::chart_stamp`]) and where its panels lie, as
+    /// [`Workspace::draw`] answers them. Nothing is drawn (`None`) unless
+    /// the analysis has the other sequence read already (see
+    /// [`Workspace::read_ahead`]) and the chart shows angles (a method, the
+    /// comparison, the board view). The workspace is left as it was.
+    pub fn draw_ahead<DB: DrawingBackend>(
+        &mut self,
+        chart: Chart,
+        area: &DrawingArea<DB, Shift>,
+        style: &ChartStyle,
+    ) -> Result<Option<(String, Vec<PanelFrame>)>> {
+        let Some(stamp) = self.stamp_ahead(chart) else { return Ok(None) };
+        let sequence = self.settings.corrected.euler_sequence;
+        self.swap_sequence(sequence.other());
+        let drawn = self.draw(chart, area, style);
+        self.swap_sequence(sequence);
+        Ok(Some((stamp, drawn?)))
+    }
+
+    /// The stamp [`Workspace::draw_ahead`] would draw `chart` with, if it
+    /// would draw it: a page that holds that drawing already need not ask
+    /// for it again.
+    pub fn stamp_ahead(&self, chart: Chart) -> Option<String> {
+        let read = self.cached.as_ref().is_some_and(|cached| cached.corrected.other_comparisons.is_some());
+        let angles = matches!(chart, Chart::Method(_) | Chart::Comparison | Chart::Board);
+        (read && angles && !self.reangle && self.waiting.is_none())
+            .then(|| self.chart_stamp_in(chart, self.settings.corrected.euler_sequence.other()))
+    }
+
+    /// The cached analysis and the settings in `sequence`, its readings
+    /// swapped in (both sequences' are at hand: see [`Workspace::draw_ahead`]).
+    fn swap_sequence(&mut self, sequence: EulerSequence) {
+        self.settings.corrected.euler_sequence = sequence;
+        if let Some(cached) = self.cached.take() {
+            let corrected = crate::presets::corrected::with_sequence(cached.corrected, sequence, &mut |_, _| {});
+            self.cached = Some(Analysis { settings: self.settings.clone(), corrected, ..cached });
         }
     }
 

@@ -637,6 +637,71 @@ fn the_other_euler_sequence_read_ahead_is_what_a_switch_would_read() {
 }
 
 #[test]
+fn a_chart_drawn_ahead_is_what_the_switch_draws_and_the_workspace_is_left_as_it_was() {
+    let svg = |w: &mut Workspace, chart: Chart| {
+        let mut svg = String::new();
+        let frames = {
+            let area = SVGBackend::with_string(&mut svg, (800, 600)).into_drawing_area();
+            w.draw(chart, &area, &ChartStyle::default()).unwrap()
+        };
+        (svg, frames)
+    };
+    let ahead = |w: &mut Workspace, chart: Chart| {
+        let mut svg = String::new();
+        let drawn = {
+            let area = SVGBackend::with_string(&mut svg, (800, 600)).into_drawing_area();
+            w.draw_ahead(chart, &area, &ChartStyle::default()).unwrap()
+        };
+        drawn.map(|(stamp, frames)| (stamp, svg, frames))
+    };
+    let mut workspace = sample();
+    workspace.set_setting("cursor", "3").unwrap();
+    workspace.set_setting("view", "1..5").unwrap();
+    workspace.analysis().unwrap();
+    let angles = [Chart::Method("vqf".parse().unwrap()), Chart::Method("trapz".parse().unwrap()), Chart::Comparison, Chart::Board];
+    // Not before the other sequence is read, nor for a chart without angles.
+    assert!(workspace.stamp_ahead(Chart::Comparison).is_none() && ahead(&mut workspace, Chart::Comparison).is_none());
+    while workspace.read_ahead() {}
+    for chart in [Chart::Sensors, Chart::Interference] {
+        assert!(workspace.stamp_ahead(chart).is_none() && ahead(&mut workspace, chart).is_none(), "{chart:?}");
+    }
+    for sequence in ["1-2-3", "3-2-1"] {
+        let stamps: Vec<String> = angles.iter().map(|&chart| workspace.chart_stamp(chart)).collect();
+        let now: Vec<_> = angles.iter().map(|&chart| svg(&mut workspace, chart)).collect();
+        let drawn: Vec<_> = angles.iter().map(|&chart| ahead(&mut workspace, chart).expect("drawn ahead")).collect();
+        // Left as it was: the same stamps and charts, and no reading to do.
+        for (k, &chart) in angles.iter().enumerate() {
+            // Its stamp known without drawing it.
+            assert_eq!(workspace.stamp_ahead(chart).as_ref(), Some(&drawn[k].0), "{chart:?}");
+            assert_eq!(workspace.chart_stamp(chart), stamps[k], "{chart:?}");
+            assert_eq!(svg(&mut workspace, chart), now[k], "{chart:?}");
+            // (The trapezoid's own angles are in no sequence: only its shading could change.)
+            if k != 1 {
+                assert_ne!(drawn[k].1, now[k].0, "{chart:?}: drawn ahead as it is now");
+            }
+        }
+        assert!(!workspace.read_ahead());
+        // The switch reads nothing, and shows what was drawn ahead, by stamp.
+        workspace.set_setting("euler", sequence).unwrap();
+        let mut heard = Vec::new();
+        workspace.analysis_with_progress(&mut |stage, _| heard.push(stage.to_string())).unwrap();
+        assert!(heard.is_empty(), "{heard:?}");
+        for (&chart, (stamp, drawn_svg, frames)) in angles.iter().zip(&drawn) {
+            assert_eq!(&workspace.chart_stamp(chart), stamp, "{chart:?}");
+            assert_eq!(&svg(&mut workspace, chart), &(drawn_svg.clone(), frames.clone()), "{chart:?}");
+        }
+    }
+    // A fresh analysis in that sequence draws the same.
+    let mut fresh = sample();
+    for (name, value) in [("cursor", "3"), ("view", "1..5"), ("euler", "3-2-1")] {
+        fresh.set_setting(name, value).unwrap();
+    }
+    for &chart in &angles {
+        assert_eq!(svg(&mut fresh, chart), svg(&mut workspace, chart), "{chart:?}");
+    }
+}
+
+#[test]
 fn reading_ahead_stops_at_any_change_and_waits_for_an_analysis() {
     let mut workspace = sample();
     assert!(!workspace.read_ahead(), "nothing analysed yet");

@@ -276,17 +276,33 @@ async function refresh() {
   readAhead(mine);
 }
 
+// How long the page waits, still, before drawing the other sequence's
+// charts ahead (ms).
+const DRAW_AHEAD_AFTER_MS = 200;
+
 /**
  * While nothing else is asked of it, the worker reads the analysis in the
- * other Euler sequence, a run of samples at a time, so that switching to it
- * later only draws. A newer refresh or redraw stops it; each step is short
- * (about 10 ms), so an input waits for one at most.
+ * other Euler sequence, a run of samples at a time, then draws the charts
+ * that show angles as in that sequence, so that switching to it later only
+ * shows them. A newer refresh or redraw stops it; each step is short (about
+ * 10 ms to read, a chart to draw), so an input waits for one at most.
  */
 async function readAhead(mine) {
   try {
     while (mine === generation && (await session.readAhead()));
   } catch {
     return; // Nothing to read ahead (the analysis changed or failed).
+  }
+  // Then the charts that show angles, drawn as the switch would show them,
+  // one a call (the longest, the comparison, about 25 ms at a million
+  // rows), once the page has been still for a moment: not at each step of
+  // the board view's player (those drawn ahead already are kept).
+  await new Promise((settled) => setTimeout(settled, DRAW_AHEAD_AFTER_MS));
+  for (const [key, { canvas }] of shownCharts) {
+    if (mine !== generation) return;
+    const { width, height, ratio } = canvasSize(canvas);
+    // A chart that fails is drawn (and its failure shown) if it is switched to.
+    await session.drawAhead(key, width, height, ratio).catch(() => false);
   }
   if (mine === generation) document.body.dataset.readAhead = String(mine);
 }

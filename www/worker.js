@@ -113,6 +113,9 @@ function dropHanded() {
 
 /** Begins the analysis (TRIAD alone, its method handed off): the charts that can be drawn now. */
 function analyseFirst() {
+  // A new analysis: what was drawn ahead shows another (its memory goes).
+  for (const { bitmap: kept } of ahead.values()) kept.close();
+  ahead.clear();
   try {
     return session.analyseFirst(report, offer);
   } catch (error) {
@@ -184,6 +187,46 @@ function bitmap(key, draw, width, height, ratio) {
     canvases.delete(key);
     throw error;
   }
+}
+
+// Charts drawn while idle as they would be in the other Euler sequence
+// (see Session.drawAhead): key → {stamp, width, height, ratio, bitmap,
+// frames}, one a chart. A switch then shows them at once rather than
+// drawing them (at a million rows, about 90 ms for ten charts).
+const ahead = new Map();
+
+/**
+ * Draws chart `key` at `width`×`height` device pixels as a switch of the
+ * Euler sequence would show it, and keeps it for then; answers whether
+ * there was anything to draw.
+ */
+function drawAhead(key, width, height, ratio) {
+  const wanted = session.stampAhead(key);
+  const kept = ahead.get(key);
+  if (wanted !== undefined && kept?.stamp === wanted && kept.width === width && kept.height === height && kept.ratio === ratio) return true;
+  let stamp = null;
+  const drawn = bitmap(`ahead ${key}`, (canvas, r) => {
+    const answer = session.drawAhead(key, canvas, r);
+    stamp = answer?.stamp ?? null;
+    return answer?.frames;
+  }, width, height, ratio);
+  ahead.get(key)?.bitmap.close();
+  ahead.delete(key);
+  if (stamp === null) {
+    drawn.bitmap.close();
+    return false;
+  }
+  ahead.set(key, { stamp, width, height, ratio, ...drawn });
+  return true;
+}
+
+/** Chart `key` drawn ahead, `{bitmap, frames}`, if it shows what drawing it now would. */
+function drawnAhead(key, width, height, ratio) {
+  const kept = ahead.get(key);
+  if (!kept) return null;
+  if (kept.width !== width || kept.height !== height || kept.ratio !== ratio || kept.stamp !== session.chartStamp(key)) return null;
+  ahead.delete(key);
+  return { bitmap: kept.bitmap, frames: kept.frames };
 }
 
 // When files are dropped, both workers write once to each page of the
@@ -293,7 +336,8 @@ const local = {
     // As after an analysis: a job always hears of its share's estimates.
     if (!shared) warming?.share(null);
   },
-  drawChart: (key, width, height, ratio) => bitmap(`chart ${key}`, (canvas, r) => session.drawChart(key, canvas, r), width, height, ratio),
+  drawChart: (key, width, height, ratio) => drawnAhead(key, width, height, ratio) ?? bitmap(`chart ${key}`, (canvas, r) => session.drawChart(key, canvas, r), width, height, ratio),
+  drawAhead,
   liveDraw: (key, width, height, ratio) => bitmap(`live ${key}`, (canvas, r) => session.liveDraw(key, canvas, r), width, height, ratio),
   analyseFirst,
   analyse,

@@ -25,6 +25,14 @@ impl EulerSequence {
             EulerSequence::XyzRollPitchYaw => "1-2-3",
         }
     }
+
+    /// The other sequence of the two.
+    pub fn other(self) -> EulerSequence {
+        match self {
+            EulerSequence::ZyxYawPitchRoll => EulerSequence::XyzRollPitchYaw,
+            EulerSequence::XyzRollPitchYaw => EulerSequence::ZyxYawPitchRoll,
+        }
+    }
 }
 
 impl fmt::Display for EulerSequence {

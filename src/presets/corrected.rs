@@ -995,10 +995,7 @@ impl CorrectedAnalysis {
             *ahead = None;
             return false;
         }
-        let sequence = match self.settings.euler_sequence {
-            EulerSequence::ZyxYawPitchRoll => EulerSequence::XyzRollPitchYaw,
-            EulerSequence::XyzRollPitchYaw => EulerSequence::ZyxYawPitchRoll,
-        };
+        let sequence = self.settings.euler_sequence.other();
         // Begun for the other sequence (this one, before a switch): begun again.
         if ahead.as_ref().is_some_and(|a| a.reading.reference.sequence() != sequence) {
             *ahead = None;

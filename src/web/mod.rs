@@ -37,6 +37,20 @@ fn draw_on<T>(canvas: &OffscreenCanvas, scale: f64, draw: impl FnOnce(&Area, &Ch
     Ok(drawn)
 }
 
+/// Where a chart's panels lie: `[{left, right, top, bottom, start, end}]`.
+fn frames_array(frames: &[crate::plot::PanelFrame]) -> js_sys::Array {
+    array(frames.iter().map(|f| {
+        object(&[
+            ("left", f.left.into()),
+            ("right", f.right.into()),
+            ("top", f.top.into()),
+            ("bottom", f.bottom.into()),
+            ("start", f.start_s.into()),
+            ("end", f.end_s.into()),
+        ])
+    }))
+}
+
 /// Whether `hand_off` (the page's, if it gave one) took `job`, handed to it as a JS byte array.
 fn offered(hand_off: Option<&js_sys::Function>, job: &[u8]) -> bool {
     let Some(hand_off) = hand_off else { return false };
@@ -592,16 +606,34 @@ impl Session {
         let chart: Chart = key.parse().map_err(js_error)?;
         let workspace = &mut self.workspace;
         let frames = draw_on(canvas, scale, |area, style| workspace.draw(chart, area, style))?;
-        Ok(array(frames.iter().map(|f| {
-            object(&[
-                ("left", f.left.into()),
-                ("right", f.right.into()),
-                ("top", f.top.into()),
-                ("bottom", f.bottom.into()),
-                ("start", f.start_s.into()),
-                ("end", f.end_s.into()),
-            ])
-        })))
+        Ok(frames_array(&frames))
+    }
+
+    /// Draws chart `key` on `canvas` as [`Session::draw_chart`] would once
+    /// the Euler sequence is switched, for the page to draw while idle what
+    /// a switch would show (see [`crate::workspace::Workspace::draw_ahead`]):
+    /// `{stamp, frames}`, its stamp in that sequence and where its panels
+    /// lie, or `null` when there is nothing to draw ahead (the canvas is
+    /// then left as it was).
+    ///
+    /// ```js
+    /// const ahead = session.drawAhead('comparison', canvas, devicePixelRatio);
+    /// ```
+    #[wasm_bindgen(js_name = drawAhead)]
+    pub fn draw_ahead(&mut self, key: &str, canvas: &OffscreenCanvas, scale: f64) -> Result<JsValue, JsError> {
+        let chart: Chart = key.parse().map_err(js_error)?;
+        let workspace = &mut self.workspace;
+        let drawn = draw_on(canvas, scale, |area, style| workspace.draw_ahead(chart, area, style))?;
+        Ok(drawn.map_or(JsValue::NULL, |(stamp, frames)| object(&[("stamp", stamp.into()), ("frames", frames_array(&frames).into())])))
+    }
+
+    /// The stamp [`Session::draw_ahead`] would draw chart `key` with, or
+    /// nothing when it would draw nothing: a drawing ahead with that stamp
+    /// (at the same size) is still what a switch would show.
+    #[wasm_bindgen(js_name = stampAhead)]
+    pub fn stamp_ahead(&self, key: &str) -> Result<Option<String>, JsError> {
+        let chart: Chart = key.parse().map_err(js_error)?;
+        Ok(self.workspace.stamp_ahead(chart))
     }
 
     /// The wasm module's linear memory, in bytes: what the captures and

@@ -213,6 +213,19 @@ test('a display-only change redraws only the charts that show it, and another Eu
   assert.ok(Object.keys(after).filter((key) => key.startsWith('method-')).every((key) => recomputed[key] !== after[key]));
   const statuses = await page.evaluate(() => window.__statuses);
   assert.ok(statuses.length > 0 && !statuses.some((s) => s.includes('angles and comparisons')), statuses.join(' | '));
+  // The charts were drawn ahead while idle, and show what a page opened in
+  // that sequence (by the address) draws anew.
+  const pixels = (tab) => tab.$$eval('#results canvas[data-chart]', (canvases) => Object.fromEntries(canvases.map((c) => [c.dataset.chart, c.toDataURL()])));
+  const shown = await pixels(page);
+  const fresh = await harness.browser.newPage({ viewport: { width: 1280, height: 800 } });
+  await fresh.goto(page.url());
+  await fresh.waitForSelector('body[data-ready]');
+  assert.equal(await fresh.inputValue('select[name="euler"]'), '1-2-3');
+  const drawn = await pixels(fresh);
+  for (const key of Object.keys(after).filter((k) => k.startsWith('method-') || k === 'comparison' || k === 'board')) {
+    assert.ok(shown[key] === drawn[key], `${key} differs from the chart drawn anew`);
+  }
+  await fresh.close();
   await page.close();
 });
 
