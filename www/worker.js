@@ -204,14 +204,16 @@ function drawAhead(key, width, height, ratio) {
   const wanted = session.stampAhead(key);
   const kept = ahead.get(key);
   if (wanted !== undefined && kept?.stamp === wanted && kept.width === width && kept.height === height && kept.ratio === ratio) return true;
+  kept?.bitmap.close();
+  ahead.delete(key);
+  // Nothing to draw ahead (a chart without angles, or nothing read ahead).
+  if (wanted === undefined) return false;
   let stamp = null;
   const drawn = bitmap(`ahead ${key}`, (canvas, r) => {
     const answer = session.drawAhead(key, canvas, r);
     stamp = answer?.stamp ?? null;
     return answer?.frames;
   }, width, height, ratio);
-  ahead.get(key)?.bitmap.close();
-  ahead.delete(key);
   if (stamp === null) {
     drawn.bitmap.close();
     return false;
