@@ -186,7 +186,7 @@ test('removing a big capture gives its memory back', async () => {
   await page.close();
 });
 
-test('a display-only change redraws only the charts that show it, and another Euler sequence, read ahead, reads nothing', async () => {
+test('a display-only change redraws only the charts that show it, and another Euler sequence, read and drawn ahead, reads nothing and shows what a page opened in it draws', async () => {
   const page = await harness.browser.newPage({ viewport: { width: 1280, height: 800 } });
   await page.goto(harness.base);
   await page.waitForSelector('body[data-ready]');
