@@ -14,6 +14,20 @@ const ready = init().then(
   (error) => { loadError = error; },
 );
 
+// The canvas's text warmed while the module loads (its fetch and compiling
+// go on meanwhile): a fresh worker's first measured text waits for the
+// fonts to be found (33 to 36 ms here), which the first chart drawn, the
+// sample's raw sensors, would wait for otherwise (in three traces each it
+// was drawn in 46 to 91 ms with this, 104 to 121 ms without).
+try {
+  const context = new OffscreenCanvas(1, 1).getContext('2d');
+  context.font = 'normal 12px sans-serif';
+  context.measureText('0');
+  context.fillText('0', 0, 1);
+} catch {
+  // The first chart then finds them.
+}
+
 const message = (error) => (error instanceof Error ? error.message : String(error));
 
 // A helper that ran a job this big (bytes) is replaced by a fresh one, so
