@@ -652,7 +652,7 @@ impl Session {
     /// calling `progress(stage, fraction)` before each step (fraction from 0
     /// to 1), so that the page can say what is being computed. With
     /// `handOff(job)`, the offline method (the smoother) is offered to it as
-    /// bytes for [`run_job`] in another worker before the other methods run;
+    /// bytes for [`HelperJob::answer`] in another worker before the other methods run;
     /// it answers whether it took the job. The estimates of the share of
     /// the reading that worker does once it has answered (the methods its
     /// job names) go to `share(estimates)` as bytes, once they have run, for
