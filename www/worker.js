@@ -127,9 +127,8 @@ function dropHanded() {
 
 /** Begins the analysis (TRIAD alone, its method handed off): the charts that can be drawn now. */
 function analyseFirst() {
-  // A new analysis: what was drawn ahead shows another (its memory goes).
-  for (const { bitmap: kept } of ahead.values()) kept.close();
-  ahead.clear();
+  // A new analysis: what was drawn ahead shows another.
+  forgetAhead();
   try {
     return session.analyseFirst(report, offer);
   } catch (error) {
@@ -234,6 +233,12 @@ function drawAhead(key, width, height, ratio) {
   }
   ahead.set(key, { stamp, width, height, ratio, ...drawn });
   return true;
+}
+
+/** Lets every drawing ahead go (its memory with it). */
+function forgetAhead() {
+  for (const { bitmap: kept } of ahead.values()) kept.close();
+  ahead.clear();
 }
 
 /** Chart `key` drawn ahead, `{bitmap, frames}`, if it shows what drawing it now would. */
@@ -354,6 +359,11 @@ const local = {
   },
   drawChart: (key, width, height, ratio) => drawnAhead(key, width, height, ratio) ?? bitmap(`chart ${key}`, (canvas, r) => session.drawChart(key, canvas, r), width, height, ratio),
   drawAhead,
+  // A capture removed may be the one drawn ahead (and the last one).
+  removeCapture: (index) => {
+    forgetAhead();
+    return session.removeCapture(index);
+  },
   liveDraw: (key, width, height, ratio) => bitmap(`live ${key}`, (canvas, r) => session.liveDraw(key, canvas, r), width, height, ratio),
   analyseFirst,
   analyse,
