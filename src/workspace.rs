@@ -128,11 +128,7 @@ impl LoadedCapture {
             let samples = &self.capture.samples;
             std::sync::Arc::new(match samples.integer_counts() {
                 Some(counts) => plot::BlockExtremes::of_integer_channels(counts),
-                None => plot::BlockExtremes::of_channels(samples.len(), |i| {
-                    let s = samples.at(i);
-                    let (a, m, g) = (&s.accelerometer, &s.magnetometer, &s.gyroscope);
-                    [a[0], a[1], a[2], m[0], m[1], m[2], g[0], g[1], g[2]]
-                }),
+                None => plot::BlockExtremes::of_channels(samples.len(), |i| samples.at(i).channels()),
             })
         })
     }
@@ -1198,14 +1194,13 @@ impl Workspace {
             .then(|| self.chart_stamp_in(chart, self.settings.corrected.euler_sequence.other()))
     }
 
-    /// The cached analysis and the settings in `sequence`, its readings
-    /// swapped in (both sequences' are at hand: see [`Workspace::draw_ahead`]).
+    /// The cached analysis and the settings in `sequence`, as a switch
+    /// leaves them once read: its readings swapped in (both sequences' are
+    /// at hand: see [`Workspace::draw_ahead`]), nothing read.
     fn swap_sequence(&mut self, sequence: EulerSequence) {
         self.settings.corrected.euler_sequence = sequence;
-        if let Some(cached) = self.cached.take() {
-            let corrected = crate::presets::corrected::with_sequence(cached.corrected, sequence, &mut |_, _| {});
-            self.cached = Some(Analysis { settings: self.settings.clone(), corrected, ..cached });
-        }
+        self.reangle = true;
+        self.reangle_cached(&mut |_, _| {});
     }
 
     /// The panels of time chart `chart` over `range` (`None`: the whole
