@@ -216,7 +216,7 @@ const ahead = new Map();
 function drawAhead(key, width, height, ratio) {
   const wanted = session.stampAhead(key);
   const kept = ahead.get(key);
-  if (wanted !== undefined && kept?.stamp === wanted && kept.width === width && kept.height === height && kept.ratio === ratio) return true;
+  if (wanted !== undefined && shows(kept, wanted, width, height, ratio)) return true;
   kept?.bitmap.close();
   ahead.delete(key);
   // Nothing to draw ahead (a chart without angles, or nothing read ahead).
@@ -235,6 +235,11 @@ function drawAhead(key, width, height, ratio) {
   return true;
 }
 
+/** Whether drawing ahead `kept` (if any) is chart `stamp` at that size. */
+function shows(kept, stamp, width, height, ratio) {
+  return kept?.stamp === stamp && kept.width === width && kept.height === height && kept.ratio === ratio;
+}
+
 /** Lets every drawing ahead go (its memory with it). */
 function forgetAhead() {
   for (const { bitmap: kept } of ahead.values()) kept.close();
@@ -244,8 +249,7 @@ function forgetAhead() {
 /** Chart `key` drawn ahead, `{bitmap, frames}`, if it shows what drawing it now would. */
 function drawnAhead(key, width, height, ratio) {
   const kept = ahead.get(key);
-  if (!kept) return null;
-  if (kept.width !== width || kept.height !== height || kept.ratio !== ratio || kept.stamp !== session.chartStamp(key)) return null;
+  if (!kept || !shows(kept, session.chartStamp(key), width, height, ratio)) return null;
   ahead.delete(key);
   return { bitmap: kept.bitmap, frames: kept.frames };
 }
