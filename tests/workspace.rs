@@ -752,3 +752,49 @@ fn a_file_added_in_chunks_is_what_it_is_added_whole() {
         assert!(whole.captures().iter().any(|c| c.truth.is_some()) && whole.captures().len() == 6);
     }
 }
+
+#[test]
+fn every_time_chart_of_a_long_capture_draws_its_series_reduced_in_its_units() {
+    use attitude_lab::attitude::EulerSequence;
+    use attitude_lab::plot::{reduce_with, BlockExtremes, LINE_POINTS};
+    use attitude_lab::simulate::{simulate, Scenario};
+    // Long enough that the whole capture and the zoomed part are reduced by
+    // blocks of samples, which the workspace keeps per capture and method.
+    let settings = SimulatorSettings { samples: 150_000, ..Default::default() };
+    let text = simulate(Scenario::Motion, 5, &settings).lab_format();
+    let mut workspace = Workspace::new();
+    let Added::Capture(index) = workspace.add_file("long.csv", text.as_bytes(), ParseOptions::default()).unwrap() else {
+        panic!("not a capture")
+    };
+    workspace.select(index).unwrap();
+    let capture = workspace.captures()[index].capture.clone();
+    let t = capture.time_s.clone();
+    // A series reduced by its own blocks, as the reduction's tests hold it to reading every sample.
+    let reduced = |range: Option<(f64, f64)>, value: &dyn Fn(usize) -> f64| {
+        let indices = attitude_lab::plot::indices_in(t.len(), |i| t[i], range);
+        let own = BlockExtremes::new(t.len(), value);
+        reduce_with(indices, &|i| t[i], &|i| value(i), &own, LINE_POINTS)
+    };
+    let model = workspace.settings().corrected.sensor;
+    let per_unit = [model.accelerometer_lsb_per_g, model.magnetometer_lsb_per_gauss, model.gyroscope_lsb_per_deg_s];
+    for (name, sequence) in [("3-2-1", EulerSequence::ZyxYawPitchRoll), ("1-2-3", EulerSequence::XyzRollPitchYaw)] {
+        workspace.set_setting("euler", name).unwrap();
+        assert_eq!(workspace.settings().corrected.euler_sequence, sequence);
+        for range in [None, Some((t[10_000], t[140_000]))] {
+            let panels = workspace.panels(Chart::Sensors, range).unwrap();
+            for channel in 0..9 {
+                let scaled = |i: usize| capture.samples.at(i).channels()[channel] / per_unit[channel / 3];
+                assert_eq!(panels[channel / 3].lines[channel % 3].points, reduced(range, &scaled), "sensor channel {channel}");
+            }
+            let analysis = workspace.analysis().unwrap().corrected.clone();
+            for &method in attitude_lab::estimators::Method::all() {
+                let panels = workspace.panels(Chart::Method(method), range).unwrap();
+                let result = analysis.method(method);
+                for axis in 0..3 {
+                    let angle = |i: usize| result.angles(i, sequence).map_or(f64::NAN, |a| a.degrees()[axis]);
+                    assert_eq!(panels[0].lines[axis].points, reduced(range, &angle), "{} axis {axis}, {sequence}", method.key());
+                }
+            }
+        }
+    }
+}
