@@ -158,6 +158,16 @@ impl Line {
     }
 }
 
+/// A value axis' tick label, as plotters writes it, but "0.0" where a tick a
+/// rounding below zero would read "-0.0".
+fn tick_label(value: f64) -> String {
+    let label = <plotters::coord::types::RangedCoordf64 as plotters::coord::ranged1d::ValueFormatter<f64>>::format(&value);
+    match label.strip_prefix('-') {
+        Some(zero) if zero.bytes().all(|b| b == b'0' || b == b'.') => zero.to_string(),
+        _ => label,
+    }
+}
+
 /// Time spans shaded in a panel, with a legend entry.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Shading {
@@ -476,6 +486,7 @@ pub fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panel: &Pan
         .light_line_style(RGBColor(235, 235, 235))
         .x_labels(8)
         .y_labels(6)
+        .y_label_formatter(&|v| tick_label(*v))
         .draw()
         .map_err(chart_error)?;
 
@@ -596,6 +607,16 @@ pub fn draw_stacked<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panels: &
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_tick_just_below_zero_reads_zero() {
+        // -0.2 + 0.2 in floating point: what a tick at zero can be computed as.
+        assert_eq!(tick_label(-1.1e-17), "0.0");
+        assert_eq!(tick_label(-0.0), "0.0");
+        assert_eq!(tick_label(-0.2), "-0.2");
+        assert_eq!(tick_label(-10.0), "-10.0");
+        assert_eq!(tick_label(0.25), "0.25");
+    }
 
     #[test]
     fn decimation_keeps_extremes_in_order() {
