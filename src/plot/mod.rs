@@ -427,45 +427,105 @@ fn spans_on_screen(spans: &[TimeRange], range: &std::ops::Range<f64>, width: i32
 /// Draws one panel on `area`: title, axes with units, legend, lines, and
 /// shaded spans.
 pub fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panel: &Panel, style: &ChartStyle) -> Result<PanelFrame> {
-    // Two points (a column's lowest and highest) per device pixel of width
-    // are all a line can show.
-    let width_px = area.dim_in_pixel().0 as usize;
-    let max_points = style.max_points.min(2 * width_px).max(2);
-    let lines: Vec<(&Line, Vec<(f64, f64)>)> = panel
-        .lines
-        .iter()
-        .map(|line| {
-            let points = match panel.x_range {
-                Some(range) => clip_points(&line.points, range),
-                None => line.points.clone(),
-            };
-            (line, decimate(&points, max_points))
-        })
-        .collect();
-    let (mut t0, mut t1, mut y0, mut y1) = (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY);
-    for (_, points) in &lines {
-        for &(t, y) in points {
-            if t.is_finite() && y.is_finite() {
-                t0 = t0.min(t);
-                t1 = t1.max(t);
-                y0 = y0.min(y);
-                y1 = y1.max(y);
+    let prepared = Prepared::new(area, panel, style);
+    let margins = (prepared.value_label_area(area, style), prepared.right_margin(area, style));
+    draw_prepared(area, panel, prepared, margins, style)
+}
+
+/// A panel's lines as drawn (clipped and decimated) and its axes' ranges.
+struct Prepared<'a> {
+    lines: Vec<(&'a Line, Vec<(f64, f64)>)>,
+    x_range: std::ops::Range<f64>,
+    y_range: std::ops::Range<f64>,
+}
+
+impl<'a> Prepared<'a> {
+    fn new<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panel: &'a Panel, style: &ChartStyle) -> Prepared<'a> {
+        // Two points (a column's lowest and highest) per device pixel of width
+        // are all a line can show.
+        let width_px = area.dim_in_pixel().0 as usize;
+        let max_points = style.max_points.min(2 * width_px).max(2);
+        let lines: Vec<(&Line, Vec<(f64, f64)>)> = panel
+            .lines
+            .iter()
+            .map(|line| {
+                let points = match panel.x_range {
+                    Some(range) => clip_points(&line.points, range),
+                    None => line.points.clone(),
+                };
+                (line, decimate(&points, max_points))
+            })
+            .collect();
+        let (mut t0, mut t1, mut y0, mut y1) = (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY);
+        for (_, points) in &lines {
+            for &(t, y) in points {
+                if t.is_finite() && y.is_finite() {
+                    t0 = t0.min(t);
+                    t1 = t1.max(t);
+                    y0 = y0.min(y);
+                    y1 = y1.max(y);
+                }
             }
         }
+        let x_range = match panel.x_range {
+            Some((start, end)) if end > start => start..end,
+            _ if t0.is_finite() && t1 > t0 => t0..t1,
+            _ => 0.0..1.0,
+        };
+        let (y0, y1) = panel.y_range.unwrap_or((y0, y1));
+        Prepared { lines, x_range, y_range: padded_range(y0, y1) }
     }
-    let x_range = match panel.x_range {
-        Some((start, end)) if end > start => start..end,
-        _ if t0.is_finite() && t1 > t0 => t0..t1,
-        _ => 0.0..1.0,
-    };
-    let (y0, y1) = panel.y_range.unwrap_or((y0, y1));
-    let y_range = padded_range(y0, y1);
 
+    /// The width of the value axis' label area, in device pixels: room for
+    /// its widest tick label (measured by the backend, as the ticks plotters
+    /// will draw) beside the axis' name; at least the usual 58 px.
+    fn value_label_area<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>, style: &ChartStyle) -> u32 {
+        use plotters::coord::ranged1d::Ranged;
+        let font = style.font(11.0).into_text_style(area);
+        let ticks = plotters::coord::types::RangedCoordf64::from(self.y_range.clone()).key_points(Y_LABELS);
+        let widest = ticks.iter().map(|&v| area.estimate_text_size(&tick_label(v), &font).map_or(0, |size| size.0)).max().unwrap_or(0);
+        style.px(58.0).max(widest + style.px(26.0))
+    }
+
+    /// The margin right of the plotting area, in device pixels: half the
+    /// widest time label (a label is centred on its tick, and the last tick
+    /// can fall on the right edge), at least the usual 6 px.
+    fn right_margin<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>, style: &ChartStyle) -> u32 {
+        use plotters::coord::ranged1d::Ranged;
+        let font = style.font(11.0).into_text_style(area);
+        let ticks = plotters::coord::types::RangedCoordf64::from(self.x_range.clone()).key_points(X_LABELS);
+        let widest = ticks.iter().map(|&v| area.estimate_text_size(&time_label(v), &font).map_or(0, |size| size.0)).max().unwrap_or(0);
+        style.px(6.0).max(widest.div_ceil(2) + style.px(2.0))
+    }
+}
+
+/// How many time labels a panel asks for.
+const X_LABELS: usize = 8;
+
+/// A time axis' tick label, as plotters writes it.
+fn time_label(value: f64) -> String {
+    <plotters::coord::types::RangedCoordf64 as plotters::coord::ranged1d::ValueFormatter<f64>>::format(&value)
+}
+
+/// How many value labels a panel asks for.
+const Y_LABELS: usize = 6;
+
+/// Draws `panel`, prepared, with a value label area `label_area` px wide.
+fn draw_prepared<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    panel: &Panel,
+    prepared: Prepared,
+    (label_area, right_margin): (u32, u32),
+    style: &ChartStyle,
+) -> Result<PanelFrame> {
+    let width_px = area.dim_in_pixel().0 as usize;
+    let Prepared { lines, x_range, y_range } = prepared;
     let mut chart = ChartBuilder::on(area)
         .caption(&panel.title, style.font(15.0))
         .margin(style.px(6.0))
+        .margin_right(right_margin)
         .x_label_area_size(style.px(34.0))
-        .y_label_area_size(style.px(58.0))
+        .y_label_area_size(label_area)
         .build_cartesian_2d(x_range.clone(), y_range.clone())
         .map_err(chart_error)?;
     let (columns, rows) = chart.plotting_area().get_pixel_range();
@@ -484,8 +544,8 @@ pub fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panel: &Pan
         .label_style(style.font(11.0))
         .axis_desc_style(style.font(12.0))
         .light_line_style(RGBColor(235, 235, 235))
-        .x_labels(8)
-        .y_labels(6)
+        .x_labels(X_LABELS)
+        .y_labels(Y_LABELS)
         .y_label_formatter(&|v| tick_label(*v))
         .draw()
         .map_err(chart_error)?;
@@ -601,12 +661,61 @@ pub fn draw_stacked<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panels: &
     if panels.is_empty() {
         return Ok(Vec::new());
     }
-    area.split_evenly((panels.len(), 1)).iter().zip(panels).map(|(part, panel)| draw_panel(part, panel, style)).collect()
+    let parts = area.split_evenly((panels.len(), 1));
+    let prepared: Vec<Prepared> = parts.iter().zip(panels).map(|(part, panel)| Prepared::new(part, panel, style)).collect();
+    // One label area and right margin for the stack, so that its time axes line up.
+    let widest = |margin: &dyn Fn(&DrawingArea<DB, Shift>, &Prepared) -> u32| {
+        parts.iter().zip(&prepared).map(|(part, p)| margin(part, p)).max().unwrap_or(0)
+    };
+    let margins = (widest(&|part, p| p.value_label_area(part, style)), widest(&|part, p| p.right_margin(part, style)));
+    parts.iter().zip(panels).zip(prepared).map(|((part, panel), prepared)| draw_prepared(part, panel, prepared, margins, style)).collect()
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A panel of one line from 0 to `high` over ten seconds.
+    fn ramp(high: f64) -> Panel {
+        ramp_over(high, 10.0)
+    }
+
+    /// A panel of one line from 0 to `high` over `seconds`.
+    fn ramp_over(high: f64, seconds: f64) -> Panel {
+        let points = (0..=100).map(|i| (i as f64 * seconds / 100.0, high * i as f64 / 100.0)).collect();
+        Panel {
+            title: format!("up to {high}"),
+            quantity: String::new(),
+            y_label: "angle (°)".to_string(),
+            unit: "°".to_string(),
+            lines: vec![Line::from_points("ramp", AXIS_COLORS[0], points)],
+            shading: Vec::new(),
+            y_range: None,
+            x_range: None,
+        }
+    }
+
+    fn frames_of(panels: &[Panel]) -> Vec<PanelFrame> {
+        let mut svg = String::new();
+        let area = SVGBackend::with_string(&mut svg, (800, 600)).into_drawing_area();
+        draw_stacked(&area, panels, &ChartStyle::default()).unwrap()
+    }
+
+    #[test]
+    fn long_labels_widen_their_margins_and_a_stack_keeps_its_time_axes_in_line() {
+        let usual = frames_of(&[ramp(1.0)])[0];
+        let long = frames_of(&[ramp(-23_000.0)])[0];
+        // "-20000.0" beside the axis' name needs more than the usual 58 px.
+        assert!(long.left > usual.left, "{} against {}", long.left, usual.left);
+        let stacked = frames_of(&[ramp(1.0), ramp(-23_000.0), ramp(100.0)]);
+        assert!(stacked.iter().all(|frame| frame.left == long.left), "{stacked:?}");
+        assert!(stacked.iter().all(|frame| frame.right == long.right));
+        // A last time label of "10000.0" on the right edge needs more than the usual margin there.
+        let later = frames_of(&[ramp_over(1.0, 9_999.75)])[0];
+        assert!(later.right < usual.right, "{} against {}", later.right, usual.right);
+        let stacked = frames_of(&[ramp(1.0), ramp_over(1.0, 9_999.75)]);
+        assert!(stacked.iter().all(|frame| frame.right == later.right), "{stacked:?}");
+    }
 
     #[test]
     fn a_tick_just_below_zero_reads_zero() {
