@@ -51,11 +51,12 @@ pub fn method_panel(analysis: &CorrectedAnalysis, method: Method, range: Option<
     let result = analysis.method(method);
     let info = method.info();
     let names = info.angle_names;
-    // A method with angles of its own (the trapezoid) says what they are.
+    // A method with angles of its own (the trapezoid) says what they are,
+    // briefly: the title is one line across the chart.
     let title = if names == EULER {
         format!("{} — {} ({} Euler angles)", analysis.capture_name, method.label(), analysis.settings.euler_sequence)
     } else {
-        format!("{} — {} ({})", analysis.capture_name, method.label(), info.description)
+        format!("{} — {} (integrated rates, not Euler angles)", analysis.capture_name, method.label())
     };
     Panel {
         title,
