@@ -272,7 +272,7 @@ pub fn matlab_mode(values: &[f64]) -> Option<f64> {
 /// copy of a repeated value, and the few that merely share a bucket), and
 /// only those are sorted, by radix, and scanned for their runs. With no
 /// run longer than one, the smallest value is the mode. Beyond about a
-/// million values the table stays at [`MODE_TABLE_BITS`]: more values then
+/// million values the table stays at 2²⁴ bits: more values then
 /// share a bucket and are sorted, which costs less than a table too large
 /// for the processor's caches (five million values: 80 instead of 240 ms a
 /// pass natively, 30 ms more sorting).
