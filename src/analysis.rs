@@ -1,10 +1,12 @@
 //! One capture through both presets: what the CLI prints and the page shows.
 
+use crate::attitude::EulerSequence;
 use crate::capture::Capture;
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::presets::corrected::{self, CorrectedAnalysis, CorrectedSettings};
 use crate::presets::report::{self, ReportAnalysis, ReportSettings};
 use crate::presets::Preset;
+use crate::sensor::AxisMap;
 use crate::{results, summary};
 
 /// Settings of a whole analysis.
@@ -27,6 +29,18 @@ pub struct Settings {
     pub corrected: CorrectedSettings,
 }
 
+/// The names [`Settings::set`] takes besides `<method>.<setting>`.
+pub const SETTING_NAMES: [&str; 8] = [
+    "preset",
+    "accelerometer-map",
+    "magnetometer-map",
+    "gyroscope-map",
+    "accelerometer-scale",
+    "magnetometer-scale",
+    "gyroscope-scale",
+    "euler",
+];
+
 impl Settings {
     /// The axis maps of the preset in effect.
     pub fn maps(&self) -> crate::sensor::AxisMaps {
@@ -34,6 +48,46 @@ impl Settings {
             Preset::Corrected => self.corrected.maps,
             Preset::Report => self.report.maps,
         }
+    }
+
+    /// The axis maps of the preset in effect, to change.
+    fn maps_mut(&mut self) -> &mut crate::sensor::AxisMaps {
+        match self.preset {
+            Preset::Corrected => &mut self.corrected.maps,
+            Preset::Report => &mut self.report.maps,
+        }
+    }
+
+    /// Sets one setting of the analysis from text, by the name the page's
+    /// controls and the CLI's `--set` both use: `preset` (corrected |
+    /// report), `accelerometer-map`, `magnetometer-map`, `gyroscope-map`
+    /// (e.g. `x,-y,-z`; the preset in effect's), `accelerometer-scale`
+    /// (LSB/g), `magnetometer-scale` (LSB/gauss), `gyroscope-scale` (LSB per
+    /// °/s; a comma may stand for the decimal point), `euler` (3-2-1 |
+    /// 1-2-3), and `<method>.<setting>` (a number, see
+    /// [`crate::estimators::MethodSettings::set_by_name`]). Nothing changes
+    /// when the value is refused; the sensor model is both presets'.
+    pub fn set(&mut self, name: &str, value: &str) -> Result<()> {
+        let mut settings = self.clone();
+        let number = || -> Result<f64> {
+            value.trim().replace(',', ".").parse().map_err(|_| Error::setting(name, format!("expected a number, found `{value}`")))
+        };
+        match name {
+            "preset" => settings.preset = value.parse()?,
+            "accelerometer-map" => settings.maps_mut().accelerometer = value.parse::<AxisMap>()?,
+            "magnetometer-map" => settings.maps_mut().magnetometer = value.parse::<AxisMap>()?,
+            "gyroscope-map" => settings.maps_mut().gyroscope = value.parse::<AxisMap>()?,
+            "accelerometer-scale" => settings.corrected.sensor.accelerometer_lsb_per_g = number()?,
+            "magnetometer-scale" => settings.corrected.sensor.magnetometer_lsb_per_gauss = number()?,
+            "gyroscope-scale" => settings.corrected.sensor.gyroscope_lsb_per_deg_s = number()?,
+            "euler" => settings.corrected.euler_sequence = value.parse::<EulerSequence>()?,
+            _ if name.contains('.') => settings.corrected.methods.set_by_name(name, value)?,
+            _ => return Err(Error::setting(name, "no such setting")),
+        }
+        settings.corrected.sensor.validate()?;
+        settings.report.sensor = settings.corrected.sensor;
+        *self = settings;
+        Ok(())
     }
 }
 

@@ -12,12 +12,10 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use attitude_lab::analysis::{analyze, Settings};
-use attitude_lab::attitude::EulerSequence;
 use attitude_lab::capture::{parse, Capture, ParseOptions, TimeColumn};
 use attitude_lab::estimators::Method;
 use attitude_lab::presets::corrected::{self, CorrectedSettings};
 use attitude_lab::presets::Preset;
-use attitude_lab::sensor::AxisMap;
 use attitude_lab::simulate::{simulate_lab, SimulatorSettings};
 use attitude_lab::tables::score_table;
 use attitude_lab::truth::{parse_truth, score_methods};
@@ -43,10 +41,12 @@ const COMMANDS: [(&str, &str); 6] = [
       --time-column K         interval | timestamp (default: detected)
       --accelerometer-map M   corrected preset's map, e.g. x,-y,-z (default)
       --magnetometer-map M    corrected preset's map, e.g. -y,x,z (default)
+      --gyroscope-map M       corrected preset's map, e.g. x,y,z (default)
       --euler S               3-2-1 (default) | 1-2-3
-      -s, --set METHOD.NAME=VALUE
-                              a method's setting (see `attitude-lab methods`);
-                              may be repeated
+      -s, --set NAME=VALUE    a setting, by the page's name: METHOD.NAME (see
+                              `attitude-lab methods`), accelerometer-scale
+                              (LSB/g), magnetometer-scale (LSB/gauss),
+                              gyroscope-scale (LSB per °/s), …; may be repeated
       -m, --methods K,K,...   run only these methods (keys from `attitude-lab
                               methods`, e.g. triad,quat,trapz); the first of
                               them in table order is the tables' reference;
@@ -64,14 +64,16 @@ const COMMANDS: [(&str, &str); 6] = [
       -t, --truth FILE        the truth file
       -c, --calibration FILE  rest capture for the gyroscope bias
       --time-column K         interval | timestamp (default: detected)
-      -s, --set METHOD.NAME=VALUE
-                              a method's setting; may be repeated
+      --accelerometer-map M   the accelerometer's map, e.g. x,-y,-z (default)
+      --magnetometer-map M    the magnetometer's map, e.g. -y,x,z (default)
+      --gyroscope-map M       the gyroscope's map, e.g. x,y,z (default)
+      -s, --set NAME=VALUE    a setting, as for analyze; may be repeated
 ",
     ),
     (
         "benchmark",
         "
-  attitude-lab benchmark DIR [-s METHOD.NAME=VALUE]...
+  attitude-lab benchmark DIR [-s NAME=VALUE]...
       Scores every method on each TRIAL.csv of DIR that has a TRIAL.truth.csv
       and prints a table per method and trial with the mean; scores that
       DIR/README.md lists per trial are printed beside them.
@@ -236,13 +238,26 @@ impl Options {
     }
 }
 
-/// Applies every `--set METHOD.NAME=VALUE`.
-fn apply_sets(options: &Options, settings: &mut CorrectedSettings) -> Result<()> {
+/// The options that set one setting of the corrected preset each, under the
+/// setting's own name.
+const MAP_OPTIONS: [&str; 4] = ["accelerometer-map", "magnetometer-map", "gyroscope-map", "euler"];
+
+/// Applies the corrected preset's options ([`MAP_OPTIONS`]), then every
+/// `--set NAME=VALUE`, each through [`Settings::set`], the page's path.
+fn apply_settings(options: &Options, settings: &mut Settings) -> Result<()> {
+    // The maps options name the corrected preset's maps, whatever --preset says.
+    let preset = settings.preset;
+    settings.preset = Preset::Corrected;
+    for name in MAP_OPTIONS {
+        if let Some(value) = options.get(name) {
+            settings.set(name, value)?;
+        }
+    }
+    settings.preset = preset;
     for assignment in options.all("set") {
-        let (name, value) = assignment
-            .split_once('=')
-            .ok_or_else(|| Error::setting("--set", format!("expected METHOD.NAME=VALUE, found `{assignment}`")))?;
-        settings.methods.set_by_name(name, value)?;
+        let (name, value) =
+            assignment.split_once('=').ok_or_else(|| Error::setting("--set", format!("expected NAME=VALUE, found `{assignment}`")))?;
+        settings.set(name, value)?;
     }
     Ok(())
 }
@@ -362,7 +377,18 @@ fn run_analyze(arguments: &[String]) -> std::result::Result<(), Failure> {
     let options = Options::parse(
         "analyze",
         arguments,
-        &["calibration", "preset", "out", "time-column", "accelerometer-map", "magnetometer-map", "euler", "set", "methods"],
+        &[
+            "calibration",
+            "preset",
+            "out",
+            "time-column",
+            "accelerometer-map",
+            "magnetometer-map",
+            "gyroscope-map",
+            "euler",
+            "set",
+            "methods",
+        ],
     )?;
     let [capture_path] = options.positional.as_slice() else {
         return Err(Failure::Usage("analyze takes exactly one CAPTURE file".to_string()));
@@ -371,18 +397,9 @@ fn run_analyze(arguments: &[String]) -> std::result::Result<(), Failure> {
 
     let mut settings = Settings::default();
     if let Some(preset) = options.get("preset") {
-        settings.preset = preset.parse::<Preset>()?;
+        settings.set("preset", preset)?;
     }
-    if let Some(map) = options.get("accelerometer-map") {
-        settings.corrected.maps.accelerometer = map.parse::<AxisMap>()?;
-    }
-    if let Some(map) = options.get("magnetometer-map") {
-        settings.corrected.maps.magnetometer = map.parse::<AxisMap>()?;
-    }
-    if let Some(sequence) = options.get("euler") {
-        settings.corrected.euler_sequence = sequence.parse::<EulerSequence>()?;
-    }
-    apply_sets(&options, &mut settings.corrected)?;
+    apply_settings(&options, &mut settings)?;
     if let Some(list) = options.get("methods") {
         settings.corrected.only = list.split(',').map(str::parse::<Method>).collect::<Result<Vec<Method>>>()?;
         // The methods chosen are the corrected preset's; the report preset runs only when exported.
@@ -432,20 +449,31 @@ fn run_simulate(arguments: &[String]) -> std::result::Result<(), Failure> {
 }
 
 fn run_evaluate(arguments: &[String]) -> std::result::Result<(), Failure> {
-    let options = Options::parse("evaluate", arguments, &["truth", "calibration", "time-column", "set"])?;
+    let options = Options::parse(
+        "evaluate",
+        arguments,
+        &["truth", "calibration", "time-column", "accelerometer-map", "magnetometer-map", "gyroscope-map", "set"],
+    )?;
     let [capture_path] = options.positional.as_slice() else {
         return Err(Failure::Usage("evaluate takes exactly one CAPTURE file".to_string()));
     };
     let truth_path = options.get("truth").ok_or_else(|| Failure::Usage("evaluate needs --truth TRUTH.csv".to_string()))?;
     let parse_options = ParseOptions { time_column: options.get("time-column").map(str::parse::<TimeColumn>).transpose()? };
-    let mut settings = CorrectedSettings { check_alignment: false, ..CorrectedSettings::default() };
-    apply_sets(&options, &mut settings)?;
+    let settings = corrected_settings(&options)?;
     let capture = read_capture(capture_path, parse_options)?;
     let calibration = options.get("calibration").map(|path| read_capture(path, parse_options)).transpose()?;
     let truth = read_truth(truth_path)?;
     let analysis = corrected::analyze(&capture, calibration.as_ref(), &settings)?;
     print!("{}", score_table(&truth.name, &score_methods(&analysis, &truth)?).to_text(0));
     Ok(())
+}
+
+/// The corrected preset's settings for scoring against truth: the options
+/// applied, without the alignment check (the scores do not need it).
+fn corrected_settings(options: &Options) -> Result<CorrectedSettings> {
+    let mut settings = Settings::default();
+    apply_settings(options, &mut settings)?;
+    Ok(CorrectedSettings { check_alignment: false, ..settings.corrected })
 }
 
 fn read_truth(path: &str) -> Result<attitude_lab::truth::Truth> {
@@ -458,8 +486,7 @@ fn run_benchmark(arguments: &[String]) -> std::result::Result<(), Failure> {
     let [directory] = options.positional.as_slice() else {
         return Err(Failure::Usage("benchmark takes exactly one DIR".to_string()));
     };
-    let mut settings = CorrectedSettings { check_alignment: false, ..CorrectedSettings::default() };
-    apply_sets(&options, &mut settings)?;
+    let settings = corrected_settings(&options)?;
     let report = attitude_lab::benchmark::run_directory(Path::new(directory), &settings)?;
     print!("{report}");
     Ok(())

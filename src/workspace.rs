@@ -17,7 +17,7 @@ use crate::live::{LiveSettings, LiveStream};
 use crate::plot::{self, ChartStyle, Panel, PanelFrame, Reading, ReportMethod, TimeRange};
 use crate::presets::corrected::Method;
 use crate::presets::Preset;
-use crate::sensor::{AxisMap, SensorModel};
+use crate::sensor::SensorModel;
 use crate::tables::{self, Table};
 use crate::truth::{Score, Truth};
 
@@ -353,14 +353,6 @@ fn parse_time_range(text: &str) -> Result<Option<TimeRange>> {
     Ok(Some((start, end)))
 }
 
-/// The axis maps of the settings' current preset.
-fn preset_maps(settings: &mut Settings) -> &mut crate::sensor::AxisMaps {
-    match settings.preset {
-        Preset::Corrected => &mut settings.corrected.maps,
-        Preset::Report => &mut settings.report.maps,
-    }
-}
-
 /// Captures, roles, settings and the cached analysis.
 #[derive(Debug, Default)]
 pub struct Workspace {
@@ -618,33 +610,18 @@ impl Workspace {
         &self.settings
     }
 
-    /// Sets one setting from text, as the page's controls give it:
-    /// `preset` (corrected | report), `accelerometer-map`, `magnetometer-map`,
-    /// `gyroscope-map` (e.g. `x,-y,-z`; for the current preset),
-    /// `accelerometer-scale` (LSB/g), `magnetometer-scale` (LSB/gauss),
-    /// `gyroscope-scale` (LSB per °/s), `euler` (3-2-1 | 1-2-3),
-    /// `show-<method>` (true | false), `live-method` (an online method's
-    /// key), `view` (the time charts' span, `start..end` in s, or `all`),
-    /// `cursor` (a time in s, or `none`), `board` (one or two method keys,
-    /// comma-separated, for the board view), and `<method>.<setting>` (a number, see
-    /// [`crate::estimators::MethodSettings::set_by_name`]). Nothing changes when the value is
-    /// refused. Says whether the change was to the display only.
+    /// Sets one setting from text, as the page's controls give it: an
+    /// analysis setting by [`Settings::set`] (the CLI's `--set` path), or
+    /// one of the page's own: `show-<method>` (true | false), `live-method`
+    /// (an online method's key), `view` (the time charts' span,
+    /// `start..end` in s, or `all`), `cursor` (a time in s, or `none`),
+    /// `board` (one or two method keys, comma-separated, for the board
+    /// view). Nothing changes when the value is refused. Says whether the
+    /// change was to the display only.
     pub fn set_setting(&mut self, name: &str, value: &str) -> Result<Effect> {
         let mut settings = self.settings.clone();
-        let number = || -> Result<f64> {
-            let parsed: f64 =
-                value.trim().replace(',', ".").parse().map_err(|_| Error::setting(name, format!("expected a number, found `{value}`")))?;
-            Ok(parsed)
-        };
         match name {
-            "preset" => settings.preset = value.parse()?,
-            "accelerometer-map" => preset_maps(&mut settings).accelerometer = value.parse::<AxisMap>()?,
-            "magnetometer-map" => preset_maps(&mut settings).magnetometer = value.parse::<AxisMap>()?,
-            "gyroscope-map" => preset_maps(&mut settings).gyroscope = value.parse::<AxisMap>()?,
-            "accelerometer-scale" => settings.corrected.sensor.accelerometer_lsb_per_g = number()?,
-            "magnetometer-scale" => settings.corrected.sensor.magnetometer_lsb_per_gauss = number()?,
-            "gyroscope-scale" => settings.corrected.sensor.gyroscope_lsb_per_deg_s = number()?,
-            "euler" => settings.corrected.euler_sequence = value.parse::<EulerSequence>()?,
+            _ if crate::analysis::SETTING_NAMES.contains(&name) || name.contains('.') => settings.set(name, value)?,
             "live-method" => {
                 let method: Method = value.parse()?;
                 if !method.is_online() {
@@ -684,7 +661,6 @@ impl Workspace {
                 self.board_methods = methods;
                 return Ok(Effect::Display);
             }
-            _ if name.contains('.') => settings.corrected.methods.set_by_name(name, value)?,
             _ => {
                 if let Some(method) = name.strip_prefix("show-") {
                     let method: Method = method.parse()?;
@@ -699,9 +675,6 @@ impl Workspace {
                 return Err(Error::setting(name, "no such setting"));
             }
         }
-        settings.corrected.sensor.validate()?;
-        // One sensor model for both presets.
-        settings.report.sensor = settings.corrected.sensor;
         // Only the Euler sequence changed and an analysis is at hand: its
         // attitudes stand, and only their angles and what follows from them
         // are computed again, when next asked for.

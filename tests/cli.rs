@@ -261,3 +261,41 @@ fn allan_writes_the_curve_and_prints_the_noise_figures() {
     let refused = run(&["allan", rest.to_str().unwrap(), "-o", rest.to_str().unwrap()]);
     assert_eq!(refused.status.code(), Some(2));
 }
+
+/// The RMSE of `method`'s row in an evaluate table.
+fn rmse_of(table: &str, method: &str) -> f64 {
+    let row = table.lines().find(|line| line.trim_start().starts_with(method)).unwrap_or_else(|| panic!("no {method} in {table}"));
+    row.trim_start()[method.len()..].split_whitespace().next().unwrap().parse().unwrap()
+}
+
+#[test]
+fn evaluate_takes_the_axis_maps_and_any_setting_by_the_pages_name() {
+    let dir = simulated("evaluate");
+    let (motion, truth, rest) = (dir.join("sim_motion.csv"), dir.join("sim_motion_truth.csv"), dir.join("sim_rest.csv"));
+    let evaluate = |extra: &[&str]| {
+        let mut arguments = vec!["evaluate", motion.to_str().unwrap(), "--truth", truth.to_str().unwrap(), "-c", rest.to_str().unwrap()];
+        arguments.extend(extra);
+        let output = run(&arguments);
+        assert!(output.status.success(), "{extra:?}: {}", text(&output.stderr));
+        text(&output.stdout)
+    };
+    // The simulated board is mounted as the lab's: TRIAD within a few degrees.
+    let lab = evaluate(&[]);
+    assert!(rmse_of(&lab, "TRIAD") < 5.0, "{lab}");
+    // The accelerometer's map of another mounting makes TRIAD and VQF wrong.
+    let other = evaluate(&["--accelerometer-map", "x,y,z"]);
+    assert!(rmse_of(&other, "TRIAD") > 30.0 && rmse_of(&other, "VQF") > 30.0, "{other}");
+    // The same by its setting's name, and the other options as settings.
+    assert_eq!(evaluate(&["--set", "accelerometer-map=x,y,z"]), other);
+    assert_eq!(evaluate(&["-s", "accelerometer-map=x,-y,-z", "-s", "gyroscope-scale=14.375"]), lab);
+    assert_ne!(evaluate(&["--set", "vqf.tau_accelerometer_s=30"]), lab);
+    // A refused value is a usage error naming the setting.
+    for bad in [["--gyroscope-map", "x,x,z"], ["--set", "gyroscope-scale=0"], ["--set", "no-such=1"]] {
+        let mut arguments = vec!["evaluate", motion.to_str().unwrap(), "--truth", truth.to_str().unwrap()];
+        arguments.extend(bad);
+        let output = run(&arguments);
+        assert_eq!(output.status.code(), Some(2), "{bad:?}");
+        let stderr = text(&output.stderr);
+        assert!(stderr.contains("Usage:") && !stderr.contains("panicked"), "{bad:?}: {stderr}");
+    }
+}
