@@ -438,9 +438,12 @@ impl Workspace {
             _ => String::new(),
         };
         // The raw sensors, the report preset's own angles, the interference
-        // study and the Allan deviation do not depend on the Euler sequence.
+        // study, the Allan deviation and a method's error against the truth
+        // (a rotation angle) do not depend on the Euler sequence.
         let revision = match chart {
-            Chart::Sensors | Chart::ReportMethod(_) | Chart::Interference | Chart::Allan => self.revision.to_string(),
+            Chart::Sensors | Chart::ReportMethod(_) | Chart::Interference | Chart::Allan | Chart::TruthErrors(_) => {
+                self.revision.to_string()
+            }
             _ => format!("{}.{sequence}", self.revision),
         };
         if chart == Chart::Board {
@@ -448,7 +451,8 @@ impl Workspace {
             return format!("{revision}:{}@{:?}", methods.join(","), self.cursor);
         }
         match chart {
-            Chart::Comparison | Chart::TruthErrors(_) => {
+            // One method's error against the truth shows that method alone.
+            Chart::Comparison => {
                 let shown: Vec<&str> = self.shown_methods().iter().map(|m| m.key()).collect();
                 format!("{revision}:{}{view}", shown.join(","))
             }

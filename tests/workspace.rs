@@ -798,3 +798,46 @@ fn every_time_chart_of_a_long_capture_draws_its_series_reduced_in_its_units() {
         }
     }
 }
+
+#[test]
+fn a_methods_error_against_the_truth_is_not_redrawn_for_other_methods_shown_or_another_sequence() {
+    use attitude_lab::estimators::Method;
+    let mut workspace = Workspace::new();
+    let lab = simulate_lab(1, &SimulatorSettings::default());
+    let truth = lab[3].truth_csv();
+    for simulated in lab {
+        workspace.add(simulated.capture);
+    }
+    workspace.select(3).unwrap();
+    workspace.attach_truth(3, "sim_motion.truth.csv", truth.as_bytes()).unwrap();
+    workspace.analysis().unwrap();
+    let truth_charts = |w: &Workspace| w.charts().into_iter().filter(|c| matches!(c, Chart::TruthErrors(_))).collect::<Vec<_>>();
+    let stamps = |w: &Workspace| truth_charts(w).into_iter().map(|c| (c, w.chart_stamp(c))).collect::<Vec<_>>();
+    let svg = |w: &mut Workspace, chart: Chart| {
+        let mut svg = String::new();
+        {
+            let area = SVGBackend::with_string(&mut svg, (800, 400)).into_drawing_area();
+            w.draw(chart, &area, &ChartStyle::default()).unwrap();
+        }
+        svg
+    };
+    let before = stamps(&workspace);
+    assert_eq!(before.len(), Method::all().len());
+    let vqf = Chart::TruthErrors(Method::from_key("vqf").unwrap());
+    let drawn = svg(&mut workspace, vqf);
+    // Hiding another method removes its chart and leaves the others as they were.
+    workspace.set_setting("show-madgwick", "false").unwrap();
+    let hidden = stamps(&workspace);
+    assert_eq!(hidden.len(), before.len() - 1);
+    assert!(hidden.iter().all(|kept| before.contains(kept)), "{hidden:?}");
+    // Another Euler sequence: the same rotation errors, the same drawing.
+    workspace.set_setting("euler", "1-2-3").unwrap();
+    assert_eq!(stamps(&workspace), hidden);
+    assert_eq!(svg(&mut workspace, vqf), drawn);
+    // A zoom, or a method's setting, draws them anew.
+    workspace.set_setting("view", "5..10").unwrap();
+    assert!(stamps(&workspace).iter().all(|stamp| !hidden.contains(stamp)));
+    let zoomed = stamps(&workspace);
+    workspace.set_setting("vqf.tau_accelerometer_s", "30").unwrap();
+    assert!(stamps(&workspace).iter().all(|stamp| !zoomed.contains(stamp)));
+}

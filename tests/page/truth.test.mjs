@@ -84,11 +84,21 @@ test('a truth file dropped with its capture scores every method as the CLI does'
   // An error chart per method shown.
   const methods = cliMethods();
   for (const { key } of methods) assert.ok(ink[`truth-${key}`]?.ink > 2000, `truth-${key}: ${JSON.stringify(ink[`truth-${key}`])}`);
-  // Hiding a method drops its error chart.
+  // Hiding a method drops its error chart, and the others stay as drawn
+  // (the same canvases, not drawn again: a drawing gives new frames).
+  await page.evaluate(() =>
+    document.querySelectorAll('canvas[data-chart^="truth-"]').forEach((canvas) => {
+      canvas.kept = true;
+      canvas.frames.kept = true;
+    }),
+  );
   previous = await readyCount(page);
   await page.uncheck(`input[name="show-${methods[methods.length - 1].key}"]`);
   await waitForRefresh(page, previous);
   assert.equal(await page.locator(`canvas[data-chart="truth-${methods[methods.length - 1].key}"]`).count(), 0);
+  const kept = await page.$$eval('canvas[data-chart^="truth-"]', (all) => all.map((c) => [c.dataset.chart, Boolean(c.kept), Boolean(c.frames?.kept)]));
+  assert.equal(kept.length, methods.length - 1);
+  for (const [key, canvas, drawing] of kept) assert.ok(canvas && drawing, `${key}: the same canvas ${canvas}, the same drawing ${drawing}`);
 
   // A method setting re-runs the analysis and its score moves as the CLI's does.
   await page.click('#method-settings summary:text("Madgwick")');
