@@ -3,7 +3,7 @@
 
 import { renderCaptures, showFileError } from './captures.js';
 import { layoutCharts } from './charts.js';
-import { canvasDataUrl, saveBlob, saveText } from './download.js';
+import { canvasDataUrl, saveBlob } from './download.js';
 import { setupFileDrop } from './files.js';
 import { setupLive } from './live.js';
 import { setupNavigation } from './navigate.js';
@@ -383,7 +383,7 @@ const captureActions = {
   }),
   download: async (index) => {
     try {
-      saveText(await session.captureName(index), await session.captureCsv(index));
+      saveBlob(await session.captureName(index), await session.textBlob('captureCsv', 'text/csv', index));
     } catch (error) {
       setStatus(errorText(error), 'error');
     }
@@ -438,15 +438,14 @@ function wire() {
   });
   $('export-results').addEventListener('click', async () => {
     try {
-      // In parts, gathered into one file: a million rows are more text
-      // than one string holds, and each part is a short task for the worker.
+      // In parts, gathered into one file by the worker: a million rows are
+      // more text than one string holds, and each part is a short task.
       const name = await session.resultsName();
-      const parts = [];
-      for (let part; (part = await session.resultsCsvPart(parts.length)); ) {
-        parts.push(part);
-        setStatus(`Writing ${name}: ${parts.length} parts…`, 'busy');
+      for (let parts = 0; await session.resultsCsvPart(parts); ) {
+        parts += 1;
+        setStatus(`Writing ${name}: ${parts} parts…`, 'busy');
       }
-      saveBlob(name, new Blob(parts, { type: 'text/csv;charset=utf-8' }));
+      saveBlob(name, await session.resultsCsv());
       setStatus(`Wrote ${name}.`);
     } catch (error) {
       setStatus(errorText(error), 'error');
@@ -456,15 +455,15 @@ function wire() {
     try {
       const canvases = [...document.querySelectorAll('#results section:not([hidden]) canvas[data-chart]')];
       const sources = await Promise.all(canvases.map(canvasDataUrl));
-      const html = await session.reportHtml(canvases.map((c) => c.dataset.chart), sources);
-      saveText(`${fileStem()}_report.html`, html, 'text/html');
+      const html = await session.textBlob('reportHtml', 'text/html', canvases.map((c) => c.dataset.chart), sources);
+      saveBlob(`${fileStem()}_report.html`, html);
     } catch (error) {
       setStatus(`The report failed: ${errorText(error)}`, 'error');
     }
   });
   $('save-workspace').addEventListener('click', async () => {
     try {
-      saveText(`${fileStem()}.attitudelab`, await session.saveWorkspace(), 'text/plain');
+      saveBlob(`${fileStem()}.attitudelab`, await session.textBlob('saveWorkspace', 'text/plain'));
     } catch (error) {
       setStatus(errorText(error), 'error');
     }
@@ -478,7 +477,7 @@ function wire() {
   });
   $('export-summary').addEventListener('click', async () => {
     try {
-      saveText(`${fileStem()}_summary.txt`, await session.summary(), 'text/plain');
+      saveBlob(`${fileStem()}_summary.txt`, await session.textBlob('summary', 'text/plain'));
     } catch (error) {
       setStatus(errorText(error), 'error');
     }

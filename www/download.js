@@ -12,11 +12,6 @@ export function saveBlob(name, blob) {
   setTimeout(() => URL.revokeObjectURL(url), 1000);
 }
 
-/** Offers `text` as a CSV or text download named `name`. */
-export function saveText(name, text, type = 'text/csv') {
-  saveBlob(name, new Blob([text], { type: `${type};charset=utf-8` }));
-}
-
 /** The canvas as a PNG data URL, encoded off the main thread. */
 export function canvasDataUrl(canvas) {
   return new Promise((resolve, reject) => {

@@ -345,9 +345,32 @@ async function addFile(name, file) {
 }
 
 // Calls that need the worker's side: canvases, progress messages, the helper.
+/** The results file gathered so far (see resultsCsvPart), as a Blob. */
+let results = null;
+
 const local = {
   prepare,
   addFile,
+  // The results file's parts are gathered here, each added to a Blob (by
+  // reference, no copy of what it holds) and dropped: the page's thread
+  // only gets the whole as a Blob at the end (resultsCsv), since making one
+  // of a million rows' parts (1.1 GB) there took it 0.6 s.
+  resultsCsvPart: (index) => {
+    if (index === 0) results = new Blob([]);
+    const part = session.resultsCsvPart(index);
+    if (!part) return 0;
+    results = new Blob([results, part]);
+    return part.length;
+  },
+  // A text the session makes (a capture in the lab's format, a saved
+  // workspace, the lab report) as a Blob: a file of tens of MB crossing as a
+  // string held the page's thread for a quarter of a second.
+  textBlob: (name, type, ...args) => new Blob([session[name](...args)], { type: `${type};charset=utf-8` }),
+  resultsCsv: () => {
+    const whole = new Blob([results ?? new Blob([])], { type: 'text/csv;charset=utf-8' });
+    results = null;
+    return whole;
+  },
   // The helper runs the warm-up's offline method and reads its share too;
   // what it answers is dropped.
   warmUp: (rows) => {

@@ -743,7 +743,7 @@ impl Session {
     /// back.
     ///
     /// ```js
-    /// saveText('lab.attitudelab', session.saveWorkspace());
+    /// const file = new Blob([session.saveWorkspace()], { type: 'text/plain' });
     /// ```
     #[wasm_bindgen(js_name = saveWorkspace)]
     pub fn save_workspace(&self) -> String {
