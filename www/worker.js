@@ -348,6 +348,23 @@ async function addFile(name, file) {
 /** The results file gathered so far (see resultsCsvPart), as a Blob. */
 let results = null;
 
+/** How often (in bytes) the results file gathered is read back. */
+const CHECK_BYTES = 256 * 2 ** 20;
+
+/** Reads `blob`'s last byte; an error if the browser could not keep it. */
+async function readable(blob) {
+  try {
+    await blob.slice(Math.max(0, blob.size - 1)).arrayBuffer();
+  } catch {
+    const size = blob.size >= 1e9 ? `${(blob.size / 1e9).toFixed(1)} GB` : `${Math.ceil(blob.size / 1e6)} MB`;
+    results = null;
+    throw new Error(
+      `The results file (${size} so far) is more than this browser can keep for a download (a private window keeps less, in memory only). ` +
+        'Write it with the command line instead: attitude-lab analyze CAPTURE --out results.csv (the same columns, no such limit).',
+    );
+  }
+}
+
 const local = {
   prepare,
   addFile,
@@ -355,11 +372,22 @@ const local = {
   // reference, no copy of what it holds) and dropped: the page's thread
   // only gets the whole as a Blob at the end (resultsCsv), since making one
   // of a million rows' parts (1.1 GB) there took it 0.6 s.
-  resultsCsvPart: (index) => {
+  // A browser keeps only so much in Blobs (Chromium in a private window,
+  // which keeps them in memory only: five million rows' 5.6 GB were kept by
+  // no error, then could not be read past some 2 GB, and the download
+  // failed; with a profile on disk they downloaded): each time the file passes another
+  // CHECK_BYTES its last byte is read back, and one that cannot be is an
+  // error saying so, rather than a file offered that never arrives.
+  resultsCsvPart: async (index) => {
     if (index === 0) results = new Blob([]);
     const part = session.resultsCsvPart(index);
-    if (!part) return 0;
+    if (!part) {
+      await readable(results);
+      return 0;
+    }
+    const checked = Math.floor(results.size / CHECK_BYTES);
     results = new Blob([results, part]);
+    if (Math.floor(results.size / CHECK_BYTES) > checked) await readable(results);
     return part.length;
   },
   // A text the session makes (a capture in the lab's format, a saved

@@ -184,6 +184,35 @@ test('the real captures in both presets match the CLI, export their results, and
   await page.close();
 });
 
+test('a results file the browser cannot keep is an error that names the command line, and no download is offered', async () => {
+  const { page, errors } = await openPage();
+  const downloads = [];
+  page.on('download', (file) => downloads.push(file.suggestedFilename()));
+  // As Chromium's private window does past some 2 GB of Blobs: each Blob
+  // is made without an error and cannot be read back.
+  const analysis = page.workers().find((worker) => worker.url().endsWith('/worker.js'));
+  assert.ok(analysis, `the analysis worker among ${page.workers().map((worker) => worker.url())}`);
+  await analysis.evaluate(() => {
+    globalThis.keptArrayBuffer = Blob.prototype.arrayBuffer;
+    Blob.prototype.arrayBuffer = () => Promise.reject(new DOMException('The blob could not be read.', 'NotReadableError'));
+  });
+  await page.click('#export-results');
+  await page.waitForSelector('#status.error');
+  assert.match(await page.textContent('#status'), /^The results file \(\d+ MB so far\) is more than this browser can keep for a download .* attitude-lab analyze CAPTURE --out results\.csv/);
+  // Once Blobs read back again, the same button writes the file.
+  await analysis.evaluate(() => {
+    Blob.prototype.arrayBuffer = globalThis.keptArrayBuffer;
+  });
+  const download = page.waitForEvent('download');
+  await page.click('#export-results');
+  const file = await download;
+  assert.match(await page.textContent('#status'), /^Wrote sim_motion_corrected_results\.csv\./);
+  assert.deepEqual(downloads, [file.suggestedFilename()]);
+  assert.ok(readFileSync(await file.path(), 'utf8').split('\n').length > 1000);
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
 test('a bad file shows its error beside the captures, and the others stay loaded', async () => {
   const { page, errors } = await openPage();
   await dropFiles(page, [
