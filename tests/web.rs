@@ -31,6 +31,11 @@ fn sample() -> Session {
 }
 
 /// The results file, its parts gathered as the page gathers them.
+/// Capture `index` in the lab's format, as text (`captureCsv` gives its UTF-8 bytes).
+fn capture_text(session: &Session, index: usize) -> String {
+    String::from_utf8(session.capture_csv(index).unwrap()).unwrap()
+}
+
 fn results_text(session: &mut Session) -> String {
     let mut bytes = Vec::new();
     let mut part = 0;
@@ -157,7 +162,7 @@ fn a_file_fed_in_chunks_is_added_as_the_whole_file_is_and_an_error_names_its_lin
     }
     let ended = chunked.end_file().unwrap();
     assert_eq!((text(&ended, "kind"), get(&ended, "index").as_f64()), (text(&added, "kind"), get(&added, "index").as_f64()));
-    assert_eq!(chunked.capture_csv(0).unwrap(), whole.capture_csv(0).unwrap());
+    assert_eq!(capture_text(&chunked, 0), capture_text(&whole, 0));
     assert!(chunked.end_file().is_err(), "one file begun, one ended");
 
     // A bad line far into the file: its chunk says so, as the whole file would.
@@ -234,7 +239,7 @@ fn the_method_table_and_its_settings_reach_the_page() {
 #[wasm_bindgen_test]
 fn a_truth_file_attaches_to_its_capture_and_adds_its_table_and_charts() {
     let mut session = sample();
-    let rows = session.capture_csv(3).unwrap().lines().count();
+    let rows = capture_text(&session, 3).lines().count();
     let mut truth = String::from("t_s,qw,qx,qy,qz,movement\n");
     for _ in 0..rows {
         truth.push_str("0,1,0,0,0,1\n");
@@ -274,7 +279,7 @@ fn tables_and_exports() {
     assert!(results.starts_with(&format!("t_s,{best}_qw,")));
     assert_eq!(results.lines().count(), 1001);
     assert!(session.results_csv_part(1).unwrap().is_none(), "1000 rows are one part");
-    let capture = session.capture_csv(0).unwrap();
+    let capture = capture_text(&session, 0);
     assert_eq!(capture.lines().count(), 1000);
     assert!(capture.lines().next().unwrap().ends_with(",5"));
     assert!(session.capture_csv(9).is_err());
@@ -325,7 +330,7 @@ fn live_streaming_recording_and_drawing() {
     assert!(session.live_status(0.0).is_null());
     assert!(session.live_feed(b"1,2\n", 0.0).is_err(), "no stream started");
     session.live_start();
-    let source = session.capture_csv(3).unwrap();
+    let source = capture_text(&session, 3);
     let stream = format!("# attitude-lab stream v1 rate_hz=30\r\n\u{0}\u{7f}noise\r\n{}", source.replace('\n', "\r\n"));
     session.live_record(500, "rest").unwrap();
     assert!(session.live_record(500, "asleep").is_err());
@@ -338,7 +343,7 @@ fn live_streaming_recording_and_drawing() {
     let index = added.expect("the 500-sample recording finished");
     assert_eq!(session.capture_name(index).unwrap(), "live_rest_1.csv");
     assert_eq!(text(&session.captures().get(index as u32), "role"), "rest");
-    let recorded = session.capture_csv(index).unwrap();
+    let recorded = capture_text(&session, index);
     let rows: Vec<&str> = recorded.lines().filter(|l| !l.starts_with('#')).collect();
     assert_eq!(rows, source.lines().take(500).collect::<Vec<_>>());
 
@@ -371,7 +376,7 @@ fn live_streaming_recording_and_drawing() {
     session.live_feed(b"\n", 5001.0).unwrap();
     let kept = session.live_disconnect().unwrap().expect("kept");
     assert_eq!(session.capture_name(kept).unwrap(), "live_motion_2.csv");
-    assert_eq!(session.capture_csv(kept).unwrap().lines().filter(|l| !l.starts_with('#')).count(), 40);
+    assert_eq!(capture_text(&session, kept).lines().filter(|l| !l.starts_with('#')).count(), 40);
 }
 
 #[wasm_bindgen_test]

@@ -41,7 +41,10 @@ export function startSession({ onProgress = () => {} } = {}) {
   // workspace moves (as a saved workspace) into a new worker, and the old
   // one's memory goes back to the browser.
   const restart = async () => {
-    const saved = new TextEncoder().encode(await call('saveWorkspace', []));
+    // Its bytes pass from the old worker to the new one moved, not copied
+    // or encoded here: a million rows' workspace as a string held this
+    // thread 0.25 s.
+    const saved = await call('saveWorkspace', []);
     const old = worker;
     worker = spawn();
     old.terminate();

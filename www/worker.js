@@ -424,6 +424,13 @@ const local = {
   analyse,
 };
 
+/** What of `result` is moved to the page rather than copied: a bitmap, bytes that fill their buffer. */
+function transferable(result) {
+  if (result?.bitmap instanceof ImageBitmap) return [result.bitmap];
+  if (result instanceof Uint8Array && result.byteLength === result.buffer.byteLength) return [result.buffer];
+  return [];
+}
+
 async function answer({ id, name, args }) {
   try {
     if (loadError) throw new Error(`The analysis module failed to load: ${message(loadError)}`);
@@ -434,7 +441,7 @@ async function answer({ id, name, args }) {
       const member = session[name];
       result = typeof member === 'function' ? member.apply(session, args) : member;
     }
-    postMessage({ id, result }, result?.bitmap instanceof ImageBitmap ? [result.bitmap] : []);
+    postMessage({ id, result }, transferable(result));
   } catch (error) {
     postMessage({ id, error: message(error) });
   } finally {

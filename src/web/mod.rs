@@ -739,15 +739,18 @@ impl Session {
     }
 
     /// The whole workspace (captures, roles, truth files, calibration, the
-    /// capture analysed, every setting) as one text file; `addFile` loads it
-    /// back.
+    /// capture analysed, every setting) as one text file, UTF-8 bytes;
+    /// `addFile` loads it back. Bytes, not a string: they go to a Blob or
+    /// another worker as they are (a string of a million rows' workspace
+    /// took the page's thread a quarter of a second to encode), and hold
+    /// more than a browser's longest string (about 512 MiB).
     ///
     /// ```js
     /// const file = new Blob([session.saveWorkspace()], { type: 'text/plain' });
     /// ```
     #[wasm_bindgen(js_name = saveWorkspace)]
-    pub fn save_workspace(&self) -> String {
-        crate::saved::save(&self.workspace)
+    pub fn save_workspace(&self) -> Vec<u8> {
+        crate::saved::save(&self.workspace).into_bytes()
     }
 
     /// Every setting as `[[name, value]]`, in the order `setSetting` takes
@@ -801,14 +804,19 @@ impl Session {
         Ok(self.workspace.results_csv_part(part).map_err(js_error)?.map(|bytes| js_sys::Uint8Array::from(&bytes[..])))
     }
 
-    /// Capture `index` in the lab's file format.
+    /// Capture `index` in the lab's file format, UTF-8 bytes (see
+    /// `saveWorkspace` for why not a string).
     ///
     /// ```js
-    /// const csv = session.captureCsv(0);
+    /// const file = new Blob([session.captureCsv(0)], { type: 'text/csv' });
     /// ```
     #[wasm_bindgen(js_name = captureCsv)]
-    pub fn capture_csv(&self, index: usize) -> Result<String, JsError> {
-        self.workspace.captures().get(index).map(|c| to_lab_format(&c.capture)).ok_or_else(|| JsError::new(&format!("no capture {index}")))
+    pub fn capture_csv(&self, index: usize) -> Result<Vec<u8>, JsError> {
+        self.workspace
+            .captures()
+            .get(index)
+            .map(|c| to_lab_format(&c.capture).into_bytes())
+            .ok_or_else(|| JsError::new(&format!("no capture {index}")))
     }
 
     /// Starts a live stream (call after the port opened); resets counters and plots.
