@@ -7,7 +7,7 @@ use std::collections::VecDeque;
 use nalgebra::{Unit, UnitQuaternion, Vector3};
 
 use crate::attitude::triad;
-use crate::capture::{parse, Capture, ParseOptions, RawSample};
+use crate::capture::{parse, Capture, ParseOptions, RawSample, TimeColumn, MAX_INTERVAL_S};
 use crate::error::Result;
 use crate::estimators::{Estimator, Method, MethodSettings, References, Sample};
 use crate::sensor::{body_sample, AxisMaps, SensorModel};
@@ -86,6 +86,16 @@ struct Recording {
 /// No bytes for this long, in ms, and the panel says the stream stalled.
 pub const STALL_MS: f64 = 3000.0;
 
+/// The first samples whose last column tells whether it holds intervals
+/// (this project's sketch: milliseconds since the previous sample) or
+/// timestamps (another sketch's `millis()`), as a file's values tell
+/// ([`TimeColumn::detect`]). Until then the column is read as intervals;
+/// found to be timestamps, the samples so far are read again as such.
+pub const TIME_COLUMN_SAMPLES: usize = 8;
+
+/// The samples the sample rate is measured over (the latest ones).
+const RATE_SAMPLES: usize = 30;
+
 /// What the page shows about the stream.
 #[derive(Debug, Clone, PartialEq)]
 pub struct LiveStatus {
@@ -93,8 +103,11 @@ pub struct LiveStatus {
     pub counts: FrameCounts,
     /// Lines received per second over the last second of arrival time.
     pub lines_per_second: f64,
-    /// Sample rate from the last samples' `dt`, in Hz.
+    /// Sample rate over the last samples' times, in Hz.
     pub sample_rate_hz: f64,
+    /// How the last column is read: `None` until [`TIME_COLUMN_SAMPLES`]
+    /// samples have come (read as intervals meanwhile).
+    pub time_column: Option<TimeColumn>,
     /// The stream's `# attitude-lab stream …` header, when one came.
     pub header: Option<String>,
     /// Samples recorded so far, when recording.
@@ -138,6 +151,12 @@ pub struct LiveStream {
     segments: usize,
     arrivals: VecDeque<(f64, u64)>,
     last_invalid: Option<String>,
+    /// How the last column is read, once found (see [`TIME_COLUMN_SAMPLES`]).
+    time_column: Option<TimeColumn>,
+    /// The first samples' last column, until the kind is found.
+    first_time_values: Vec<f64>,
+    /// The last sample's last column (timestamps: the next interval is from it).
+    previous_time_value: Option<f64>,
 }
 
 impl LiveStream {
@@ -163,6 +182,9 @@ impl LiveStream {
             segments: 1,
             arrivals: VecDeque::new(),
             last_invalid: None,
+            time_column: None,
+            first_time_values: Vec::new(),
+            previous_time_value: None,
             settings,
         }
     }
@@ -205,10 +227,7 @@ impl LiveStream {
 
     fn accept(&mut self, raw: RawSample, text: String) -> Option<Vec<String>> {
         let (accelerometer, magnetometer, rate) = body_sample(&raw, &self.settings.sensor, &self.settings.maps);
-        // An interval over an hour is a break in the stream, not time the
-        // estimators should integrate over.
-        let interval_s = raw.time_value / 1000.0;
-        let interval_s = if interval_s > crate::capture::MAX_INTERVAL_S { 0.0 } else { interval_s };
+        let interval_s = self.interval_s(raw.time_value);
         self.time_s += interval_s;
 
         let (mut triad_attitude, mut estimate) = (None, None);
@@ -230,6 +249,12 @@ impl LiveStream {
             }
         }
         self.window.push_back(LivePoint { time_s: self.time_s, raw, triad: triad_attitude, estimate });
+        if self.time_column.is_none() {
+            self.first_time_values.push(raw.time_value);
+            if self.first_time_values.len() >= TIME_COLUMN_SAMPLES {
+                self.find_time_column();
+            }
+        }
         while self.window.front().is_some_and(|p| self.time_s - p.time_s > self.settings.window_s) {
             self.window.pop_front();
         }
@@ -241,6 +266,60 @@ impl LiveStream {
             return self.recording.take().map(|r| r.lines);
         }
         None
+    }
+
+    /// The time in s from the previous sample to the one whose last column
+    /// holds `value`. A step over an hour is a break in the stream, not time
+    /// the estimators should integrate over; so is a timestamp that goes
+    /// back (the board restarted its clock).
+    fn interval_s(&mut self, value: f64) -> f64 {
+        let interval_ms = match self.time_column {
+            Some(TimeColumn::Timestamp) => self.previous_time_value.map_or(0.0, |previous| value - previous),
+            _ => value,
+        };
+        self.previous_time_value = Some(value);
+        let interval_s = interval_ms / 1000.0;
+        let backwards = self.time_column == Some(TimeColumn::Timestamp) && interval_s < 0.0;
+        if interval_s > MAX_INTERVAL_S || backwards {
+            0.0
+        } else {
+            interval_s
+        }
+    }
+
+    /// Decides how the last column is read from the first samples'; found
+    /// to be timestamps, the samples read so far (as intervals) are read
+    /// again: the window's times, the settling samples' intervals, and a
+    /// reference already settled on them is measured again.
+    fn find_time_column(&mut self) {
+        let values = std::mem::take(&mut self.first_time_values);
+        let kind = TimeColumn::detect(values.iter().copied());
+        self.time_column = Some(kind);
+        if kind == TimeColumn::Interval {
+            return;
+        }
+        self.previous_time_value = None;
+        let intervals: Vec<f64> = values.iter().map(|&value| self.interval_s(value)).collect();
+        // The window holds the last of these samples (the earlier ones, read
+        // as intervals, may have left it), as do the settling samples.
+        let mut time_s = 0.0;
+        let times: Vec<f64> = intervals
+            .iter()
+            .map(|interval| {
+                time_s += interval;
+                time_s
+            })
+            .collect();
+        for (point, &time) in self.window.iter_mut().rev().zip(times.iter().rev()) {
+            point.time_s = time;
+        }
+        self.time_s = time_s;
+        for (sample, &interval) in self.settling.iter_mut().rev().zip(intervals.iter().rev()) {
+            sample.3 = interval;
+        }
+        if self.reference.is_some() {
+            self.rezero();
+        }
     }
 
     /// The reference from the settling samples; `None` (settle again) when
@@ -270,6 +349,8 @@ impl LiveStream {
     fn board_reset(&mut self) {
         self.segments += 1;
         self.rezero();
+        // Its clock starts again too.
+        self.previous_time_value = None;
         if let Some(recording) = self.recording.as_mut() {
             recording
                 .lines
@@ -316,12 +397,17 @@ impl LiveStream {
             (Some(&(t0, n0)), Some(&(t1, n1))) if t1 > t0 => (n1 - n0) as f64 * 1000.0 / (t1 - t0),
             _ => 0.0,
         };
-        let recent: Vec<f64> = self.window.iter().rev().take(30).map(|p| p.raw.time_value).collect();
-        let total_ms: f64 = recent.iter().sum();
+        // Samples a second over the span of the latest ones' times.
+        let count = self.window.len().min(RATE_SAMPLES);
+        let sample_rate_hz = match (self.window.back(), self.window.get(self.window.len() - count)) {
+            (Some(newest), Some(oldest)) if newest.time_s > oldest.time_s => (count - 1) as f64 / (newest.time_s - oldest.time_s),
+            _ => 0.0,
+        };
         LiveStatus {
             counts: self.framer.counts(),
             lines_per_second,
-            sample_rate_hz: if total_ms > 0.0 { recent.len() as f64 * 1000.0 / total_ms } else { 0.0 },
+            sample_rate_hz,
+            time_column: self.time_column,
             header: self.header.clone(),
             recorded: self.recording.as_ref().map(|r| r.samples),
             record_target: self.recording.as_ref().and_then(|r| r.target),
@@ -344,6 +430,7 @@ impl LiveStream {
             text.push_str(line);
             text.push('\n');
         }
+        // Its last column detected from all its samples, as a file's is.
         parse(name, text.as_bytes(), ParseOptions::default())
     }
 }
@@ -352,6 +439,7 @@ impl LiveStream {
 mod tests {
     use super::*;
     use crate::simulate::{simulate, Scenario, SimulatorSettings};
+    use approx::assert_relative_eq;
 
     #[test]
     fn a_streamed_simulation_records_line_for_line_and_tracks_the_motion() {
@@ -404,6 +492,78 @@ mod tests {
         let capture = live.to_capture("live.csv", &recorded).unwrap();
         assert_eq!(capture.len(), 250);
         assert!(capture.comments.iter().any(|c| c.contains("board reset")));
+    }
+
+    /// `lab`'s lines with the last column, intervals, made the running sum
+    /// from `start_ms`: the same samples as another sketch's `millis()` would send them.
+    fn as_timestamps(lab: &str, start_ms: i64) -> Vec<String> {
+        let mut time_ms = start_ms;
+        lab.lines()
+            .map(|line| {
+                let (counts, interval) = line.rsplit_once(',').unwrap();
+                time_ms += interval.trim().parse::<i64>().unwrap();
+                format!("{counts},{time_ms}")
+            })
+            .collect()
+    }
+
+    #[test]
+    fn a_stream_of_timestamps_is_read_as_one_and_tracks_as_the_same_samples_in_intervals_do() {
+        let simulated = simulate(Scenario::Motion, 3, &SimulatorSettings::default());
+        let lab = simulated.lab_format();
+        let first_interval_s = lab.lines().next().unwrap().rsplit_once(',').unwrap().1.trim().parse::<f64>().unwrap() / 1000.0;
+        let stamped = as_timestamps(&lab, 123_456);
+        for settle_samples in [30, 2] {
+            let settings = LiveSettings { settle_samples, ..LiveSettings::default() };
+            let (mut intervals, mut timestamps) = (LiveStream::new(settings.clone()), LiveStream::new(settings));
+            intervals.feed(format!("{lab}\n").as_bytes(), 0.0);
+            for (i, line) in stamped.iter().enumerate() {
+                timestamps.feed(format!("{line}\n").as_bytes(), i as f64);
+                let expected = (i + 1 >= TIME_COLUMN_SAMPLES).then_some(TimeColumn::Timestamp);
+                assert_eq!(timestamps.status().time_column, expected, "after {} samples", i + 1);
+            }
+            assert_eq!(intervals.status().time_column, Some(TimeColumn::Interval));
+            let (a, b) = (intervals.status(), timestamps.status());
+            assert_relative_eq!(a.sample_rate_hz, b.sample_rate_hz, max_relative = 1e-9);
+            assert!((b.sample_rate_hz - 30.3).abs() < 1.5, "{}", b.sample_rate_hz);
+            // The same samples, each at the same time but for the first
+            // interval (a timestamp has no previous one)…
+            assert_eq!(intervals.points().count(), timestamps.points().count());
+            for (a, b) in intervals.points().zip(timestamps.points()) {
+                assert_relative_eq!(a.time_s - first_interval_s, b.time_s, epsilon = 1e-9);
+            }
+            // …and the same motion tracked, to the board at rest at the end
+            // (settled on two samples, read as intervals before the kind
+            // was known, the reference is measured again after: from other
+            // samples, so only about the same).
+            assert!(b.settled);
+            let (a, b) = (intervals.points().last().unwrap(), timestamps.points().last().unwrap());
+            let (a, b) = (a.estimate.unwrap(), b.estimate.unwrap());
+            if settle_samples >= TIME_COLUMN_SAMPLES {
+                assert!(a.angle_to(&b).to_degrees() < 0.5, "{}", a.angle_to(&b).to_degrees());
+            }
+            assert!(b.angle().to_degrees() < 3.0, "{settle_samples}: {}", b.angle().to_degrees());
+        }
+    }
+
+    #[test]
+    fn a_board_that_restarts_its_clock_adds_no_time_going_back() {
+        let simulated = simulate(Scenario::Motion, 3, &SimulatorSettings::default());
+        let lab = simulated.lab_format();
+        let lines: Vec<&str> = lab.lines().collect();
+        let header = "# attitude-lab stream v1 rate_hz=30";
+        let before = as_timestamps(&lines[..100].join("\n"), 50_000);
+        let after = as_timestamps(&lines[100..250].join("\n"), 0);
+        let text = format!("{header}\n{}\n{header}\n{}\n", before.join("\n"), after.join("\n"));
+        let mut live = LiveStream::new(LiveSettings::default());
+        live.feed(text.as_bytes(), 0.0);
+        assert_eq!(live.status().time_column, Some(TimeColumn::Timestamp));
+        let times: Vec<f64> = live.points().map(|p| p.time_s).collect();
+        assert!(times.windows(2).all(|pair| pair[1] >= pair[0]), "time went back");
+        // The samples' own steps, with none across the restart.
+        let steps_s: f64 = lines[1..250].iter().map(|line| line.rsplit_once(',').unwrap().1.trim().parse::<f64>().unwrap() / 1000.0).sum();
+        let first_after_s = lines[100].rsplit_once(',').unwrap().1.trim().parse::<f64>().unwrap() / 1000.0;
+        assert_relative_eq!(live.points().last().unwrap().time_s, steps_s - first_after_s, epsilon = 1e-9);
     }
 
     #[test]

@@ -65,7 +65,8 @@ export function setupLive({ session, elements, onCapture }) {
       : `recording: ${status.recorded}${status.recordTarget ? ` / ${status.recordTarget}` : ''} samples`;
     const values = {
       'lines-per-second': status.linesPerSecond.toFixed(0),
-      'sample-rate': `${status.sampleRateHz.toFixed(1)} Hz`,
+      // A stream whose last column holds timestamps (another sketch's) is read as such: said here.
+      'sample-rate': `${status.sampleRateHz.toFixed(1)} Hz${status.timeColumn === 'timestamp' ? ' (times from timestamps)' : ''}`,
       samples: String(status.samples),
       invalid: String(status.invalid) + (status.overlong ? ` (${status.overlong} overlong)` : ''),
       'frames-per-second': framesPerSecond.toFixed(0),

@@ -843,8 +843,10 @@ impl Session {
 
     /// The live counters at `nowMs` (the clock given to `liveFeed`):
     /// `{bytes, lines, samples, comments, invalid, overlong, linesPerSecond,
-    /// sampleRateHz, header, recorded, recordTarget, settled, lastInvalid,
-    /// segments, stalledS}`, or `null` before a stream. `segments` counts
+    /// sampleRateHz, timeColumn, header, recorded, recordTarget, settled,
+    /// lastInvalid, segments, stalledS}`, or `null` before a stream.
+    /// `timeColumn` is how the last column is read, `interval` or
+    /// `timestamp`, once the first samples have told (else `null`). `segments` counts
     /// board resets plus one; `stalledS` is how long no bytes came, once that
     /// is 3 s or more, else `null`.
     ///
@@ -866,6 +868,7 @@ impl Session {
             ("overlong", (status.counts.overlong as f64).into()),
             ("linesPerSecond", status.lines_per_second.into()),
             ("sampleRateHz", status.sample_rate_hz.into()),
+            ("timeColumn", status.time_column.map_or(JsValue::NULL, |kind| JsValue::from_str(kind.name()))),
             ("header", status.header.map_or(JsValue::NULL, |h| JsValue::from_str(&h))),
             ("recorded", optional(status.recorded)),
             ("recordTarget", optional(status.record_target)),

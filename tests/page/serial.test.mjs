@@ -219,6 +219,26 @@ test('every line arrives, the recording equals the source line for line, and the
   await page.close();
 });
 
+test('a stream whose last column holds timestamps (another sketch\'s millis()) is read as timestamps', async () => {
+  const { page, errors } = await openPage();
+  let time = 40000;
+  const lines = sourceLines.slice(0, 600).map((line) => {
+    const cut = line.lastIndexOf(',');
+    time += Number(line.slice(cut + 1));
+    return `${line.slice(0, cut)},${time}`;
+  });
+  await connect(page, { text: `${lines.join('\r\n')}\r\n` });
+  await waitFor(page, () => Number(document.querySelector('[data-counter="samples"]').textContent) >= 600);
+  // The simulated board's 30 Hz, and where it comes from; read as
+  // intervals, these would be under 0.1 Hz.
+  const rate = await counter(page, 'sample-rate');
+  assert.match(rate, /^\d+\.\d Hz \(times from timestamps\)$/);
+  assert.ok(Math.abs(parseFloat(rate) - 30.3) < 1.5, rate);
+  await page.click('#disconnect');
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
 test('a disconnect in the middle keeps the part already recorded, and connecting again works', async () => {
   const { page, errors } = await openPage();
   await page.fill('#record-count', '0');
