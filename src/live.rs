@@ -56,7 +56,9 @@ pub fn default_live_method() -> Method {
 /// One sample in the rolling window.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LivePoint {
-    /// Time since the stream started, in s (running sum of `dt`).
+    /// Time since the stream started, in s: the running sum of the
+    /// samples' intervals (of their timestamps' steps, when the column holds
+    /// those).
     pub time_s: f64,
     /// The raw counts.
     pub raw: RawSample,
