@@ -8,10 +8,12 @@
 //! attitude-lab methods
 //! ```
 
+use std::io::{IsTerminal, Write};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+use std::time::{Duration, Instant};
 
-use attitude_lab::analysis::{analyze, Settings};
+use attitude_lab::analysis::{analyze_with_progress, Settings};
 use attitude_lab::capture::{parse, Capture, ParseOptions, TimeColumn};
 use attitude_lab::estimators::Method;
 use attitude_lab::presets::corrected::{self, CorrectedSettings};
@@ -414,15 +416,93 @@ fn run_analyze(arguments: &[String]) -> std::result::Result<(), Failure> {
     if let Some(out) = options.get("out") {
         check_output(Path::new(out), &inputs)?;
     }
+    let mut progress = Progress::on_terminal();
+    progress.show(&format!("reading {capture_path}…"), Instant::now());
     let capture = read_capture(capture_path, parse_options)?;
     let calibration = options.get("calibration").map(|path| read_capture(path, parse_options)).transpose()?;
-    let analysis = analyze(&capture, calibration.as_ref(), &settings)?;
+    let analysis = analyze_with_progress(&capture, calibration.as_ref(), &settings, &mut |stage, fraction| {
+        progress.analysing(&capture.name, stage, fraction);
+    });
+    progress.clear();
+    let analysis = analysis?;
     print!("{}", analysis.summary(&capture, calibration.as_ref()));
     if let Some(out) = options.get("out") {
-        write_file_with(Path::new(out), &inputs, |file| analysis.write_results_csv(0..analysis.results_rows(), file))?;
+        // In parts, each followed by the share written (a few seconds a
+        // million rows).
+        let rows = analysis.results_rows();
+        let part = rows.div_ceil(100).max(1 << 14);
+        let written = write_file_with(Path::new(out), &inputs, |file| {
+            let mut start = 0;
+            loop {
+                let end = (start + part).min(rows);
+                analysis.write_results_csv(start..end, file)?;
+                progress.show(&format!("writing {out}: {:.0} %", 100.0 * end as f64 / rows.max(1) as f64), Instant::now());
+                if end == rows {
+                    return Ok(());
+                }
+                start = end;
+            }
+        });
+        progress.clear();
+        written?;
         println!("\nwrote {} results to {out}", settings.preset);
     }
     Ok(())
+}
+
+/// How often the progress line may change: often enough to see it move.
+const PROGRESS_INTERVAL: Duration = Duration::from_millis(100);
+
+/// One line on standard error saying what a long command is doing, when
+/// that is a terminal (never in a pipe or a file, where it would be noise):
+/// each report replaces the last, at most every [`PROGRESS_INTERVAL`], and
+/// the line is cleared before the command prints its results.
+struct Progress<W: Write> {
+    /// Where the line goes; `None`: nowhere.
+    out: Option<W>,
+    /// When the line shown was written, if one is.
+    shown: Option<Instant>,
+}
+
+impl Progress<std::io::Stderr> {
+    /// On standard error, when that is a terminal.
+    fn on_terminal() -> Self {
+        let error = std::io::stderr();
+        Progress::new(error.is_terminal().then_some(error))
+    }
+}
+
+impl<W: Write> Progress<W> {
+    fn new(out: Option<W>) -> Self {
+        Progress { out, shown: None }
+    }
+
+    /// Shows `text` (as of `now`) in place of the line shown, unless that
+    /// was written less than [`PROGRESS_INTERVAL`] ago.
+    fn show(&mut self, text: &str, now: Instant) {
+        let Some(out) = self.out.as_mut() else { return };
+        if self.shown.is_some_and(|shown| now.saturating_duration_since(shown) < PROGRESS_INTERVAL) {
+            return;
+        }
+        self.shown = Some(now);
+        // Back to the line's start, the text, the rest of the line erased.
+        // A terminal that fails to take it loses only the progress line.
+        let _ = write!(out, "\rattitude-lab: {text}\x1b[K");
+        let _ = out.flush();
+    }
+
+    /// Shows that `capture`'s analysis computes `stage`, `fraction` (0 to 1) of it done.
+    fn analysing(&mut self, capture: &str, stage: &str, fraction: f64) {
+        self.show(&format!("analysing {capture}: {stage} ({:.0} %)", 100.0 * fraction), Instant::now());
+    }
+
+    /// Erases the line shown, if one is.
+    fn clear(&mut self) {
+        if let (Some(out), Some(_)) = (self.out.as_mut(), self.shown.take()) {
+            let _ = write!(out, "\r\x1b[K");
+            let _ = out.flush();
+        }
+    }
 }
 
 fn run_simulate(arguments: &[String]) -> std::result::Result<(), Failure> {
@@ -460,10 +540,16 @@ fn run_evaluate(arguments: &[String]) -> std::result::Result<(), Failure> {
     let truth_path = options.get("truth").ok_or_else(|| Failure::Usage("evaluate needs --truth TRUTH.csv".to_string()))?;
     let parse_options = ParseOptions { time_column: options.get("time-column").map(str::parse::<TimeColumn>).transpose()? };
     let settings = corrected_settings(&options)?;
+    let mut progress = Progress::on_terminal();
+    progress.show(&format!("reading {capture_path}…"), Instant::now());
     let capture = read_capture(capture_path, parse_options)?;
     let calibration = options.get("calibration").map(|path| read_capture(path, parse_options)).transpose()?;
     let truth = read_truth(truth_path)?;
-    let analysis = corrected::analyze(&capture, calibration.as_ref(), &settings)?;
+    let analysis = corrected::analyze_with_progress(&capture, calibration.as_ref(), &settings, &mut |stage, fraction| {
+        progress.analysing(&capture.name, stage, fraction);
+    });
+    progress.clear();
+    let analysis = analysis?;
     print!("{}", score_table(&truth.name, &score_methods(&analysis, &truth)?).to_text(0));
     Ok(())
 }
@@ -511,4 +597,38 @@ fn run_allan(arguments: &[String]) -> std::result::Result<(), Failure> {
         println!("\nwrote the Allan deviation to {out}");
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn text(progress: &Progress<Vec<u8>>) -> String {
+        String::from_utf8(progress.out.clone().unwrap()).unwrap()
+    }
+
+    #[test]
+    fn the_progress_line_replaces_itself_at_most_every_interval_and_is_erased() {
+        let start = Instant::now();
+        let mut progress = Progress::new(Some(Vec::new()));
+        progress.show("reading big.csv…", start);
+        // Too soon: not shown.
+        progress.show("analysing big.csv: TRIAD (10 %)", start + PROGRESS_INTERVAL / 2);
+        progress.show("analysing big.csv: VQF (40 %)", start + PROGRESS_INTERVAL);
+        progress.clear();
+        // Nothing shown since: nothing to erase.
+        progress.clear();
+        assert_eq!(text(&progress), "\rattitude-lab: reading big.csv…\x1b[K\rattitude-lab: analysing big.csv: VQF (40 %)\x1b[K\r\x1b[K");
+        // After an erased line, the next one shows at once.
+        progress.show("writing out.csv: 1 %", start + PROGRESS_INTERVAL + Duration::from_millis(1));
+        assert!(text(&progress).ends_with("\rattitude-lab: writing out.csv: 1 %\x1b[K"));
+    }
+
+    #[test]
+    fn without_a_terminal_the_progress_line_writes_nothing() {
+        let mut progress: Progress<Vec<u8>> = Progress::new(None);
+        progress.show("reading big.csv…", Instant::now());
+        progress.clear();
+        assert!(progress.out.is_none());
+    }
 }

@@ -591,7 +591,9 @@ impl Begun {
             .collect();
 
         let alignment = checked.unwrap_or_else(|| {
-            progress("alignment check", 0.8);
+            if settings.check_alignment {
+                progress("alignment check", 0.8);
+            }
             check(estimates.iter().find(|(m, _)| *m == Method::strapdown()).and_then(|(_, e)| e.as_ref()))
         });
 
