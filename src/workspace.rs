@@ -1317,6 +1317,45 @@ impl Workspace {
         Ok(format!("{stem}_{}_results.csv", self.settings.preset))
     }
 
+    /// The command that writes this workspace's results file (named as
+    /// [`Workspace::results_name`] names it) from the capture files
+    /// themselves, for a file too big for a page: the capture analysed, its
+    /// calibration capture, the preset, and `--set NAME=VALUE` for each
+    /// setting changed from its default (the preset's axis maps, the scales,
+    /// the Euler sequence, the methods' settings).
+    pub fn results_command(&self) -> Result<String> {
+        let capture = self.selected_capture()?;
+        let s = &self.settings;
+        let mut words = vec!["attitude-lab".to_string(), "analyze".to_string(), shell_word(&capture.name)];
+        if let Some(calibration) = self.calibration().filter(|&i| Some(i) != self.selected).and_then(|i| self.captures.get(i)) {
+            words.extend(["--calibration".to_string(), shell_word(&calibration.capture.name)]);
+        }
+        if s.preset != Preset::default() {
+            words.extend(["--preset".to_string(), s.preset.name().to_string()]);
+        }
+        let defaults = Settings { preset: s.preset, ..Settings::default() };
+        let (maps, default_maps) = (s.maps(), defaults.maps());
+        // As the CLI's options write a map: `x,-y,-z`.
+        let map = |map: crate::sensor::AxisMap| map.to_string().replace(['(', ')', ' '], "");
+        let (sensor, default_sensor) = (&s.corrected.sensor, &defaults.corrected.sensor);
+        let changed = [
+            ("accelerometer-map", map(maps.accelerometer), map(default_maps.accelerometer)),
+            ("magnetometer-map", map(maps.magnetometer), map(default_maps.magnetometer)),
+            ("gyroscope-map", map(maps.gyroscope), map(default_maps.gyroscope)),
+            ("accelerometer-scale", sensor.accelerometer_lsb_per_g.to_string(), default_sensor.accelerometer_lsb_per_g.to_string()),
+            ("magnetometer-scale", sensor.magnetometer_lsb_per_gauss.to_string(), default_sensor.magnetometer_lsb_per_gauss.to_string()),
+            ("gyroscope-scale", sensor.gyroscope_lsb_per_deg_s.to_string(), default_sensor.gyroscope_lsb_per_deg_s.to_string()),
+            ("euler", s.corrected.euler_sequence.name().to_string(), defaults.corrected.euler_sequence.name().to_string()),
+        ];
+        let sets = changed.into_iter().filter(|(_, value, default)| value != default).map(|(name, value, _)| format!("{name}={value}"));
+        let method_sets = s.corrected.methods.changes().map(|(method, name, value)| format!("{method}.{name}={value}"));
+        for set in sets.chain(method_sets) {
+            words.extend(["--set".to_string(), shell_word(&set)]);
+        }
+        words.extend(["--out".to_string(), shell_word(&self.results_name()?)]);
+        Ok(words.join(" "))
+    }
+
     /// Part `part` of [`Workspace::results_csv`]'s text, as bytes: the
     /// header with the first part, then [`RESULTS_PART_ROWS`] rows a part;
     /// `None` past the last. A page gathers the parts into one file without
@@ -1405,5 +1444,31 @@ impl Workspace {
         let index = self.add(capture);
         self.set_role(index, role)?;
         Ok(index)
+    }
+}
+
+/// `word` as a POSIX shell reads it back: as it is when it has only
+/// characters no shell treats specially, else in single quotes.
+fn shell_word(word: &str) -> String {
+    let plain = !word.is_empty() && word.chars().all(|c| c.is_ascii_alphanumeric() || "._-/+,=:@%".contains(c));
+    if plain {
+        word.to_string()
+    } else {
+        format!("'{}'", word.replace('\'', "'\\''"))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::shell_word;
+
+    #[test]
+    fn a_word_a_shell_would_split_or_expand_is_quoted() {
+        assert_eq!(shell_word("sim_motion.csv"), "sim_motion.csv");
+        assert_eq!(shell_word("accelerometer-map=x,-y,-z"), "accelerometer-map=x,-y,-z");
+        assert_eq!(shell_word("my run (2).csv"), "'my run (2).csv'");
+        assert_eq!(shell_word("it's.csv"), "'it'\\''s.csv'");
+        assert_eq!(shell_word("$HOME*.csv"), "'$HOME*.csv'");
+        assert_eq!(shell_word(""), "''");
     }
 }

@@ -299,3 +299,41 @@ fn evaluate_takes_the_axis_maps_and_any_setting_by_the_pages_name() {
         assert!(stderr.contains("Usage:") && !stderr.contains("panicked"), "{bad:?}: {stderr}");
     }
 }
+
+#[test]
+fn the_command_a_workspace_names_for_its_results_writes_the_same_file() {
+    use attitude_lab::capture::{parse, ParseOptions};
+    use attitude_lab::workspace::Workspace;
+    let dir = simulated("results-command");
+    let mut workspace = Workspace::new();
+    for name in ["sim_rest.csv", "sim_phone.csv", "sim_clap.csv", "sim_motion.csv"] {
+        let bytes = std::fs::read(dir.join(name)).unwrap();
+        workspace.add(parse(name, &bytes, ParseOptions::default()).unwrap());
+    }
+    // The defaults name only the files; the rest calibrates the motion.
+    assert_eq!(
+        workspace.results_command().unwrap(),
+        "attitude-lab analyze sim_motion.csv --calibration sim_rest.csv --out sim_motion_corrected_results.csv"
+    );
+    for (name, value) in [("gyroscope-scale", "14.2"), ("euler", "1-2-3"), ("vqf.tau_accelerometer_s", "5"), ("accelerometer-map", "x,y,z")]
+    {
+        workspace.set_setting(name, value).unwrap();
+    }
+    for preset in ["corrected", "report"] {
+        workspace.set_setting("preset", preset).unwrap();
+        let command = workspace.results_command().unwrap();
+        let (name, expected) = workspace.results_csv().unwrap();
+        let words: Vec<&str> = command.split(' ').collect();
+        assert_eq!(words[..2], ["attitude-lab", "analyze"]);
+        assert_eq!(words.last(), Some(&name.as_str()), "{command}");
+        let output = Command::new(env!("CARGO_BIN_EXE_attitude-lab")).args(&words[1..]).current_dir(&*dir).output().unwrap();
+        assert!(output.status.success(), "{command}: {}", text(&output.stderr));
+        assert_eq!(std::fs::read_to_string(dir.join(&name)).unwrap(), expected, "{command}");
+    }
+    // The report preset's own maps are its defaults: only the scale is set for it.
+    assert_eq!(
+        workspace.results_command().unwrap(),
+        "attitude-lab analyze sim_motion.csv --calibration sim_rest.csv --preset report --set gyroscope-scale=14.2 --set euler=1-2-3 \
+         --set vqf.tau_accelerometer_s=5 --out sim_motion_report_results.csv"
+    );
+}

@@ -360,7 +360,7 @@ async function readable(blob) {
     results = null;
     throw new Error(
       `The results file (${size} so far) is more than this browser can keep for a download (a private window keeps less, in memory only). ` +
-        'Write it with the command line instead: attitude-lab analyze CAPTURE --out results.csv (the same columns, no such limit).',
+        `Write it with the command line instead, which has no such limit: ${session.resultsCommand()}`,
     );
   }
 }

@@ -789,6 +789,18 @@ impl Session {
         self.workspace.results_name().map_err(js_error)
     }
 
+    /// The command line that writes the file `resultsName` names from the
+    /// capture files, with this page's calibration capture, preset and
+    /// changed settings (for a file too big for the browser to keep).
+    ///
+    /// ```js
+    /// const command = session.resultsCommand();
+    /// ```
+    #[wasm_bindgen(js_name = resultsCommand)]
+    pub fn results_command(&self) -> Result<String, JsError> {
+        self.workspace.results_command().map_err(js_error)
+    }
+
     /// Part `part` (from 0) of the analysed capture's per-sample results for
     /// the current preset, CSV bytes with units in the header; `null` past
     /// the last. The parts in order are the file: a million rows are more

@@ -198,7 +198,7 @@ test('a results file the browser cannot keep is an error that names the command 
   });
   await page.click('#export-results');
   await page.waitForSelector('#status.error');
-  assert.match(await page.textContent('#status'), /^The results file \(\d+ MB so far\) is more than this browser can keep for a download .* attitude-lab analyze CAPTURE --out results\.csv/);
+  assert.match(await page.textContent('#status'), /^The results file \(\d+ MB so far\) is more than this browser can keep for a download .* with the command line instead, which has no such limit: attitude-lab analyze sim_motion\.csv --calibration sim_rest\.csv --out sim_motion_corrected_results\.csv$/);
   // Once Blobs read back again, the same button writes the file.
   await analysis.evaluate(() => {
     Blob.prototype.arrayBuffer = globalThis.keptArrayBuffer;
