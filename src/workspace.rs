@@ -1041,13 +1041,13 @@ impl Workspace {
             let mb = |bytes: usize| bytes.div_ceil(1 << 20);
             return Err(Error::Analysis(format!(
                 "{} has {} samples: analysing it needs about {} MB, more than the {} MB this page can use. \
-                 The capture stays loaded (its sensors chart and its export still work); analyse it with the command line \
-                 (`attitude-lab analyze {}`, which has no such limit), or in parts of at most {} samples",
+                 The capture stays loaded (its sensors chart and its export still work); analyse it with the command line, \
+                 which has no such limit (`{}`, with the calibration capture and settings chosen here), or in parts of at most {} samples",
                 capture.name,
                 capture.len(),
                 mb(needed),
                 mb(budget),
-                capture.name,
+                self.results_command()?,
                 budget / (needed / capture.len().max(1)).max(1),
             )));
         }

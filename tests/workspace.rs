@@ -483,7 +483,8 @@ fn an_analysis_too_big_for_the_memory_allowed_is_refused_before_it_starts_and_no
     workspace.set_memory_budget(Some(needed - 1));
     let error = workspace.analysis().unwrap_err().to_string();
     assert!(error.contains(&format!("sim_motion.csv has {rows} samples")), "{error}");
-    assert!(error.contains("attitude-lab analyze sim_motion.csv"), "{error}");
+    assert!(error.contains(&format!("(`{}`, with", workspace.results_command().unwrap())), "{error}");
+    assert!(error.contains("attitude-lab analyze sim_motion.csv --calibration sim_rest.csv"), "{error}");
     // The captures stay, their sensors still draw, and the workspace saves whole.
     let mut svg = String::new();
     {
