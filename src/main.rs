@@ -416,8 +416,9 @@ fn run_analyze(arguments: &[String]) -> std::result::Result<(), Failure> {
     if let Some(out) = options.get("out") {
         check_output(Path::new(out), &inputs)?;
     }
+    // Shown from the analysis on: the reading is short, and its warnings
+    // would run into the line.
     let mut progress = Progress::on_terminal();
-    progress.show(&format!("reading {capture_path}…"), Instant::now());
     let capture = read_capture(capture_path, parse_options)?;
     let calibration = options.get("calibration").map(|path| read_capture(path, parse_options)).transpose()?;
     let analysis = analyze_with_progress(&capture, calibration.as_ref(), &settings, &mut |stage, fraction| {
@@ -540,8 +541,9 @@ fn run_evaluate(arguments: &[String]) -> std::result::Result<(), Failure> {
     let truth_path = options.get("truth").ok_or_else(|| Failure::Usage("evaluate needs --truth TRUTH.csv".to_string()))?;
     let parse_options = ParseOptions { time_column: options.get("time-column").map(str::parse::<TimeColumn>).transpose()? };
     let settings = corrected_settings(&options)?;
+    // Shown from the analysis on: the reading is short, and its warnings
+    // would run into the line.
     let mut progress = Progress::on_terminal();
-    progress.show(&format!("reading {capture_path}…"), Instant::now());
     let capture = read_capture(capture_path, parse_options)?;
     let calibration = options.get("calibration").map(|path| read_capture(path, parse_options)).transpose()?;
     let truth = read_truth(truth_path)?;
