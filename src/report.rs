@@ -78,6 +78,10 @@ fn settings_table(workspace: &Workspace) -> Table {
         ("methods shown".to_string(), workspace.shown_methods().iter().map(|m| m.label()).collect::<Vec<_>>().join(", ")),
     ];
     rows.extend(settings.corrected.methods.changes().map(|(method, name, value)| (format!("{method}.{name}"), value.to_string())));
+    // So that a reader can compute the same results from the same files.
+    if let Ok(command) = workspace.results_command() {
+        rows.push(("the same results from the command line".to_string(), command));
+    }
     Table::from_rows("settings", "Settings", &["setting", "value"], rows.into_iter().map(|(name, value)| vec![name, value]).collect())
 }
 
@@ -202,6 +206,14 @@ mod tests {
         assert!(html.contains(&format!("src=\"{png}\"")));
         assert!(!html.contains("example.org"), "an outside address must not be embedded");
         assert!(html.contains("&lt;b&gt;rest &amp; co&lt;/b&gt;.csv") && !html.contains("<b>rest"));
+        // The command that computes these results, the odd rest capture
+        // (the latest) calibrating, quoted for a shell and escaped here.
+        let command = workspace.results_command().unwrap();
+        assert_eq!(
+            command,
+            "attitude-lab analyze sim_motion.csv --calibration '<b>rest & co</b>.csv' --out sim_motion_corrected_results.csv"
+        );
+        assert!(html.contains(&format!("<td>{}</td>", escape(&command))), "{command}");
         // Every chart of the page is named, drawn or not.
         for chart in workspace.charts() {
             assert!(html.contains(&format!("<figure data-chart=\"{}\">", chart.key())), "{}", chart.key());
