@@ -1356,6 +1356,12 @@ impl Workspace {
         Ok(words.join(" "))
     }
 
+    /// How many parts [`Workspace::results_csv_part`] gives (for a page's
+    /// progress while it gathers them).
+    pub fn results_parts(&mut self) -> Result<usize> {
+        Ok(self.analysis()?.results_rows().div_ceil(RESULTS_PART_ROWS).max(1))
+    }
+
     /// Part `part` of [`Workspace::results_csv`]'s text, as bytes: the
     /// header with the first part, then [`RESULTS_PART_ROWS`] rows a part;
     /// `None` past the last. A page gathers the parts into one file without

@@ -233,6 +233,7 @@ fn the_results_in_parts_are_the_whole_file_for_either_preset() {
             parts.push(part);
         }
         assert_eq!(parts.len(), 3, "{preset}");
+        assert_eq!(workspace.results_parts().unwrap(), parts.len(), "{preset}");
         assert!(String::from_utf8(parts[0].clone()).unwrap().starts_with("t_s,"), "{preset}: the header comes first");
         assert_eq!(String::from_utf8(parts.concat()).unwrap(), whole, "{preset}");
         assert_eq!(whole.lines().count(), settings.samples + 1, "{preset}");

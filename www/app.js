@@ -441,13 +441,18 @@ function wire() {
       // In parts, gathered into one file by the worker: a million rows are
       // more text than one string holds, and each part is a short task.
       const name = await session.resultsName();
+      const total = await session.resultsParts();
       for (let parts = 0; await session.resultsCsvPart(parts); ) {
         parts += 1;
-        setStatus(`Writing ${name}: ${parts} parts…`, 'busy');
+        progress.hidden = false;
+        progress.value = parts / total;
+        setStatus(`Writing ${name}: ${Math.round((100 * parts) / total)} %…`, 'busy');
       }
+      progress.hidden = true;
       saveBlob(name, await session.resultsCsv());
       setStatus(`Wrote ${name}.`);
     } catch (error) {
+      progress.hidden = true;
       setStatus(errorText(error), 'error');
     }
   });

@@ -801,6 +801,16 @@ impl Session {
         self.workspace.results_command().map_err(js_error)
     }
 
+    /// How many parts `resultsCsvPart` gives.
+    ///
+    /// ```js
+    /// const total = session.resultsParts();
+    /// ```
+    #[wasm_bindgen(js_name = resultsParts)]
+    pub fn results_parts(&mut self) -> Result<usize, JsError> {
+        self.workspace.results_parts().map_err(js_error)
+    }
+
     /// Part `part` (from 0) of the analysed capture's per-sample results for
     /// the current preset, CSV bytes with units in the header; `null` past
     /// the last. The parts in order are the file: a million rows are more
