@@ -24,6 +24,16 @@ fn angles_deg(
     }
 }
 
+/// `chart` of `workspace` drawn into an SVG of `size` pixels, and where its panels lie.
+fn drawn(workspace: &mut Workspace, chart: Chart, size: (u32, u32)) -> (String, Vec<attitude_lab::plot::PanelFrame>) {
+    let mut svg = String::new();
+    let frames = {
+        let area = SVGBackend::with_string(&mut svg, size).into_drawing_area();
+        workspace.draw(chart, &area, &ChartStyle::default()).unwrap()
+    };
+    (svg, frames)
+}
+
 fn sample() -> Workspace {
     let mut workspace = Workspace::new();
     for simulated in simulate_lab(1, &SimulatorSettings::default()) {
@@ -132,11 +142,7 @@ fn every_chart_of_both_presets_draws() {
         let charts = workspace.charts();
         assert_eq!(charts.len(), count, "{preset}: {charts:?}");
         for chart in charts {
-            let mut svg = String::new();
-            {
-                let area = SVGBackend::with_string(&mut svg, (900, 600)).into_drawing_area();
-                workspace.draw(chart, &area, &ChartStyle::default()).unwrap();
-            }
+            let (svg, _) = drawn(&mut workspace, chart, (900, 600));
             assert!(svg.contains("<polyline"), "{preset} {}", chart.key());
             assert_eq!(chart.key().parse::<Chart>().unwrap(), chart);
         }
@@ -320,11 +326,7 @@ fn a_zoomed_time_chart_draws_every_sample_of_its_range_and_the_range_is_shared()
     assert_eq!(line.points, yaw);
 
     // Drawn, each panel spans exactly the range, its lines cut at the frame.
-    let mut svg = String::new();
-    let frames = {
-        let area = SVGBackend::with_string(&mut svg, (900, 600)).into_drawing_area();
-        workspace.draw(Chart::Sensors, &area, &ChartStyle::default()).unwrap()
-    };
+    let (svg, frames) = drawn(&mut workspace, Chart::Sensors, (900, 600));
     assert_eq!(frames.len(), 3);
     for (i, frame) in frames.iter().enumerate() {
         assert_eq!((frame.start_s, frame.end_s), (10.0, 12.0));
@@ -445,15 +447,8 @@ fn the_range_cursor_and_board_methods_survive_settings_and_saving_but_not_anothe
 fn the_board_view_shows_the_chosen_methods_at_the_cursor() {
     use attitude_lab::estimators::Method;
     let mut workspace = sample();
-    let draw = |workspace: &mut Workspace| {
-        let mut svg = String::new();
-        {
-            let area = SVGBackend::with_string(&mut svg, (900, 400)).into_drawing_area();
-            workspace.draw(Chart::Board, &area, &ChartStyle::default()).unwrap();
-        }
-        // The SVG backend writes each text on a line of its own.
-        svg.replace('\n', "")
-    };
+    // The SVG backend writes each text on a line of its own.
+    let draw = |workspace: &mut Workspace| drawn(workspace, Chart::Board, (900, 400)).0.replace('\n', "");
     workspace.set_setting("cursor", "8.0").unwrap();
     let svg = draw(&mut workspace);
     let analysis = workspace.analysis().unwrap().corrected.clone();
@@ -487,11 +482,7 @@ fn an_analysis_too_big_for_the_memory_allowed_is_refused_before_it_starts_and_no
     assert!(error.contains(&format!("(`{}`, with", workspace.results_command().unwrap())), "{error}");
     assert!(error.contains("attitude-lab analyze sim_motion.csv --calibration sim_rest.csv"), "{error}");
     // The captures stay, their sensors still draw, and the workspace saves whole.
-    let mut svg = String::new();
-    {
-        let area = SVGBackend::with_string(&mut svg, (600, 400)).into_drawing_area();
-        workspace.draw(Chart::Sensors, &area, &ChartStyle::default()).unwrap();
-    }
+    let (svg, _) = drawn(&mut workspace, Chart::Sensors, (600, 400));
     assert!(svg.contains("<polyline"));
     assert_eq!(attitude_lab::saved::load("w.attitudelab", attitude_lab::saved::save(&workspace).as_bytes()).unwrap().captures().len(), 4);
     // Enough memory: it runs.
@@ -522,14 +513,7 @@ fn display_settings_say_so_and_recompute_nothing() {
     }
     // Another Euler sequence: the charts that show the corrected preset's
     // angles change; the others keep their stamps, and do draw the same.
-    let svg = |w: &mut Workspace, chart: Chart| {
-        let mut svg = String::new();
-        {
-            let area = SVGBackend::with_string(&mut svg, (800, 600)).into_drawing_area();
-            w.draw(chart, &area, &ChartStyle::default()).unwrap();
-        }
-        svg
-    };
+    let svg = |w: &mut Workspace, chart: Chart| drawn(w, chart, (800, 600)).0;
     let displayed = stamps(&workspace);
     let unchanged = [Chart::Sensors, Chart::Interference, Chart::Allan];
     let drawn: Vec<String> = unchanged.iter().map(|&chart| svg(&mut workspace, chart)).collect();
@@ -640,14 +624,7 @@ fn the_other_euler_sequence_read_ahead_is_what_a_switch_would_read() {
 
 #[test]
 fn a_chart_drawn_ahead_is_what_the_switch_draws_and_the_workspace_is_left_as_it_was() {
-    let svg = |w: &mut Workspace, chart: Chart| {
-        let mut svg = String::new();
-        let frames = {
-            let area = SVGBackend::with_string(&mut svg, (800, 600)).into_drawing_area();
-            w.draw(chart, &area, &ChartStyle::default()).unwrap()
-        };
-        (svg, frames)
-    };
+    let svg = |w: &mut Workspace, chart: Chart| drawn(w, chart, (800, 600));
     let ahead = |w: &mut Workspace, chart: Chart| {
         let mut svg = String::new();
         let drawn = {
@@ -815,14 +792,7 @@ fn a_methods_error_against_the_truth_is_not_redrawn_for_other_methods_shown_or_a
     workspace.analysis().unwrap();
     let truth_charts = |w: &Workspace| w.charts().into_iter().filter(|c| matches!(c, Chart::TruthErrors(_))).collect::<Vec<_>>();
     let stamps = |w: &Workspace| truth_charts(w).into_iter().map(|c| (c, w.chart_stamp(c))).collect::<Vec<_>>();
-    let svg = |w: &mut Workspace, chart: Chart| {
-        let mut svg = String::new();
-        {
-            let area = SVGBackend::with_string(&mut svg, (800, 400)).into_drawing_area();
-            w.draw(chart, &area, &ChartStyle::default()).unwrap();
-        }
-        svg
-    };
+    let svg = |w: &mut Workspace, chart: Chart| drawn(w, chart, (800, 400)).0;
     let before = stamps(&workspace);
     assert_eq!(before.len(), Method::all().len());
     let vqf = Chart::TruthErrors(Method::from_key("vqf").unwrap());
