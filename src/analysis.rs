@@ -58,6 +58,25 @@ impl Settings {
         }
     }
 
+    /// Setting `name` (one of [`SETTING_NAMES`]) as text [`Settings::set`]
+    /// takes back, a map as the CLI's options write it (`x,-y,-z`); `None`
+    /// for another name.
+    pub fn value(&self, name: &str) -> Option<String> {
+        let (maps, sensor) = (self.maps(), &self.corrected.sensor);
+        let map = |map: AxisMap| map.to_string().replace(['(', ')', ' '], "");
+        Some(match name {
+            "preset" => self.preset.name().to_string(),
+            "accelerometer-map" => map(maps.accelerometer),
+            "magnetometer-map" => map(maps.magnetometer),
+            "gyroscope-map" => map(maps.gyroscope),
+            "accelerometer-scale" => sensor.accelerometer_lsb_per_g.to_string(),
+            "magnetometer-scale" => sensor.magnetometer_lsb_per_gauss.to_string(),
+            "gyroscope-scale" => sensor.gyroscope_lsb_per_deg_s.to_string(),
+            "euler" => self.corrected.euler_sequence.name().to_string(),
+            _ => return None,
+        })
+    }
+
     /// Sets one setting of the analysis from text, by the name the page's
     /// controls and the CLI's `--set` both use: `preset` (corrected |
     /// report), `accelerometer-map`, `magnetometer-map`, `gyroscope-map`
@@ -379,5 +398,37 @@ impl Analysis {
             (Preset::Report, None) => Ok(()),
             (Preset::Corrected, _) => results::write_corrected_csv(&self.corrected, rows, out),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_setting_reads_back_as_set_takes_it() {
+        let mut settings = Settings::default();
+        let changes = [
+            ("preset", "report"),
+            ("accelerometer-map", "x,y,-z"),
+            ("magnetometer-map", "-y,-x,z"),
+            ("gyroscope-map", "y,x,-z"),
+            ("accelerometer-scale", "250.5"),
+            ("magnetometer-scale", "1100"),
+            ("gyroscope-scale", "14.2"),
+            ("euler", "1-2-3"),
+        ];
+        assert_eq!(changes.map(|(name, _)| name), SETTING_NAMES);
+        for (name, value) in changes {
+            settings.set(name, value).unwrap();
+            assert_eq!(settings.value(name).as_deref(), Some(value), "{name}");
+        }
+        // Each value set again leaves the settings as they are.
+        for name in SETTING_NAMES {
+            let mut again = settings.clone();
+            again.set(name, &settings.value(name).unwrap()).unwrap();
+            assert_eq!(again, settings, "{name}");
+        }
+        assert_eq!(settings.value("vqf.tau_accelerometer_s"), None);
     }
 }

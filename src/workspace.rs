@@ -1334,20 +1334,10 @@ impl Workspace {
             words.extend(["--preset".to_string(), s.preset.name().to_string()]);
         }
         let defaults = Settings { preset: s.preset, ..Settings::default() };
-        let (maps, default_maps) = (s.maps(), defaults.maps());
-        // As the CLI's options write a map: `x,-y,-z`.
-        let map = |map: crate::sensor::AxisMap| map.to_string().replace(['(', ')', ' '], "");
-        let (sensor, default_sensor) = (&s.corrected.sensor, &defaults.corrected.sensor);
-        let changed = [
-            ("accelerometer-map", map(maps.accelerometer), map(default_maps.accelerometer)),
-            ("magnetometer-map", map(maps.magnetometer), map(default_maps.magnetometer)),
-            ("gyroscope-map", map(maps.gyroscope), map(default_maps.gyroscope)),
-            ("accelerometer-scale", sensor.accelerometer_lsb_per_g.to_string(), default_sensor.accelerometer_lsb_per_g.to_string()),
-            ("magnetometer-scale", sensor.magnetometer_lsb_per_gauss.to_string(), default_sensor.magnetometer_lsb_per_gauss.to_string()),
-            ("gyroscope-scale", sensor.gyroscope_lsb_per_deg_s.to_string(), default_sensor.gyroscope_lsb_per_deg_s.to_string()),
-            ("euler", s.corrected.euler_sequence.name().to_string(), defaults.corrected.euler_sequence.name().to_string()),
-        ];
-        let sets = changed.into_iter().filter(|(_, value, default)| value != default).map(|(name, value, _)| format!("{name}={value}"));
+        let sets = analysis::SETTING_NAMES.iter().filter(|&&name| name != "preset").filter_map(|&name| {
+            let value = s.value(name)?;
+            (defaults.value(name).as_ref() != Some(&value)).then(|| format!("{name}={value}"))
+        });
         let method_sets = s.corrected.methods.changes().map(|(method, name, value)| format!("{method}.{name}={value}"));
         for set in sets.chain(method_sets) {
             words.extend(["--set".to_string(), shell_word(&set)]);

@@ -375,9 +375,10 @@ const local = {
   // A browser keeps only so much in Blobs (Chromium in a private window,
   // which keeps them in memory only: five million rows' 5.6 GB were kept by
   // no error, then could not be read past some 2 GB, and the download
-  // failed; with a profile on disk they downloaded): each time the file passes another
-  // CHECK_BYTES its last byte is read back, and one that cannot be is an
-  // error saying so, rather than a file offered that never arrives.
+  // failed; with a profile on disk they downloaded): each time the file
+  // passes another CHECK_BYTES its last byte is read back, and one that
+  // cannot be is an error saying so, rather than a file offered that never
+  // arrives.
   resultsCsvPart: async (index) => {
     if (index === 0) results = new Blob([]);
     const part = session.resultsCsvPart(index);
