@@ -5,8 +5,16 @@
 
 use attitude_lab::analysis::{analyze, Settings};
 use attitude_lab::capture::{parse, CaptureReader, ParseOptions};
+use attitude_lab::live::{LiveSettings, LiveStream};
+use attitude_lab::saved;
 use attitude_lab::serial::{FramerSettings, LineFramer};
+use attitude_lab::simulate::{simulate, Scenario, SimulatorSettings};
+use attitude_lab::truth::parse_truth;
 use attitude_lab::workspace::Workspace;
+
+/// Captures longer than this are not analysed by the targets: a fuzzer's
+/// time goes to many small inputs, not a few long analyses.
+const ANALYSED_ROWS: usize = 400;
 
 /// Bytes → capture: an error or a capture whose times are finite and in
 /// order; and the same answer when the bytes come in chunks.
@@ -73,7 +81,7 @@ pub fn settings_text(data: &[u8]) {
 /// naming what is wrong, never a panic, and finite attitudes.
 pub fn pipeline(data: &[u8]) {
     let Ok(capture) = parse("fuzz.csv", data, ParseOptions::default()) else { return };
-    if capture.len() > 400 {
+    if capture.len() > ANALYSED_ROWS {
         return;
     }
     let Ok(analysis) = analyze(&capture, None, &Settings::default()) else { return };
@@ -85,4 +93,70 @@ pub fn pipeline(data: &[u8]) {
     let mut workspace = Workspace::new();
     workspace.add(capture);
     let _ = workspace.tables();
+}
+
+/// Bytes → saved workspace: an error naming the file and line, or a
+/// workspace that saves to a file which loads back to the same file (what
+/// a user saves is what they get back); small ones are analysed and
+/// charted without a panic.
+pub fn saved_workspace(data: &[u8]) {
+    let Ok(mut workspace) = saved::load("fuzz.attitude-lab", data) else { return };
+    let text = saved::save(&workspace);
+    let again = saved::load("again.attitude-lab", text.as_bytes()).expect("a saved workspace loads");
+    assert_eq!(saved::save(&again), text, "saved, loaded and saved again");
+    if workspace.captures().iter().any(|loaded| loaded.capture.len() > ANALYSED_ROWS) {
+        return;
+    }
+    let _ = workspace.tables();
+    let _ = workspace.truth_scores();
+    let _ = workspace.results_command();
+    for chart in workspace.charts() {
+        let _ = workspace.panels(chart, None);
+    }
+}
+
+/// Bytes → truth file: an error naming the line, or one row per capture
+/// row, each attitude a unit quaternion; attached to a capture of as many
+/// rows, its scores are finite where they exist.
+pub fn truth_file(data: &[u8]) {
+    let Ok(truth) = parse_truth("fuzz.truth.csv", data) else { return };
+    assert_eq!(truth.attitudes.len(), truth.movement.len());
+    assert!(truth.attitudes.iter().flatten().all(|q| (q.norm() - 1.0).abs() < 1e-9));
+    let rows = truth.attitudes.len();
+    if rows == 0 || rows > ANALYSED_ROWS {
+        return;
+    }
+    let simulated = simulate(Scenario::Motion, 1, &SimulatorSettings { samples: rows, ..SimulatorSettings::default() });
+    let mut workspace = Workspace::new();
+    let index = workspace.add(simulated.capture);
+    workspace.attach_truth(index, "fuzz.truth.csv", data).expect("a truth file that parses attaches to as many rows");
+    if let Ok(Some(scores)) = workspace.truth_scores() {
+        for (method, score) in scores {
+            assert!(score.samples == 0 || score.rmse_deg.is_finite(), "{method:?}: {score:?}");
+        }
+    }
+}
+
+/// A live stream in chunks cut where the data says, recorded from the
+/// start: never a panic, the window's times finite and in order, every
+/// sample line recorded, and the recording an error or a capture of it.
+pub fn live_stream(data: &[u8]) {
+    let (size, stream) = match data.split_first() {
+        Some((size, stream)) => (usize::from(*size % 64) + 1, stream),
+        None => return,
+    };
+    let mut live = LiveStream::new(LiveSettings { settle_samples: 4, ..LiveSettings::default() });
+    live.start_recording(None);
+    for (k, chunk) in stream.chunks(size).enumerate() {
+        assert!(live.feed(chunk, k as f64 * 10.0).is_none(), "a recording without a target ends only when stopped");
+        let status = live.status();
+        assert!(status.sample_rate_hz.is_finite() && status.lines_per_second.is_finite(), "{status:?}");
+        assert!(status.recorded.is_some_and(|recorded| recorded as u64 <= status.counts.samples));
+    }
+    let times: Vec<f64> = live.points().map(|point| point.time_s).collect();
+    assert!(times.iter().all(|t| t.is_finite()) && times.windows(2).all(|w| w[1] >= w[0]), "{times:?}");
+    let lines = live.stop_recording().expect("recording");
+    if let Ok(capture) = live.to_capture("live.csv", &lines) {
+        assert!(capture.len() <= lines.len());
+    }
 }

@@ -101,9 +101,10 @@ pub fn load(file: &str, bytes: &[u8]) -> Result<Workspace> {
         // A record's name and text, counted in bytes after its header line.
         let mut take = |count_text: &str, line: usize| -> Result<&[u8]> {
             let count: usize = count_text.parse().map_err(|_| fail(line, format!("expected a byte count, found `{count_text}`")))?;
-            let taken =
-                bytes.get(at..at + count).ok_or_else(|| fail(line, format!("the file ends before the {count} bytes this record holds")))?;
-            at += count;
+            let end = at.checked_add(count).filter(|&end| end <= bytes.len());
+            let end = end.ok_or_else(|| fail(line, format!("the file ends before the {count} bytes this record holds")))?;
+            let taken = &bytes[at..end];
+            at = end;
             Ok(taken)
         };
         match words.as_slice() {

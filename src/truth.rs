@@ -113,7 +113,7 @@ pub fn parse_truth(name: &str, bytes: &[u8]) -> Result<Truth> {
             if (q.norm() - 1.0).abs() > 1e-3 {
                 return Err(at(index, Some(quaternion[0] + 1), format!("the quaternion's norm is {:.6}, not 1", q.norm())));
             }
-            Some(UnitQuaternion::from_quaternion(q))
+            Some(unit(q))
         } else {
             None
         };
@@ -128,6 +128,18 @@ pub fn parse_truth(name: &str, bytes: &[u8]) -> Result<Truth> {
         truth.movement.push(moving);
     }
     Ok(truth)
+}
+
+/// `q` (of norm within 10⁻³ of 1) as a unit quaternion: normalised, unless
+/// it already is to within rounding. Normalising a normalised quaternion can
+/// move its last bit, and a truth written back (in a saved workspace) and
+/// read again must give the same numbers each time.
+fn unit(q: Quaternion<f64>) -> UnitQuaternion<f64> {
+    if (q.norm_squared() - 1.0).abs() <= 4.0 * f64::EPSILON {
+        UnitQuaternion::new_unchecked(q)
+    } else {
+        UnitQuaternion::from_quaternion(q)
+    }
 }
 
 /// Scores `estimate` (body → its reference frame, one per row) against
@@ -236,5 +248,24 @@ mod tests {
         let good = parse_truth("t.csv", b"t_s,qw,qx,qy,qz,movement\n0,1,0,0,0,0\n0.1,nan,nan,nan,nan,1\n").unwrap();
         assert_eq!(good.attitudes.len(), 2);
         assert!(good.attitudes[1].is_none() && !good.movement[0] && good.movement[1]);
+    }
+
+    #[test]
+    fn a_truth_read_back_as_written_keeps_its_bits_and_an_off_unit_one_is_normalised() {
+        let error = parse_truth("t.csv", b"qw,qx,qy,qz\n1,0,0,0\n2,0,0,0\n").unwrap_err().to_string();
+        assert!(error.contains("line 3") && error.contains("norm is 2.000000"), "{error}");
+        // The row a fuzzer found in a saved workspace: normalised when read,
+        // it then moved by a bit each time it was written back and read.
+        let first = parse_truth("t.csv", b"qw,qx,qy,qz\n0.7071067818165476,0,0,-0.7071067811865476\n").unwrap();
+        let q = first.attitudes[0].unwrap();
+        assert_relative_eq!(q.norm(), 1.0, epsilon = 4.0 * f64::EPSILON);
+        assert!(q.w < 0.7071067818165476, "normalised");
+        let mut written = q.coords;
+        for _ in 0..3 {
+            let text = format!("qw,qx,qy,qz\n{},{},{},{}\n", written.w, written.x, written.y, written.z);
+            let again = parse_truth("t.csv", text.as_bytes()).unwrap().attitudes[0].unwrap();
+            assert_eq!(again.coords, q.coords);
+            written = again.coords;
+        }
     }
 }

@@ -73,3 +73,18 @@ fn the_settings_text_survives_its_corpus() {
 fn the_pipeline_survives_its_corpus() {
     run("pipeline", targets::pipeline);
 }
+
+#[test]
+fn a_saved_workspace_survives_its_corpus() {
+    run("saved_workspace", targets::saved_workspace);
+}
+
+#[test]
+fn a_truth_file_survives_its_corpus() {
+    run("truth_file", targets::truth_file);
+}
+
+#[test]
+fn the_live_stream_survives_its_corpus() {
+    run("live_stream", targets::live_stream);
+}

@@ -270,11 +270,10 @@ fn a_saved_workspace_loads_back_to_the_same_tables_and_settings() {
     let roles = |w: &Workspace| w.captures().iter().map(|c| (c.capture.name.clone(), c.role, c.truth.is_some())).collect::<Vec<_>>();
     assert_eq!(roles(&loaded), roles(&workspace));
     // Saved again and loaded again, nothing drifts: the captures are written
-    // exactly as read (the truth's quaternions are normalised on reading,
-    // so their last digit may differ, not the scores).
+    // exactly as read, and so is the truth (normalised when first read, and
+    // left as it is when it already is a unit quaternion).
     let again = save(&loaded);
-    let captures_part = |text: &str| text[..text.find("\ntruth ").unwrap_or(text.len())].to_string();
-    assert_eq!(captures_part(&again), captures_part(&saved));
+    assert_eq!(again, saved);
     let mut twice = load("lab.attitudelab", again.as_bytes()).unwrap();
     assert_eq!(twice.tables().unwrap(), workspace.tables().unwrap());
 
@@ -286,6 +285,13 @@ fn a_saved_workspace_loads_back_to_the_same_tables_and_settings() {
     let error = load("odd.attitudelab", odd.as_bytes()).unwrap_err().to_string();
     assert!(error.contains("unknown record `frobnicate 1`"), "{error}");
     assert!(load("other.csv", b"1,2,3").is_err());
+    // A byte count past any file's end, even past the largest number.
+    let header = saved.lines().nth(1).unwrap();
+    assert!(header.starts_with("capture "), "{header}");
+    let (start, _) = header.rsplit_once(' ').unwrap();
+    let huge = saved.replacen(header, &format!("{start} {}", usize::MAX), 1);
+    let error = load("huge.attitudelab", huge.as_bytes()).unwrap_err().to_string();
+    assert!(error.contains(&format!("line 2: the file ends before the {} bytes", usize::MAX)), "{error}");
 }
 
 /// The index of the first sample at or after `time_s`.
