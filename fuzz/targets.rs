@@ -10,7 +10,7 @@ use attitude_lab::saved;
 use attitude_lab::serial::{FramerSettings, LineFramer};
 use attitude_lab::simulate::{simulate, Scenario, SimulatorSettings};
 use attitude_lab::truth::parse_truth;
-use attitude_lab::workspace::Workspace;
+use attitude_lab::workspace::{IncomingFile, Workspace};
 
 /// Captures longer than this are not analysed by the targets: a fuzzer's
 /// time goes to many small inputs, not a few long analyses.
@@ -158,5 +158,27 @@ pub fn live_stream(data: &[u8]) {
     let lines = live.stop_recording().expect("recording");
     if let Ok(capture) = live.to_capture("live.csv", &lines) {
         assert!(capture.len() <= lines.len());
+    }
+}
+
+/// Bytes as a dropped file: added as they come in chunks (as the page reads
+/// a file from disk), the same outcome and the same workspace as added whole
+/// (as the CLI reads it), beside a capture a truth file could belong to.
+pub fn incoming_file(data: &[u8]) {
+    let simulated = simulate(Scenario::Rest, 2, &SimulatorSettings { samples: 20, ..SimulatorSettings::default() });
+    let start = || {
+        let mut workspace = Workspace::new();
+        workspace.add(simulated.capture.clone());
+        workspace
+    };
+    let mut whole = start();
+    let added = whole.add_file("fuzz.csv", data, ParseOptions::default()).map_err(|error| error.to_string());
+    for size in [1, 64, data.len() / 3 + 1] {
+        let mut chunked = start();
+        let mut file = IncomingFile::new("fuzz.csv", ParseOptions::default(), data.len());
+        let fed = data.chunks(size).try_for_each(|chunk| file.feed(chunk));
+        let outcome = fed.and_then(|()| chunked.add_incoming(file)).map_err(|error| error.to_string());
+        assert_eq!(outcome, added, "in chunks of {size} bytes");
+        assert_eq!(saved::save(&chunked), saved::save(&whole), "in chunks of {size} bytes");
     }
 }

@@ -91,9 +91,12 @@ pub fn load(file: &str, bytes: &[u8]) -> Result<Workspace> {
         return Err(Error::Capture { file: file.to_string(), message: format!("not a saved workspace: it does not start with `{MAGIC}`") });
     }
     let mut workspace = Workspace::new();
-    let (mut at, mut line) = (0usize, 0usize);
+    // The file's line a record's header is on: 1 and the line ends before
+    // it, the records' counted bytes among them.
+    let (mut at, mut line, mut counted) = (0usize, 1usize, 0usize);
     while at < bytes.len() {
-        line += 1;
+        line += bytes[counted..at].iter().filter(|&&b| b == b'\n').count();
+        counted = at;
         let end = bytes[at..].iter().position(|&b| b == b'\n').map_or(bytes.len(), |i| at + i);
         let text = std::str::from_utf8(&bytes[at..end]).map_err(|_| fail(line, "not UTF-8 text".to_string()))?;
         at = (end + 1).min(bytes.len());
@@ -135,8 +138,9 @@ pub fn load(file: &str, bytes: &[u8]) -> Result<Workspace> {
                 workspace.select(index.parse().map_err(|_| fail(line, format!("expected a capture index, found `{index}`")))?)?;
             }
             ["setting", ..] => {
-                let (name, value) = text["setting ".len()..]
-                    .split_once('=')
+                let (name, value) = text
+                    .strip_prefix("setting ")
+                    .and_then(|setting| setting.split_once('='))
                     .ok_or_else(|| fail(line, format!("expected `setting name=value`, found `{text}`")))?;
                 workspace.set_setting(name, value).map_err(|e| fail(line, e.to_string()))?;
             }

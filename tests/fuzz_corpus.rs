@@ -88,3 +88,8 @@ fn a_truth_file_survives_its_corpus() {
 fn the_live_stream_survives_its_corpus() {
     run("live_stream", targets::live_stream);
 }
+
+#[test]
+fn a_file_added_in_chunks_is_added_as_whole_over_its_corpus() {
+    run("incoming_file", targets::incoming_file);
+}

@@ -283,7 +283,13 @@ fn a_saved_workspace_loads_back_to_the_same_tables_and_settings() {
     assert!(error.starts_with("cut.attitudelab: line "), "{error}");
     let odd = format!("{saved}frobnicate 1\n");
     let error = load("odd.attitudelab", odd.as_bytes()).unwrap_err().to_string();
-    assert!(error.contains("unknown record `frobnicate 1`"), "{error}");
+    // The line as an editor counts it, the captures' lines among them.
+    let last_line = saved.lines().count();
+    assert!(error.contains(&format!("line {}: unknown record `frobnicate 1`", last_line + 1)), "{error}");
+    // A setting line with nothing after it (a fuzzer's find: it panicked).
+    let bare = format!("{saved}setting\n");
+    let error = load("bare.attitudelab", bare.as_bytes()).unwrap_err().to_string();
+    assert!(error.contains(&format!("line {}: expected `setting name=value`, found `setting`", last_line + 1)), "{error}");
     assert!(load("other.csv", b"1,2,3").is_err());
     // A byte count past any file's end, even past the largest number.
     let header = saved.lines().nth(1).unwrap();
