@@ -6,6 +6,7 @@
 use attitude_lab::analysis::{analyze, Settings};
 use attitude_lab::capture::{parse, CaptureReader, ParseOptions};
 use attitude_lab::live::{LiveSettings, LiveStream};
+use attitude_lab::plot::ChartStyle;
 use attitude_lab::saved;
 use attitude_lab::serial::{FramerSettings, LineFramer};
 use attitude_lab::simulate::{simulate, Scenario, SimulatorSettings};
@@ -180,5 +181,39 @@ pub fn incoming_file(data: &[u8]) {
         let outcome = fed.and_then(|()| chunked.add_incoming(file)).map_err(|error| error.to_string());
         assert_eq!(outcome, added, "in chunks of {size} bytes");
         assert_eq!(saved::save(&chunked), saved::save(&whole), "in chunks of {size} bytes");
+    }
+}
+
+/// Bytes → capture → every chart of the workspace drawn into SVG, on a
+/// surface the first bytes size (down to a few pixels, as a narrow window
+/// gives), whole, zoomed and with the cursor set: an error or a drawing,
+/// never a panic.
+pub fn charts(data: &[u8]) {
+    use plotters::prelude::{IntoDrawingArea, SVGBackend};
+    let [width, height, scale, view, rest @ ..] = data else { return };
+    let size = (4 + u32::from(*width) * 6, 4 + u32::from(*height) * 4);
+    let style = ChartStyle { scale: [1.0, 1.5, 2.0, 3.0][usize::from(scale % 4)], ..ChartStyle::default() };
+    let Ok(capture) = parse("fuzz.csv", rest, ParseOptions::default()) else { return };
+    if capture.len() > ANALYSED_ROWS {
+        return;
+    }
+    let mut workspace = Workspace::new();
+    workspace.add(capture);
+    let draw_all = |workspace: &mut Workspace| {
+        for chart in workspace.charts() {
+            let mut svg = String::new();
+            let area = SVGBackend::with_string(&mut svg, size).into_drawing_area();
+            let _ = workspace.draw(chart, &area, &style);
+        }
+    };
+    draw_all(&mut workspace);
+    if let Some((start, end)) = workspace.time_span() {
+        // A range within the capture, at its edge or past it, by the byte.
+        let fraction = f64::from(*view) / 255.0;
+        let zoom = format!("{}..{}", start + (end - start) * fraction, end + (end - start) * (fraction - 0.5));
+        let cursor = format!("{}", start + (end - start) * (1.0 - fraction));
+        if workspace.set_setting("view", &zoom).is_ok() && workspace.set_setting("cursor", &cursor).is_ok() {
+            draw_all(&mut workspace);
+        }
     }
 }

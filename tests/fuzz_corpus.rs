@@ -93,3 +93,8 @@ fn the_live_stream_survives_its_corpus() {
 fn a_file_added_in_chunks_is_added_as_whole_over_its_corpus() {
     run("incoming_file", targets::incoming_file);
 }
+
+#[test]
+fn every_chart_draws_over_its_corpus() {
+    run("charts", targets::charts);
+}
