@@ -332,8 +332,7 @@ fn write_file_with(
 ) -> Result<()> {
     let io = |error: std::io::Error| Error::Io { path: path.display().to_string(), message: error.to_string() };
     check_output(path, inputs)?;
-    let name = path.file_name().ok_or_else(|| Error::setting("--out", format!("{} is not a file name", path.display())))?;
-    let temporary = path.with_file_name(format!(".{}.{}.partial", name.to_string_lossy(), std::process::id()));
+    let temporary = temporary_path(path)?;
     let written = (|| -> std::io::Result<()> {
         let mut file = std::io::BufWriter::with_capacity(1 << 20, std::fs::File::create(&temporary)?);
         write(&mut file)?;
@@ -353,16 +352,37 @@ fn write_file(path: &Path, text: &str, inputs: &[&str]) -> Result<()> {
     write_file_with(path, inputs, |out| out.write_all(text.as_bytes()))
 }
 
-/// Refuses an output that is one of the inputs.
+/// The temporary file [`write_file_with`] writes beside `path`.
+fn temporary_path(path: &Path) -> Result<PathBuf> {
+    let name = path.file_name().ok_or_else(|| Error::setting("--out", format!("{} is not a file name", path.display())))?;
+    Ok(path.with_file_name(format!(".{}.{}.partial", name.to_string_lossy(), std::process::id())))
+}
+
+/// Refuses an output that is one of the inputs, or that cannot be written:
+/// a folder, in a folder that does not exist or that refuses a new file.
+/// Called before the work, so that a long analysis is not lost to a typo.
 fn check_output(path: &Path, inputs: &[&str]) -> Result<()> {
     let same = |input: &str| match (identity(Path::new(input)), identity(path)) {
         (Some(a), Some(b)) => a == b,
         _ => false,
     };
-    match inputs.iter().find(|input| same(input)) {
-        Some(input) => Err(Error::setting("--out", format!("{} is the input {input}: choose another output file", path.display()))),
-        None => Ok(()),
+    if let Some(input) = inputs.iter().find(|input| same(input)) {
+        return Err(Error::setting("--out", format!("{} is the input {input}: choose another output file", path.display())));
     }
+    let refuse = |message: String| Error::Io { path: path.display().to_string(), message };
+    if path.is_dir() {
+        return Err(refuse("is a folder: --out needs a file's name".to_string()));
+    }
+    let folder = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    if !folder.is_dir() {
+        return Err(refuse(format!("the folder {} does not exist", folder.display())));
+    }
+    // The file it will be written into, made and removed: a folder that
+    // refuses it (read-only, not ours) says so now, not after the work.
+    let temporary = temporary_path(path)?;
+    std::fs::File::create(&temporary).map_err(|error| refuse(format!("cannot write into {}: {error}", folder.display())))?;
+    let _ = std::fs::remove_file(&temporary);
+    Ok(())
 }
 
 /// A path's identity for comparing files: the canonical path of the file, or

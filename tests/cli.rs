@@ -208,11 +208,19 @@ fn an_output_never_overwrites_an_input_and_a_failed_write_leaves_nothing() {
     }
     assert_eq!(std::fs::read(&motion).unwrap(), motion_before);
     assert_eq!(std::fs::read(&rest).unwrap(), rest_before);
-    // A write that cannot finish (the target is a folder) fails and leaves no partial file.
+    // An output that cannot be written (a folder, in a folder that does not
+    // exist) is refused before the analysis (nothing printed) and leaves no
+    // partial file.
     let folder = dir.join("taken");
     std::fs::create_dir(&folder).unwrap();
-    let output = run(&["analyze", motion.to_str().unwrap(), "--out", folder.to_str().unwrap()]);
-    assert_eq!(output.status.code(), Some(1));
+    let missing = dir.join("no such folder").join("results.csv");
+    for (out, why) in [(&folder, "is a folder"), (&missing, "does not exist")] {
+        let output = run(&["analyze", motion.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+        assert_eq!(output.status.code(), Some(1));
+        assert!(output.stdout.is_empty(), "{}", text(&output.stdout));
+        let error = text(&output.stderr);
+        assert!(error.contains(out.to_str().unwrap()) && error.contains(why), "{error}");
+    }
     let leftovers: Vec<String> = std::fs::read_dir(&*dir)
         .unwrap()
         .filter_map(|e| e.ok())
