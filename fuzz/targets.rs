@@ -22,7 +22,7 @@ const ANALYSED_ROWS: usize = 400;
 pub fn capture_parser(data: &[u8]) {
     let whole = parse("fuzz.csv", data, ParseOptions::default());
     for size in [1, 7, data.len() / 3 + 1] {
-        let mut reader = CaptureReader::new("fuzz.csv", ParseOptions::default(), data.len());
+        let mut reader = CaptureReader::new("fuzz.csv", ParseOptions::default(), data.len() as u64);
         let fed = data.chunks(size).try_for_each(|chunk| reader.feed(chunk));
         let chunked = fed.and_then(|()| reader.finish());
         assert_eq!(chunked, whole, "in chunks of {size} bytes");
@@ -124,7 +124,8 @@ pub fn truth_file(data: &[u8]) {
     assert_eq!(truth.attitudes.len(), truth.movement.len());
     assert!(truth.attitudes.iter().flatten().all(|q| (q.norm() - 1.0).abs() < 1e-9));
     let rows = truth.attitudes.len();
-    if rows == 0 || rows > ANALYSED_ROWS {
+    // A truth without one finite row is refused when attached: nothing to score.
+    if rows == 0 || rows > ANALYSED_ROWS || truth.attitudes.iter().all(Option::is_none) {
         return;
     }
     let simulated = simulate(Scenario::Motion, 1, &SimulatorSettings { samples: rows, ..SimulatorSettings::default() });
@@ -176,7 +177,7 @@ pub fn incoming_file(data: &[u8]) {
     let added = whole.add_file("fuzz.csv", data, ParseOptions::default()).map_err(|error| error.to_string());
     for size in [1, 64, data.len() / 3 + 1] {
         let mut chunked = start();
-        let mut file = IncomingFile::new("fuzz.csv", ParseOptions::default(), data.len());
+        let mut file = IncomingFile::new("fuzz.csv", ParseOptions::default(), data.len() as u64);
         let fed = data.chunks(size).try_for_each(|chunk| file.feed(chunk));
         let outcome = fed.and_then(|()| chunked.add_incoming(file)).map_err(|error| error.to_string());
         assert_eq!(outcome, added, "in chunks of {size} bytes");

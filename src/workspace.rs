@@ -155,7 +155,9 @@ pub enum Added {
 pub struct IncomingFile {
     name: String,
     options: ParseOptions,
-    size: usize,
+    size: u64,
+    /// The most memory the file may take, in bytes (see [`IncomingFile::with_memory_limit`]).
+    memory_limit: Option<usize>,
     state: Incoming,
 }
 
@@ -182,8 +184,16 @@ enum Incoming {
 
 impl IncomingFile {
     /// The file `name`, of `size` bytes (0 when unknown), about to come.
-    pub fn new(name: &str, options: ParseOptions, size: usize) -> IncomingFile {
-        IncomingFile { name: name.to_string(), options, size, state: Incoming::Start(Vec::new()) }
+    pub fn new(name: &str, options: ParseOptions, size: u64) -> IncomingFile {
+        IncomingFile { name: name.to_string(), options, size, memory_limit: None, state: Incoming::Start(Vec::new()) }
+    }
+
+    /// The same file, refused once it would take more than `bytes` of
+    /// memory: a capture as [`CaptureReader::with_memory_limit`] refuses it,
+    /// any other file (kept whole until it is added) past `bytes` of it.
+    pub fn with_memory_limit(mut self, bytes: usize) -> IncomingFile {
+        self.memory_limit = Some(bytes);
+        self
     }
 
     /// Reads the next `chunk`. A capture's error comes as soon as its
@@ -194,7 +204,7 @@ impl IncomingFile {
             Incoming::Capture(reader) => reader.feed(chunk),
             Incoming::Whole(bytes) => {
                 bytes.extend_from_slice(chunk);
-                Ok(())
+                crate::capture::check_bytes(&self.name, bytes.len(), self.memory_limit, false)
             }
             Incoming::Start(bytes) => {
                 bytes.extend_from_slice(chunk);
@@ -203,10 +213,15 @@ impl IncomingFile {
                 }
                 let start = std::mem::take(bytes);
                 if !is_capture(&start) {
+                    let kept = crate::capture::check_bytes(&self.name, start.len(), self.memory_limit, false);
                     self.state = Incoming::Whole(start);
-                    return Ok(());
+                    return kept;
                 }
-                let mut reader = CaptureReader::new(&self.name, self.options, self.size);
+                let reader = CaptureReader::new(&self.name, self.options, self.size);
+                let mut reader = match self.memory_limit {
+                    Some(limit) => reader.with_memory_limit(limit),
+                    None => reader,
+                };
                 let read = reader.feed(&start);
                 self.state = Incoming::Capture(reader);
                 read
@@ -1445,7 +1460,7 @@ impl Workspace {
 
 /// `word` as a POSIX shell reads it back: as it is when it has only
 /// characters no shell treats specially, else in single quotes.
-fn shell_word(word: &str) -> String {
+pub(crate) fn shell_word(word: &str) -> String {
     let plain = !word.is_empty() && word.chars().all(|c| c.is_ascii_alphanumeric() || "._-/+,=:@%".contains(c));
     if plain {
         word.to_string()

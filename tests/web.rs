@@ -176,6 +176,18 @@ fn a_file_fed_in_chunks_is_added_as_the_whole_file_is_and_an_error_names_its_lin
     chunked.drop_file();
     assert!(chunked.feed_file(b"1,2,3").is_err(), "nothing begun");
     assert_eq!(chunked.capture_count(), 1);
+
+    // A file too big for the page's memory (5 GB of such lines) is refused
+    // at its first chunk, and the page goes on with what it has.
+    chunked.begin_file("day.csv", 5e9);
+    let refused = message(chunked.feed_file(&motion.as_bytes()[..10_000]).unwrap_err());
+    assert!(refused.starts_with("day.csv: its 4769 MB hold about 1") && refused.contains("`attitude-lab analyze day.csv`"), "{refused}");
+    chunked.drop_file();
+    assert_eq!(chunked.capture_count(), 1);
+    chunked.begin_file("again.csv", motion.len() as f64);
+    chunked.feed_file(motion.as_bytes()).unwrap();
+    chunked.end_file().unwrap();
+    assert_eq!(capture_text(&chunked, 1), capture_text(&whole, 0));
 }
 
 #[wasm_bindgen_test]

@@ -709,7 +709,7 @@ fn reading_ahead_stops_at_any_change_and_waits_for_an_analysis() {
 
 /// Adds `bytes` as `name` in chunks of `size` bytes, or says why not.
 fn add_in_chunks(workspace: &mut Workspace, name: &str, bytes: &[u8], size: usize) -> attitude_lab::error::Result<Added> {
-    let mut file = IncomingFile::new(name, ParseOptions::default(), bytes.len());
+    let mut file = IncomingFile::new(name, ParseOptions::default(), bytes.len() as u64);
     bytes.chunks(size).try_for_each(|chunk| file.feed(chunk))?;
     workspace.add_incoming(file)
 }
@@ -742,6 +742,34 @@ fn a_file_added_in_chunks_is_what_it_is_added_whole() {
         assert_eq!(state(&chunked), state(&whole));
         assert!(whole.captures().iter().any(|c| c.truth.is_some()) && whole.captures().len() == 6);
     }
+}
+
+#[test]
+fn a_file_too_big_for_its_memory_limit_is_refused_as_it_comes_and_nothing_of_it_is_added() {
+    let lab = simulate_lab(1, &SimulatorSettings::default());
+    let (motion, truth) = (lab[3].lab_format(), lab[3].truth_csv());
+    let mut workspace = Workspace::new();
+    workspace.add_file("sim_motion.csv", motion.as_bytes(), ParseOptions::default()).unwrap();
+    let before = attitude_lab::saved::save(&workspace);
+    // A truth file is kept whole until it is added: refused past the limit.
+    let mut file = IncomingFile::new("sim_motion.truth.csv", ParseOptions::default(), truth.len() as u64).with_memory_limit(10_000);
+    let error = truth.as_bytes().chunks(4096).find_map(|chunk| file.feed(chunk).err()).expect("refused").to_string();
+    let start =
+        "sim_motion.truth.csv: kept whole to be read at its end, its first 12288 bytes take as much memory, more than the 10000 bytes";
+    assert!(error.starts_with(start), "{error}");
+    assert!(error.ends_with("`attitude-lab evaluate CAPTURE --truth sim_motion.truth.csv`"), "{error}");
+    // A capture, by the room its samples would take: at its first chunk.
+    let capture = workspace.captures()[0].capture.clone();
+    let mut file = IncomingFile::new("again.csv", ParseOptions::default(), motion.len() as u64).with_memory_limit(capture.held_bytes() / 2);
+    let error = file.feed(&motion.as_bytes()[..8192]).unwrap_err().to_string();
+    assert!(error.starts_with("again.csv: its ") && error.contains(" bytes hold about 10"), "{error}");
+    assert!(error.ends_with("`attitude-lab analyze again.csv`"), "{error}");
+    // With room, the same capture as added whole.
+    let mut file = IncomingFile::new("again.csv", ParseOptions::default(), motion.len() as u64).with_memory_limit(capture.held_bytes() * 2);
+    file.feed(motion.as_bytes()).unwrap();
+    workspace.add_incoming(file).unwrap();
+    assert_eq!(workspace.captures()[1].capture.samples, capture.samples);
+    assert!(before.len() < attitude_lab::saved::save(&workspace).len());
 }
 
 #[test]

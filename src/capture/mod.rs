@@ -13,6 +13,7 @@ mod write;
 
 pub use lines::LineNumbers;
 pub use parse::{parse, ParseOptions};
+pub(crate) use reader::check_bytes;
 pub use reader::CaptureReader;
 pub use samples::Samples;
 pub use time::{Gap, TimeColumn, TimingDiagnostics, MAX_GAP_FACTOR, MAX_INTERVAL_S, MIN_GAP_S};
@@ -97,6 +98,12 @@ impl Capture {
     /// Number of samples.
     pub fn len(&self) -> usize {
         self.samples.len()
+    }
+
+    /// The memory its samples and their times hold, in bytes (what a page
+    /// counts against its room for captures).
+    pub fn held_bytes(&self) -> usize {
+        self.samples.held_bytes() + self.time_s.len() * std::mem::size_of::<f64>()
     }
 
     /// Whether the capture has no samples (never true for a parsed capture).

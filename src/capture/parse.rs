@@ -93,6 +93,12 @@ impl Lines {
         Lines { samples: Samples::with_capacity(capacity), ..Lines::default() }
     }
 
+    /// The memory the samples read so far hold and their times will, in bytes
+    /// (see [`super::Capture::held_bytes`]).
+    pub(super) fn held_bytes(&self) -> usize {
+        self.samples.held_bytes() + self.samples.len() * std::mem::size_of::<f64>()
+    }
+
     /// Whether a header may still come: before the first sample, and once.
     fn header_may_come(&self) -> bool {
         self.samples.is_empty() && self.header.is_none()

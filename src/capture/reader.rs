@@ -27,7 +27,7 @@ const MAX_HEAD_BYTES: usize = 1 << 20;
 /// ```
 /// use attitude_lab::capture::{parse, CaptureReader, ParseOptions};
 /// let text = b"# bench\n-26,-18,278,308,-8,-139,-42,39,6,5\n-25,-9,281,308,-8,-139,-41,39,7,32\n";
-/// let mut reader = CaptureReader::new("bench.csv", ParseOptions::default(), text.len());
+/// let mut reader = CaptureReader::new("bench.csv", ParseOptions::default(), text.len() as u64);
 /// for chunk in text.chunks(7) {
 ///     reader.feed(chunk).unwrap();
 /// }
@@ -39,8 +39,46 @@ pub struct CaptureReader {
     options: ParseOptions,
     /// The file's size in bytes as told (room for its samples is made
     /// once, from it and the start's lines); 0 when unknown.
-    size: usize,
+    size: u64,
+    /// The most memory its samples may hold, in bytes (see
+    /// [`CaptureReader::with_memory_limit`]).
+    memory_limit: Option<usize>,
     state: State,
+}
+
+/// The memory a sample of integer counts holds once read, in bytes: its
+/// counts, its time value as written and its time in s.
+const HELD_BYTES_A_SAMPLE: usize = std::mem::size_of::<[i16; 9]>() + std::mem::size_of::<u32>() + std::mem::size_of::<f64>();
+
+/// `bytes` for a message: in bytes below a MiB, else in MB (MiB, as the
+/// page's other memory figures), to a tenth below ten.
+fn size_text(bytes: u64) -> String {
+    match bytes {
+        bytes @ 0..0x10_0000 => format!("{bytes} bytes"),
+        bytes @ 0x10_0000..0xA0_0000 => format!("{:.1} MB", bytes as f64 / f64::from(1 << 20)),
+        bytes => format!("{} MB", bytes.div_ceil(1 << 20)),
+    }
+}
+
+/// The error for a file too big for the memory it may take: `what` says
+/// how big, `limit` is that memory in bytes; a capture's names the command
+/// that reads it instead.
+pub(crate) fn too_big(name: &str, what: &str, limit: usize, capture: bool) -> Error {
+    let instead = if capture {
+        format!("read it with the command line, which has no such limit: `attitude-lab analyze {}`", crate::workspace::shell_word(name))
+    } else {
+        format!(
+            "the command line scores a truth file of any size: `attitude-lab evaluate CAPTURE --truth {}`",
+            crate::workspace::shell_word(name)
+        )
+    };
+    Error::Capture {
+        file: name.to_string(),
+        message: format!(
+            "{what}, more than the {} this page can hold for its captures (its memory ends at 4 GiB); nothing of it was added: {instead}",
+            size_text(limit as u64),
+        ),
+    }
 }
 
 #[derive(Debug)]
@@ -82,8 +120,18 @@ struct LinesSoFar {
 impl CaptureReader {
     /// A reader for the file `name` of `size` bytes (0 when unknown: then
     /// the samples' room grows as they come).
-    pub fn new(name: &str, options: ParseOptions, size: usize) -> CaptureReader {
-        CaptureReader { name: name.to_string(), options, size, state: State::Start(Start::default()) }
+    pub fn new(name: &str, options: ParseOptions, size: u64) -> CaptureReader {
+        CaptureReader { name: name.to_string(), options, size, memory_limit: None, state: State::Start(Start::default()) }
+    }
+
+    /// The same reader, refusing a file whose samples would hold more than
+    /// `bytes` of memory: at once when its size and its start's lines say
+    /// so (a page then reads no more of it), else at the chunk where they
+    /// pass it. A page's memory ends at 4 GiB, and running out is no error
+    /// it can recover from: it would lose every capture it holds.
+    pub fn with_memory_limit(mut self, bytes: usize) -> CaptureReader {
+        self.memory_limit = Some(bytes);
+        self
     }
 
     /// Reads the next `chunk` of the file. An error is the first the file
@@ -94,29 +142,45 @@ impl CaptureReader {
             State::Failed(error) => return Err(error.clone()),
             State::Whole(bytes) => {
                 bytes.extend_from_slice(chunk);
-                return Ok(());
+                check_bytes(&self.name, bytes.len(), self.memory_limit, true)
             }
-            State::Lines(so_far) => so_far.read(&self.name, chunk),
+            State::Lines(so_far) => so_far.read(&self.name, chunk).and_then(|()| so_far.check(&self.name, self.memory_limit)),
             State::Start(start) => {
                 start.bytes.extend_from_slice(chunk);
                 match start.settle(&self.name) {
-                    Settled::NotYet => return Ok(()),
+                    Settled::NotYet => check_bytes(&self.name, start.bytes.len(), self.memory_limit, true),
                     Settled::Whole => {
+                        let read = check_bytes(&self.name, start.bytes.len(), self.memory_limit, true);
                         self.state = State::Whole(std::mem::take(&mut start.bytes));
-                        return Ok(());
+                        read
                     }
                     Settled::Failed(error) => Err(error),
                     Settled::Lines { delimiter } => {
                         let start = std::mem::take(&mut start.bytes);
                         let body = start.strip_prefix(parse::UTF8_BOM).unwrap_or(&start);
+                        let expected = expected_samples(body, self.size);
+                        let room = match self.memory_limit {
+                            Some(limit) if expected.saturating_mul(HELD_BYTES_A_SAMPLE) > limit => {
+                                let what = format!(
+                                    "its {} hold about {expected} samples, which would take about {}",
+                                    size_text(self.size),
+                                    size_text(expected as u64 * HELD_BYTES_A_SAMPLE as u64)
+                                );
+                                let error = too_big(&self.name, &what, limit, true);
+                                self.state = State::Failed(error.clone());
+                                return Err(error);
+                            }
+                            Some(limit) => expected.min(limit / HELD_BYTES_A_SAMPLE),
+                            None => expected,
+                        };
                         let mut so_far = Box::new(LinesSoFar {
                             delimiter,
                             decimal_comma: delimiter != b',',
-                            lines: Lines::with_capacity(expected_samples(body, self.size)),
+                            lines: Lines::with_capacity(room),
                             line: 0,
                             partial: Vec::new(),
                         });
-                        let read = so_far.read(&self.name, body);
+                        let read = so_far.read(&self.name, body).and_then(|()| so_far.check(&self.name, self.memory_limit));
                         self.state = State::Lines(so_far);
                         read
                     }
@@ -196,13 +260,35 @@ impl Start {
 /// How many samples a file of `size` bytes starting with `body` will
 /// likely hold: its lines at the start's bytes a line, and a thirty-second
 /// more (room only; the samples grow past it if they must).
-fn expected_samples(body: &[u8], size: usize) -> usize {
+fn expected_samples(body: &[u8], size: u64) -> usize {
     let lines = memchr::memchr_iter(b'\n', body).count().max(1);
     let expected = size as f64 * lines as f64 / body.len().max(1) as f64;
     (expected * (1.0 + 1.0 / 32.0)) as usize + 16
 }
 
+/// Refuses a file kept whole (to be read at its end) past `limit` bytes.
+pub(crate) fn check_bytes(name: &str, bytes: usize, limit: Option<usize>, capture: bool) -> Result<()> {
+    match limit {
+        Some(limit) if bytes > limit => {
+            let what = format!("kept whole to be read at its end, its first {} take as much memory", size_text(bytes as u64));
+            Err(too_big(name, &what, limit, capture))
+        }
+        _ => Ok(()),
+    }
+}
+
 impl LinesSoFar {
+    /// Refuses the samples read so far once they hold more than `limit` bytes.
+    fn check(&self, name: &str, limit: Option<usize>) -> Result<()> {
+        match limit {
+            Some(limit) if self.lines.held_bytes() > limit => {
+                let what = format!("line {}: its samples up to this line take {}", self.line, size_text(self.lines.held_bytes() as u64));
+                Err(too_big(name, &what, limit, true))
+            }
+            _ => Ok(()),
+        }
+    }
+
     /// Reads the lines `chunk` ends, keeping the start of one it does not.
     fn read(&mut self, name: &str, chunk: &[u8]) -> Result<()> {
         let mut rest = chunk;
@@ -241,7 +327,7 @@ mod tests {
 
     /// `text` read by a reader in chunks of the sizes `sizes` gives in turn.
     fn read_in_chunks(text: &[u8], mut sizes: impl FnMut() -> usize) -> Result<Capture> {
-        let mut reader = CaptureReader::new("chunks.csv", ParseOptions::default(), text.len());
+        let mut reader = CaptureReader::new("chunks.csv", ParseOptions::default(), text.len() as u64);
         let mut at = 0;
         while at < text.len() {
             let end = (at + sizes().max(1)).min(text.len());
@@ -354,7 +440,42 @@ mod tests {
     fn room_is_made_for_about_the_samples_a_file_holds() {
         let text = capture_text(20_000, ',', |_, line| line);
         let body = &text[..8192];
-        let expected = expected_samples(body, text.len());
+        let expected = expected_samples(body, text.len() as u64);
         assert!((20_000..21_500).contains(&expected), "{expected}");
+    }
+
+    #[test]
+    fn a_file_whose_samples_would_pass_the_memory_limit_is_refused_early_and_one_within_it_read_as_whole() {
+        let text = capture_text(20_000, ',', |_, line| line);
+        let whole = parse("big.csv", &text, ParseOptions::default()).unwrap();
+        let held = whole.held_bytes();
+        assert!((20_000 * HELD_BYTES_A_SAMPLE..=21_000 * HELD_BYTES_A_SAMPLE).contains(&held), "{held}");
+        let read = |size: usize, limit: usize| {
+            let mut reader = CaptureReader::new("big.csv", ParseOptions::default(), size as u64).with_memory_limit(limit);
+            let mut fed = 0;
+            for chunk in text.chunks(4096) {
+                fed += chunk.len();
+                if let Err(error) = reader.feed(chunk) {
+                    return Err((error.to_string(), fed));
+                }
+            }
+            reader.finish().map_err(|error| (error.to_string(), fed))
+        };
+        // Room enough: the same capture as without a limit.
+        assert_eq!(read(text.len(), held + (1 << 16)).unwrap(), whole);
+        // Its size known: refused once its start tells how many samples it holds.
+        let (error, fed) = read(text.len(), held / 2).unwrap_err();
+        assert_eq!(fed, 8192, "{error}");
+        let size = size_text(text.len() as u64);
+        assert!(error.starts_with(&format!("big.csv: its {size} hold about 2")), "{error}");
+        let limit = format!("more than the {} bytes this page can hold", held / 2);
+        assert!(error.contains(&limit) && error.ends_with("`attitude-lab analyze big.csv`"), "{error}");
+        // Its size not told: refused at the chunk whose samples pass the limit.
+        let (error, fed) = read(0, held / 2).unwrap_err();
+        assert!(fed > text.len() / 3 && fed < text.len() * 2 / 3, "{fed} of {}: {error}", text.len());
+        let line: u64 = error.strip_prefix("big.csv: line ").and_then(|rest| rest.split(':').next()).unwrap().parse().unwrap();
+        let lines_fed = text[..fed].iter().filter(|&&b| b == b'\n').count() as u64;
+        assert_eq!(line, lines_fed, "{error}");
+        assert!(error.contains(": its samples up to this line take "), "{error}");
     }
 }

@@ -125,6 +125,19 @@ impl Samples {
         self.times.len()
     }
 
+    /// The memory these samples hold, room made for more included, in bytes.
+    pub fn held_bytes(&self) -> usize {
+        let counts = match &self.counts {
+            Counts::Integers(all) => all.capacity() * std::mem::size_of::<[i16; 9]>(),
+            Counts::Values(all) => all.capacity() * std::mem::size_of::<[f64; 9]>(),
+        };
+        let times = match &self.times {
+            Times::Whole(all) => all.capacity() * std::mem::size_of::<u32>(),
+            Times::Values(all) => all.capacity() * std::mem::size_of::<f64>(),
+        };
+        counts + times
+    }
+
     /// Whether there are none.
     pub fn is_empty(&self) -> bool {
         self.len() == 0

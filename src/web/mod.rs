@@ -133,6 +133,13 @@ fn with_message<T>(message: Option<js_sys::Uint8Array>, work: impl FnOnce(Option
 /// and the allocator's slack need the rest.
 const PAGE_MEMORY_BUDGET: usize = 3 << 30;
 
+/// The most memory the page's captures may hold together, in bytes (about
+/// 35 million samples of integer counts): a file that would take more is
+/// refused as it is read, before the memory runs out (which would lose
+/// every capture the page holds). With it, an analysis within
+/// [`PAGE_MEMORY_BUDGET`] still fits.
+const PAGE_CAPTURES_BUDGET: usize = 1 << 30;
+
 /// The captures loaded in the page, their roles, the settings and the analysis.
 #[wasm_bindgen]
 pub struct Session {
@@ -257,8 +264,10 @@ impl Session {
     #[wasm_bindgen(js_name = beginFile)]
     pub fn begin_file(&mut self, name: &str, size: f64) {
         // A size that is no byte count only loses the room made at once.
-        let size = if size.is_finite() && size >= 0.0 { size as usize } else { 0 };
-        self.incoming = Some(IncomingFile::new(name, ParseOptions::default(), size));
+        let size = if size.is_finite() && size >= 0.0 { size as u64 } else { 0 };
+        let held: usize = self.workspace.captures().iter().map(|loaded| loaded.capture.held_bytes()).sum();
+        let room = PAGE_CAPTURES_BUDGET.saturating_sub(held);
+        self.incoming = Some(IncomingFile::new(name, ParseOptions::default(), size).with_memory_limit(room));
     }
 
     /// Reads the next chunk of the file begun. A capture's first error
