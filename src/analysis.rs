@@ -155,13 +155,15 @@ pub fn analyze(capture: &Capture, calibration: Option<&Capture>, settings: &Sett
 /// says 410: the body-frame
 /// series is freed once the methods have run, before the peak, but counting
 /// it keeps the estimate on the safe side of what the page can hold.
-pub fn estimated_bytes(samples: usize, settings: &Settings) -> usize {
+pub fn estimated_bytes(samples: usize, settings: &Settings) -> u64 {
     use crate::estimators::Method;
     let chosen: Vec<Method> = if settings.corrected.only.is_empty() { Method::all().to_vec() } else { settings.corrected.only.clone() };
     let distinct = chosen.iter().filter(|m| m.info().same_as.is_none()).count();
     let smoother = chosen.iter().any(|m| m.key() == "smoother") && samples <= 1 << 18;
     let per_sample = 30 + 72 + 24 * distinct + if settings.run_report { 80 } else { 0 } + 60 + if smoother { 340 } else { 0 };
-    samples.saturating_mul(per_sample)
+    // In u64: past 4 GiB a wasm32 usize would saturate, and the page's
+    // refusal would understate what is needed.
+    samples as u64 * per_sample as u64
 }
 
 /// [`analyze`], telling `progress` what it computes next and the fraction

@@ -1052,8 +1052,8 @@ impl Workspace {
     /// half-way (which a page cannot recover from).
     fn check_budget(&self, capture: &Capture) -> Result<()> {
         let needed = analysis::estimated_bytes(capture.len(), &self.settings);
-        if let Some(budget) = self.memory_budget.filter(|&budget| needed > budget) {
-            let mb = |bytes: usize| bytes.div_ceil(1 << 20);
+        if let Some(budget) = self.memory_budget.map(|budget| budget as u64).filter(|&budget| needed > budget) {
+            let mb = |bytes: u64| bytes.div_ceil(1 << 20);
             return Err(Error::Analysis(format!(
                 "{} has {} samples: analysing it needs about {} MB, more than the {} MB this page can use. \
                  The capture stays loaded (its sensors chart and its export still work); analyse it with the command line, \
@@ -1063,7 +1063,7 @@ impl Workspace {
                 mb(needed),
                 mb(budget),
                 self.results_command()?,
-                budget / (needed / capture.len().max(1)).max(1),
+                budget / (needed / capture.len().max(1) as u64).max(1),
             )));
         }
         Ok(())

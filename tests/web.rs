@@ -184,6 +184,12 @@ fn a_file_fed_in_chunks_is_added_as_the_whole_file_is_and_an_error_names_its_lin
     assert!(refused.starts_with("day.csv: its 4769 MB hold about 1") && refused.contains("`attitude-lab analyze day.csv`"), "{refused}");
     chunked.drop_file();
     assert_eq!(chunked.capture_count(), 1);
+    // What an analysis of 30 million samples needs is past what a wasm32
+    // usize holds; the refusal says how much (it said 4096 MB) and the
+    // longest parts that fit.
+    let settings = attitude_lab::analysis::Settings::default();
+    let estimate = |rows| attitude_lab::analysis::estimated_bytes(rows, &settings);
+    assert!(estimate(30_000_000) > 1 << 32 && estimate(30_000_000) == 30 * estimate(1_000_000));
     chunked.begin_file("again.csv", motion.len() as f64);
     chunked.feed_file(motion.as_bytes()).unwrap();
     chunked.end_file().unwrap();

@@ -488,9 +488,13 @@ fn an_analysis_too_big_for_the_memory_allowed_is_refused_before_it_starts_and_no
     let mut workspace = sample();
     let rows = workspace.captures()[3].capture.len();
     let needed = attitude_lab::analysis::estimated_bytes(rows, workspace.settings());
-    workspace.set_memory_budget(Some(needed - 1));
+    workspace.set_memory_budget(Some(needed as usize - 1));
     let error = workspace.analysis().unwrap_err().to_string();
     assert!(error.contains(&format!("sim_motion.csv has {rows} samples")), "{error}");
+    // The parts it suggests are the longest the budget allows.
+    let parts: usize = error.rsplit_once("in parts of at most ").unwrap().1.strip_suffix(" samples").unwrap().parse().unwrap();
+    let estimate = |rows| attitude_lab::analysis::estimated_bytes(rows, workspace.settings());
+    assert!(estimate(parts) < needed && estimate(parts + 1) >= needed, "{parts}: {error}");
     assert!(error.contains(&format!("(`{}`, with", workspace.results_command().unwrap())), "{error}");
     assert!(error.contains("attitude-lab analyze sim_motion.csv --calibration sim_rest.csv"), "{error}");
     // The captures stay, their sensors still draw, and the workspace saves whole.
@@ -498,7 +502,7 @@ fn an_analysis_too_big_for_the_memory_allowed_is_refused_before_it_starts_and_no
     assert!(svg.contains("<polyline"));
     assert_eq!(attitude_lab::saved::load("w.attitudelab", attitude_lab::saved::save(&workspace).as_bytes()).unwrap().captures().len(), 4);
     // Enough memory: it runs.
-    workspace.set_memory_budget(Some(needed));
+    workspace.set_memory_budget(Some(needed as usize));
     assert!(workspace.analysis().is_ok());
     // The estimate follows the methods run: fewer methods, less memory.
     let mut fewer = workspace.settings().clone();
