@@ -99,7 +99,7 @@ pub fn pipeline(data: &[u8]) {
 /// Bytes → saved workspace: an error naming the file and line, or a
 /// workspace that saves to a file which loads back to the same file (what
 /// a user saves is what they get back); small ones are analysed and
-/// charted without a panic.
+/// every chart's panels computed, without a panic.
 pub fn saved_workspace(data: &[u8]) {
     let Ok(mut workspace) = saved::load("fuzz.attitude-lab", data) else { return };
     let text = saved::save(&workspace);
