@@ -27,6 +27,15 @@ pub fn capture_parser(data: &[u8]) {
         let chunked = fed.and_then(|()| reader.finish());
         assert_eq!(chunked, whole, "in chunks of {size} bytes");
     }
+    // With a memory limit (the page's, scaled down), the same answer or the
+    // refusal that names the limit; the first byte picks the limit.
+    let limit = usize::from(data.first().copied().unwrap_or(0)) * data.len() / 4;
+    let mut reader = CaptureReader::new("fuzz.csv", ParseOptions::default(), data.len() as u64).with_memory_limit(limit);
+    let limited = data.chunks(4096).try_for_each(|chunk| reader.feed(chunk)).and_then(|()| reader.finish());
+    match &limited {
+        Err(error) if error.to_string().contains("this page can hold for its captures") => {}
+        _ => assert_eq!(limited, whole, "with a limit of {limit} bytes"),
+    }
     if let Ok(capture) = whole {
         assert_eq!(capture.samples.len(), capture.time_s.len());
         assert_eq!(capture.samples.len(), capture.lines.len());
