@@ -386,8 +386,18 @@ fn live_streaming_recording_and_drawing() {
     session.live_rezero().unwrap();
     assert_eq!(get(&session.live_status(0.0), "settled"), JsValue::FALSE);
 
-    // Stop with nothing recorded adds nothing; a disconnect keeps a partial recording.
+    // Until Stop, or until the page's room for captures is full (1 GiB,
+    // 160 bytes a recorded sample, less what the captures loaded hold: 88
+    // bytes a sample at most, counts and times kept as read); a count past
+    // that room is refused and the recording goes on.
     session.live_record(0, "motion").unwrap();
+    let room = get(&session.live_status(0.0), "recordTarget").as_f64().unwrap();
+    let held: f64 = (0..session.capture_count()).map(|i| capture_text(&session, i).lines().count() as f64 * 88.0).sum();
+    assert!(room < f64::from(1 << 30) / 160.0 && room > (f64::from(1 << 30) - held) / 160.0 - 1.0, "{room}");
+    let refused = message(session.live_record(room as usize + 1, "motion").unwrap_err());
+    assert!(refused.starts_with(&format!("the page has room for {room} more recorded samples")), "{refused}");
+    assert_eq!(get(&session.live_status(0.0), "recordTarget").as_f64(), Some(room));
+    // Stop with nothing recorded adds nothing; a disconnect keeps a partial recording.
     assert_eq!(session.live_stop_recording().unwrap(), None);
     session.live_record(0, "motion").unwrap();
     session.live_feed(source.lines().take(40).collect::<Vec<_>>().join("\n").as_bytes(), 5000.0).unwrap();

@@ -140,12 +140,28 @@ const PAGE_MEMORY_BUDGET: usize = 3 << 30;
 /// [`PAGE_MEMORY_BUDGET`] still fits.
 const PAGE_CAPTURES_BUDGET: usize = 1 << 30;
 
+/// The most a live sample takes while it is recorded and made a capture,
+/// in bytes: its line kept as text (some 40 bytes, in a string of its own:
+/// 24 more and the allocator's rounding), the file's text made of the lines
+/// at Stop, and the capture read from that. A recording stops once its
+/// samples would take the page's room for captures at this rate (some 6.7
+/// million samples, 62 hours at 30 Hz, with no capture loaded).
+const RECORDED_SAMPLE_BYTES: usize = 160;
+
 /// The captures loaded in the page, their roles, the settings and the analysis.
 #[wasm_bindgen]
 pub struct Session {
     workspace: Workspace,
     /// A file begun with `beginFile` and not ended yet.
     incoming: Option<IncomingFile>,
+}
+
+impl Session {
+    /// The memory the page's captures may still take, in bytes (see [`PAGE_CAPTURES_BUDGET`]).
+    fn captures_room(&self) -> usize {
+        let held: usize = self.workspace.captures().iter().map(|loaded| loaded.capture.held_bytes()).sum();
+        PAGE_CAPTURES_BUDGET.saturating_sub(held)
+    }
 }
 
 impl Default for Session {
@@ -265,8 +281,7 @@ impl Session {
     pub fn begin_file(&mut self, name: &str, size: f64) {
         // A size that is no byte count only loses the room made at once.
         let size = if size.is_finite() && size >= 0.0 { size as u64 } else { 0 };
-        let held: usize = self.workspace.captures().iter().map(|loaded| loaded.capture.held_bytes()).sum();
-        let room = PAGE_CAPTURES_BUDGET.saturating_sub(held);
+        let room = self.captures_room();
         self.incoming = Some(IncomingFile::new(name, ParseOptions::default(), size).with_memory_limit(room));
     }
 
@@ -920,8 +935,10 @@ impl Session {
         self.workspace.live_rezero().map_err(js_error)
     }
 
-    /// Starts recording `count` samples (0: until `liveStopRecording`) as a
-    /// capture of `role`.
+    /// Starts recording `count` samples (0: until `liveStopRecording`, or
+    /// until the page's room for captures is full, which `liveStatus`'s
+    /// `recordTarget` then says) as a capture of `role`. More samples than
+    /// that room holds are refused.
     ///
     /// ```js
     /// session.liveRecord(1000, 'motion');
@@ -929,7 +946,15 @@ impl Session {
     #[wasm_bindgen(js_name = liveRecord)]
     pub fn live_record(&mut self, count: usize, role: &str) -> Result<(), JsError> {
         let role: Role = role.parse().map_err(js_error)?;
-        self.workspace.live_record(Some(count).filter(|&c| c > 0), role).map_err(js_error)
+        let most = self.captures_room() / RECORDED_SAMPLE_BYTES;
+        if count > most || most == 0 {
+            return Err(JsError::new(&format!(
+                "the page has room for {most} more recorded samples (its captures may hold {} MB together): record fewer, or remove a capture first",
+                PAGE_CAPTURES_BUDGET >> 20
+            )));
+        }
+        let target = if count == 0 { most } else { count };
+        self.workspace.live_record(Some(target), role).map_err(js_error)
     }
 
     /// Stops recording; returns the index of the capture added, if any samples came.
