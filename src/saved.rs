@@ -19,7 +19,7 @@
 
 use std::fmt::Write;
 
-use crate::capture::{parse, to_lab_format, ParseOptions};
+use crate::capture::{lab_format_bytes, parse, write_lab_format, ParseOptions};
 use crate::error::{Error, Result};
 use crate::truth::Truth;
 use crate::workspace::{CalibrationChoice, Role, Workspace};
@@ -32,39 +32,88 @@ pub fn looks_like_workspace(bytes: &[u8]) -> bool {
     bytes.starts_with(MAGIC.as_bytes())
 }
 
-/// A truth file written back: `qw,qx,qy,qz,movement`, `nan` where the truth
-/// has none, every number in its shortest exact form.
-fn truth_text(truth: &Truth) -> String {
-    let mut text = String::from("qw,qx,qy,qz,movement\n");
-    for (attitude, moving) in truth.attitudes.iter().zip(&truth.movement) {
-        let movement = u8::from(*moving);
-        match attitude {
-            Some(q) => {
-                let _ = writeln!(text, "{},{},{},{},{movement}", q.w, q.i, q.j, q.k);
-            }
-            None => {
-                let _ = writeln!(text, "nan,nan,nan,nan,{movement}");
-            }
+/// A truth file written back at the end of `text`: `qw,qx,qy,qz,movement`,
+/// `nan` where the truth has none, every number in its shortest exact form.
+fn write_truth(truth: &Truth, text: &mut String) {
+    text.push_str("qw,qx,qy,qz,movement\n");
+    for row in 0..truth_rows(truth) {
+        write_truth_row(truth, row, text);
+    }
+}
+
+/// The rows of `truth`: those with an attitude (or none) and a movement flag.
+fn truth_rows(truth: &Truth) -> usize {
+    truth.attitudes.len().min(truth.movement.len())
+}
+
+/// The truth's row `row`.
+fn write_truth_row(truth: &Truth, row: usize, text: &mut String) {
+    let movement = u8::from(truth.movement[row]);
+    match truth.attitudes[row] {
+        Some(q) => {
+            let _ = writeln!(text, "{},{},{},{},{movement}", q.w, q.i, q.j, q.k);
+        }
+        None => {
+            let _ = writeln!(text, "nan,nan,nan,nan,{movement}");
         }
     }
-    text
 }
 
-fn push_record(out: &mut String, header: &str, name: &str, text: &str) {
-    let _ = writeln!(out, "{header} {} {}", name.len(), text.len());
+/// About the bytes [`write_truth`] writes, and a little more, as
+/// [`lab_format_bytes`] finds a capture's: rows spread evenly over it
+/// written and counted, scaled to all of them.
+fn truth_bytes(truth: &Truth) -> u64 {
+    let rows = truth_rows(truth);
+    let measured = rows.min(4096);
+    let mut sampled = String::new();
+    for k in 0..measured {
+        write_truth_row(truth, (k as u64 * rows as u64 / measured as u64) as usize, &mut sampled);
+    }
+    let all = sampled.len() as u64 * rows as u64 / measured.max(1) as u64;
+    all + all / 16 + 1024
+}
+
+/// About the bytes [`save`] writes for `workspace`, and a little more: the
+/// room it makes for them at once.
+pub fn saved_bytes(workspace: &Workspace) -> u64 {
+    let records: u64 = workspace
+        .captures()
+        .iter()
+        .map(|loaded| {
+            let truth = loaded.truth.as_ref().map_or(0, |truth| truth.name.len() as u64 + 64 + truth_bytes(truth));
+            loaded.capture.name.len() as u64 + 64 + lab_format_bytes(&loaded.capture) + truth
+        })
+        .sum();
+    MAGIC.len() as u64 + records + 4096
+}
+
+/// Writes a record at the end of `out`: `header`, the byte counts, the
+/// name, and the text `write` writes (counted once written, the header
+/// then put before it).
+fn push_record(out: &mut String, header: &str, name: &str, write: impl FnOnce(&mut String)) {
+    let start = out.len();
     out.push_str(name);
-    out.push_str(text);
+    write(out);
+    let header = format!("{header} {} {}\n", name.len(), out.len() - start - name.len());
+    out.insert_str(start, &header);
 }
 
-/// The workspace as one text file.
+/// The workspace as one text file. Its room is made once, from what each
+/// record will take: a long capture's text, written into a string that
+/// doubles when full, held its old and new room at once, and a page saving
+/// thirty million rows ran out of memory.
 pub fn save(workspace: &Workspace) -> String {
-    let mut out = format!("{MAGIC}\n");
+    let mut out = String::with_capacity(usize::try_from(saved_bytes(workspace)).unwrap_or(0));
+    out.push_str(MAGIC);
+    out.push('\n');
     for loaded in workspace.captures() {
-        push_record(&mut out, &format!("capture {}", loaded.role.key()), &loaded.capture.name, &to_lab_format(&loaded.capture));
+        push_record(&mut out, &format!("capture {}", loaded.role.key()), &loaded.capture.name, |out| {
+            write_lab_format(&loaded.capture, out)
+        });
     }
     for (index, loaded) in workspace.captures().iter().enumerate() {
         if let Some(truth) = &loaded.truth {
-            push_record(&mut out, &format!("truth {index}"), &truth.name, &truth_text(truth));
+            push_record(&mut out, &format!("truth {index}"), &truth.name, |out| write_truth(truth, out));
         }
     }
     let calibration = match workspace.calibration_choice() {

@@ -102,10 +102,10 @@ fn the_sample_loads_four_captures_with_roles() {
 #[wasm_bindgen_test]
 fn warming_up_leaves_the_workspace_as_it_was_and_offers_one_job_that_runs() {
     let session = sample();
-    let before = session.save_workspace();
+    let before = session.save_workspace().map_err(message).unwrap();
     session.warm_up(2000, None, None).unwrap();
     assert_eq!(session.capture_count(), 4);
-    assert_eq!(session.save_workspace(), before);
+    assert_eq!(session.save_workspace().map_err(message).unwrap(), before);
 
     // With a second worker: the offline method's job over the warm-up's
     // rows is offered once, and it runs there.
@@ -126,7 +126,7 @@ fn warming_up_leaves_the_workspace_as_it_was_and_offers_one_job_that_runs() {
     let message = attitude_lab::estimators::handoff::Message { source: &mut &readings[..], length: readings.len() };
     let shared: Vec<Method> = ["complementary", "strapdown", "triad", "trapz"].map(|k| k.parse().unwrap()).into();
     assert_eq!(attitude_lab::presets::shared::read_readings(message, &shared, 2000).unwrap().len(), 4);
-    assert_eq!(session.save_workspace(), before);
+    assert_eq!(session.save_workspace().map_err(self::message).unwrap(), before);
 }
 
 #[wasm_bindgen_test]

@@ -749,6 +749,39 @@ fn a_file_added_in_chunks_is_what_it_is_added_whole() {
 }
 
 #[test]
+fn a_long_capture_is_written_into_room_made_once() {
+    use attitude_lab::capture::{lab_format_bytes, to_lab_format};
+    use attitude_lab::simulate::{simulate, Scenario};
+    // A string that doubles when full holds its old and new room at once: a
+    // page saving thirty million rows ran out of memory that way.
+    let settings = SimulatorSettings { samples: 50_000, ..Default::default() };
+    let simulated = simulate(Scenario::Motion, 2, &settings);
+    let text = to_lab_format(&simulated.capture);
+    assert_eq!(text.capacity() as u64, lab_format_bytes(&simulated.capture), "reserved once, never grown");
+    assert!(
+        text.len() * 9 / 8 + 1024 >= text.capacity() && text.len() * 16 / 17 < text.capacity(),
+        "{} in {}",
+        text.len(),
+        text.capacity()
+    );
+    // Timestamps that gain digits as they go (a day's log): measured over
+    // the whole capture, not its start (five million rows of such a log
+    // outgrew the room made from their first rows).
+    let stamps: String = (0..60_000u64).map(|k| format!("1,-2,250,30,-40,50,-6,7,8,{}\n", k * k * 20)).collect();
+    let stamped = attitude_lab::capture::parse("day.csv", stamps.as_bytes(), ParseOptions::default()).unwrap();
+    let text = to_lab_format(&stamped);
+    assert_eq!(text, stamps);
+    assert_eq!(text.capacity() as u64, lab_format_bytes(&stamped), "reserved once, never grown");
+    let mut workspace = sample();
+    let index = workspace.add(simulated.capture.clone());
+    workspace.attach_truth(index, "long.truth.csv", simulated.truth_csv().as_bytes()).unwrap();
+    workspace.add(stamped);
+    let saved = attitude_lab::saved::save(&workspace);
+    assert!(saved.capacity() < saved.len() * 6 / 5, "{} bytes in {}", saved.len(), saved.capacity());
+    assert_eq!(attitude_lab::saved::save(&attitude_lab::saved::load("w.attitudelab", saved.as_bytes()).unwrap()), saved);
+}
+
+#[test]
 fn a_file_too_big_for_its_memory_limit_is_refused_as_it_comes_and_nothing_of_it_is_added() {
     let lab = simulate_lab(1, &SimulatorSettings::default());
     let (motion, truth) = (lab[3].lab_format(), lab[3].truth_csv());

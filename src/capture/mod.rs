@@ -17,7 +17,7 @@ pub(crate) use reader::check_bytes;
 pub use reader::CaptureReader;
 pub use samples::Samples;
 pub use time::{Gap, TimeColumn, TimingDiagnostics, MAX_GAP_FACTOR, MAX_INTERVAL_S, MIN_GAP_S};
-pub use write::to_lab_format;
+pub use write::{lab_format_bytes, to_lab_format, write_lab_format};
 
 use nalgebra::Vector3;
 

@@ -7,28 +7,62 @@ use super::Capture;
 /// timestamps stay timestamps). Comment lines
 /// are kept at the top. Integral counts are written without a decimal point.
 pub fn to_lab_format(capture: &Capture) -> String {
-    let mut text = String::with_capacity(capture.len() * 40);
+    // Past what a usize holds (a page's 4 GiB) no room is made ahead: no
+    // string could hold that much there anyway.
+    let mut text = String::with_capacity(usize::try_from(lab_format_bytes(capture)).unwrap_or(0));
+    write_lab_format(capture, &mut text);
+    text
+}
+
+/// [`to_lab_format`], written at the end of `text`.
+pub fn write_lab_format(capture: &Capture, text: &mut String) {
     for comment in &capture.comments {
         text.push('#');
         text.push_str(comment);
         text.push('\n');
     }
-    for sample in capture.samples.iter() {
-        let values = sample
-            .accelerometer
-            .iter()
-            .chain(sample.magnetometer.iter())
-            .chain(sample.gyroscope.iter())
-            .chain(std::iter::once(&sample.time_value));
-        for (i, value) in values.enumerate() {
-            if i > 0 {
-                text.push(',');
-            }
-            push_number(&mut text, *value);
-        }
-        text.push('\n');
+    for index in 0..capture.len() {
+        write_row(capture, index, text);
     }
-    text
+}
+
+/// Row `index`.
+fn write_row(capture: &Capture, index: usize, text: &mut String) {
+    let sample = capture.samples.at(index);
+    let values = sample
+        .accelerometer
+        .iter()
+        .chain(sample.magnetometer.iter())
+        .chain(sample.gyroscope.iter())
+        .chain(std::iter::once(&sample.time_value));
+    for (i, value) in values.enumerate() {
+        if i > 0 {
+            text.push(',');
+        }
+        push_number(text, *value);
+    }
+    text.push('\n');
+}
+
+/// Rows whose text [`lab_format_bytes`] measures.
+const MEASURED_ROWS: usize = 4096;
+
+/// About the bytes [`to_lab_format`] writes for `capture`, and a little
+/// more: rows spread evenly over it written and counted (timestamps gain
+/// digits as they go), scaled to all of them, with a sixteenth and a
+/// kilobyte to spare. A string reserved once keeps its room; one that
+/// doubles when full holds its old and its new room at once, which for a
+/// long capture in a page is more memory than it has. In `u64`: past
+/// 4 GiB a wasm32 `usize` would overflow.
+pub fn lab_format_bytes(capture: &Capture) -> u64 {
+    let (rows, measured) = (capture.len(), capture.len().min(MEASURED_ROWS));
+    let mut sampled = String::new();
+    for k in 0..measured {
+        write_row(capture, (k as u64 * rows as u64 / measured as u64) as usize, &mut sampled);
+    }
+    let all = sampled.len() as u64 * rows as u64 / measured.max(1) as u64;
+    let comments: u64 = capture.comments.iter().map(|comment| comment.len() as u64 + 2).sum();
+    all + all / 16 + comments + 1024
 }
 
 fn push_number(text: &mut String, value: f64) {

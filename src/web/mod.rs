@@ -156,6 +156,23 @@ pub struct Session {
     incoming: Option<IncomingFile>,
 }
 
+/// The most bytes one file made here may take: a wasm32 string or vector
+/// ends at 2 GiB (`isize::MAX`), less room to spare.
+const LARGEST_FILE_BYTES: u64 = (1 << 31) - (64 << 20);
+
+/// Refuses to make `what` into one file of about `bytes` when no string
+/// here could hold it (which would end the module, and every capture with it).
+fn fits_one_file(bytes: u64, what: &str) -> Result<(), JsError> {
+    if bytes > LARGEST_FILE_BYTES {
+        return Err(JsError::new(&format!(
+            "{what} would take about {} MB as one file, more than the {} MB a page can make: nothing was written, and nothing is lost",
+            bytes >> 20,
+            LARGEST_FILE_BYTES >> 20
+        )));
+    }
+    Ok(())
+}
+
 impl Session {
     /// The memory the page's captures may still take, in bytes (see [`PAGE_CAPTURES_BUDGET`]).
     fn captures_room(&self) -> usize {
@@ -773,8 +790,10 @@ impl Session {
     /// const file = new Blob([session.saveWorkspace()], { type: 'text/plain' });
     /// ```
     #[wasm_bindgen(js_name = saveWorkspace)]
-    pub fn save_workspace(&self) -> Vec<u8> {
-        crate::saved::save(&self.workspace).into_bytes()
+    pub fn save_workspace(&self) -> Result<Vec<u8>, JsError> {
+        let bytes = crate::saved::saved_bytes(&self.workspace);
+        fits_one_file(bytes, "the workspace")?;
+        Ok(crate::saved::save(&self.workspace).into_bytes())
     }
 
     /// Every setting as `[[name, value]]`, in the order `setSetting` takes
@@ -858,11 +877,10 @@ impl Session {
     /// ```
     #[wasm_bindgen(js_name = captureCsv)]
     pub fn capture_csv(&self, index: usize) -> Result<Vec<u8>, JsError> {
-        self.workspace
-            .captures()
-            .get(index)
-            .map(|c| to_lab_format(&c.capture).into_bytes())
-            .ok_or_else(|| JsError::new(&format!("no capture {index}")))
+        self.workspace.captures().get(index).ok_or_else(|| JsError::new(&format!("no capture {index}"))).and_then(|c| {
+            fits_one_file(crate::capture::lab_format_bytes(&c.capture), &c.capture.name)?;
+            Ok(to_lab_format(&c.capture).into_bytes())
+        })
     }
 
     /// Starts a live stream (call after the port opened); resets counters and plots.
