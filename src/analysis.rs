@@ -166,6 +166,13 @@ pub fn estimated_bytes(samples: usize, settings: &Settings) -> u64 {
     samples as u64 * per_sample as u64
 }
 
+/// About the most memory, in bytes, an analysis takes for a calibration
+/// capture of `samples`: its body-frame series (72 bytes a sample), read
+/// for its rest windows and gyroscope bias, and room to spare.
+pub fn estimated_calibration_bytes(samples: usize) -> u64 {
+    samples as u64 * 100
+}
+
 /// [`analyze`], telling `progress` what it computes next and the fraction
 /// done (0 to 1); see [`corrected::analyze_with_progress`].
 pub fn analyze_with_progress(

@@ -773,7 +773,12 @@ impl Workspace {
     pub fn add_file(&mut self, name: &str, bytes: &[u8], options: crate::capture::ParseOptions) -> Result<Added> {
         if crate::saved::looks_like_workspace(bytes) {
             // Read whole before anything is replaced: a bad file changes nothing.
+            // The memory budget is the page's, not the file's: it stays (the
+            // page moves its workspace into a fresh worker this way, and
+            // without it a capture too big to analyse ran the module out of memory).
+            let budget = self.memory_budget;
             *self = crate::saved::load(name, bytes)?;
+            self.memory_budget = budget;
             return Ok(Added::Workspace);
         }
         if is_capture(bytes) {
@@ -1051,22 +1056,36 @@ impl Workspace {
     /// it starts, with the reason, rather than running out of memory
     /// half-way (which a page cannot recover from).
     fn check_budget(&self, capture: &Capture) -> Result<()> {
-        let needed = analysis::estimated_bytes(capture.len(), &self.settings);
-        if let Some(budget) = self.memory_budget.map(|budget| budget as u64).filter(|&budget| needed > budget) {
-            let mb = |bytes: u64| bytes.div_ceil(1 << 20);
-            return Err(Error::Analysis(format!(
-                "{} has {} samples: analysing it needs about {} MB, more than the {} MB this page can use. \
-                 The capture stays loaded (its sensors chart and its export still work); analyse it with the command line, \
-                 which has no such limit (`{}`, with the calibration capture and settings chosen here), or in parts of at most {} samples",
-                capture.name,
-                capture.len(),
-                mb(needed),
-                mb(budget),
-                self.results_command()?,
-                budget / (needed / capture.len().max(1) as u64).max(1),
-            )));
-        }
-        Ok(())
+        // The calibration capture's series is read too (a long rest capture
+        // as calibration ran a page out of memory).
+        let rest = self.calibration_capture().filter(|rest| !std::ptr::eq(*rest, capture));
+        let rest_bytes = rest.map_or(0, |rest| analysis::estimated_calibration_bytes(rest.len()));
+        let needed = analysis::estimated_bytes(capture.len(), &self.settings) + rest_bytes;
+        let Some(budget) = self.memory_budget.map(|budget| budget as u64).filter(|&budget| needed > budget) else { return Ok(()) };
+        let mb = |bytes: u64| bytes.div_ceil(1 << 20);
+        let of_rest = match rest {
+            Some(rest) if rest_bytes > 0 => {
+                format!(" ({} MB of them for the calibration capture {}, of {} samples)", mb(rest_bytes), rest.name, rest.len())
+            }
+            _ => String::new(),
+        };
+        let per_sample = (analysis::estimated_bytes(capture.len(), &self.settings) / capture.len().max(1) as u64).max(1);
+        let parts = budget.saturating_sub(rest_bytes) / per_sample;
+        let instead = if parts > 0 {
+            format!("or in parts of at most {parts} samples")
+        } else {
+            "or with a shorter rest capture as its calibration".to_string()
+        };
+        Err(Error::Analysis(format!(
+            "{} has {} samples: analysing it needs about {} MB{of_rest}, more than the {} MB this page can use. \
+             The capture stays loaded (its sensors chart and its export still work); analyse it with the command line, \
+             which has no such limit (`{}`, with the calibration capture and settings chosen here), {instead}",
+            capture.name,
+            capture.len(),
+            mb(needed),
+            mb(budget),
+            self.results_command()?,
+        )))
     }
 
     /// The report preset's analysis of the selected capture.

@@ -487,20 +487,33 @@ fn the_board_view_shows_the_chosen_methods_at_the_cursor() {
 fn an_analysis_too_big_for_the_memory_allowed_is_refused_before_it_starts_and_nothing_is_lost() {
     let mut workspace = sample();
     let rows = workspace.captures()[3].capture.len();
-    let needed = attitude_lab::analysis::estimated_bytes(rows, workspace.settings());
+    // The capture's analysis and its calibration capture's series (sim_rest.csv).
+    let rest = attitude_lab::analysis::estimated_calibration_bytes(workspace.captures()[0].capture.len());
+    let needed = attitude_lab::analysis::estimated_bytes(rows, workspace.settings()) + rest;
     workspace.set_memory_budget(Some(needed as usize - 1));
     let error = workspace.analysis().unwrap_err().to_string();
     assert!(error.contains(&format!("sim_motion.csv has {rows} samples")), "{error}");
+    assert!(error.contains(&format!("MB of them for the calibration capture sim_rest.csv, of {} samples)", 1000)), "{error}");
     // The parts it suggests are the longest the budget allows.
     let parts: usize = error.rsplit_once("in parts of at most ").unwrap().1.strip_suffix(" samples").unwrap().parse().unwrap();
-    let estimate = |rows| attitude_lab::analysis::estimated_bytes(rows, workspace.settings());
+    let estimate = |rows| attitude_lab::analysis::estimated_bytes(rows, workspace.settings()) + rest;
     assert!(estimate(parts) < needed && estimate(parts + 1) >= needed, "{parts}: {error}");
+    // A budget the calibration capture alone passes: a shorter one is the way.
+    workspace.set_memory_budget(Some(rest as usize - 1));
+    let error = workspace.analysis().unwrap_err().to_string();
+    assert!(error.ends_with("or with a shorter rest capture as its calibration"), "{error}");
     assert!(error.contains(&format!("(`{}`, with", workspace.results_command().unwrap())), "{error}");
     assert!(error.contains("attitude-lab analyze sim_motion.csv --calibration sim_rest.csv"), "{error}");
     // The captures stay, their sensors still draw, and the workspace saves whole.
     let (svg, _) = drawn(&mut workspace, Chart::Sensors, (600, 400));
     assert!(svg.contains("<polyline"));
     assert_eq!(attitude_lab::saved::load("w.attitudelab", attitude_lab::saved::save(&workspace).as_bytes()).unwrap().captures().len(), 4);
+    // The budget stays when a saved workspace replaces the workspace (the
+    // page moves its workspace into a fresh worker so).
+    workspace.set_memory_budget(Some(needed as usize - 1));
+    let saved = attitude_lab::saved::save(&workspace);
+    assert_eq!(workspace.add_file("w.attitudelab", saved.as_bytes(), ParseOptions::default()).unwrap(), Added::Workspace);
+    assert!(workspace.analysis().unwrap_err().to_string().contains("more than the"), "the budget was lost");
     // Enough memory: it runs.
     workspace.set_memory_budget(Some(needed as usize));
     assert!(workspace.analysis().is_ok());
