@@ -1056,15 +1056,16 @@ impl Workspace {
     /// it starts, with the reason, rather than running out of memory
     /// half-way (which a page cannot recover from).
     fn check_budget(&self, capture: &Capture) -> Result<()> {
-        // The calibration capture's series is read too (a long rest capture
-        // as calibration ran a page out of memory).
+        // The calibration capture's series is read too: a long rest capture
+        // as calibration would otherwise pass the budget.
         let rest = self.calibration_capture().filter(|rest| !std::ptr::eq(*rest, capture));
         let rest_bytes = rest.map_or(0, |rest| analysis::estimated_calibration_bytes(rest.len()));
         let needed = analysis::estimated_bytes(capture.len(), &self.settings) + rest_bytes;
         let Some(budget) = self.memory_budget.map(|budget| budget as u64).filter(|&budget| needed > budget) else { return Ok(()) };
         let mb = |bytes: u64| bytes.div_ceil(1 << 20);
         let of_rest = match rest {
-            Some(rest) if rest_bytes > 0 => {
+            // Named when it is a good share of the total, not for a short one.
+            Some(rest) if rest_bytes * 10 >= needed => {
                 format!(" ({} MB of them for the calibration capture {}, of {} samples)", mb(rest_bytes), rest.name, rest.len())
             }
             _ => String::new(),
