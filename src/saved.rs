@@ -19,7 +19,7 @@
 
 use std::fmt::Write;
 
-use crate::capture::{lab_format_bytes, parse, write_lab_format, ParseOptions};
+use crate::capture::{estimated_text_bytes, lab_format_bytes, parse, write_lab_format, ParseOptions};
 use crate::error::{Error, Result};
 use crate::truth::Truth;
 use crate::workspace::{CalibrationChoice, Role, Workspace};
@@ -60,17 +60,9 @@ fn write_truth_row(truth: &Truth, row: usize, text: &mut String) {
 }
 
 /// About the bytes [`write_truth`] writes, and a little more, as
-/// [`lab_format_bytes`] finds a capture's: rows spread evenly over it
-/// written and counted, scaled to all of them.
+/// [`lab_format_bytes`] finds a capture's (see [`estimated_text_bytes`]).
 fn truth_bytes(truth: &Truth) -> u64 {
-    let rows = truth_rows(truth);
-    let measured = rows.min(4096);
-    let mut sampled = String::new();
-    for k in 0..measured {
-        write_truth_row(truth, (k as u64 * rows as u64 / measured as u64) as usize, &mut sampled);
-    }
-    let all = sampled.len() as u64 * rows as u64 / measured.max(1) as u64;
-    all + all / 16 + 1024
+    estimated_text_bytes(truth_rows(truth), |row, text| write_truth_row(truth, row, text))
 }
 
 /// About the bytes [`save`] writes for `workspace`, and a little more: the

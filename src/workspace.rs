@@ -1060,7 +1060,8 @@ impl Workspace {
         // as calibration would otherwise pass the budget.
         let rest = self.calibration_capture().filter(|rest| !std::ptr::eq(*rest, capture));
         let rest_bytes = rest.map_or(0, |rest| analysis::estimated_calibration_bytes(rest.len()));
-        let needed = analysis::estimated_bytes(capture.len(), &self.settings) + rest_bytes;
+        let own_bytes = analysis::estimated_bytes(capture.len(), &self.settings);
+        let needed = own_bytes + rest_bytes;
         let Some(budget) = self.memory_budget.map(|budget| budget as u64).filter(|&budget| needed > budget) else { return Ok(()) };
         let mb = |bytes: u64| bytes.div_ceil(1 << 20);
         let of_rest = match rest {
@@ -1070,7 +1071,7 @@ impl Workspace {
             }
             _ => String::new(),
         };
-        let per_sample = (analysis::estimated_bytes(capture.len(), &self.settings) / capture.len().max(1) as u64).max(1);
+        let per_sample = (own_bytes / capture.len().max(1) as u64).max(1);
         let parts = budget.saturating_sub(rest_bytes) / per_sample;
         let instead = if parts > 0 {
             format!("or in parts of at most {parts} samples")

@@ -17,6 +17,7 @@ pub(crate) use reader::check_bytes;
 pub use reader::CaptureReader;
 pub use samples::Samples;
 pub use time::{Gap, TimeColumn, TimingDiagnostics, MAX_GAP_FACTOR, MAX_INTERVAL_S, MIN_GAP_S};
+pub(crate) use write::estimated_text_bytes;
 pub use write::{lab_format_bytes, to_lab_format, write_lab_format};
 
 use nalgebra::Vector3;
@@ -103,7 +104,7 @@ impl Capture {
     /// The memory its samples and their times hold, in bytes (what a page
     /// counts against its room for captures).
     pub fn held_bytes(&self) -> usize {
-        self.samples.held_bytes() + self.time_s.len() * std::mem::size_of::<f64>()
+        self.samples.held_bytes_with_times()
     }
 
     /// Whether the capture has no samples (never true for a parsed capture).

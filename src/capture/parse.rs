@@ -96,7 +96,7 @@ impl Lines {
     /// The memory the samples read so far hold and their times will, in bytes
     /// (see [`super::Capture::held_bytes`]).
     pub(super) fn held_bytes(&self) -> usize {
-        self.samples.held_bytes() + self.samples.len() * std::mem::size_of::<f64>()
+        self.samples.held_bytes_with_times()
     }
 
     /// Whether a header may still come: before the first sample, and once.

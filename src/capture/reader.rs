@@ -3,6 +3,7 @@
 //! one is on its way, instead of all of them once the last has come.
 
 use super::parse::{self, Lines};
+use super::samples::HELD_BYTES_A_SAMPLE;
 use super::{Capture, ParseOptions};
 use crate::error::{Error, Result};
 
@@ -45,10 +46,6 @@ pub struct CaptureReader {
     memory_limit: Option<usize>,
     state: State,
 }
-
-/// The memory a sample of integer counts holds once read, in bytes: its
-/// counts, its time value as written and its time in s.
-const HELD_BYTES_A_SAMPLE: usize = std::mem::size_of::<[i16; 9]>() + std::mem::size_of::<u32>() + std::mem::size_of::<f64>();
 
 /// `bytes` for a message: in bytes below a MiB, else in MB (MiB, as the
 /// page's other memory figures), to a tenth below ten.

@@ -114,6 +114,10 @@ fn from_channels(values: [f64; 9], time_value: f64) -> RawSample {
     }
 }
 
+/// What [`Samples::held_bytes_with_times`] counts for a sample of integer
+/// counts: its counts, its time value as written and its time in s.
+pub(super) const HELD_BYTES_A_SAMPLE: usize = std::mem::size_of::<[i16; 9]>() + std::mem::size_of::<u32>() + std::mem::size_of::<f64>();
+
 impl Samples {
     /// No samples, with room for `capacity`.
     pub fn with_capacity(capacity: usize) -> Samples {
@@ -123,6 +127,13 @@ impl Samples {
     /// Number of samples.
     pub fn len(&self) -> usize {
         self.times.len()
+    }
+
+    /// The memory these samples hold, room made for more included, and
+    /// their capture's times in s (one `f64` a sample), in bytes: what a
+    /// page counts against its room for captures.
+    pub(super) fn held_bytes_with_times(&self) -> usize {
+        self.held_bytes() + self.len() * std::mem::size_of::<f64>()
     }
 
     /// The memory these samples hold, room made for more included, in bytes.

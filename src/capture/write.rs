@@ -44,25 +44,31 @@ fn write_row(capture: &Capture, index: usize, text: &mut String) {
     text.push('\n');
 }
 
-/// Rows whose text [`lab_format_bytes`] measures.
+/// Rows whose text [`estimated_text_bytes`] measures.
 const MEASURED_ROWS: usize = 4096;
 
-/// About the bytes [`to_lab_format`] writes for `capture`, and a little
-/// more: rows spread evenly over it written and counted (timestamps gain
+/// About the bytes `rows` rows of text take, and a little more: rows spread
+/// evenly over them written by `write_row` and counted (timestamps gain
 /// digits as they go), scaled to all of them, with a sixteenth and a
 /// kilobyte to spare. A string reserved once keeps its room; one that
 /// doubles when full holds its old and its new room at once, which for a
-/// long capture in a page is more memory than it has. In `u64`: past
-/// 4 GiB a wasm32 `usize` would overflow.
-pub fn lab_format_bytes(capture: &Capture) -> u64 {
-    let (rows, measured) = (capture.len(), capture.len().min(MEASURED_ROWS));
+/// long file in a page is more memory than it has. In `u64`: past 4 GiB a
+/// wasm32 `usize` would overflow.
+pub(crate) fn estimated_text_bytes(rows: usize, mut write_row: impl FnMut(usize, &mut String)) -> u64 {
+    let measured = rows.min(MEASURED_ROWS);
     let mut sampled = String::new();
     for k in 0..measured {
-        write_row(capture, (k as u64 * rows as u64 / measured as u64) as usize, &mut sampled);
+        write_row((k as u64 * rows as u64 / measured as u64) as usize, &mut sampled);
     }
     let all = sampled.len() as u64 * rows as u64 / measured.max(1) as u64;
+    all + all / 16 + 1024
+}
+
+/// About the bytes [`to_lab_format`] writes for `capture`, and a little
+/// more (see [`estimated_text_bytes`]).
+pub fn lab_format_bytes(capture: &Capture) -> u64 {
     let comments: u64 = capture.comments.iter().map(|comment| comment.len() as u64 + 2).sum();
-    all + all / 16 + comments + 1024
+    estimated_text_bytes(capture.len(), |index, text| write_row(capture, index, text)) + comments
 }
 
 fn push_number(text: &mut String, value: f64) {
