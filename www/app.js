@@ -36,7 +36,26 @@ function showProgress(stage, fraction) {
 
 /** Rows of the simulated capture read once while idle (see main). */
 const WARM_UP_ROWS = 20000;
-const session = startSession({ onProgress: ({ stage, fraction }) => showProgress(stage, fraction) });
+const session = startSession({ onProgress: ({ stage, fraction }) => showProgress(stage, fraction), onRecovered: recovered });
+
+/**
+ * After the analysis module stopped (a trap) in an analysis or a drawing,
+ * until the user changes something: the captures are listed, and not
+ * analysed again (which could stop it again at once).
+ */
+let held = false;
+
+/**
+ * The workspace was made again in a fresh worker (see startSession): says
+ * what happened where it stays until dismissed, and shows the workspace.
+ */
+function recovered({ text, changed }) {
+  showFileError($('file-errors'), text);
+  // The fresh worker counts its stamps anew.
+  document.querySelectorAll('canvas[data-stamp]').forEach((canvas) => delete canvas.dataset.stamp);
+  held = !changed;
+  refresh();
+}
 
 /** The charts on the page: `key → {canvas, time, cursor}` (see Session.charts). */
 let shownCharts = new Map();
@@ -100,6 +119,8 @@ function coalesced(job) {
     running = true;
     try {
       await job();
+    } catch (error) {
+      failed(error);
     } finally {
       running = false;
       if (again) {
@@ -171,8 +192,21 @@ function analysedStatus() {
   return `Analysed ${analysed.name} (${preset} preset); ${captures.length} captures loaded.`;
 }
 
+/**
+ * Says what failed where a call made with no one to answer to failed;
+ * not a call that failed as the module stopped (the page then shows the
+ * workspace again, see `recovered`).
+ */
+function failed(error) {
+  if (!error?.recovered) setStatus(`The page failed: ${errorText(error)}`, 'error');
+}
+
 /** Re-renders everything from the session; a newer call cancels an older one. */
-async function refresh() {
+function refresh() {
+  return refreshing().catch(failed);
+}
+
+async function refreshing() {
   const mine = ++generation;
   // The latest refresh started; `ready` below is the latest one finished.
   document.body.dataset.started = String(mine);
@@ -196,11 +230,18 @@ async function refresh() {
   renderSettings($('settings'), settings, methods, captures, calibrationChoice);
   renderLiveMethods($('live-method'), methods, settings.liveMethod);
   renderCaptures($('capture-list').tBodies[0], captures, captureActions);
-  if (captures.length === 0) {
+  if (captures.length === 0 || held) {
+    // No charts: a display change then finds other charts, and refreshes.
+    shownCharts = new Map();
     $('results').replaceChildren();
     $('results').dataset.keys = '';
     $('sections').replaceChildren();
     progress.hidden = true;
+    if (held) {
+      setStatus('Not analysed: the analysis module stopped (see above). Change a setting, or choose the capture to analyse, to analyse again.', 'error');
+      document.body.dataset.ready = String(mine);
+      return;
+    }
     setStatus('No capture loaded: drop capture files, or load the simulated sample.');
     return;
   }
@@ -315,7 +356,11 @@ async function readAhead(mine) {
  * not read ahead). While a refresh runs, or when the charts themselves
  * change, it is a refresh.
  */
-async function redrawDisplay({ tables = false } = {}) {
+function redrawDisplay(change) {
+  return redrawingDisplay(change).catch(failed);
+}
+
+async function redrawingDisplay({ tables = false } = {}) {
   const { ready, started } = document.body.dataset;
   // The stamps name the charts there are now: other charts, a refresh.
   const known = ready === started ? await session.chartStamps() : null;
@@ -352,6 +397,7 @@ async function redrawDisplay({ tables = false } = {}) {
 
 /** Runs a change (a promise of the core's effect, or nothing), then redraws what it touched. */
 async function act(change) {
+  held = false;
   let effect;
   try {
     effect = await change();
@@ -390,6 +436,7 @@ const captureActions = {
   },
   removeTruth: (index) => act(() => session.removeTruth(index)),
   attachTruth: async (index, file) => {
+    held = false;
     const bytes = new Uint8Array(await file.arrayBuffer());
     try {
       await session.attachTruth(index, file.name, bytes);
@@ -402,13 +449,15 @@ const captureActions = {
 
 /** Adds `files` (File objects: the worker reads them) in turn, then shows the result. */
 async function addFiles(files) {
+  held = false;
   for (const file of files) {
     showProgress(`reading ${file.name}`, 0);
     try {
       await session.addFile(file.name, file);
     } catch (error) {
-      // The other captures stay loaded; the error stays until dismissed.
-      showFileError($('file-errors'), errorText(error));
+      // The other captures stay loaded; the error stays until dismissed
+      // (one that stopped the module is shown as the page recovers).
+      if (!error.recovered) showFileError($('file-errors'), errorText(error));
     }
   }
   refresh();
@@ -427,6 +476,7 @@ function wire() {
   $('live-method').addEventListener('change', (event) => act(() => session.setSetting('live-method', event.target.value)));
   watchSettings($('settings'), async (name, value) => {
     $('settings-error').textContent = '';
+    held = false;
     let effect;
     try {
       if (name === 'calibration') await session.setCalibration(value);
@@ -506,7 +556,10 @@ function wire() {
       attitudeCanvas: $('live-attitude'),
       boardCanvas: $('live-board'),
     },
-    onCapture: () => refresh(),
+    onCapture: () => {
+      held = false;
+      refresh();
+    },
   });
   let resizeTimer;
   window.addEventListener('resize', () => {

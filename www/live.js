@@ -101,14 +101,14 @@ export function setupLive({ session, elements, onCapture }) {
     }
     if (!asking) {
       asking = true;
-      renderCounters().finally(() => { asking = false; });
+      // One that fails (the module stopped, say) is asked again next frame.
+      renderCounters().catch(() => {}).finally(() => { asking = false; });
     }
     requestAnimationFrame(frame);
   };
 
   const onData = (bytes) => {
-    session.liveFeed(bytes, performance.now()).then(
-      (index) => added(index, 'Done'),
+    session.liveFeed(bytes, performance.now()).then((index) => added(index, 'Done')).catch(
       (error) => say(error.message ?? String(error), true),
     );
     dirty = true;
@@ -117,14 +117,18 @@ export function setupLive({ session, elements, onCapture }) {
   const onEnd = async (error) => {
     connection = null;
     setConnected(false);
-    const kept = await session.liveDisconnect();
-    await renderCounters();
-    if (error) {
-      const what = `The board was disconnected (${error.message ?? error})`;
-      if (!(await added(kept, what))) say(`${what}. Everything recorded before is kept in the captures.`, true);
-      else message.classList.add('error');
-    } else if (!(await added(kept, 'Disconnected'))) {
-      say('Disconnected.');
+    try {
+      const kept = await session.liveDisconnect();
+      await renderCounters();
+      if (error) {
+        const what = `The board was disconnected (${error.message ?? error})`;
+        if (!(await added(kept, what))) say(`${what}. Everything recorded before is kept in the captures.`, true);
+        else message.classList.add('error');
+      } else if (!(await added(kept, 'Disconnected'))) {
+        say('Disconnected.');
+      }
+    } catch (failure) {
+      say(`Disconnected: ${failure.message ?? failure}`, true);
     }
   };
 

@@ -2,28 +2,73 @@
 // name, answers a promise. Byte arrays are handed over, not copied; a File
 // goes as a handle, and the worker reads it.
 
+// The calls that change the workspace: each that succeeds is kept (with
+// its File handles, and a copy of its bytes) so that a fresh worker can be
+// given the same workspace after a trap.
+const CHANGES = new Set(['loadSample', 'addFile', 'attachTruth', 'removeTruth', 'removeCapture', 'setRole', 'select', 'setCalibration', 'setSetting', 'liveStart', 'liveDisconnect']);
+// The calls whose answer may be the index of a live recording just added.
+const RECORDINGS = new Set(['liveFeed', 'liveStopRecording', 'liveDisconnect']);
+// Settings that only say what is shown, each set on its own: among the
+// settings set in a row, only the last of each is kept (the cursor and the
+// zoom change at every move).
+const VIEW_SETTINGS = new Set(['cursor', 'view']);
+
+/** What the worker was doing in call `name` with `args`, for a message. */
+function doing(name, args) {
+  if (name === 'addFile' || name === 'attachTruth') return `reading ${args[name === 'addFile' ? 0 : 1]}`;
+  if (name.startsWith('analyse') || name === 'tables') return 'analysing';
+  if (name === 'drawChart' || name === 'drawAhead') return `drawing the ${args[0]} chart`;
+  if (name === 'setSetting') return `setting ${args[0]}`;
+  return `running ${name}`;
+}
+
 /**
  * Starts the worker. `onProgress({stage, fraction})` hears what a long call
  * is computing. The result is a proxy: `await session.captures()`; and
  * `session.restart()`, which moves the whole workspace into a fresh worker.
+ *
+ * When the analysis module traps (a panic, or its memory run out), it
+ * cannot go on: the workspace is made again in a fresh worker from the
+ * calls that made it (the files read again, the settings set again; a
+ * live recording from its text), the call that trapped left out, and
+ * `onRecovered({text, changed})` hears what happened (`changed`: whether
+ * the call that trapped was one that changes the workspace). The calls
+ * waiting then fail with that text (their errors' `recovered` is true).
  */
-export function startSession({ onProgress = () => {} } = {}) {
+export function startSession({ onProgress = () => {}, onRecovered = () => {} } = {}) {
   const pending = new Map();
   let next = 0;
   let worker = null;
+  // `{name, label, args()}` for each change kept, in the order they ran.
+  const journal = [];
+  // While the workspace is made again: a promise that then settles.
+  let recovering = null;
   const spawn = () => {
     const fresh = new Worker(new URL('./worker.js', import.meta.url), { type: 'module' });
     fresh.addEventListener('message', ({ data }) => {
+      if (fresh !== worker) return;
       if (data.progress) {
         onProgress(data.progress);
         return;
       }
       const call = pending.get(data.id);
       pending.delete(data.id);
-      if (data.error !== undefined) call?.reject(new Error(data.error));
-      else call?.resolve(data.result);
+      if (data.error === undefined) {
+        call?.resolve(data.result);
+        return;
+      }
+      const error = new Error(data.error);
+      if (!data.trapped) {
+        call?.reject(error);
+        return;
+      }
+      error.trapped = true;
+      // While the workspace is made again, its own call that trapped.
+      if (recovering) call?.reject(error);
+      else recover(call, error);
     });
     fresh.addEventListener('error', (event) => {
+      if (fresh !== worker) return;
       const error = new Error(`The analysis worker failed: ${event.message ?? 'unknown error'}`);
       for (const call of pending.values()) call.reject(error);
       pending.clear();
@@ -31,12 +76,113 @@ export function startSession({ onProgress = () => {} } = {}) {
     return fresh;
   };
   worker = spawn();
-  const call = (name, args) => new Promise((resolve, reject) => {
+  /** Posts call `name` to the worker now. */
+  const send = (name, args) => new Promise((resolve, reject) => {
     const id = ++next;
-    pending.set(id, { resolve, reject });
+    pending.set(id, { name, args, resolve, reject });
     const transfer = args.filter((a) => a instanceof Uint8Array && a.byteLength === a.buffer.byteLength).map((a) => a.buffer);
     worker.postMessage({ id, name, args }, transfer);
   });
+  /** Puts a fresh worker in place of the one in use. */
+  const replace = () => {
+    const old = worker;
+    worker = spawn();
+    old.terminate();
+  };
+
+  /** Keeps change `name` (with `args` as kept before it was sent). */
+  const keep = (name, args) => {
+    if (name === 'setSetting') {
+      // Set in a row: the same setting's last value stands for the earlier.
+      for (let i = journal.length - 1; i >= 0 && journal[i].name === 'setSetting'; i--) {
+        const earlier = journal[i].setting;
+        if (earlier === args[0] && (i === journal.length - 1 || VIEW_SETTINGS.has(earlier))) {
+          journal.splice(i, 1);
+          break;
+        }
+      }
+    }
+    const bytes = name === 'attachTruth';
+    journal.push({
+      name,
+      setting: name === 'setSetting' ? args[0] : undefined,
+      label: name === 'addFile' ? args[0] : name === 'attachTruth' ? `the truth ${args[1]}` : `${name} ${args.join(' ')}`,
+      // A truth's bytes go as bytes again; a file (a Blob) the worker reads.
+      args: async () => (bytes ? [args[0], args[1], new Uint8Array(await args[2].arrayBuffer())] : args),
+    });
+  };
+
+  /** Keeps the live recording added at `index`: its text, name and role. */
+  const keepRecording = (index) => {
+    const text = Promise.all([send('captureName', [index]), send('textBlob', ['captureCsv', 'text/csv', index]), send('captures', [])]);
+    const entry = { name: 'addFile', label: `the live recording ${index + 1}`, args: async () => (await text).slice(0, 2) };
+    journal.push(entry);
+    // Read back as a file, its role is guessed again: it is set as recorded.
+    journal.push({ name: 'setRole', label: `the live recording's role`, args: async () => [index, (await text)[2][index].role] });
+    text.then(([name]) => { entry.label = name; }, () => {});
+  };
+
+  /**
+   * Makes the workspace again in a fresh worker after `trapped` (a call,
+   * if known) answered that the module stopped with `error`; the calls
+   * still waiting fail once it is done.
+   */
+  const recover = (trapped, error) => {
+    const waiting = [...pending.values()];
+    pending.clear();
+    const changed = trapped !== undefined && CHANGES.has(trapped.name);
+    const what = trapped ? ` while ${doing(trapped.name, trapped.args)}` : '';
+    replace();
+    recovering = (async () => {
+      const failed = [];
+      const skipped = new Set();
+      // A change that traps again is left out, and the rest made anew.
+      for (let done = false; !done;) {
+        done = true;
+        for (let i = 0; i < journal.length; i++) {
+          if (skipped.has(i)) continue;
+          try {
+            await send(journal[i].name, await journal[i].args());
+          } catch (again) {
+            if (again.trapped) {
+              skipped.add(i);
+              failed.push(`${journal[i].label} (it stopped the module again)`);
+              replace();
+              done = false;
+              break;
+            }
+            failed.push(`${journal[i].label} (${again.message})`);
+          }
+        }
+      }
+      for (const i of [...skipped].sort((a, b) => b - a)) journal.splice(i, 1);
+      const restored = failed.length === 0
+        ? 'a fresh one has read your files again and set your settings again: the workspace is as it was before'
+        : `a fresh one has read your files again and set your settings again, except ${failed.join('; ')}`;
+      return `The analysis module stopped${what} (${error.message}); ${restored}${changed ? ', without that step' : ''}.`;
+    })().catch((failure) => `The analysis module stopped${what} (${error.message}), and could not be made again: ${failure.message ?? failure}. Reload the page and add your files again.`);
+    recovering.then((text) => {
+      recovering = null;
+      const failure = new Error(text);
+      // Shown by `onRecovered`.
+      failure.recovered = true;
+      trapped?.reject(failure);
+      for (const call of waiting) call.reject(failure);
+      onRecovered({ text, changed });
+    });
+  };
+
+  const call = async (name, args) => {
+    // Calls that come while the workspace is made again wait for the fresh worker.
+    while (recovering) await recovering;
+    if (!CHANGES.has(name) && !RECORDINGS.has(name)) return send(name, args);
+    // Kept before it is sent: its bytes are handed over.
+    const kept = args.map((a) => (a instanceof Uint8Array ? new Blob([a]) : a));
+    const result = await send(name, args);
+    if (CHANGES.has(name)) keep(name, kept);
+    if (RECORDINGS.has(name) && typeof result === 'number') keepRecording(result);
+    return result;
+  };
   // A wasm module's memory only grows: after a big capture is removed, the
   // workspace moves (as a saved workspace) into a new worker, and the old
   // one's memory goes back to the browser.
@@ -45,10 +191,8 @@ export function startSession({ onProgress = () => {} } = {}) {
     // or encoded here: a million rows' workspace as a string held this
     // thread 0.25 s.
     const saved = await call('saveWorkspace', []);
-    const old = worker;
-    worker = spawn();
-    old.terminate();
-    await call('addFile', ['workspace.attitudelab', saved]);
+    replace();
+    await send('addFile', ['workspace.attitudelab', saved]);
   };
   return new Proxy({}, {
     get: (_, name) => {

@@ -432,9 +432,20 @@ function transferable(result) {
   return [];
 }
 
+// A trap (a wasm RuntimeError: a panic, or memory run out) ends the
+// module: its state may be half-changed, and every later call fails
+// ("recursive use of an object", the object still borrowed). From the
+// first one on, every call answers `trapped`, so that the page moves the
+// workspace into a fresh worker (session.js) instead of calling a dead one.
+let stopped = null;
+
+/** Whether `error` says the module has stopped. */
+const trap = (error) => error instanceof WebAssembly.RuntimeError || /recursive use of an object/.test(message(error));
+
 async function answer({ id, name, args }) {
   try {
     if (loadError) throw new Error(`The analysis module failed to load: ${message(loadError)}`);
+    if (stopped) throw stopped;
     let result;
     if (name in local) {
       result = await local[name](...args);
@@ -444,7 +455,8 @@ async function answer({ id, name, args }) {
     }
     postMessage({ id, result }, transferable(result));
   } catch (error) {
-    postMessage({ id, error: message(error) });
+    if (!stopped && trap(error)) stopped = error;
+    postMessage({ id, error: message(error), trapped: stopped !== null });
   } finally {
     if (name === 'addFile') prepareHelper();
   }
