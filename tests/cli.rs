@@ -221,6 +221,30 @@ fn an_output_never_overwrites_an_input_and_a_failed_write_leaves_nothing() {
         let error = text(&output.stderr);
         assert!(error.contains(out.to_str().unwrap()) && error.contains(why), "{error}");
     }
+    // A folder that refuses a new file: one made read-only, which refuses
+    // anyone but root; as root (CI), sysfs, which refuses root too.
+    let locked = dir.join("locked");
+    std::fs::create_dir(&locked).unwrap();
+    let mut permissions = std::fs::metadata(&locked).unwrap().permissions();
+    permissions.set_readonly(true);
+    std::fs::set_permissions(&locked, permissions).unwrap();
+    let refuses = |folder: &Path| std::fs::File::create(folder.join("probe")).is_err();
+    match [locked.as_path(), Path::new("/sys")].into_iter().find(|folder| folder.is_dir() && refuses(folder)) {
+        Some(folder) => {
+            let out = folder.join("results.csv");
+            let output = run(&["analyze", motion.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+            assert_eq!(output.status.code(), Some(1));
+            assert!(output.stdout.is_empty(), "{}", text(&output.stdout));
+            let error = text(&output.stderr);
+            assert!(error.contains(&format!("cannot write into {}", folder.display())), "{error}");
+        }
+        None => eprintln!("skipped: no folder here refuses a new file (root, and no sysfs)"),
+    }
+    let _ = std::fs::remove_file(locked.join("probe"));
+    let mut permissions = std::fs::metadata(&locked).unwrap().permissions();
+    #[allow(clippy::permissions_set_readonly_false)]
+    permissions.set_readonly(false);
+    std::fs::set_permissions(&locked, permissions).unwrap();
     let leftovers: Vec<String> = std::fs::read_dir(&*dir)
         .unwrap()
         .filter_map(|e| e.ok())
