@@ -57,6 +57,20 @@ function recovered({ text, changed }) {
   refresh();
 }
 
+/**
+ * The names of the live recordings held in this page only (not yet
+ * downloaded, saved in a workspace or removed): leaving the page, or
+ * reloading it, asks first while there are any.
+ */
+const unsaved = new Set();
+window.addEventListener('beforeunload', (event) => {
+  if (unsaved.size > 0) {
+    event.preventDefault();
+    // What browsers before 2023 asked for.
+    event.returnValue = '';
+  }
+});
+
 /** The charts on the page: `key → {canvas, time, cursor}` (see Session.charts). */
 let shownCharts = new Map();
 /** The sections that hold a chart, and the preset shown (both as the last refresh found them). */
@@ -418,7 +432,9 @@ const captureActions = {
   select: (index) => act(() => session.select(index)),
   setRole: (index, role) => act(() => session.setRole(index, role)),
   remove: (index) => act(async () => {
+    const name = captures[index]?.name;
     await session.removeCapture(index);
+    unsaved.delete(name);
     // Give a big capture's memory back (not while the board streams: the
     // live state stays in the worker).
     if (!live.connected() && (await session.memoryBytes()) > RESTART_ABOVE_BYTES) {
@@ -429,7 +445,9 @@ const captureActions = {
   }),
   download: async (index) => {
     try {
-      saveBlob(await session.captureName(index), await session.textBlob('captureCsv', 'text/csv', index));
+      const name = await session.captureName(index);
+      saveBlob(name, await session.textBlob('captureCsv', 'text/csv', index));
+      unsaved.delete(name);
     } catch (error) {
       setStatus(errorText(error), 'error');
     }
@@ -519,6 +537,7 @@ function wire() {
   $('save-workspace').addEventListener('click', async () => {
     try {
       saveBlob(`${fileStem()}.attitudelab`, await session.textBlob('saveWorkspace', 'text/plain'));
+      unsaved.clear();
     } catch (error) {
       setStatus(errorText(error), 'error');
     }
@@ -556,7 +575,8 @@ function wire() {
       attitudeCanvas: $('live-attitude'),
       boardCanvas: $('live-board'),
     },
-    onCapture: () => {
+    onCapture: (index, name) => {
+      unsaved.add(name);
       held = false;
       refresh();
     },

@@ -6,7 +6,7 @@ import { drawInto } from './session.js';
 
 /**
  * Wires the live panel. `session` is the worker's Session (every call a
- * promise); `onCapture(index)` runs after a recording was added to the
+ * promise); `onCapture(index, name)` runs after a recording was added to the
  * captures. Returns `{connected()}`: whether a board is streaming.
  */
 export function setupLive({ session, elements, onCapture }) {
@@ -46,8 +46,8 @@ export function setupLive({ session, elements, onCapture }) {
   const added = async (index, why) => {
     if (index === undefined || index === null) return false;
     const [name, captures] = await Promise.all([session.captureName(index), session.captures()]);
-    say(`${why}: recorded ${name} (${captures[index].rows} samples) and added it to the captures.`);
-    onCapture(index);
+    say(`${why}: recorded ${name} (${captures[index].rows} samples) and added it to the captures. It is kept in this page only: download it (CSV) or save the workspace to keep it (leaving the page asks first until then).`);
+    onCapture(index, name);
     return true;
   };
 

@@ -294,6 +294,35 @@ test('a board reset mid-stream starts a new segment, the recording keeps every s
   await page.close();
 });
 
+test('leaving the page asks first while a live recording is held in it only, and not once it is downloaded', async () => {
+  const { page, errors } = await openPage();
+  await page.fill('#record-count', '100');
+  await page.selectOption('#record-role', 'rest');
+  await connect(page, { held: true });
+  await page.click('#record-start');
+  await page.evaluate(() => window.__stub.release());
+  await waitFor(page, () => [...document.querySelectorAll('#capture-list .name')].some((n) => n.textContent.startsWith('live_rest_1.csv')));
+  assert.match(await page.textContent('#live-message'), /kept in this page only: download it \(CSV\) or save the workspace to keep it/);
+  await page.click('#disconnect');
+  const asked = [];
+  page.on('dialog', (dialog) => {
+    asked.push(dialog.type());
+    dialog.dismiss();
+  });
+  // Leaving is asked about, and staying keeps the page and its recording.
+  const home = page.url();
+  await assert.rejects(page.goto('about:blank'), /ERR_ABORTED/);
+  assert.deepEqual(asked, ['beforeunload']);
+  assert.equal(page.url(), home);
+  // Downloaded, it is on disk: leaving asks nothing.
+  const rows = (await downloadCapture(page, 'live_rest_1.csv')).filter((line) => !line.startsWith('#'));
+  assert.equal(rows.length, 100);
+  await page.goto('about:blank');
+  assert.deepEqual(asked, ['beforeunload']);
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
 test('without Web Serial the page says why and keeps working', async () => {
   const { page, errors } = await openPage({ stub: false });
   assert.equal(await page.isDisabled('#connect'), true);
