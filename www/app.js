@@ -465,13 +465,31 @@ const captureActions = {
   },
 };
 
+/**
+ * Whether adding `file` may go on: a saved workspace replaces every
+ * capture, so the user is asked first when live recordings held in this
+ * page only would be lost.
+ */
+async function mayAdd(file) {
+  if (unsaved.size === 0) return true;
+  const start = new Uint8Array(await file.slice(0, 4096).arrayBuffer());
+  if (!(await session.opensWorkspace(start))) return true;
+  return window.confirm(`${file.name} is a saved workspace: opening it replaces every capture here, and the live recordings held in this page only (${[...unsaved].join(', ')}) would be lost. Open it anyway?`);
+}
+
 /** Adds `files` (File objects: the worker reads them) in turn, then shows the result. */
 async function addFiles(files) {
   held = false;
   for (const file of files) {
     showProgress(`reading ${file.name}`, 0);
     try {
-      await session.addFile(file.name, file);
+      if (!(await mayAdd(file))) {
+        showFileError($('file-errors'), `${file.name} was not opened: download the live recordings, or save the workspace, first.`);
+        continue;
+      }
+      const { kind } = await session.addFile(file.name, file);
+      // What this page held is replaced.
+      if (kind === 'workspace') unsaved.clear();
     } catch (error) {
       // The other captures stay loaded; the error stays until dismissed
       // (one that stopped the module is shown as the page recovers).

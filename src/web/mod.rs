@@ -283,6 +283,18 @@ impl Session {
         self.workspace.add_file(name, bytes, ParseOptions::default()).map(added).map_err(js_error)
     }
 
+    /// Whether a file that starts with `start` (its first few KB) is a
+    /// saved workspace, which replaces every capture when added: the page
+    /// asks first when that would lose a live recording.
+    ///
+    /// ```js
+    /// const replaces = session.opensWorkspace(new Uint8Array(await file.slice(0, 4096).arrayBuffer()));
+    /// ```
+    #[wasm_bindgen(js_name = opensWorkspace)]
+    pub fn opens_workspace(&self, start: &[u8]) -> bool {
+        crate::saved::looks_like_workspace(start)
+    }
+
     /// Begins adding the file `name` of `size` bytes as its bytes come
     /// (`feedFile`, then `endFile`, which answers as `addFile` does): a
     /// capture's lines are read while the next chunk is on its way from

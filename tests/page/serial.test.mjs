@@ -323,6 +323,49 @@ test('leaving the page asks first while a live recording is held in it only, and
   await page.close();
 });
 
+test('opening a saved workspace asks first when it would replace a live recording held in the page only', async () => {
+  const { page, errors } = await openPage();
+  // A saved workspace: the sample's, from the page's own button.
+  const saving = page.waitForEvent('download');
+  await page.click('#save-workspace');
+  const saved = readFileSync(await (await saving).path());
+  await page.fill('#record-count', '100');
+  await page.selectOption('#record-role', 'rest');
+  await connect(page, { held: true });
+  await page.click('#record-start');
+  await page.evaluate(() => window.__stub.release());
+  const recorded = () => page.$$eval('#capture-list .name', (names) => names.some((n) => n.textContent.startsWith('live_rest_1.csv')));
+  await waitFor(page, () => [...document.querySelectorAll('#capture-list .name')].some((n) => n.textContent.startsWith('live_rest_1.csv')));
+  await page.click('#disconnect');
+  const asked = [];
+  let answer = false;
+  page.on('dialog', (dialog) => {
+    asked.push(dialog.message());
+    if (answer) dialog.accept();
+    else dialog.dismiss();
+  });
+  const open = async () => {
+    const previous = await page.evaluate(() => Number(document.body.dataset.ready));
+    await page.setInputFiles('#workspace-input', { name: 'sample.attitudelab', mimeType: 'text/plain', buffer: saved });
+    await page.waitForFunction((b) => Number(document.body.dataset.ready) > b && document.body.dataset.ready === document.body.dataset.started, previous);
+  };
+  // Declined: nothing replaced, and the page says why.
+  await open();
+  assert.equal(asked.length, 1);
+  assert.match(asked[0], /^sample\.attitudelab is a saved workspace: opening it replaces every capture here, and the live recordings held in this page only \(live_rest_1\.csv\) would be lost\. Open it anyway\?$/);
+  assert.equal(await recorded(), true);
+  assert.match((await page.$$eval('#file-errors li span', (items) => items.map((i) => i.textContent))).join('\n'), /sample\.attitudelab was not opened/);
+  // Accepted: the workspace replaces the captures, and nothing is left to ask about.
+  answer = true;
+  await open();
+  assert.equal(asked.length, 2);
+  assert.equal(await recorded(), false);
+  await page.goto('about:blank');
+  assert.equal(asked.length, 2);
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
 test('without Web Serial the page says why and keeps working', async () => {
   const { page, errors } = await openPage({ stub: false });
   assert.equal(await page.isDisabled('#connect'), true);
