@@ -100,7 +100,9 @@ const COMMANDS: [(&str, &str); 6] = [
   attitude-lab simulate --out DIR [--seed N]
       Writes the lab's four simulated captures (sim_rest.csv, sim_phone.csv,
       sim_clap.csv, sim_motion.csv) and their truth (sim_*_truth.csv).
-      -o, --out DIR           the folder (created if missing)
+      -o, --out DIR           the folder (created if missing; files of
+                              these names with other contents are never
+                              replaced: then nothing is written)
       --seed N                the simulator's seed (default 1)
 ",
     ),
@@ -538,15 +540,43 @@ fn run_simulate(arguments: &[String]) -> std::result::Result<(), Failure> {
             .map_err(|_| Failure::Usage(format!("--seed takes a whole number from 0 to {}, found `{text}`", u64::MAX)))?,
         None => 1,
     };
+    let files: Vec<[(PathBuf, String); 2]> = simulate_lab(seed, &SimulatorSettings::default())
+        .iter()
+        .map(|simulated| {
+            [
+                (out.join(simulated.scenario.file_name()), simulated.lab_format()),
+                (out.join(format!("sim_{}_truth.csv", simulated.scenario.key())), simulated.truth_csv()),
+            ]
+        })
+        .collect();
+    refuse_replacing(&out, files.iter().flatten())?;
     std::fs::create_dir_all(&out).map_err(|error| Error::Io { path: out.display().to_string(), message: error.to_string() })?;
-    for simulated in simulate_lab(seed, &SimulatorSettings::default()) {
-        let capture_path = out.join(simulated.scenario.file_name());
-        let truth_path = out.join(format!("sim_{}_truth.csv", simulated.scenario.key()));
-        write_file(&capture_path, &simulated.lab_format(), &[])?;
-        write_file(&truth_path, &simulated.truth_csv(), &[])?;
+    for [(capture_path, capture), (truth_path, truth)] in &files {
+        write_file(capture_path, capture, &[])?;
+        write_file(truth_path, truth, &[])?;
         println!("wrote {} and {}", capture_path.display(), truth_path.display());
     }
     Ok(())
+}
+
+/// Refuses to write `files` (path, text) into `folder` when one of them
+/// is there already with other contents: a folder of the user's files is
+/// never written over. The same contents (the same seed again) are no loss.
+fn refuse_replacing<'a>(folder: &Path, files: impl Iterator<Item = &'a (PathBuf, String)>) -> Result<()> {
+    let taken: Vec<String> = files
+        .filter(|(path, text)| path.exists() && std::fs::read(path).map_or(true, |held| held != text.as_bytes()))
+        .map(|(path, _)| path.file_name().map_or_else(|| path.display().to_string(), |name| name.to_string_lossy().into_owned()))
+        .collect();
+    if taken.is_empty() {
+        return Ok(());
+    }
+    Err(Error::Io {
+        path: folder.display().to_string(),
+        message: format!(
+            "already holds {} with other contents, which simulate would replace: nothing was written; choose another folder, or move those files first",
+            taken.join(", ")
+        ),
+    })
 }
 
 fn run_evaluate(arguments: &[String]) -> std::result::Result<(), Failure> {

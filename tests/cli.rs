@@ -62,6 +62,30 @@ fn simulate_writes_the_four_captures_and_their_truth() {
     let again = scratch("simulate-again");
     assert!(run(&["simulate", "--out", again.to_str().unwrap(), "--seed", "3"]).status.success());
     assert_eq!(std::fs::read(dir.join("sim_motion.csv")).unwrap(), std::fs::read(again.join("sim_motion.csv")).unwrap());
+    // Again into the same folder: the same files, nothing lost.
+    assert!(run(&["simulate", "--out", dir.to_str().unwrap(), "--seed", "3"]).status.success());
+    // Another seed would replace them: refused, nothing written.
+    let before: Vec<Vec<u8>> = ["sim_rest.csv", "sim_motion_truth.csv"].iter().map(|name| std::fs::read(dir.join(name)).unwrap()).collect();
+    let output = run(&["simulate", "--out", dir.to_str().unwrap(), "--seed", "4"]);
+    assert_eq!(output.status.code(), Some(1));
+    let error = text(&output.stderr);
+    assert!(
+        error.contains(dir.to_str().unwrap())
+            && error.contains("already holds sim_rest.csv, sim_rest_truth.csv")
+            && error.contains("nothing was written"),
+        "{error}"
+    );
+    assert!(output.stdout.is_empty(), "{}", text(&output.stdout));
+    let after: Vec<Vec<u8>> = ["sim_rest.csv", "sim_motion_truth.csv"].iter().map(|name| std::fs::read(dir.join(name)).unwrap()).collect();
+    assert_eq!(before, after);
+    // A user's own file of that name is never written over, and the others are not written either.
+    let mine = scratch("simulate-mine");
+    std::fs::write(mine.join("sim_clap.csv"), "my own capture\n").unwrap();
+    let output = run(&["simulate", "--out", mine.to_str().unwrap()]);
+    assert_eq!(output.status.code(), Some(1));
+    assert!(text(&output.stderr).contains("already holds sim_clap.csv with other contents"), "{}", text(&output.stderr));
+    assert_eq!(std::fs::read_to_string(mine.join("sim_clap.csv")).unwrap(), "my own capture\n");
+    assert_eq!(std::fs::read_dir(&*mine).unwrap().count(), 1);
 }
 
 #[test]
