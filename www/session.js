@@ -179,6 +179,8 @@ export function startSession({ onProgress = () => {}, onRecovered = () => {} } =
     // Kept before it is sent: its bytes are handed over.
     const kept = args.map((a) => (a instanceof Uint8Array ? new Blob([a]) : a));
     const result = await send(name, args);
+    // A saved workspace opened replaces the whole workspace: what made the one before is moot.
+    if (name === 'addFile' && result?.kind === 'workspace') journal.length = 0;
     if (CHANGES.has(name)) keep(name, kept);
     if (RECORDINGS.has(name) && typeof result === 'number') keepRecording(result);
     return result;

@@ -206,3 +206,22 @@ test('a live recording comes back after a trap, the same rows in the same role, 
   assert.deepEqual(errors, []);
   await page.close();
 });
+
+test('a saved workspace opened before a trap comes back as it was opened', async () => {
+  const { page, errors } = await openPage();
+  const saving = page.waitForEvent('download');
+  await page.click('#save-workspace');
+  const saved = readFileSync(await (await saving).path());
+  const sample = await listed(page);
+  await drop(page, [{ name: 'dropped.csv', text: ROWS }]);
+  const previous = await readyCount(page);
+  await page.setInputFiles('#workspace-input', { name: 'sample.attitudelab', mimeType: 'text/plain', buffer: saved });
+  await waitForRefresh(page, previous);
+  assert.deepEqual(await listed(page), sample);
+  await drop(page, [{ name: 'trap.csv', text: ROWS }]);
+  assert.match((await messages(page))[0] ?? '', /^The analysis module stopped while reading trap\.csv/);
+  assert.deepEqual(await listed(page), sample);
+  assert.match(await page.textContent('#status'), /Analysed/);
+  assert.deepEqual(errors, []);
+  await page.close();
+});
