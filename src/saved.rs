@@ -141,7 +141,8 @@ pub fn load(file: &str, bytes: &[u8]) -> Result<Workspace> {
         let end = bytes[at..].iter().position(|&b| b == b'\n').map_or(bytes.len(), |i| at + i);
         let text = std::str::from_utf8(&bytes[at..end]).map_err(|_| fail(line, "not UTF-8 text".to_string()))?;
         at = (end + 1).min(bytes.len());
-        let words: Vec<&str> = text.split(' ').collect();
+        // Five at most: no record has more, and a line of a million spaces is no million words.
+        let words: Vec<&str> = text.splitn(5, ' ').collect();
         // A record's name and text, counted in bytes after its header line.
         let mut take = |count_text: &str, line: usize| -> Result<&[u8]> {
             let count: usize = count_text.parse().map_err(|_| fail(line, format!("expected a byte count, found `{count_text}`")))?;
@@ -182,7 +183,7 @@ pub fn load(file: &str, bytes: &[u8]) -> Result<Workspace> {
                 let (name, value) = text
                     .strip_prefix("setting ")
                     .and_then(|setting| setting.split_once('='))
-                    .ok_or_else(|| fail(line, format!("expected `setting name=value`, found `{text}`")))?;
+                    .ok_or_else(|| fail(line, format!("expected `setting name=value`, found {}", crate::capture::parse::quote(text))))?;
                 workspace.set_setting(name, value).map_err(|e| fail(line, e.to_string()))?;
             }
             [""] => {}

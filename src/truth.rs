@@ -86,6 +86,9 @@ pub fn parse_truth(name: &str, bytes: &[u8]) -> Result<Truth> {
         message,
     };
     let (header_line, header) = lines.next().ok_or_else(|| at(0, None, "the truth file is empty".into()))?;
+    // Before a line is split: a line of a million commas would be a million cells.
+    let check_length = |index: usize, line: &str| crate::capture::check_line_length(name, index as u64 + 1, line.len());
+    check_length(header_line, header)?;
     let columns: Vec<String> = header.split(',').map(|c| c.trim().to_ascii_lowercase()).collect();
     let find = |wanted: &str| columns.iter().position(|c| c == wanted);
     let mut quaternion = [0usize; 4];
@@ -97,6 +100,7 @@ pub fn parse_truth(name: &str, bytes: &[u8]) -> Result<Truth> {
     let movement_column = find("movement");
     let mut truth = Truth { name: name.to_string(), attitudes: Vec::new(), movement: Vec::new() };
     for (index, line) in lines {
+        check_length(index, line)?;
         let cells: Vec<&str> = line.split(',').map(str::trim).collect();
         let number = |column: usize| -> Result<f64> {
             let cell = cells.get(column).ok_or_else(|| at(index, Some(column + 1), format!("expected {} columns", columns.len())))?;
@@ -267,5 +271,18 @@ mod tests {
             assert_eq!(again.coords, q.coords);
             written = again.coords;
         }
+    }
+
+    #[test]
+    fn a_line_longer_than_a_line_may_take_is_refused_by_its_number() {
+        let long = ",".repeat(crate::capture::parse::MAX_LINE_BYTES + 1);
+        let refused = |text: String| parse_truth("t.truth.csv", text.as_bytes()).unwrap_err().to_string();
+        assert!(refused(format!("# made by hand\nqw,qx,qy,qz{long}\n1,0,0,0\n"))
+            .starts_with("t.truth.csv: line 2: the line is longer than the 64 KB"));
+        assert!(
+            refused(format!("qw,qx,qy,qz\n1,0,0,0\n1,0,0,0{long}\n")).starts_with("t.truth.csv: line 3: the line is longer than the 64 KB")
+        );
+        // A comment, skipped unread, may be as long as it is.
+        assert_eq!(parse_truth("t.truth.csv", format!("#{long}\nqw,qx,qy,qz\n1,0,0,0\n").as_bytes()).unwrap().attitudes.len(), 1);
     }
 }

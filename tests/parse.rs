@@ -281,10 +281,11 @@ fn utf16_and_binary_files_are_named_for_what_they_are() {
 
 #[test]
 fn a_huge_field_is_quoted_short() {
-    let text = format!("1,2,3,4,5,6,7,8,{},33\n", "9".repeat(10_000_000));
+    // As long as a line may be (64 KB).
+    let text = format!("1,2,3,4,5,6,7,8,{},33\n", "9".repeat(60_000));
     let message = detect(text.as_bytes()).unwrap_err().to_string();
     assert!(message.len() < 300, "{} bytes", message.len());
-    assert!(message.contains("10000000 characters"), "{message}");
+    assert!(message.contains("60000 characters"), "{message}");
 }
 
 #[test]

@@ -290,6 +290,15 @@ fn a_saved_workspace_loads_back_to_the_same_tables_and_settings() {
     let bare = format!("{saved}setting\n");
     let error = load("bare.attitudelab", bare.as_bytes()).unwrap_err().to_string();
     assert!(error.contains(&format!("line {}: expected `setting name=value`, found `setting`", last_line + 1)), "{error}");
+    // A line of ten million spaces, and a setting line as long: refused,
+    // the message short.
+    for (line, found) in
+        [(" ".repeat(10_000_000), "unknown record"), (format!("setting {}", "x".repeat(10_000_000)), "expected `setting name=value`")]
+    {
+        let long = format!("{saved}{line}\n");
+        let error = load("long.attitudelab", long.as_bytes()).unwrap_err().to_string();
+        assert!(error.contains(&format!("line {}: {found}", last_line + 1)) && error.len() < 300, "{}", &error[..error.len().min(300)]);
+    }
     assert!(load("other.csv", b"1,2,3").is_err());
     // A byte count past any file's end, even past the largest number.
     let header = saved.lines().nth(1).unwrap();

@@ -12,6 +12,7 @@ mod time;
 mod write;
 
 pub use lines::LineNumbers;
+pub(crate) use parse::check_line_length;
 pub use parse::{parse, ParseOptions};
 pub(crate) use reader::check_bytes;
 pub use reader::CaptureReader;

@@ -176,11 +176,16 @@ pub(super) fn read_chunk(
         let record = integer_record(bytes, start, delimiter).or_else(|| fast_record(bytes, start, delimiter, decimal_comma));
         let (values, counts) = match record {
             Some(FastRecord { values, counts, next }) => {
+                // Only padding makes a line this long; the check is the same
+                // as below. (`next` is one past the end for a last line with no LF.)
+                let end = next.min(bytes.len());
+                check_line_length(name, line, end - start - usize::from(bytes[end - 1] == b'\n'))?;
                 start = next;
                 (values, counts)
             }
             None => {
                 let end = memchr::memchr(b'\n', &bytes[start..]).map_or(bytes.len(), |at| start + at);
+                check_line_length(name, line, end - start)?;
                 let text = &bytes[start..end];
                 start = end + 1;
                 let fields: Vec<&[u8]> = text.split(|&b| b == delimiter).map(<[u8]>::trim_ascii).collect();
@@ -211,6 +216,28 @@ pub(super) fn read_chunk(
         into.lines.push(line);
     }
     Ok(line)
+}
+
+/// The most bytes a line may take before its LF, in a capture or a truth
+/// file: a capture's line of ten numbers takes under 300, a header or a
+/// comment this long is no capture's. A longer line is refused before it is
+/// split into fields: a 300 MB line of commas made 300 million fields (4.8
+/// GB) and ran a page's memory out.
+pub(crate) const MAX_LINE_BYTES: usize = 64 << 10;
+
+/// Refuses line `line` of `name` when its `bytes` (before its LF) are more than [`MAX_LINE_BYTES`].
+pub(crate) fn check_line_length(name: &str, line: u64, bytes: usize) -> Result<()> {
+    if bytes <= MAX_LINE_BYTES {
+        return Ok(());
+    }
+    Err(Error::Parse {
+        location: Location { file: name.to_string(), line, column: None, field: None },
+        // No length: a file read as it comes is refused before the line's end.
+        message: format!(
+            "the line is longer than the {} KB a line may take (ten numbers take under 300 bytes): are its line ends missing?",
+            MAX_LINE_BYTES >> 10
+        ),
+    })
 }
 
 /// What the fast path read of one line.
@@ -643,5 +670,23 @@ mod tests {
             }
         }
         assert!(integer_lines > 2000 && general_only > 500, "{integer_lines} integer lines, {general_only} for the general path only");
+    }
+
+    #[test]
+    fn a_line_longer_than_a_line_may_take_is_refused_by_its_number_before_it_is_split() {
+        let row = "-26,-18,278,308,-8,-139,-42,39,6,5\n";
+        let at_limit = format!("#{}", "x".repeat(MAX_LINE_BYTES - 1));
+        let read = parse("long.csv", format!("{row}{at_limit}\n{row}").as_bytes(), ParseOptions::default()).unwrap();
+        assert_eq!(read.comments[0].len(), MAX_LINE_BYTES - 1);
+        let refused = |text: String| parse("long.csv", text.as_bytes(), ParseOptions::default()).unwrap_err().to_string();
+        let expected = "long.csv: line 2: the line is longer than the 64 KB a line may take (ten numbers take under 300 bytes): are its line ends missing?";
+        // One byte more (a CR before its LF counts as one).
+        assert_eq!(refused(format!("{row}{at_limit}x\n{row}")), expected);
+        assert!(parse("long.csv", format!("{row}{at_limit}\r\n{row}").as_bytes(), ParseOptions::default()).is_err());
+        // Commas (each a field), the last line with no LF, and a sample the fast path would read but for its padding.
+        assert_eq!(refused(format!("{row}{}", ",".repeat(10 * MAX_LINE_BYTES))), expected);
+        assert_eq!(refused(format!("{row}-26,{}-18,278,308,-8,-139,-42,39,6,5\n", " ".repeat(MAX_LINE_BYTES))), expected);
+        // A file of one such line: line 1.
+        assert_eq!(refused("1,".repeat(MAX_LINE_BYTES)), expected.replace("line 2", "line 1"));
     }
 }

@@ -246,6 +246,16 @@ impl Start {
             self.looked = end + 1;
         }
         self.searched = body.len();
+        // The first data line too long for a line: refused now, as the
+        // whole file would be at that line, not once it has all come. (With
+        // a CR in it, CRs may turn out to be its line ends: see `parse`.)
+        let unfinished = &body[self.looked..];
+        if unfinished.len() > parse::MAX_LINE_BYTES && !unfinished.contains(&b'\r') {
+            let line = memchr::memchr_iter(b'\n', &body[..self.looked]).count() as u64 + 1;
+            if let Err(error) = parse::check_line_length(name, line, unfinished.len()) {
+                return Settled::Failed(error);
+            }
+        }
         if body.len() > MAX_HEAD_BYTES {
             Settled::Whole
         } else {
@@ -292,7 +302,8 @@ impl LinesSoFar {
         if !self.partial.is_empty() {
             let Some(end) = memchr::memchr(b'\n', chunk) else {
                 self.partial.extend_from_slice(chunk);
-                return Ok(());
+                // Refused as it grows, not once its end has come.
+                return parse::check_line_length(name, self.line + 1, self.partial.len());
             };
             let mut line = std::mem::take(&mut self.partial);
             line.extend_from_slice(&chunk[..=end]);
@@ -305,7 +316,7 @@ impl LinesSoFar {
         let ended = memchr::memrchr(b'\n', rest).map_or(0, |end| end + 1);
         self.read_lines(name, &rest[..ended])?;
         self.partial.extend_from_slice(&rest[ended..]);
-        Ok(())
+        parse::check_line_length(name, self.line + 1, self.partial.len())
     }
 
     /// Reads `bytes`, whole lines but for the file's last.
@@ -474,5 +485,46 @@ mod tests {
         let lines_fed = text[..fed].iter().filter(|&&b| b == b'\n').count() as u64;
         assert_eq!(line, lines_fed, "{error}");
         assert!(error.contains(": its samples up to this line take "), "{error}");
+    }
+
+    #[test]
+    fn a_line_that_passes_what_a_line_may_take_is_refused_before_its_end_comes() {
+        use crate::capture::parse::MAX_LINE_BYTES;
+        let mut text = b"-26,-18,278,308,-8,-139,-42,39,6,5\n-25,-9,281,308,-8,-139,-41,39,7,32\n".repeat(100);
+        // Line 201 never ends: 4 MB of commas.
+        text.extend(std::iter::repeat_n(b',', 4 << 20));
+        let whole = parse("chunks.csv", &text, ParseOptions::default()).unwrap_err();
+        assert!(whole.to_string().contains("line 201: the line is longer than the 64 KB"), "{whole}");
+        let mut fed = 0;
+        let error = read_in_chunks(&text, || {
+            fed += 4096;
+            4096
+        })
+        .unwrap_err();
+        assert_eq!(error, whole);
+        // Refused once the line passed the limit, not at the file's end.
+        assert!(fed < (1 << 20), "{fed} bytes fed");
+        // The same for a first data line that never ends, after comments;
+        // one with CRs in it (which may be its line ends) is read whole, as `parse` reads it.
+        for (text, early) in [(b"# a comment\n\n".to_vec(), true), (b"# a comment\r\n".to_vec(), true), (Vec::new(), true)] {
+            let mut text = text;
+            text.extend(b"1,".repeat(2 << 20));
+            let whole = parse("chunks.csv", &text, ParseOptions::default()).unwrap_err();
+            let line = if text.starts_with(b"#") { text.iter().filter(|&&b| b == b'\n').count() + 1 } else { 1 };
+            assert!(whole.to_string().contains(&format!("line {line}: the line is longer than the 64 KB")), "{whole}");
+            let mut fed = 0;
+            let error = read_in_chunks(&text, || {
+                fed += 4096;
+                4096
+            })
+            .unwrap_err();
+            assert_eq!(error, whole);
+            assert_eq!(fed < (1 << 20), early, "{fed} bytes fed");
+        }
+        let mut old_mac = b"-26,-18,278,308,-8,-139,-42,39,6,5\r".repeat(40_000);
+        old_mac.extend(b"1,".repeat(MAX_LINE_BYTES));
+        let whole = parse("chunks.csv", &old_mac, ParseOptions::default()).unwrap_err();
+        assert!(whole.to_string().contains("line 40001: the line is longer"), "{whole}");
+        assert_eq!(read_in_chunks(&old_mac, || 4096).unwrap_err(), whole);
     }
 }

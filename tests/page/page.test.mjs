@@ -250,17 +250,20 @@ test('hostile files each get a clear message, and every other capture stays', as
     { name: 'binary.csv', bytes: binary },
     { name: 'utf16.csv', bytes: utf16 },
     { name: 'long.csv', text: `1,2,3,4,5,6,7,8,${'9'.repeat(10_000_000)},33\n` },
+    // Two million fields on one line, which split would have run the module out of memory.
+    { name: 'commas.csv', text: `${rest}${','.repeat(2_000_000)}\n${rest}` },
     { name: 'impossible.csv', text: impossible },
     { name: 'clock.csv', text: slowClock },
     { name: 'late.csv', text: late },
   ]);
   const messages = await page.$$eval('#file-errors li span', (items) => items.map((i) => i.textContent));
-  assert.equal(messages.length, 6, messages.join('\n'));
+  assert.equal(messages.length, 7, messages.join('\n'));
   const expect = [
     ['empty.csv', /no samples found/],
     ['binary.csv', /binary data/],
     ['utf16.csv', /UTF-16/],
-    ['long.csv', /line 1, column 9 \(gz\).*10000000 characters/],
+    ['long.csv', /line 1: the line is longer than the 64 KB a line may take/],
+    ['commas.csv', /line 2: the line is longer than the 64 KB a line may take/],
     ['impossible.csv', /line 11, column 2 \(ay\): `2147483648` is not a reading the ADXL345 can output/],
     ['late.csv', /line 2500, column 8 \(gy\): expected a number, found `3 9`/],
   ];
