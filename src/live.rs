@@ -461,7 +461,7 @@ mod tests {
         assert_eq!(lines, source);
         let capture = live.to_capture("live.csv", &lines).unwrap();
         assert_eq!(capture.len(), 600);
-        assert_eq!(capture.comments, vec![" attitude-lab stream v1 rate_hz=30".to_string()]);
+        assert_eq!(capture.comments.iter().collect::<Vec<_>>(), [" attitude-lab stream v1 rate_hz=30"]);
         let status = live.status();
         assert_eq!(status.header.as_deref(), Some("attitude-lab stream v1 rate_hz=30"));
         assert!(status.settled);

@@ -61,7 +61,7 @@ fn spreadsheet_variants_read_the_same_values() {
 fn header_and_comments_are_kept() {
     let text = "# attitude-lab stream v1 rate=30Hz\nax;ay;az;mx;my;mz;gx;gy;gz;dt\r\n1;2;3;4;5;6;7;8;9;33\r\n";
     let capture = detect(text.as_bytes()).unwrap();
-    assert_eq!(capture.comments, vec![" attitude-lab stream v1 rate=30Hz".to_string()]);
+    assert_eq!(capture.comments.iter().collect::<Vec<_>>(), [" attitude-lab stream v1 rate=30Hz"]);
     assert_eq!(capture.header.as_ref().unwrap()[9], "dt");
     assert_eq!(capture.lines.iter().collect::<Vec<u64>>(), [3]);
 }

@@ -28,6 +28,13 @@ impl LineNumbers {
         LineNumbers::default()
     }
 
+    /// The memory the runs hold, room made for more included, in bytes: a
+    /// few for a capture written in one go, 16 a sample at worst (a comment
+    /// between every two samples).
+    pub fn held_bytes(&self) -> usize {
+        self.runs.capacity() * std::mem::size_of::<Run>()
+    }
+
     /// Number of samples.
     pub fn len(&self) -> usize {
         self.len

@@ -4,6 +4,7 @@
 //! them, the time of each sample in seconds, and where each sample came from
 //! in the file, so that later errors can still name a line.
 
+mod comments;
 mod lines;
 pub(crate) mod parse;
 mod reader;
@@ -11,6 +12,7 @@ mod samples;
 mod time;
 mod write;
 
+pub use comments::Comments;
 pub use lines::LineNumbers;
 pub(crate) use parse::check_line_length;
 pub use parse::{parse, ParseOptions};
@@ -65,7 +67,7 @@ pub struct Capture {
     /// The header row, when the file had one.
     pub header: Option<Vec<String>>,
     /// Comment lines (starting with `#`), without the `#`, in file order.
-    pub comments: Vec<String>,
+    pub comments: Comments,
     /// What was read but looked wrong and was handled, by line.
     pub warnings: Vec<Warning>,
 }
@@ -102,10 +104,11 @@ impl Capture {
         self.samples.len()
     }
 
-    /// The memory its samples and their times hold, in bytes (what a page
-    /// counts against its room for captures).
+    /// The memory its samples and their times, their line numbers and its
+    /// comments hold, in bytes (what a page counts against its room for
+    /// captures).
     pub fn held_bytes(&self) -> usize {
-        self.samples.held_bytes_with_times()
+        self.samples.held_bytes_with_times() + self.lines.held_bytes() + self.comments.held_bytes()
     }
 
     /// Whether the capture has no samples (never true for a parsed capture).

@@ -1,7 +1,7 @@
 //! Parsing capture files (bytes → [`Capture`]): one record per line, read
 //! at memory speed on the common path.
 
-use super::{limits, Capture, LineNumbers, Samples, TimeColumn, Warning, FIELD_NAMES, MAX_GAP_FACTOR, MAX_INTERVAL_S, MIN_GAP_S};
+use super::{limits, Capture, Comments, LineNumbers, Samples, TimeColumn, Warning, FIELD_NAMES, MAX_GAP_FACTOR, MAX_INTERVAL_S, MIN_GAP_S};
 use crate::error::{Error, Location, Result};
 
 /// How to read a capture file. The default detects everything.
@@ -49,7 +49,7 @@ pub fn parse(name: &str, bytes: &[u8], options: ParseOptions) -> Result<Capture>
 
 /// The capture of the records of a whole file: overflows held, the time column read.
 pub(super) fn finish(name: &str, lines: Lines, options: ParseOptions) -> Result<Capture> {
-    let Lines { mut samples, lines, comments, header, overflows } = lines;
+    let Lines { mut samples, lines, comments, header, overflows, .. } = lines;
     let mut warnings = Vec::new();
     for i in overflows {
         // A saturated axis is no reading: hold the last good field.
@@ -81,7 +81,7 @@ pub(super) fn finish(name: &str, lines: Lines, options: ParseOptions) -> Result<
 pub(super) struct Lines {
     samples: Samples,
     lines: LineNumbers,
-    comments: Vec<String>,
+    comments: Comments,
     header: Option<Vec<String>>,
     /// The positions (into `samples`) of the samples with a magnetometer overflow, in order.
     overflows: Vec<usize>,
@@ -93,10 +93,13 @@ impl Lines {
         Lines { samples: Samples::with_capacity(capacity), ..Lines::default() }
     }
 
-    /// The memory the samples read so far hold and their times will, in bytes
-    /// (see [`super::Capture::held_bytes`]).
+    /// The memory what was read so far holds (and the samples' times will),
+    /// in bytes, as [`super::Capture::held_bytes`] counts it.
     pub(super) fn held_bytes(&self) -> usize {
         self.samples.held_bytes_with_times()
+            + self.lines.held_bytes()
+            + self.comments.held_bytes()
+            + self.overflows.capacity() * std::mem::size_of::<usize>()
     }
 
     /// Whether a header may still come: before the first sample, and once.
@@ -139,7 +142,7 @@ fn read_lines(name: &str, bytes: &[u8], delimiter: u8, decimal_comma: bool) -> R
                 front.overflows.extend(back.overflows.iter().map(|&i| offset + i));
                 front.samples.extend_from(&back.samples);
                 front.lines.extend_from(&back.lines);
-                front.comments.extend(back.comments);
+                front.comments.append(&back.comments);
                 return Ok(front);
             }
         }
@@ -195,7 +198,7 @@ pub(super) fn read_chunk(
                 if let Some(comment) = fields[0].strip_prefix(b"#") {
                     // The comment is the whole line after its `#`, separators and all.
                     let whole = text.trim_ascii_start().strip_prefix(b"#").unwrap_or(comment);
-                    into.comments.push(String::from_utf8_lossy(whole).trim_end_matches('\r').to_string());
+                    into.comments.push(String::from_utf8_lossy(whole).trim_end_matches('\r'));
                     continue;
                 }
                 if header_allowed && into.header_may_come() && fields.iter().all(|field| parse_number(field, decimal_comma).is_err()) {
@@ -677,7 +680,7 @@ mod tests {
         let row = "-26,-18,278,308,-8,-139,-42,39,6,5\n";
         let at_limit = format!("#{}", "x".repeat(MAX_LINE_BYTES - 1));
         let read = parse("long.csv", format!("{row}{at_limit}\n{row}").as_bytes(), ParseOptions::default()).unwrap();
-        assert_eq!(read.comments[0].len(), MAX_LINE_BYTES - 1);
+        assert_eq!(read.comments.iter().next().unwrap().len(), MAX_LINE_BYTES - 1);
         let refused = |text: String| parse("long.csv", text.as_bytes(), ParseOptions::default()).unwrap_err().to_string();
         let expected = "long.csv: line 2: the line is longer than the 64 KB a line may take (ten numbers take under 300 bytes): are its line ends missing?";
         // One byte more (a CR before its LF counts as one).

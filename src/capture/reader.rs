@@ -289,7 +289,7 @@ impl LinesSoFar {
     fn check(&self, name: &str, limit: Option<usize>) -> Result<()> {
         match limit {
             Some(limit) if self.lines.held_bytes() > limit => {
-                let what = format!("line {}: its samples up to this line take {}", self.line, size_text(self.lines.held_bytes() as u64));
+                let what = format!("line {}: what it holds up to this line takes {}", self.line, size_text(self.lines.held_bytes() as u64));
                 Err(too_big(name, &what, limit, true))
             }
             _ => Ok(()),
@@ -484,7 +484,7 @@ mod tests {
         let line: u64 = error.strip_prefix("big.csv: line ").and_then(|rest| rest.split(':').next()).unwrap().parse().unwrap();
         let lines_fed = text[..fed].iter().filter(|&&b| b == b'\n').count() as u64;
         assert_eq!(line, lines_fed, "{error}");
-        assert!(error.contains(": its samples up to this line take "), "{error}");
+        assert!(error.contains(": what it holds up to this line takes "), "{error}");
     }
 
     #[test]
@@ -526,5 +526,37 @@ mod tests {
         let whole = parse("chunks.csv", &old_mac, ParseOptions::default()).unwrap_err();
         assert!(whole.to_string().contains("line 40001: the line is longer"), "{whole}");
         assert_eq!(read_in_chunks(&old_mac, || 4096).unwrap_err(), whole);
+    }
+
+    #[test]
+    fn comments_count_against_the_memory_limit() {
+        let limit = 8 << 20;
+        let feed = |text: &[u8]| {
+            // Of a size not told: no estimate from its start, only what it holds as it comes.
+            let mut reader = CaptureReader::new("notes.csv", ParseOptions::default(), 0).with_memory_limit(limit);
+            let mut fed = 0;
+            for chunk in text.chunks(1 << 16) {
+                fed += chunk.len();
+                if let Err(error) = reader.feed(chunk) {
+                    return Err((error.to_string(), fed));
+                }
+            }
+            reader.finish().map(|capture| (capture, fed)).map_err(|error| (error.to_string(), fed))
+        };
+        // Samples, then three million comments: 24 MB of them.
+        let mut notes = b"-26,-18,278,308,-8,-139,-42,39,6,5\n".repeat(20_000);
+        notes.extend(b"# a note\n".repeat(3_000_000));
+        let (error, fed) = feed(&notes).unwrap_err();
+        assert!(error.contains("what it holds up to this line takes") && error.contains("more than the 8.0 MB"), "{error}");
+        assert!(fed < notes.len(), "{fed}");
+        // Fewer of them fit, and the capture counts them as the reader did;
+        // a million empty ones are a megabyte.
+        let mut few = b"-26,-18,278,308,-8,-139,-42,39,6,5\n".to_vec();
+        few.extend(b"# a note\n".repeat(10_000));
+        few.extend(b"#\n".repeat(1_000_000));
+        let (capture, _) = feed(&few).unwrap();
+        assert_eq!(capture.comments.len(), 1_010_000);
+        let held = capture.held_bytes();
+        assert!((10_000 * 8 + 1_000_000..3 << 20).contains(&held), "{held}");
     }
 }

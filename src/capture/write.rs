@@ -16,7 +16,7 @@ pub fn to_lab_format(capture: &Capture) -> String {
 
 /// [`to_lab_format`], written at the end of `text`.
 pub fn write_lab_format(capture: &Capture, text: &mut String) {
-    for comment in &capture.comments {
+    for comment in capture.comments.iter() {
         text.push('#');
         text.push_str(comment);
         text.push('\n');
@@ -67,7 +67,7 @@ pub(crate) fn estimated_text_bytes(rows: usize, mut write_row: impl FnMut(usize,
 /// About the bytes [`to_lab_format`] writes for `capture`, and a little
 /// more (see [`estimated_text_bytes`]).
 pub fn lab_format_bytes(capture: &Capture) -> u64 {
-    let comments: u64 = capture.comments.iter().map(|comment| comment.len() as u64 + 2).sum();
+    let comments = capture.comments.written_bytes() as u64;
     estimated_text_bytes(capture.len(), |index, text| write_row(capture, index, text)) + comments
 }
 

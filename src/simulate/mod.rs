@@ -194,7 +194,7 @@ pub fn simulate(scenario: Scenario, seed: u64, settings: &SimulatorSettings) -> 
         time_column: TimeColumn::Interval,
         lines: (1..=n as u64).collect(),
         header: None,
-        comments: Vec::new(),
+        comments: crate::capture::Comments::new(),
         warnings: Vec::new(),
     };
     SimulatedCapture { scenario, capture, truth, ideal }
