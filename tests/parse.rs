@@ -257,6 +257,22 @@ fn a_magnetometer_overflow_is_a_flagged_sample_not_data() {
 }
 
 #[test]
+fn a_capture_keeps_its_first_thousand_warnings_and_counts_the_rest() {
+    // A magnetometer overflowing in every row, and a timestamp that steps back once, last.
+    let mut text: String = (1..=3000).map(|i| format!("-26,-18,278,-4096,-8,-139,-42,39,6,{}\n", 1000 + 33 * i)).collect();
+    text.push_str("-26,-18,278,308,-8,-139,-42,39,6,1000\n");
+    let capture = parse("magnet.csv", text.as_bytes(), ParseOptions { time_column: Some(TimeColumn::Timestamp) }).unwrap();
+    assert_eq!(capture.len(), 3001);
+    assert_eq!(capture.warnings.len(), attitude_lab::capture::MAX_WARNINGS_KEPT);
+    assert_eq!(capture.warnings_not_kept, 3000 + 1 - 1000);
+    // The first ones found, each naming its line.
+    assert_eq!(capture.warnings.iter().map(|w| w.line).collect::<Vec<_>>(), (1..=1000).collect::<Vec<u64>>());
+    let shown = capture.warning_lines(5);
+    assert_eq!(shown.len(), 6);
+    assert_eq!(shown[5], "magnet.csv: 2996 more warnings like these");
+}
+
+#[test]
 fn old_mac_line_ends_count_lines() {
     let mut text = lines_with(25, |_| "33".into()).replace('\n', "\r");
     text = text.replacen("-26,-18,278,308,-8,-139,-42,39,6,33\r", "", 0);

@@ -15,7 +15,7 @@ mod write;
 pub use comments::Comments;
 pub use lines::LineNumbers;
 pub(crate) use parse::check_line_length;
-pub use parse::{parse, ParseOptions};
+pub use parse::{parse, ParseOptions, MAX_WARNINGS_KEPT};
 pub(crate) use reader::check_bytes;
 pub use reader::CaptureReader;
 pub use samples::Samples;
@@ -68,8 +68,11 @@ pub struct Capture {
     pub header: Option<Vec<String>>,
     /// Comment lines (starting with `#`), without the `#`, in file order.
     pub comments: Comments,
-    /// What was read but looked wrong and was handled, by line.
+    /// What was read but looked wrong and was handled, by line: the first
+    /// [`MAX_WARNINGS_KEPT`](parse::MAX_WARNINGS_KEPT) found.
     pub warnings: Vec<Warning>,
+    /// How many more warnings there were, not kept.
+    pub warnings_not_kept: usize,
 }
 
 /// Something in a capture that was handled rather than refused: a
@@ -129,8 +132,9 @@ impl Capture {
     pub fn warning_lines(&self, limit: usize) -> Vec<String> {
         let mut lines: Vec<String> =
             self.warnings.iter().take(limit).map(|w| format!("{}: line {}: {}", self.name, w.line, w.message)).collect();
-        if self.warnings.len() > limit {
-            lines.push(format!("{}: {} more warnings like these", self.name, self.warnings.len() - limit));
+        let more = self.warnings.len().saturating_sub(limit) + self.warnings_not_kept;
+        if more > 0 {
+            lines.push(format!("{}: {more} more warnings like these", self.name));
         }
         lines
     }

@@ -47,15 +47,39 @@ pub fn parse(name: &str, bytes: &[u8], options: ParseOptions) -> Result<Capture>
     finish(name, lines, options)
 }
 
+/// The most warnings a capture keeps, in the order found (each some 150
+/// bytes); the rest are counted ([`Capture::warnings_not_kept`]). A
+/// magnetometer overflowing in every row of a long capture made one a
+/// sample: a million rows' took 140 MB and a third of the CLI's time.
+pub const MAX_WARNINGS_KEPT: usize = 1000;
+
+/// The warnings of a capture being read: [`MAX_WARNINGS_KEPT`] kept, the rest counted.
+#[derive(Default)]
+struct Warned {
+    kept: Vec<Warning>,
+    not_kept: usize,
+}
+
+impl Warned {
+    /// A warning for `line`, its `message` made only if it is kept.
+    fn add(&mut self, line: impl FnOnce() -> u64, message: impl FnOnce() -> String) {
+        if self.kept.len() < MAX_WARNINGS_KEPT {
+            self.kept.push(Warning { line: line(), message: message() });
+        } else {
+            self.not_kept += 1;
+        }
+    }
+}
+
 /// The capture of the records of a whole file: overflows held, the time column read.
 pub(super) fn finish(name: &str, lines: Lines, options: ParseOptions) -> Result<Capture> {
     let Lines { mut samples, lines, comments, header, overflows, .. } = lines;
-    let mut warnings = Vec::new();
+    let mut warnings = Warned::default();
     for i in overflows {
         // A saturated axis is no reading: hold the last good field.
         let held = i.checked_sub(1).map(|previous| samples.at(previous).magnetometer);
         let what = if held.is_some() { "the previous sample's field is used instead" } else { "no earlier field to hold: left as read" };
-        warnings.push(Warning { line: lines.at(i), message: format!("the HMC5883L reported an overflow (−4096 counts): {what}") });
+        warnings.add(|| lines.at(i), || format!("the HMC5883L reported an overflow (−4096 counts): {what}"));
         if let Some(held) = held {
             let mut sample = samples.at(i);
             sample.magnetometer = held;
@@ -73,7 +97,18 @@ pub(super) fn finish(name: &str, lines: Lines, options: ParseOptions) -> Result<
     let time_column = options.time_column.unwrap_or_else(|| TimeColumn::detect(samples.time_values()));
     let time_s = sample_times(name, &samples, &lines, time_column, &mut warnings)?;
 
-    Ok(Capture { name: name.to_string(), samples, time_s: time_s.into(), time_column, lines, header, comments, warnings })
+    let Warned { kept: warnings, not_kept: warnings_not_kept } = warnings;
+    Ok(Capture {
+        name: name.to_string(),
+        samples,
+        time_s: time_s.into(),
+        time_column,
+        lines,
+        header,
+        comments,
+        warnings,
+        warnings_not_kept,
+    })
 }
 
 /// The records of a file, in file order.
@@ -476,7 +511,7 @@ pub(crate) fn check_range(column: usize, value: f64, written: &str) -> std::resu
 /// unobserved: each is read as one median interval and reported by line, so
 /// that one bad value cannot stretch the capture or empty the windows
 /// around it. A capture whose time never advances is refused.
-fn sample_times(name: &str, samples: &Samples, lines: &LineNumbers, kind: TimeColumn, warnings: &mut Vec<Warning>) -> Result<Vec<f64>> {
+fn sample_times(name: &str, samples: &Samples, lines: &LineNumbers, kind: TimeColumn, warnings: &mut Warned) -> Result<Vec<f64>> {
     let value = |i: usize| samples.time_value(i);
     let location = |i: usize| Location { file: name.to_string(), line: lines.at(i), column: Some(10), field: Some("dt") };
     // Intervals in ms, the first sample's own (its dt, or 0 for a timestamp).
@@ -522,20 +557,20 @@ fn sample_times(name: &str, samples: &Samples, lines: &LineNumbers, kind: TimeCo
     for i in 0..samples.len().min(lines.len()) {
         let interval = interval(i);
         let read = if i > 0 && interval < 0.0 {
-            warnings.push(Warning {
-                line: lines.at(i),
-                message: format!("the timestamp steps back by {} ms: read as one median interval ({median} ms)", -interval),
-            });
+            warnings
+                .add(|| lines.at(i), || format!("the timestamp steps back by {} ms: read as one median interval ({median} ms)", -interval));
             median
         } else if interval > limit_ms {
-            warnings.push(Warning {
-                line: lines.at(i),
-                message: format!(
-                    "an interval of {} ms, {} times the median ({median} ms): read as a break in the log, one median interval long",
-                    quote(&short_number(interval)),
-                    short_number((interval / median.max(f64::MIN_POSITIVE)).round())
-                ),
-            });
+            warnings.add(
+                || lines.at(i),
+                || {
+                    format!(
+                        "an interval of {} ms, {} times the median ({median} ms): read as a break in the log, one median interval long",
+                        quote(&short_number(interval)),
+                        short_number((interval / median.max(f64::MIN_POSITIVE)).round())
+                    )
+                },
+            );
             median
         } else {
             interval

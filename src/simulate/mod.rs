@@ -196,6 +196,7 @@ pub fn simulate(scenario: Scenario, seed: u64, settings: &SimulatorSettings) -> 
         header: None,
         comments: crate::capture::Comments::new(),
         warnings: Vec::new(),
+        warnings_not_kept: 0,
     };
     SimulatedCapture { scenario, capture, truth, ideal }
 }
