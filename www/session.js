@@ -106,7 +106,7 @@ export function startSession({ onProgress = () => {}, onRecovered = () => {} } =
     journal.push({
       name,
       setting: name === 'setSetting' ? args[0] : undefined,
-      label: name === 'addFile' ? args[0] : name === 'attachTruth' ? `the truth ${args[1]}` : `${name} ${args.join(' ')}`,
+      label: name === 'addFile' ? args[0] : name === 'attachTruth' ? `the truth ${args[1]}` : name === 'setSetting' ? `the setting ${args[0]}=${args[1]}` : name,
       // A truth's bytes go as bytes again; a file (a Blob) the worker reads.
       args: async () => (bytes ? [args[0], args[1], new Uint8Array(await args[2].arrayBuffer())] : args),
     });
@@ -134,11 +134,13 @@ export function startSession({ onProgress = () => {}, onRecovered = () => {} } =
     const what = trapped ? ` while ${doing(trapped.name, trapped.args)}` : '';
     replace();
     recovering = (async () => {
-      const failed = [];
+      const stoppedAgain = [];
       const skipped = new Set();
+      let failed = [];
       // A change that traps again is left out, and the rest made anew.
       for (let done = false; !done;) {
         done = true;
+        failed = [];
         for (let i = 0; i < journal.length; i++) {
           if (skipped.has(i)) continue;
           try {
@@ -146,7 +148,7 @@ export function startSession({ onProgress = () => {}, onRecovered = () => {} } =
           } catch (again) {
             if (again.trapped) {
               skipped.add(i);
-              failed.push(`${journal[i].label} (it stopped the module again)`);
+              stoppedAgain.push(`${journal[i].label} (it stopped the module again)`);
               replace();
               done = false;
               break;
@@ -156,6 +158,7 @@ export function startSession({ onProgress = () => {}, onRecovered = () => {} } =
         }
       }
       for (const i of [...skipped].sort((a, b) => b - a)) journal.splice(i, 1);
+      failed = [...stoppedAgain, ...failed];
       const restored = failed.length === 0
         ? 'a fresh one has read your files again and set your settings again: the workspace is as it was before'
         : `a fresh one has read your files again and set your settings again, except ${failed.join('; ')}`;

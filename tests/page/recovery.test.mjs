@@ -15,10 +15,13 @@ import { canvasInk, readyCount, useHarness, waitForRefresh } from './harness.mjs
 const harness = useHarness();
 
 // Appended to the module: `beginFile` of `trap.csv` traps, and so does
-// `analyse` while a capture named `trap-analysis.csv` is loaded.
+// `analyse` while a capture named `trap-analysis.csv` is loaded, and
+// `beginFile` of `fragile.csv` in a worker that was not warmed up (one
+// made again after a trap, as the page's first worker is warmed up).
 const TRAPS = `
 {
   let stopped = false;
+  let warm = false;
   const real = {};
   for (const name of Object.getOwnPropertyNames(Session.prototype)) {
     const value = Object.getOwnPropertyDescriptor(Session.prototype, name).value;
@@ -26,7 +29,8 @@ const TRAPS = `
     real[name] = value;
     Session.prototype[name] = function (...args) {
       if (stopped) throw new Error('recursive use of an object detected which would lead to unsafe aliasing in rust');
-      const traps = (name === 'beginFile' && args[0] === 'trap.csv')
+      if (name === 'warmUp') warm = true;
+      const traps = (name === 'beginFile' && (args[0] === 'trap.csv' || (args[0] === 'fragile.csv' && !warm)))
         || (name === 'analyse' && real.captures.call(this).some((c) => c.name === 'trap-analysis.csv'));
       if (traps) {
         stopped = true;
@@ -221,6 +225,20 @@ test('a saved workspace opened before a trap comes back as it was opened', async
   await drop(page, [{ name: 'trap.csv', text: ROWS }]);
   assert.match((await messages(page))[0] ?? '', /^The analysis module stopped while reading trap\.csv/);
   assert.deepEqual(await listed(page), sample);
+  assert.match(await page.textContent('#status'), /Analysed/);
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
+test('a change that stops the fresh module too is left out, the rest made again, and the message names it', async () => {
+  const { page, errors } = await openPage();
+  await page.waitForSelector('body[data-warm]');
+  await drop(page, [{ name: 'fragile.csv', text: ROWS }, { name: 'sturdy.csv', text: ROWS }]);
+  const before = await names(page);
+  assert.deepEqual(before.slice(-2), ['fragile.csv', 'sturdy.csv']);
+  await drop(page, [{ name: 'trap.csv', text: ROWS }]);
+  assert.deepEqual(await messages(page), ['The analysis module stopped while reading trap.csv (unreachable); a fresh one has read your files again and set your settings again, except fragile.csv (it stopped the module again), without that step.']);
+  assert.deepEqual(await names(page), before.filter((name) => name !== 'fragile.csv'));
   assert.match(await page.textContent('#status'), /Analysed/);
   assert.deepEqual(errors, []);
   await page.close();
