@@ -72,9 +72,26 @@ pub fn looks_like_truth(bytes: &[u8]) -> bool {
         .is_some_and(|l| l.split(',').any(|c| c.trim().eq_ignore_ascii_case("qw")))
 }
 
+/// The memory a truth holds for each of its rows, in bytes.
+pub const TRUTH_BYTES_A_ROW: usize = std::mem::size_of::<Option<UnitQuaternion<f64>>>() + std::mem::size_of::<bool>();
+
+impl Truth {
+    /// The memory it holds, room made for more included, in bytes.
+    pub fn held_bytes(&self) -> usize {
+        self.attitudes.capacity() * std::mem::size_of::<Option<UnitQuaternion<f64>>>() + self.movement.capacity()
+    }
+}
+
 /// Parses a truth file: header with `qw,qx,qy,qz` (and optionally
 /// `movement`), one row per capture row.
 pub fn parse_truth(name: &str, bytes: &[u8]) -> Result<Truth> {
+    parse_truth_rows(name, bytes, None)
+}
+
+/// [`parse_truth`] for a capture of `rows` rows, when known: room for them
+/// made once, and a row past them an error naming its line (a file of
+/// 300 MB of short rows, read whole, held five times its size and more).
+pub fn parse_truth_rows(name: &str, bytes: &[u8], rows: Option<usize>) -> Result<Truth> {
     let text = std::str::from_utf8(bytes).map_err(|error| {
         let line = bytes[..error.valid_up_to()].iter().filter(|&&b| b == b'\n').count() as u64 + 1;
         Error::Parse { location: Location { file: name.to_string(), line, column: None, field: None }, message: "not UTF-8 text".into() }
@@ -98,9 +115,13 @@ pub fn parse_truth(name: &str, bytes: &[u8]) -> Result<Truth> {
         })?;
     }
     let movement_column = find("movement");
-    let mut truth = Truth { name: name.to_string(), attitudes: Vec::new(), movement: Vec::new() };
+    let room = rows.unwrap_or(0);
+    let mut truth = Truth { name: name.to_string(), attitudes: Vec::with_capacity(room), movement: Vec::with_capacity(room) };
     for (index, line) in lines {
         check_length(index, line)?;
+        if rows.is_some_and(|rows| truth.attitudes.len() == rows) {
+            return Err(at(index, None, format!("a truth row past the capture's {room} rows: a truth file needs one row per capture row")));
+        }
         let cells: Vec<&str> = line.split(',').map(str::trim).collect();
         let number = |column: usize| -> Result<f64> {
             let cell = cells.get(column).ok_or_else(|| at(index, Some(column + 1), format!("expected {} columns", columns.len())))?;
@@ -284,5 +305,16 @@ mod tests {
         );
         // A comment, skipped unread, may be as long as it is.
         assert_eq!(parse_truth("t.truth.csv", format!("#{long}\nqw,qx,qy,qz\n1,0,0,0\n").as_bytes()).unwrap().attitudes.len(), 1);
+    }
+
+    #[test]
+    fn a_truth_for_a_known_number_of_rows_has_room_for_them_once_and_refuses_a_row_past_them() {
+        let text = "# by hand\nqw,qx,qy,qz\n1,0,0,0\n1,0,0,0\n1,0,0,0\n";
+        let truth = parse_truth_rows("t.truth.csv", text.as_bytes(), Some(3)).unwrap();
+        assert_eq!(truth, parse_truth("t.truth.csv", text.as_bytes()).unwrap());
+        assert_eq!((truth.attitudes.capacity(), truth.movement.capacity()), (3, 3));
+        assert_eq!(truth.held_bytes(), 3 * TRUTH_BYTES_A_ROW);
+        let error = parse_truth_rows("t.truth.csv", text.as_bytes(), Some(2)).unwrap_err().to_string();
+        assert_eq!(error, "t.truth.csv: line 5: a truth row past the capture's 2 rows: a truth file needs one row per capture row");
     }
 }

@@ -211,8 +211,12 @@ impl IncomingFile {
                 if bytes.len() < KIND_BYTES {
                     return Ok(());
                 }
-                let start = std::mem::take(bytes);
+                let mut start = std::mem::take(bytes);
                 if !is_capture(&start) {
+                    // Room for the whole file at once, as its size was told (within
+                    // the limit): grown by doubling, a 900 MB truth took 2 GB a while.
+                    let told = usize::try_from(self.size).unwrap_or(usize::MAX).min(self.memory_limit.unwrap_or(usize::MAX));
+                    let _ = start.try_reserve_exact(told.saturating_sub(start.len()));
                     let kept = crate::capture::check_bytes(&self.name, start.len(), self.memory_limit, false);
                     self.state = Incoming::Whole(start);
                     return kept;
@@ -771,6 +775,18 @@ impl Workspace {
     /// or `X.txt`), else to the analysed capture; anything else is parsed as
     /// a capture.
     pub fn add_file(&mut self, name: &str, bytes: &[u8], options: crate::capture::ParseOptions) -> Result<Added> {
+        self.add_file_within(name, bytes, options, None)
+    }
+
+    /// [`Workspace::add_file`], a truth file refused as
+    /// [`Workspace::attach_truth_within`] refuses it past `memory_limit`.
+    fn add_file_within(
+        &mut self,
+        name: &str,
+        bytes: &[u8],
+        options: crate::capture::ParseOptions,
+        memory_limit: Option<usize>,
+    ) -> Result<Added> {
         if crate::saved::looks_like_workspace(bytes) {
             // Read whole before anything is replaced: a bad file changes nothing.
             // The memory budget is the page's, not the file's: it stays (the
@@ -793,7 +809,7 @@ impl Workspace {
             .rposition(|c| stem(&c.capture.name) == truth_stem)
             .or(self.selected)
             .ok_or_else(|| Error::Analysis(format!("{name} is a truth file: load its capture first, then the truth")))?;
-        self.attach_truth(index, name, bytes)?;
+        self.attach_truth_within(index, name, bytes, memory_limit)?;
         Ok(Added::Truth(index))
     }
 
@@ -801,7 +817,7 @@ impl Workspace {
     /// whole file does.
     pub fn add_incoming(&mut self, file: IncomingFile) -> Result<Added> {
         match file.state {
-            Incoming::Start(bytes) | Incoming::Whole(bytes) => self.add_file(&file.name, &bytes, file.options),
+            Incoming::Start(bytes) | Incoming::Whole(bytes) => self.add_file_within(&file.name, &bytes, file.options, file.memory_limit),
             Incoming::Capture(reader) => {
                 let capture = reader.finish()?;
                 Ok(Added::Capture(self.add(capture)))
@@ -811,8 +827,21 @@ impl Workspace {
 
     /// Attaches a truth file to capture `index`; it needs one row per capture row.
     pub fn attach_truth(&mut self, index: usize, name: &str, bytes: &[u8]) -> Result<()> {
+        self.attach_truth_within(index, name, bytes, None)
+    }
+
+    /// [`Workspace::attach_truth`], refused before it is read when its
+    /// bytes and what reading them holds (a truth for each capture row)
+    /// would take more than `memory_limit` bytes.
+    pub fn attach_truth_within(&mut self, index: usize, name: &str, bytes: &[u8], memory_limit: Option<usize>) -> Result<()> {
         self.check(index)?;
-        let truth = crate::truth::parse_truth(name, bytes)?;
+        let rows = self.captures[index].capture.len();
+        let needed = rows.saturating_mul(crate::truth::TRUTH_BYTES_A_ROW).saturating_add(bytes.len());
+        if let Some(limit) = memory_limit.filter(|&limit| needed > limit) {
+            let what = format!("a truth for {rows} rows, read from {} MB, would take about {} MB", bytes.len() >> 20, needed >> 20);
+            return Err(crate::capture::too_big(name, &what, limit, false));
+        }
+        let truth = crate::truth::parse_truth_rows(name, bytes, Some(rows))?;
         let capture = &self.captures[index].capture;
         if truth.attitudes.len() != capture.len() {
             return Err(Error::Analysis(format!(

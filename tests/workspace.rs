@@ -878,6 +878,32 @@ fn every_time_chart_of_a_long_capture_draws_its_series_reduced_in_its_units() {
 }
 
 #[test]
+fn a_truth_that_would_pass_the_memory_limit_is_refused_before_it_is_read_and_one_row_too_many_at_its_line() {
+    let mut workspace = Workspace::new();
+    let lab = simulate_lab(1, &SimulatorSettings::default());
+    let truth = lab[3].truth_csv();
+    for simulated in lab {
+        workspace.add(simulated.capture);
+    }
+    let rows = workspace.captures()[3].capture.len();
+    let needed = rows * attitude_lab::truth::TRUTH_BYTES_A_ROW + truth.len();
+    let error = workspace.attach_truth_within(3, "sim_motion.truth.csv", truth.as_bytes(), Some(needed - 1)).unwrap_err().to_string();
+    assert!(
+        error.starts_with(&format!("sim_motion.truth.csv: a truth for {rows} rows, read from 0 MB, would take about 0 MB, more than the")),
+        "{error}"
+    );
+    assert!(error.contains("attitude-lab evaluate CAPTURE --truth sim_motion.truth.csv"), "{error}");
+    assert!(workspace.captures()[3].truth.is_none());
+    workspace.attach_truth_within(3, "sim_motion.truth.csv", truth.as_bytes(), Some(needed)).unwrap();
+    assert_eq!(workspace.captures()[3].truth.as_ref().unwrap().attitudes.len(), rows);
+    // A row past the capture's: refused at its line, the truth attached before kept.
+    let longer = format!("{truth}{}", truth.lines().last().unwrap());
+    let error = workspace.attach_truth(3, "more.truth.csv", longer.as_bytes()).unwrap_err().to_string();
+    assert!(error.starts_with(&format!("more.truth.csv: line {}: a truth row past the capture's {rows} rows", rows + 2)), "{error}");
+    assert_eq!(workspace.captures()[3].truth.as_ref().unwrap().name, "sim_motion.truth.csv");
+}
+
+#[test]
 fn a_methods_error_against_the_truth_is_not_redrawn_for_other_methods_shown_or_another_sequence() {
     use attitude_lab::estimators::Method;
     let mut workspace = Workspace::new();

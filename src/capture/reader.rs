@@ -148,7 +148,12 @@ impl CaptureReader {
                     Settled::NotYet => check_bytes(&self.name, start.bytes.len(), self.memory_limit, true),
                     Settled::Whole => {
                         let read = check_bytes(&self.name, start.bytes.len(), self.memory_limit, true);
-                        self.state = State::Whole(std::mem::take(&mut start.bytes));
+                        let mut bytes = std::mem::take(&mut start.bytes);
+                        // Room for the whole file at once, as its size was told
+                        // (within the limit), rather than twice it while it grows.
+                        let told = usize::try_from(self.size).unwrap_or(usize::MAX).min(self.memory_limit.unwrap_or(usize::MAX));
+                        let _ = bytes.try_reserve_exact(told.saturating_sub(bytes.len()));
+                        self.state = State::Whole(bytes);
                         read
                     }
                     Settled::Failed(error) => Err(error),

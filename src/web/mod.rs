@@ -133,7 +133,7 @@ fn with_message<T>(message: Option<js_sys::Uint8Array>, work: impl FnOnce(Option
 /// and the allocator's slack need the rest.
 const PAGE_MEMORY_BUDGET: usize = 3 << 30;
 
-/// The most memory the page's captures may hold together, in bytes (about
+/// The most memory the page's captures and their truths may hold together, in bytes (about
 /// 35 million samples of integer counts): a file that would take more is
 /// refused as it is read, before the memory runs out (which would lose
 /// every capture the page holds). With it, an analysis within
@@ -174,9 +174,11 @@ fn fits_one_file(bytes: u64, what: &str) -> Result<(), JsError> {
 }
 
 impl Session {
-    /// The memory the page's captures may still take, in bytes (see [`PAGE_CAPTURES_BUDGET`]).
+    /// The memory the page's captures (and their truths) may still take, in
+    /// bytes (see [`PAGE_CAPTURES_BUDGET`]).
     fn captures_room(&self) -> usize {
-        let held: usize = self.workspace.captures().iter().map(|loaded| loaded.capture.held_bytes()).sum();
+        let truth = |loaded: &crate::workspace::LoadedCapture| loaded.truth.as_ref().map_or(0, crate::truth::Truth::held_bytes);
+        let held: usize = self.workspace.captures().iter().map(|loaded| loaded.capture.held_bytes() + truth(loaded)).sum();
         PAGE_CAPTURES_BUDGET.saturating_sub(held)
     }
 }
@@ -343,7 +345,8 @@ impl Session {
     /// ```
     #[wasm_bindgen(js_name = attachTruth)]
     pub fn attach_truth(&mut self, index: usize, name: &str, bytes: &[u8]) -> Result<(), JsError> {
-        self.workspace.attach_truth(index, name, bytes).map_err(js_error)
+        let room = self.captures_room();
+        self.workspace.attach_truth_within(index, name, bytes, Some(room)).map_err(js_error)
     }
 
     /// Removes the truth attached to capture `index`.
