@@ -41,6 +41,26 @@ pub const SETTING_NAMES: [&str; 8] = [
     "euler",
 ];
 
+/// The longest setting name or value, in bytes: none comes near it (the
+/// longest value, the board view's two methods, takes some 30), and an
+/// error echoes what it was given (a link's 10 MB value made a 10 MB message).
+pub const MAX_SETTING_TEXT: usize = 256;
+
+/// Refuses a setting `name` or `value` longer than [`MAX_SETTING_TEXT`],
+/// each quoted short: the one check of every path that sets a setting by name.
+pub(crate) fn check_setting_text(name: &str, value: &str) -> Result<()> {
+    if name.len() > MAX_SETTING_TEXT {
+        return Err(Error::Analysis(format!("no setting is named {}: a name that long is none's", crate::capture::parse::quote(name))));
+    }
+    if value.len() > MAX_SETTING_TEXT {
+        return Err(Error::setting(
+            name,
+            format!("{} is longer than any setting's value ({MAX_SETTING_TEXT} bytes at most)", crate::capture::parse::quote(value)),
+        ));
+    }
+    Ok(())
+}
+
 impl Settings {
     /// The axis maps of the preset in effect.
     pub fn maps(&self) -> crate::sensor::AxisMaps {
@@ -87,6 +107,7 @@ impl Settings {
     /// [`crate::estimators::MethodSettings::set_by_name`]). Nothing changes
     /// when the value is refused; the sensor model is both presets'.
     pub fn set(&mut self, name: &str, value: &str) -> Result<()> {
+        check_setting_text(name, value)?;
         let mut settings = self.clone();
         let number = || -> Result<f64> {
             value.trim().replace(',', ".").parse().map_err(|_| Error::setting(name, format!("expected a number, found `{value}`")))

@@ -642,6 +642,7 @@ impl Workspace {
     /// view). Nothing changes when the value is refused. Says whether the
     /// change was to the display only.
     pub fn set_setting(&mut self, name: &str, value: &str) -> Result<Effect> {
+        crate::analysis::check_setting_text(name, value)?;
         let mut settings = self.settings.clone();
         match name {
             _ if crate::analysis::SETTING_NAMES.contains(&name) || name.contains('.') => settings.set(name, value)?,

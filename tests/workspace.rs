@@ -112,6 +112,13 @@ fn refused_settings_change_nothing() {
         assert!(!error.is_empty(), "{name}={value}");
         assert_eq!(*workspace.settings(), before, "{name}={value}");
     }
+    // A value or a name of ten million characters (a link's): refused, quoted short.
+    let long = "9".repeat(10_000_000);
+    for (name, value) in [("view", long.as_str()), ("cursor", &long), ("gyroscope-scale", &long), ("vqf.tau_acc", &long), (&long, "1")] {
+        let error = workspace.set_setting(name, value).unwrap_err().to_string();
+        assert!(error.len() < 200 && error.contains("(10000000 characters)"), "{}", &error[..error.len().min(200)]);
+        assert_eq!(*workspace.settings(), before);
+    }
     workspace.set_setting("gyroscope-scale", "14,375").unwrap();
     workspace.set_setting("preset", "report").unwrap();
     assert_eq!(workspace.settings().preset, Preset::Report);
