@@ -179,8 +179,8 @@ export function startSession({ onProgress = () => {}, onRecovered = () => {} } =
     // Calls that come while the workspace is made again wait for the fresh worker.
     while (recovering) await recovering;
     if (!CHANGES.has(name) && !RECORDINGS.has(name)) return send(name, args);
-    // Kept before it is sent: its bytes are handed over.
-    const kept = args.map((a) => (a instanceof Uint8Array ? new Blob([a]) : a));
+    // Kept before it is sent: its bytes are handed over (a live chunk is not kept).
+    const kept = CHANGES.has(name) ? args.map((a) => (a instanceof Uint8Array ? new Blob([a]) : a)) : null;
     const result = await send(name, args);
     // A saved workspace opened replaces the whole workspace: what made the one before is moot.
     if (name === 'addFile' && result?.kind === 'workspace') journal.length = 0;
