@@ -143,6 +143,18 @@ impl Lines {
     }
 }
 
+/// The fewest bytes a sample's line takes: ten one-digit numbers, nine
+/// separators and its line end.
+const MIN_SAMPLE_LINE_BYTES: usize = 20;
+
+/// Room for the samples of `bytes`, made once: one a line, but no more
+/// than lines of [`MIN_SAMPLE_LINE_BYTES`] could hold (a file of 300 MB of
+/// blank lines made room for 300 million samples, 6.6 GB, and ran a page's
+/// memory out).
+fn sample_room(bytes: &[u8]) -> usize {
+    (memchr::memchr_iter(b'\n', bytes).count() + 1).min(bytes.len() / MIN_SAMPLE_LINE_BYTES + 1)
+}
+
 /// Files larger than this are read in two halves at once where threads exist.
 #[cfg(not(target_arch = "wasm32"))]
 const PARALLEL_BYTES: usize = 1 << 22;
@@ -156,14 +168,14 @@ fn read_lines(name: &str, bytes: &[u8], delimiter: u8, decimal_comma: bool) -> R
         if let Some(middle) = memchr::memchr(b'\n', &bytes[bytes.len() / 2..]).map(|at| bytes.len() / 2 + at + 1) {
             let (front, back) = bytes.split_at(middle);
             let front_lines = memchr::memchr_iter(b'\n', front).count();
-            let back_lines = memchr::memchr_iter(b'\n', back).count() + 1;
+            let back_lines = sample_room(back);
             let (front, back) = std::thread::scope(|scope| {
                 let back = scope.spawn(|| {
                     let mut lines = Lines::with_capacity(back_lines);
                     read_chunk(name, back, front_lines as u64 + 1, false, delimiter, decimal_comma, &mut lines).map(|_| lines)
                 });
                 // Room for both halves, so joining them copies the second once.
-                let mut lines = Lines::with_capacity(front_lines + back_lines);
+                let mut lines = Lines::with_capacity(sample_room(front) + back_lines);
                 let front = read_chunk(name, front, 1, true, delimiter, decimal_comma, &mut lines).map(|_| lines);
                 // A panic in the reader is a bug; it surfaces as one here.
                 (front, back.join().unwrap_or_else(|panic| std::panic::resume_unwind(panic)))
@@ -182,7 +194,7 @@ fn read_lines(name: &str, bytes: &[u8], delimiter: u8, decimal_comma: bool) -> R
             }
         }
     }
-    let mut lines = Lines::with_capacity(memchr::memchr_iter(b'\n', bytes).count() + 1);
+    let mut lines = Lines::with_capacity(sample_room(bytes));
     read_chunk(name, bytes, 1, true, delimiter, decimal_comma, &mut lines)?;
     Ok(lines)
 }
@@ -211,6 +223,11 @@ pub(super) fn read_chunk(
     let mut line = first_line - 1;
     while start < bytes.len() {
         line += 1;
+        // A blank line, at once (as the field-by-field reading below would skip it).
+        if bytes[start] == b'\n' {
+            start += 1;
+            continue;
+        }
         let record = integer_record(bytes, start, delimiter).or_else(|| fast_record(bytes, start, delimiter, decimal_comma));
         let (values, counts) = match record {
             Some(FastRecord { values, counts, next }) => {
@@ -726,5 +743,17 @@ mod tests {
         assert_eq!(refused(format!("{row}-26,{}-18,278,308,-8,-139,-42,39,6,5\n", " ".repeat(MAX_LINE_BYTES))), expected);
         // A file of one such line: line 1.
         assert_eq!(refused("1,".repeat(MAX_LINE_BYTES)), expected.replace("line 2", "line 1"));
+    }
+
+    #[test]
+    fn room_for_samples_is_a_line_each_and_no_more_than_the_bytes_could_hold() {
+        let row = "-26,-18,278,308,-8,-139,-42,39,6,5\n";
+        assert_eq!(sample_room(row.repeat(1000).as_bytes()), 1001);
+        assert_eq!(sample_room("0,0,0,0,0,0,0,0,0,0\n".repeat(1000).as_bytes()), 1001);
+        assert_eq!(sample_room(&vec![b'\n'; 1_000_000]), 1_000_000 / MIN_SAMPLE_LINE_BYTES + 1);
+        // The same capture either way.
+        let blank = format!("{}{row}", "\n".repeat(100_000));
+        let capture = parse("blank.csv", blank.as_bytes(), ParseOptions::default()).unwrap();
+        assert_eq!((capture.len(), capture.lines.at(0)), (1, 100_001));
     }
 }
