@@ -158,7 +158,7 @@ pub fn load(file: &str, bytes: &[u8]) -> Result<Workspace> {
                 let role: Role = role.parse().map_err(|e: Error| fail(line, e.to_string()))?;
                 let name = String::from_utf8_lossy(take(name_bytes, line)?).into_owned();
                 let capture = parse(&name, take(text_bytes, line)?, ParseOptions::default())?;
-                let index = workspace.add(capture);
+                let index = workspace.try_add(capture).map_err(|e| fail(line, e.to_string()))?;
                 workspace.set_role(index, role)?;
             }
             ["truth", index, name_bytes, text_bytes] => {

@@ -234,6 +234,10 @@ impl IncomingFile {
     }
 }
 
+/// The most captures a workspace takes from files (a live recording is
+/// always kept): far more than a lab session has, few enough to list.
+pub const MAX_CAPTURES: usize = 1000;
+
 /// Rows of the results file in each of [`Workspace::results_csv_part`]'s
 /// parts: a few MB of text each, even with every method.
 pub const RESULTS_PART_ROWS: usize = 1 << 14;
@@ -526,6 +530,19 @@ impl Workspace {
         self.selected = index;
     }
 
+    /// [`Workspace::add`] of a file's capture, refused once the workspace
+    /// holds [`MAX_CAPTURES`]: a saved workspace of a million one-row
+    /// captures loaded, then took 18 s to list, every time the page showed it.
+    pub fn try_add(&mut self, capture: Capture) -> Result<usize> {
+        if self.captures.len() >= MAX_CAPTURES {
+            return Err(Error::Capture {
+                file: capture.name,
+                message: format!("not added: the workspace holds {MAX_CAPTURES} captures, as many as it may; remove some first"),
+            });
+        }
+        Ok(self.add(capture))
+    }
+
     /// Adds a capture with a guessed role; returns its index. A motion
     /// capture, or the first capture, becomes the analysed one.
     pub fn add(&mut self, capture: Capture) -> usize {
@@ -800,7 +817,7 @@ impl Workspace {
         }
         if is_capture(bytes) {
             let capture = crate::capture::parse(name, bytes, options)?;
-            return Ok(Added::Capture(self.add(capture)));
+            return Ok(Added::Capture(self.try_add(capture)?));
         }
         let stem = |n: &str| n.rsplit_once('.').map_or(n.to_string(), |(s, _)| s.to_string());
         let truth_stem = name.strip_suffix(".csv").and_then(|n| n.strip_suffix(".truth")).map(str::to_string).unwrap_or_else(|| stem(name));
@@ -821,7 +838,7 @@ impl Workspace {
             Incoming::Start(bytes) | Incoming::Whole(bytes) => self.add_file_within(&file.name, &bytes, file.options, file.memory_limit),
             Incoming::Capture(reader) => {
                 let capture = reader.finish()?;
-                Ok(Added::Capture(self.add(capture)))
+                Ok(Added::Capture(self.try_add(capture)?))
             }
         }
     }

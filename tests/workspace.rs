@@ -945,3 +945,28 @@ fn a_methods_error_against_the_truth_is_not_redrawn_for_other_methods_shown_or_a
     workspace.set_setting("vqf.tau_accelerometer_s", "30").unwrap();
     assert!(stamps(&workspace).iter().all(|stamp| !zoomed.contains(stamp)));
 }
+
+#[test]
+fn a_workspace_takes_a_thousand_captures_from_files_and_refuses_more_by_name() {
+    use attitude_lab::saved::{load, save};
+    use attitude_lab::workspace::MAX_CAPTURES;
+    let row = b"-26,-18,278,308,-8,-139,-42,39,6,5\n-25,-9,281,308,-8,-139,-41,39,7,32\n";
+    let mut workspace = Workspace::new();
+    for i in 0..MAX_CAPTURES {
+        workspace.add_file(&format!("c{i}.csv"), row, ParseOptions::default()).unwrap();
+    }
+    let error = workspace.add_file("one_more.csv", row, ParseOptions::default()).unwrap_err().to_string();
+    assert_eq!(
+        error,
+        format!("one_more.csv: not added: the workspace holds {MAX_CAPTURES} captures, as many as it may; remove some first")
+    );
+    assert_eq!(workspace.captures().len(), MAX_CAPTURES);
+    // Saved and loaded, the thousand come back; a saved workspace of one more is refused at its line.
+    let saved = save(&workspace);
+    assert_eq!(load("many.attitudelab", saved.as_bytes()).unwrap().captures().len(), MAX_CAPTURES);
+    let record = format!("capture motion 12 {}\none_more.csv{}", row.len(), String::from_utf8_lossy(row));
+    let more = saved.replacen("\ncapture ", &format!("\n{record}capture "), 1);
+    let error = load("more.attitudelab", more.as_bytes()).unwrap_err().to_string();
+    assert!(error.contains("not added: the workspace holds 1000 captures"), "{error}");
+    assert!(error.starts_with("more.attitudelab: line "), "{error}");
+}

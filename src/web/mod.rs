@@ -268,7 +268,7 @@ impl Session {
     #[wasm_bindgen(js_name = addCapture)]
     pub fn add_capture(&mut self, name: &str, bytes: &[u8]) -> Result<usize, JsError> {
         let capture = parse(name, bytes, ParseOptions::default()).map_err(js_error)?;
-        Ok(self.workspace.add(capture))
+        self.workspace.try_add(capture).map_err(js_error)
     }
 
     /// Adds a file as the core decides: a truth file (header with
