@@ -2,16 +2,7 @@
 // name, answers a promise. Byte arrays are handed over, not copied; a File
 // goes as a handle, and the worker reads it.
 
-// The calls that change the workspace: each that succeeds is kept (with
-// its File handles, and a copy of its bytes) so that a fresh worker can be
-// given the same workspace after a trap.
-const CHANGES = new Set(['loadSample', 'addFile', 'attachTruth', 'removeTruth', 'removeCapture', 'setRole', 'select', 'setCalibration', 'setSetting', 'liveStart', 'liveDisconnect']);
-// The calls whose answer may be the index of a live recording just added.
-const RECORDINGS = new Set(['liveFeed', 'liveStopRecording', 'liveDisconnect']);
-// Settings that only say what is shown, each set on its own: among the
-// settings set in a row, only the last of each is kept (the cursor and the
-// zoom change at every move).
-const VIEW_SETTINGS = new Set(['cursor', 'view']);
+import { beforeSending, changeRecord, changes, kept } from './changes.js';
 
 /** What the worker was doing in call `name` with `args`, for a message. */
 function doing(name, args) {
@@ -39,8 +30,6 @@ export function startSession({ onProgress = () => {}, onRecovered = () => {} } =
   const pending = new Map();
   let next = 0;
   let worker = null;
-  // `{name, label, args()}` for each change kept, in the order they ran.
-  const journal = [];
   // While the workspace is made again: a promise that then settles.
   let recovering = null;
   const spawn = () => {
@@ -90,37 +79,8 @@ export function startSession({ onProgress = () => {}, onRecovered = () => {} } =
     old.terminate();
   };
 
-  /** Keeps change `name` (with `args` as kept before it was sent). */
-  const keep = (name, args) => {
-    if (name === 'setSetting') {
-      // Set in a row: the same setting's last value stands for the earlier.
-      for (let i = journal.length - 1; i >= 0 && journal[i].name === 'setSetting'; i--) {
-        const earlier = journal[i].setting;
-        if (earlier === args[0] && (i === journal.length - 1 || VIEW_SETTINGS.has(earlier))) {
-          journal.splice(i, 1);
-          break;
-        }
-      }
-    }
-    const bytes = name === 'attachTruth';
-    journal.push({
-      name,
-      setting: name === 'setSetting' ? args[0] : undefined,
-      label: name === 'addFile' ? args[0] : name === 'attachTruth' ? `the truth ${args[1]}` : name === 'setSetting' ? `the setting ${args[0]}=${args[1]}` : name,
-      // A truth's bytes go as bytes again; a file (a Blob) the worker reads.
-      args: async () => (bytes ? [args[0], args[1], new Uint8Array(await args[2].arrayBuffer())] : args),
-    });
-  };
-
-  /** Keeps the live recording added at `index`: its text, name and role. */
-  const keepRecording = (index) => {
-    const text = Promise.all([send('captureName', [index]), send('textBlob', ['captureCsv', 'text/csv', index]), send('captures', [])]);
-    const entry = { name: 'addFile', label: `the live recording ${index + 1}`, args: async () => (await text).slice(0, 2) };
-    journal.push(entry);
-    // Read back as a file, its role is guessed again: it is set as recorded.
-    journal.push({ name: 'setRole', label: `the live recording's role`, args: async () => [index, (await text)[2][index].role] });
-    text.then(([name]) => { entry.label = name; }, () => {});
-  };
+  // What made the workspace, to make it again after a trap (see changes.js).
+  const record = changeRecord(send);
 
   /**
    * Makes the workspace again in a fresh worker after `trapped` (a call,
@@ -130,35 +90,11 @@ export function startSession({ onProgress = () => {}, onRecovered = () => {} } =
   const recover = (trapped, error) => {
     const waiting = [...pending.values()];
     pending.clear();
-    const changed = trapped !== undefined && CHANGES.has(trapped.name);
+    const changed = trapped !== undefined && changes(trapped.name);
     const what = trapped ? ` while ${doing(trapped.name, trapped.args)}` : '';
     replace();
     recovering = (async () => {
-      const stoppedAgain = [];
-      const skipped = new Set();
-      let failed = [];
-      // A change that traps again is left out, and the rest made anew.
-      for (let done = false; !done;) {
-        done = true;
-        failed = [];
-        for (let i = 0; i < journal.length; i++) {
-          if (skipped.has(i)) continue;
-          try {
-            await send(journal[i].name, await journal[i].args());
-          } catch (again) {
-            if (again.trapped) {
-              skipped.add(i);
-              stoppedAgain.push(`${journal[i].label} (it stopped the module again)`);
-              replace();
-              done = false;
-              break;
-            }
-            failed.push(`${journal[i].label} (${again.message})`);
-          }
-        }
-      }
-      for (const i of [...skipped].sort((a, b) => b - a)) journal.splice(i, 1);
-      failed = [...stoppedAgain, ...failed];
+      const failed = await record.replay(replace);
       const restored = failed.length === 0
         ? 'a fresh one has read your files again and set your settings again: the workspace is as it was before'
         : `a fresh one has read your files again and set your settings again, except ${failed.join('; ')}`;
@@ -178,14 +114,11 @@ export function startSession({ onProgress = () => {}, onRecovered = () => {} } =
   const call = async (name, args) => {
     // Calls that come while the workspace is made again wait for the fresh worker.
     while (recovering) await recovering;
-    if (!CHANGES.has(name) && !RECORDINGS.has(name)) return send(name, args);
+    if (!kept(name)) return send(name, args);
     // Kept before it is sent: its bytes are handed over (a live chunk is not kept).
-    const kept = CHANGES.has(name) ? args.map((a) => (a instanceof Uint8Array ? new Blob([a]) : a)) : null;
+    const before = changes(name) ? beforeSending(args) : args;
     const result = await send(name, args);
-    // A saved workspace opened replaces the whole workspace: what made the one before is moot.
-    if (name === 'addFile' && result?.kind === 'workspace') journal.length = 0;
-    if (CHANGES.has(name)) keep(name, kept);
-    if (RECORDINGS.has(name) && typeof result === 'number') keepRecording(result);
+    record.keep(name, before, result);
     return result;
   };
   // A wasm module's memory only grows: after a big capture is removed, the

@@ -498,34 +498,27 @@ mod tests {
         let mut text = b"-26,-18,278,308,-8,-139,-42,39,6,5\n-25,-9,281,308,-8,-139,-41,39,7,32\n".repeat(100);
         // Line 201 never ends: 4 MB of commas.
         text.extend(std::iter::repeat_n(b',', 4 << 20));
-        let whole = parse("chunks.csv", &text, ParseOptions::default()).unwrap_err();
-        assert!(whole.to_string().contains("line 201: the line is longer than the 64 KB"), "{whole}");
-        let mut fed = 0;
-        let error = read_in_chunks(&text, || {
-            fed += 4096;
-            4096
-        })
-        .unwrap_err();
-        assert_eq!(error, whole);
-        // Refused once the line passed the limit, not at the file's end.
-        assert!(fed < (1 << 20), "{fed} bytes fed");
-        // The same for a first data line that never ends, after comments;
-        // one with CRs in it (which may be its line ends) is read whole, as `parse` reads it.
-        for (text, early) in [(b"# a comment\n\n".to_vec(), true), (b"# a comment\r\n".to_vec(), true), (Vec::new(), true)] {
-            let mut text = text;
-            text.extend(b"1,".repeat(2 << 20));
-            let whole = parse("chunks.csv", &text, ParseOptions::default()).unwrap_err();
-            let line = if text.starts_with(b"#") { text.iter().filter(|&&b| b == b'\n').count() + 1 } else { 1 };
+        // Refused once the line passed the limit, with `parse`'s own error, not at the file's end.
+        let refused_early = |text: &[u8], line: usize| {
+            let whole = parse("chunks.csv", text, ParseOptions::default()).unwrap_err();
             assert!(whole.to_string().contains(&format!("line {line}: the line is longer than the 64 KB")), "{whole}");
             let mut fed = 0;
-            let error = read_in_chunks(&text, || {
+            let error = read_in_chunks(text, || {
                 fed += 4096;
                 4096
             })
             .unwrap_err();
             assert_eq!(error, whole);
-            assert_eq!(fed < (1 << 20), early, "{fed} bytes fed");
+            assert!(fed < (1 << 20), "{fed} bytes fed");
+        };
+        refused_early(&text, 201);
+        // The same for a first data line that never ends, after comments or first.
+        for (start, line) in [(&b"# a comment\n\n"[..], 3), (b"# a comment\r\n", 2), (b"", 1)] {
+            let mut text = start.to_vec();
+            text.extend(b"1,".repeat(2 << 20));
+            refused_early(&text, line);
         }
+        // One with CRs in it (which may be its line ends) is read whole, as `parse` reads it.
         let mut old_mac = b"-26,-18,278,308,-8,-139,-42,39,6,5\r".repeat(40_000);
         old_mac.extend(b"1,".repeat(MAX_LINE_BYTES));
         let whole = parse("chunks.csv", &old_mac, ParseOptions::default()).unwrap_err();

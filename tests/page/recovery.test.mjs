@@ -10,7 +10,7 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
-import { canvasInk, readyCount, useHarness, waitForRefresh } from './harness.mjs';
+import { canvasInk, readyCount, savedWorkspace, useHarness, waitForRefresh } from './harness.mjs';
 
 const harness = useHarness();
 
@@ -213,9 +213,7 @@ test('a live recording comes back after a trap, the same rows in the same role, 
 
 test('a saved workspace opened before a trap comes back as it was opened', async () => {
   const { page, errors } = await openPage();
-  const saving = page.waitForEvent('download');
-  await page.click('#save-workspace');
-  const saved = readFileSync(await (await saving).path());
+  const saved = await savedWorkspace(page);
   const sample = await listed(page);
   await drop(page, [{ name: 'dropped.csv', text: ROWS }]);
   const previous = await readyCount(page);

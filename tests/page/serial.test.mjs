@@ -8,7 +8,7 @@ import assert from 'node:assert/strict';
 import { execFileSync } from 'node:child_process';
 import { mkdirSync, readFileSync } from 'node:fs';
 import { join } from 'node:path';
-import { cli, output, useHarness } from './harness.mjs';
+import { cli, output, savedWorkspace, useHarness } from './harness.mjs';
 
 const harness = useHarness();
 let sourceLines;
@@ -326,9 +326,7 @@ test('leaving the page asks first while a live recording is held in it only, and
 test('opening a saved workspace asks first when it would replace a live recording held in the page only', async () => {
   const { page, errors } = await openPage();
   // A saved workspace: the sample's, from the page's own button.
-  const saving = page.waitForEvent('download');
-  await page.click('#save-workspace');
-  const saved = readFileSync(await (await saving).path());
+  const saved = await savedWorkspace(page);
   await page.fill('#record-count', '100');
   await page.selectOption('#record-role', 'rest');
   await connect(page, { held: true });
