@@ -135,7 +135,7 @@ pub fn timing_table(captures: &[(&Capture, &TimingDiagnostics)]) -> Table {
             "none".to_string()
         } else {
             let lines: Vec<String> = timing.gaps.iter().take(3).map(|g| format!("line {} ({:.0} ms)", g.line, g.interval_ms)).collect();
-            let more = if timing.gaps.len() > 3 { format!(" +{}", timing.gaps.len() - 3) } else { String::new() };
+            let more = if timing.gap_count > 3 { format!(" +{}", timing.gap_count - 3) } else { String::new() };
             format!("{}{more}", lines.join(", "))
         };
         table.rows.push(vec![

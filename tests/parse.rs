@@ -125,9 +125,14 @@ fn timing_diagnostics_find_gaps() {
     assert_eq!(timing.interval_min_ms, 32.0);
     assert_eq!(timing.interval_median_ms, 33.0);
     assert_eq!(timing.interval_max_ms, 200.0);
-    assert_eq!(timing.gaps.len(), 1);
+    assert_eq!((timing.gaps.len(), timing.gap_count), (1, 1));
     assert_eq!(timing.gaps[0].line, 6);
     assert_relative_eq!(timing.mean_rate_hz, 6.0 / 0.365, epsilon = 1e-9);
+    // A bursty log, every fourth interval a gap: the first thousand kept, all counted.
+    let bursty: String = (0..8001).map(|i| format!("0,0,256,300,0,-100,0,0,0,{}\n", if i % 4 == 0 { 40 } else { 10 })).collect();
+    let timing = detect(bursty.as_bytes()).unwrap().timing();
+    assert_eq!((timing.gaps.len(), timing.gap_count), (attitude_lab::capture::MAX_GAPS_KEPT, 2000));
+    assert_eq!(timing.gaps[999].line, 4001);
 }
 
 #[test]

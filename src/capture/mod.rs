@@ -19,7 +19,7 @@ pub use parse::{parse, ParseOptions, MAX_WARNINGS_KEPT};
 pub use reader::CaptureReader;
 pub(crate) use reader::{check_bytes, too_big};
 pub use samples::Samples;
-pub use time::{Gap, TimeColumn, TimingDiagnostics, MAX_GAP_FACTOR, MAX_INTERVAL_S, MIN_GAP_S};
+pub use time::{Gap, TimeColumn, TimingDiagnostics, MAX_GAPS_KEPT, MAX_GAP_FACTOR, MAX_INTERVAL_S, MIN_GAP_S};
 pub(crate) use write::estimated_text_bytes;
 pub use write::{lab_format_bytes, to_lab_format, write_lab_format};
 

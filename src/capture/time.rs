@@ -114,9 +114,17 @@ pub struct TimingDiagnostics {
     pub interval_median_ms: f64,
     /// Longest interval, in ms.
     pub interval_max_ms: f64,
-    /// Intervals longer than three median intervals.
+    /// Intervals longer than three median intervals: the first
+    /// [`MAX_GAPS_KEPT`], in order.
     pub gaps: Vec<Gap>,
+    /// How many such intervals there are in all.
+    pub gap_count: usize,
 }
+
+/// The most gaps [`TimingDiagnostics`] keeps (each 24 bytes): up to half a
+/// capture's intervals can be gaps, and a page keeps each capture's
+/// diagnostics (a bursty log of 35 million rows would have kept 400 MB).
+pub const MAX_GAPS_KEPT: usize = 1000;
 
 impl TimingDiagnostics {
     /// Computes the statistics from sample times in s and their file lines.
@@ -137,14 +145,18 @@ impl TimingDiagnostics {
                 interval_median_ms: 0.0,
                 interval_max_ms: 0.0,
                 gaps: Vec::new(),
+                gap_count: 0,
             };
         }
         let median = crate::stats::median(&intervals);
         let (interval_min_ms, interval_max_ms) = crate::stats::min_max(&intervals);
+        let gap = |interval: f64| interval > 3.0 * median;
+        let gap_count = intervals.iter().filter(|&&interval| gap(interval)).count();
         let gaps = intervals
             .iter()
             .enumerate()
-            .filter(|(_, &interval)| interval > 3.0 * median)
+            .filter(|(_, &interval)| gap(interval))
+            .take(MAX_GAPS_KEPT)
             .map(|(i, &interval_ms)| Gap { index: i + 1, line: lines.get(i + 1).unwrap_or(0), interval_ms })
             .collect();
         TimingDiagnostics {
@@ -155,6 +167,7 @@ impl TimingDiagnostics {
             interval_median_ms: median,
             interval_max_ms,
             gaps,
+            gap_count,
         }
     }
 }

@@ -444,7 +444,7 @@ impl Session {
                 ("durationS", timing.duration_s.into()),
                 ("rateHz", timing.mean_rate_hz.into()),
                 ("timeColumn", capture.time_column.name().into()),
-                ("gaps", timing.gaps.len().into()),
+                ("gaps", timing.gap_count.into()),
                 ("role", loaded.role.key().into()),
                 ("analysed", (self.workspace.selected() == Some(index)).into()),
                 ("calibration", (calibration == Some(index)).into()),
