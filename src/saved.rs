@@ -2,6 +2,9 @@
 //! truth file, the calibration choice, the capture analysed and every
 //! setting, in one text file that loads back into the same page.
 //!
+//! A `sample` line marks one of the simulated sample's captures, which an
+//! automatic calibration pairs only with each other.
+//!
 //! The format is line-based; a capture's or a truth file's name and text
 //! follow their header line as counted bytes, so any name or content
 //! survives:
@@ -12,6 +15,7 @@
 //! <name><text>
 //! truth <capture index> <name bytes> <text bytes>
 //! <name><text>
+//! sample <capture index>
 //! calibration auto | itself | <capture index>
 //! selected <capture index>
 //! setting <name>=<value>
@@ -108,6 +112,11 @@ pub fn save(workspace: &Workspace) -> String {
             push_record(&mut out, &format!("truth {index}"), &truth.name, |out| write_truth(truth, out));
         }
     }
+    for (index, loaded) in workspace.captures().iter().enumerate() {
+        if loaded.is_sample() {
+            let _ = writeln!(out, "sample {index}");
+        }
+    }
     let calibration = match workspace.calibration_choice() {
         CalibrationChoice::Auto => "auto".to_string(),
         CalibrationChoice::Itself => "itself".to_string(),
@@ -165,6 +174,10 @@ pub fn load(file: &str, bytes: &[u8]) -> Result<Workspace> {
                 let index: usize = index.parse().map_err(|_| fail(line, format!("expected a capture index, found `{index}`")))?;
                 let name = String::from_utf8_lossy(take(name_bytes, line)?).into_owned();
                 workspace.attach_truth(index, &name, take(text_bytes, line)?)?;
+            }
+            ["sample", index] => {
+                let index = index.parse().map_err(|_| fail(line, format!("expected a capture index, found `{index}`")))?;
+                workspace.mark_sample(index).map_err(|e| fail(line, e.to_string()))?;
             }
             ["calibration", choice] => {
                 let choice = match *choice {

@@ -89,7 +89,10 @@ pub fn guess_role(capture: &Capture, model: &SensorModel) -> Role {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum CalibrationChoice {
     /// The most recently added rest capture other than the analysed one
-    /// (the default): captures dropped after the sample calibrate each other.
+    /// and from the same source (the default): the simulated sample's rest
+    /// capture calibrates only the sample's captures, since it is another
+    /// board's, and captures dropped after the sample calibrate each other.
+    /// With none, the analysed capture calibrates itself.
     #[default]
     Auto,
     /// None: the analysed capture itself (the report's own practice).
@@ -107,6 +110,8 @@ pub struct LoadedCapture {
     pub role: Role,
     /// Ground truth attached to it, one row per capture row.
     pub truth: Option<Truth>,
+    /// One of the simulated sample's captures ([`Workspace::load_sample`]).
+    sample: bool,
     /// Its nine raw channels' extremes per block (accelerometer, magnetometer,
     /// gyroscope; x, y, z each), computed when its sensors are first drawn.
     sensor_extremes: std::sync::OnceLock<std::sync::Arc<[plot::BlockExtremes; 9]>>,
@@ -115,6 +120,12 @@ pub struct LoadedCapture {
 }
 
 impl LoadedCapture {
+    /// Whether it is one of the simulated sample's captures, which an
+    /// automatic calibration pairs only with each other.
+    pub fn is_sample(&self) -> bool {
+        self.sample
+    }
+
     /// Its sampling diagnostics ([`Capture::timing`]), computed once: the
     /// page lists them for every capture at every refresh.
     pub fn timing(&self) -> &TimingDiagnostics {
@@ -543,11 +554,41 @@ impl Workspace {
         Ok(self.add(capture))
     }
 
-    /// Adds a capture with a guessed role; returns its index. A motion
-    /// capture, or the first capture, becomes the analysed one.
+    /// Adds a capture of the user's with a guessed role; returns its index.
+    /// A motion capture, or the first capture, becomes the analysed one.
     pub fn add(&mut self, capture: Capture) -> usize {
+        self.add_from(capture, false)
+    }
+
+    /// Adds the simulator's four lab captures (rest, phone, clap, motion)
+    /// for `seed` as the sample; returns the index of the first.
+    pub fn load_sample(&mut self, seed: u64) -> usize {
+        let first = self.captures.len();
+        for simulated in crate::simulate::simulate_lab(seed, &crate::simulate::SimulatorSettings::default()) {
+            self.add_from(simulated.capture, true);
+        }
+        first
+    }
+
+    /// Marks capture `index` as one of the simulated sample's (a saved
+    /// workspace says which were).
+    pub(crate) fn mark_sample(&mut self, index: usize) -> Result<()> {
+        self.check(index)?;
+        self.captures[index].sample = true;
+        self.invalidate();
+        Ok(())
+    }
+
+    fn add_from(&mut self, capture: Capture, sample: bool) -> usize {
         let role = guess_role(&capture, &self.settings.corrected.sensor);
-        self.captures.push(LoadedCapture { capture, role, truth: None, sensor_extremes: Default::default(), timing: Default::default() });
+        self.captures.push(LoadedCapture {
+            capture,
+            role,
+            truth: None,
+            sample,
+            sensor_extremes: Default::default(),
+            timing: Default::default(),
+        });
         let index = self.captures.len() - 1;
         if self.selected.is_none() || role == Role::Motion {
             self.choose(Some(index));
@@ -635,7 +676,11 @@ impl Workspace {
             CalibrationChoice::Itself => None,
             CalibrationChoice::Capture(index) => Some(index),
             CalibrationChoice::Auto => {
-                self.captures.iter().enumerate().rposition(|(i, c)| c.role == Role::Rest && Some(i) != self.selected)
+                let sample = self.selected.and_then(|s| self.captures.get(s)).map(LoadedCapture::is_sample);
+                self.captures
+                    .iter()
+                    .enumerate()
+                    .rposition(|(i, c)| c.role == Role::Rest && Some(i) != self.selected && sample.is_none_or(|sample| c.sample == sample))
             }
         }
     }

@@ -3,11 +3,14 @@
 
 mod common;
 
+use approx::assert_relative_eq;
 use attitude_lab::capture::ParseOptions;
 use attitude_lab::plot::ChartStyle;
+use attitude_lab::presets::corrected::BiasSource;
 use attitude_lab::presets::Preset;
-use attitude_lab::simulate::{simulate_lab, SimulatorSettings};
+use attitude_lab::simulate::{simulate, simulate_lab, BoardErrors, Scenario, SimulatorSettings};
 use attitude_lab::workspace::{Added, CalibrationChoice, Chart, IncomingFile, Role, Workspace};
+use nalgebra::Vector3;
 use plotters::prelude::*;
 
 /// Sample `k` of a method's angles in °: its own (the trapezoid's), else its
@@ -34,11 +37,10 @@ fn drawn(workspace: &mut Workspace, chart: Chart, size: (u32, u32)) -> (String, 
     (svg, frames)
 }
 
+/// The page's sample: the simulator's four captures for seed 1.
 fn sample() -> Workspace {
     let mut workspace = Workspace::new();
-    for simulated in simulate_lab(1, &SimulatorSettings::default()) {
-        workspace.add(simulated.capture);
-    }
+    assert_eq!(workspace.load_sample(1), 0);
     workspace
 }
 
@@ -67,6 +69,51 @@ fn captures_dropped_after_the_sample_calibrate_each_other() {
     assert_eq!(name(workspace.calibration()).as_deref(), Some("data_parada.txt"));
     let study: Vec<&str> = workspace.interference_captures().iter().map(|c| c.name.as_str()).collect();
     assert_eq!(study, ["data_parada.txt", "data_cel.txt", "data_palmas.txt"]);
+}
+
+#[test]
+fn a_capture_of_another_board_dropped_on_the_sample_calibrates_itself_not_by_the_samples_rest_capture() {
+    // Another board: its gyroscope's zero-rate offset is not the sample's.
+    let errors = BoardErrors { gyroscope_bias: Vector3::new(30.0, -25.0, 50.0), ..BoardErrors::default() };
+    let settings = SimulatorSettings { errors, ..SimulatorSettings::default() };
+    let theirs = |scenario, name: &str| {
+        let mut capture = simulate(scenario, 5, &settings).capture;
+        capture.name = name.to_string();
+        capture
+    };
+    let mut workspace = sample();
+    assert!(workspace.captures().iter().all(|c| c.is_sample()));
+    let motion = workspace.add(theirs(Scenario::Motion, "my_motion.csv"));
+    assert!(!workspace.captures()[motion].is_sample());
+    assert_eq!(workspace.selected(), Some(motion));
+    assert_eq!(workspace.calibration(), None, "the sample's rest capture is another board's");
+    let bias = workspace.analysis().unwrap().corrected.gyroscope_bias.map(f64::to_degrees);
+    // The bias comes from the capture's own rest at its start: its board's.
+    assert_relative_eq!(bias, errors.gyroscope_bias / 14.375, epsilon = 0.05);
+    let alone = {
+        let mut alone = Workspace::new();
+        alone.add(theirs(Scenario::Motion, "my_motion.csv"));
+        alone.analysis().unwrap().corrected.gyroscope_bias
+    };
+    assert_eq!(workspace.analysis().unwrap().corrected.gyroscope_bias, alone);
+
+    // Their own rest capture calibrates it; the sample's motion keeps the sample's.
+    let rest = workspace.add(theirs(Scenario::Rest, "my_rest.csv"));
+    assert_eq!(workspace.captures()[rest].role, Role::Rest);
+    assert_eq!(workspace.calibration(), Some(rest));
+    workspace.select(3).unwrap();
+    assert_eq!(workspace.calibration(), Some(0));
+    let BiasSource::Calibration { capture, .. } = &workspace.analysis().unwrap().corrected.bias_source else { panic!() };
+    assert_eq!(capture, "sim_rest.csv");
+
+    // A saved workspace says which captures are the sample's.
+    let loaded = attitude_lab::saved::load("saved.attitudelab", attitude_lab::saved::save(&workspace).as_bytes()).unwrap();
+    let samples = |w: &Workspace| w.captures().iter().map(|c| c.is_sample()).collect::<Vec<_>>();
+    assert_eq!(samples(&loaded), [true, true, true, true, false, false]);
+    assert_eq!(loaded.calibration(), Some(0));
+    let mut loaded = loaded;
+    loaded.select(motion).unwrap();
+    assert_eq!(loaded.calibration(), Some(rest));
 }
 
 #[test]

@@ -80,8 +80,12 @@ export function renderSettings(form, settings, methods, captures, calibrationCho
   form.querySelector('#method-settings').disabled = settings.preset === 'report';
 
   const calibration = form.elements.calibration;
+  // Auto names the capture it chose (the core's choice: the latest rest
+  // capture from the analysed one's source, the sample or the user's files).
+  const chosen = calibrationChoice === 'auto' ? captures.find((c) => c.calibration) : undefined;
+  const auto = calibrationChoice !== 'auto' ? 'auto: the latest rest capture' : chosen ? `auto: ${chosen.name}` : 'auto: none, the analysed capture itself';
   calibration.replaceChildren(
-    new Option('auto: the latest rest capture', 'auto'),
+    new Option(auto, 'auto'),
     new Option('none: the analysed capture itself', 'itself'),
     ...captures.map((c) => new Option(c.name, String(c.index))),
   );

@@ -15,7 +15,7 @@ use web_sys::OffscreenCanvas;
 use crate::capture::{parse, to_lab_format, ParseOptions};
 use crate::estimators::{handoff, Method};
 use crate::plot::ChartStyle;
-use crate::simulate::{simulate, simulate_lab, Scenario, SimulatorSettings};
+use crate::simulate::{simulate, Scenario, SimulatorSettings};
 use crate::workspace::{Added, CalibrationChoice, Chart, Effect, IncomingFile, Role, Workspace};
 use convert::{array, object};
 
@@ -204,18 +204,16 @@ impl Session {
     }
 
     /// Adds the simulator's four lab captures (rest, phone, clap, motion) for
-    /// `seed`; returns the index of the first.
+    /// `seed` as the sample (its rest capture calibrates only its own, see
+    /// [`crate::workspace::Workspace::load_sample`]); returns the index of
+    /// the first.
     ///
     /// ```js
     /// const first = session.loadSample(1);
     /// ```
     #[wasm_bindgen(js_name = loadSample)]
     pub fn load_sample(&mut self, seed: u32) -> usize {
-        let first = self.workspace.captures().len();
-        for simulated in simulate_lab(u64::from(seed), &SimulatorSettings::default()) {
-            self.workspace.add(simulated.capture);
-        }
-        first
+        self.workspace.load_sample(u64::from(seed))
     }
 
     /// Reads a simulated capture of `rows` rows as a dropped file is read
@@ -425,9 +423,11 @@ impl Session {
     }
 
     /// Every capture as `{index, name, rows, durationS, rateHz, timeColumn,
-    /// role, analysed, calibration, gaps, truth, warnings}` (`truth`: the
-    /// attached truth file's name, or null; `warnings`: what the parser
-    /// handled, by line, at most five and a count of the rest).
+    /// role, sample, analysed, calibration, gaps, truth, warnings}`
+    /// (`sample`: one of the simulated sample's; `calibration`: the one
+    /// calibrating the analysed capture; `truth`: the attached truth file's
+    /// name, or null; `warnings`: what the parser handled, by line, at most
+    /// five and a count of the rest).
     ///
     /// ```js
     /// for (const c of session.captures()) console.log(c.name, c.role);
@@ -446,6 +446,7 @@ impl Session {
                 ("timeColumn", capture.time_column.name().into()),
                 ("gaps", timing.gap_count.into()),
                 ("role", loaded.role.key().into()),
+                ("sample", loaded.is_sample().into()),
                 ("analysed", (self.workspace.selected() == Some(index)).into()),
                 ("calibration", (calibration == Some(index)).into()),
                 ("truth", loaded.truth.as_ref().map_or(JsValue::NULL, |t| t.name.as_str().into())),

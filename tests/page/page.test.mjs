@@ -223,7 +223,9 @@ test('a bad file shows its error beside the captures, and the others stay loaded
   assert.deepEqual(messages, ['broken.csv: line 2, column 8 (gy): expected a number, found `x8`']);
   const names = await page.$$eval('#capture-list tbody .name', (cells) => cells.map((c) => c.textContent));
   assert.equal(names.length, 5);
-  assert.ok(names.includes('good.csv (calibration)'), names.join(', '));
+  // The sample's motion is analysed, on the sample's rest capture: good.csv
+  // (a rest capture of another board) calibrates only the user's captures.
+  assert.ok(names.includes('sim_rest.csv (calibration)') && names.includes('good.csv'), names.join(', '));
   // A bad setting is refused with a message; the old value and the analysis stay.
   const previous = await readyCount(page);
   await page.fill('input[name="accelerometer-map"]', 'x,x,z');
