@@ -54,7 +54,7 @@ export function renderCaptures(tbody, captures, actions, analysisError) {
     const meta = document.createElement('div');
     meta.className = 'meta';
     const gaps = capture.gaps > 0 ? `, ${capture.gaps} gaps` : '';
-    meta.textContent = `${capture.sample ? 'simulated sample · ' : ''}${capture.rows} rows · ${capture.rateHz.toFixed(1)} Hz · ${capture.durationS.toFixed(1)} s · ${capture.timeColumn}${gaps}`;
+    meta.textContent = `${capture.sample ? 'sample · ' : ''}${capture.rows} rows · ${capture.rateHz.toFixed(1)} Hz · ${capture.durationS.toFixed(1)} s · ${capture.timeColumn}${gaps}`;
     const truth = document.createElement('div');
     truth.className = 'truth';
     if (capture.truth) {

@@ -74,10 +74,10 @@ test('a truth file dropped with its capture scores every method as the CLI does'
 
   // The trial calibrates itself (its own rest windows), as the CLI does
   // without --calibration: the sample's rest capture is another board's,
-  // and calibrates only the sample's captures (listed as the sample's).
+  // and calibrates only the sample's captures (marked in the list).
   const calibration = await page.$eval('select[name="calibration"]', (select) => select.selectedOptions[0].textContent);
   assert.equal(calibration, 'auto: none, the analysed capture itself');
-  const listed = await page.$$eval('#capture-list tbody tr', (rows) => rows.map((r) => [r.querySelector('.name').textContent, /^simulated sample · /.test(r.querySelector('.meta').textContent)]));
+  const listed = await page.$$eval('#capture-list tbody tr', (rows) => rows.map((r) => [r.querySelector('.name').textContent, /^sample · /.test(r.querySelector('.meta').textContent)]));
   assert.deepEqual(listed, [['sim_rest.csv', true], ['sim_phone.csv', true], ['sim_clap.csv', true], ['sim_motion.csv', true], [`${trial}.csv`, false]]);
   let previous;
   const evaluate = (extra = []) => cliTable(execFileSync(cli, ['evaluate', join(broad, `${trial}.csv`), '--truth', join(broad, `${trial}.truth.csv`), ...extra], { encoding: 'utf8' }), 'Errors against the truth');
