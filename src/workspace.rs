@@ -676,12 +676,19 @@ impl Workspace {
             CalibrationChoice::Itself => None,
             CalibrationChoice::Capture(index) => Some(index),
             CalibrationChoice::Auto => {
-                let sample = self.selected.and_then(|s| self.captures.get(s)).map(LoadedCapture::is_sample);
-                self.captures
-                    .iter()
-                    .enumerate()
-                    .rposition(|(i, c)| c.role == Role::Rest && Some(i) != self.selected && sample.is_none_or(|sample| c.sample == sample))
+                self.captures.iter().enumerate().rposition(|(i, c)| c.role == Role::Rest && Some(i) != self.selected && self.same_source(c))
             }
+        }
+    }
+
+    /// Whether `capture` comes from the analysed capture's source (the
+    /// sample, or the user's files), or nothing is analysed: the sample's
+    /// board is not the user's, so its rest and interference captures
+    /// describe only the sample's captures, and the user's only the user's.
+    fn same_source(&self, capture: &LoadedCapture) -> bool {
+        match self.selected.and_then(|s| self.captures.get(s)) {
+            Some(analysed) => analysed.sample == capture.sample,
+            None => true,
         }
     }
 
@@ -1199,19 +1206,20 @@ impl Workspace {
     }
 
     /// The rest capture in effect: the calibration capture, else the latest
-    /// capture whose role is rest.
+    /// capture whose role is rest from the analysed capture's source (the
+    /// analysed one itself, when it is at rest).
     pub fn rest_capture(&self) -> Option<&Capture> {
-        let index = self.calibration().or_else(|| self.captures.iter().rposition(|c| c.role == Role::Rest))?;
+        let index = self.calibration().or_else(|| self.captures.iter().rposition(|c| c.role == Role::Rest && self.same_source(c)))?;
         self.captures.get(index).map(|c| &c.capture)
     }
 
     /// The rest capture in effect and the two most recent interference
-    /// captures (the lab's phone and clapping), in load order, for the
-    /// interference study.
+    /// captures (the lab's phone and clapping) from the analysed capture's
+    /// source, in load order, for the interference study.
     pub fn interference_captures(&self) -> Vec<&Capture> {
-        let rest = self.calibration().or_else(|| self.captures.iter().rposition(|c| c.role == Role::Rest));
-        let mut captures: Vec<&Capture> = rest.and_then(|i| self.captures.get(i)).map(|c| &c.capture).into_iter().collect();
-        let interference: Vec<&Capture> = self.captures.iter().filter(|c| c.role == Role::Interference).map(|c| &c.capture).collect();
+        let mut captures: Vec<&Capture> = self.rest_capture().into_iter().collect();
+        let interference: Vec<&Capture> =
+            self.captures.iter().filter(|c| c.role == Role::Interference && self.same_source(c)).map(|c| &c.capture).collect();
         captures.extend(&interference[interference.len().saturating_sub(2)..]);
         captures
     }
@@ -1398,7 +1406,9 @@ impl Workspace {
         let corrected_settings = self.settings.corrected.clone();
         let all: Vec<(&Capture, &TimingDiagnostics)> = self.captures.iter().map(|c| (&c.capture, c.timing())).collect();
         let mut result = vec![tables::timing_table(&all)];
-        let interference = tables::interference_tables(&self.interference_captures(), &model, &corrected_settings);
+        // No study without its captures (none from the analysed capture's source).
+        let study = self.interference_captures();
+        let interference = (!study.is_empty()).then(|| tables::interference_tables(&study, &model, &corrected_settings));
         let analysis = self.analysis()?;
         if let Some(report) = &analysis.report {
             result.extend(tables::report_error_tables(report));
@@ -1419,7 +1429,7 @@ impl Workspace {
                 result.extend(tables::allan_tables(&capture.name, points));
             }
         }
-        result.extend(interference);
+        result.extend(interference.into_iter().flatten());
         Ok(result)
     }
 

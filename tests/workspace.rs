@@ -87,6 +87,12 @@ fn a_capture_of_another_board_dropped_on_the_sample_calibrates_itself_not_by_the
     assert!(!workspace.captures()[motion].is_sample());
     assert_eq!(workspace.selected(), Some(motion));
     assert_eq!(workspace.calibration(), None, "the sample's rest capture is another board's");
+    // Nor are the sample's rest and interference captures this board's noise and study.
+    assert!(workspace.rest_capture().is_none());
+    assert!(workspace.interference_captures().is_empty());
+    let ids: Vec<String> = workspace.tables().unwrap().iter().map(|t| t.id.to_string()).collect();
+    assert!(!ids.iter().any(|id| id.starts_with("interference") || id.starts_with("allan")), "{ids:?}");
+    assert!(!workspace.charts().iter().any(|c| matches!(c, Chart::Interference | Chart::Allan)));
     let bias = workspace.analysis().unwrap().corrected.gyroscope_bias.map(f64::to_degrees);
     // The bias comes from the capture's own rest at its start: its board's.
     assert_relative_eq!(bias, errors.gyroscope_bias / 14.375, epsilon = 0.05);
@@ -101,8 +107,11 @@ fn a_capture_of_another_board_dropped_on_the_sample_calibrates_itself_not_by_the
     let rest = workspace.add(theirs(Scenario::Rest, "my_rest.csv"));
     assert_eq!(workspace.captures()[rest].role, Role::Rest);
     assert_eq!(workspace.calibration(), Some(rest));
+    let study = |w: &Workspace| w.interference_captures().iter().map(|c| c.name.clone()).collect::<Vec<_>>();
+    assert_eq!(study(&workspace), ["my_rest.csv"]);
     workspace.select(3).unwrap();
     assert_eq!(workspace.calibration(), Some(0));
+    assert_eq!(study(&workspace), ["sim_rest.csv", "sim_phone.csv", "sim_clap.csv"]);
     let BiasSource::Calibration { capture, .. } = &workspace.analysis().unwrap().corrected.bias_source else { panic!() };
     assert_eq!(capture, "sim_rest.csv");
 
@@ -250,7 +259,11 @@ fn tables_cover_timing_report_metrics_alignment_and_interference() {
 
 #[test]
 fn a_broken_interference_capture_keeps_the_other_tables() {
-    let mut workspace = sample();
+    // The simulator's captures as the user's files, with a broken one of theirs.
+    let mut workspace = Workspace::new();
+    for simulated in simulate_lab(1, &SimulatorSettings::default()) {
+        workspace.add(simulated.capture);
+    }
     let dead = "0,0,0,308,-8,-139,-42,39,6,5\n0,0,0,308,-8,-139,-41,39,7,32\n0,0,0,308,-8,-139,-41,39,7,32\n";
     let index = workspace.add(attitude_lab::capture::parse("dead_accelerometer.csv", dead.as_bytes(), Default::default()).unwrap());
     workspace.set_role(index, Role::Interference).unwrap();
