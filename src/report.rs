@@ -57,12 +57,15 @@ fn settings_table(workspace: &Workspace) -> Table {
     let maps = settings.maps();
     let sensor = settings.corrected.sensor;
     let calibration = match workspace.calibration_choice() {
-        CalibrationChoice::Auto => "auto: the latest rest capture".to_string(),
+        CalibrationChoice::Auto => "auto: the latest rest capture from its source".to_string(),
         CalibrationChoice::Itself => "none: the analysed capture itself".to_string(),
         CalibrationChoice::Capture(_) => "chosen".to_string(),
     };
     let calibration = match workspace.calibration().and_then(|i| workspace.captures().get(i)) {
         Some(loaded) => format!("{} ({calibration})", loaded.capture.name),
+        None if workspace.calibration_choice() == CalibrationChoice::Auto => {
+            "the analysed capture itself (auto: no rest capture from its source)".to_string()
+        }
         None => calibration,
     };
     let mut rows = vec![

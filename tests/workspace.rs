@@ -93,6 +93,8 @@ fn a_capture_of_another_board_dropped_on_the_sample_calibrates_itself_not_by_the
     let ids: Vec<String> = workspace.tables().unwrap().iter().map(|t| t.id.to_string()).collect();
     assert!(!ids.iter().any(|id| id.starts_with("interference") || id.starts_with("allan")), "{ids:?}");
     assert!(!workspace.charts().iter().any(|c| matches!(c, Chart::Interference | Chart::Allan)));
+    let report = attitude_lab::report::lab_report_html(&mut workspace, &[]).unwrap();
+    assert!(report.contains("<td>the analysed capture itself (auto: no rest capture from its source)</td>"), "{report}");
     let bias = workspace.analysis().unwrap().corrected.gyroscope_bias.map(f64::to_degrees);
     // The bias comes from the capture's own rest at its start: its board's.
     assert_relative_eq!(bias, errors.gyroscope_bias / 14.375, epsilon = 0.05);
