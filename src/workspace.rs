@@ -555,7 +555,8 @@ impl Workspace {
     }
 
     /// Adds a capture of the user's with a guessed role; returns its index.
-    /// A motion capture, or the first capture, becomes the analysed one.
+    /// A motion capture, the first capture, or the user's first beside the
+    /// sample becomes the analysed one.
     pub fn add(&mut self, capture: Capture) -> usize {
         self.add_from(capture, false)
     }
@@ -581,6 +582,9 @@ impl Workspace {
 
     fn add_from(&mut self, capture: Capture, sample: bool) -> usize {
         let role = guess_role(&capture, &self.settings.corrected.sensor);
+        // The user's first capture replaces the sample as the analysed one,
+        // whatever its role: it is what they came to see.
+        let over_sample = !sample && self.selected.and_then(|s| self.captures.get(s)).is_some_and(LoadedCapture::is_sample);
         self.captures.push(LoadedCapture {
             capture,
             role,
@@ -590,7 +594,7 @@ impl Workspace {
             timing: Default::default(),
         });
         let index = self.captures.len() - 1;
-        if self.selected.is_none() || role == Role::Motion {
+        if self.selected.is_none() || role == Role::Motion || over_sample {
             self.choose(Some(index));
         }
         self.invalidate();

@@ -128,6 +128,27 @@ fn a_capture_of_another_board_dropped_on_the_sample_calibrates_itself_not_by_the
 }
 
 #[test]
+fn the_users_first_capture_dropped_on_the_sample_is_analysed_whatever_its_role() {
+    let mut workspace = sample();
+    assert_eq!(workspace.selected(), Some(3));
+    let mut rest = simulate(Scenario::Rest, 2, &SimulatorSettings::default()).capture;
+    rest.name = "my_rest.csv".to_string();
+    let index = workspace.add(rest.clone());
+    assert_eq!(workspace.captures()[index].role, Role::Rest);
+    assert_eq!(workspace.selected(), Some(index));
+    assert_eq!(workspace.calibration(), None, "no other rest capture of the user's");
+    // Then as before: another rest capture of theirs stays beside it, their motion is analysed.
+    rest.name = "my_rest_2.csv".to_string();
+    workspace.add(rest);
+    assert_eq!(workspace.selected(), Some(index));
+    let mut motion = simulate(Scenario::Motion, 2, &SimulatorSettings::default()).capture;
+    motion.name = "my_motion.csv".to_string();
+    let motion = workspace.add(motion);
+    assert_eq!(workspace.selected(), Some(motion));
+    assert_eq!(workspace.calibration(), Some(index + 1));
+}
+
+#[test]
 fn real_captures_get_their_roles_from_motion_and_names() {
     let mut workspace = Workspace::new();
     for file in ["data_parada.txt", "data_cel.txt", "data_palmas.txt", "data_mov.txt"] {

@@ -170,10 +170,7 @@ test('removing a big capture gives its memory back', async () => {
   let ready = await readyCount(page);
   await page.setInputFiles('#file-input', { name: 'big_motion.csv', mimeType: 'text/csv', buffer: Buffer.from(lines) });
   await waitForRefresh(page, ready);
-  // Guessed a rest capture (it does not turn): analysed, it is held twice.
-  ready = await readyCount(page);
-  await page.check('input[aria-label="analyse big_motion.csv"]');
-  await waitForRefresh(page, ready);
+  // The user's first capture is analysed (a rest capture: it does not turn).
   assert.match(await page.textContent('#status'), /Analysed big_motion\.csv/);
   const loaded = await memory();
   // About 150 B a row: enough that giving it back shows.

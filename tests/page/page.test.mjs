@@ -223,9 +223,10 @@ test('a bad file shows its error beside the captures, and the others stay loaded
   assert.deepEqual(messages, ['broken.csv: line 2, column 8 (gy): expected a number, found `x8`']);
   const names = await page.$$eval('#capture-list tbody .name', (cells) => cells.map((c) => c.textContent));
   assert.equal(names.length, 5);
-  // The sample's motion is analysed, on the sample's rest capture: good.csv
-  // (a rest capture of another board) calibrates only the user's captures.
-  assert.ok(names.includes('sim_rest.csv (calibration)') && names.includes('good.csv'), names.join(', '));
+  // The user's capture is analysed, on itself: the sample's rest capture
+  // is another board's.
+  assert.deepEqual(names, ['sim_rest.csv', 'sim_phone.csv', 'sim_clap.csv', 'sim_motion.csv', 'good.csv']);
+  assert.match(await page.textContent('#status'), /Analysed good\.csv/);
   // A bad setting is refused with a message; the old value and the analysis stay.
   const previous = await readyCount(page);
   await page.fill('input[name="accelerometer-map"]', 'x,x,z');
