@@ -866,9 +866,14 @@ impl Workspace {
             // The memory budget is the page's, not the file's: it stays (the
             // page moves its workspace into a fresh worker this way, and
             // without it a capture too big to analyse ran the module out of memory).
+            let loaded = crate::saved::load(name, bytes)?;
             let budget = self.memory_budget;
-            *self = crate::saved::load(name, bytes)?;
+            // The board stays connected, and a recording in progress goes
+            // on into the workspace opened (it was lost with the stream).
+            let (live, live_role, recordings) = (self.live.take(), self.live_role, self.recordings);
+            *self = loaded;
             self.memory_budget = budget;
+            (self.live, self.live_role, self.recordings) = (live, live_role, recordings);
             return Ok(Added::Workspace);
         }
         if is_capture(bytes) {

@@ -149,6 +149,27 @@ fn the_users_first_capture_dropped_on_the_sample_is_analysed_whatever_its_role()
 }
 
 #[test]
+fn a_saved_workspace_opened_while_the_board_streams_keeps_the_stream_and_the_recording_in_progress() {
+    let mut workspace = Workspace::new();
+    workspace.live_start();
+    let lines: Vec<String> = (0..40).map(|i| format!("-26,-18,278,308,-8,-139,-42,39,{},33", 6 + i % 3)).collect();
+    let chunk = |from: usize, to: usize| lines[from..to].iter().map(|l| format!("{l}\r\n")).collect::<String>();
+    workspace.live_record(Some(30), Role::Rest).unwrap();
+    assert_eq!(workspace.live_feed(chunk(0, 12).as_bytes(), 100.0).unwrap(), None);
+    let saved = attitude_lab::saved::save(&sample());
+    assert!(matches!(workspace.add_file("sample.attitudelab", saved.as_bytes(), ParseOptions::default()).unwrap(), Added::Workspace));
+    assert_eq!(workspace.captures().len(), 4, "the workspace opened");
+    let index = workspace.live_feed(chunk(12, 40).as_bytes(), 200.0).unwrap().expect("the recording went on to its 30 samples");
+    let recorded = &workspace.captures()[index];
+    assert_eq!((recorded.capture.name.as_str(), recorded.role), ("live_rest_1.csv", Role::Rest));
+    let mut text = String::new();
+    attitude_lab::capture::write_lab_format(&recorded.capture, &mut text);
+    let rows: Vec<&str> = text.lines().filter(|l| !l.starts_with('#')).collect();
+    assert_eq!(rows, lines[..30].iter().map(String::as_str).collect::<Vec<_>>());
+    assert!(workspace.live().is_some(), "still streaming");
+}
+
+#[test]
 fn real_captures_get_their_roles_from_motion_and_names() {
     let mut workspace = Workspace::new();
     for file in ["data_parada.txt", "data_cel.txt", "data_palmas.txt", "data_mov.txt"] {

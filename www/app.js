@@ -17,7 +17,7 @@ const $ = (id) => document.getElementById(id);
 const status = $('status');
 const progress = $('progress');
 let generation = 0;
-let live = { connected: () => false };
+let live = { connected: () => false, recording: () => false };
 /** Past this much wasm memory, removing a capture moves the workspace to a fresh worker. */
 const RESTART_ABOVE_BYTES = 32 * 2 ** 20;
 let captures = [];
@@ -60,11 +60,12 @@ function recovered({ text, changed }) {
 /**
  * The names of the live recordings held in this page only (not yet
  * downloaded, saved in a workspace or removed): leaving the page, or
- * reloading it, asks first while there are any.
+ * reloading it, asks first while there are any, or while a recording is
+ * in progress.
  */
 const unsaved = new Set();
 window.addEventListener('beforeunload', (event) => {
-  if (unsaved.size > 0) {
+  if (unsaved.size > 0 || live.recording()) {
     event.preventDefault();
     // What browsers before 2023 asked for.
     event.returnValue = '';

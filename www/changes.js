@@ -2,7 +2,8 @@
 // fresh worker can be given the same workspace after the analysis module
 // traps (see session.js): the files as the browser's handles on them (read
 // again from disk), a truth's bytes as a copy, a live recording as its CSV
-// and its role, every setting.
+// and its role, a recording in progress as its start and the bytes fed
+// since (a copy: some 1.2 KB a second at 30 Hz), every setting.
 
 // The calls that change the workspace: each that succeeds is kept.
 const CHANGES = new Set(['loadSample', 'addFile', 'attachTruth', 'removeTruth', 'removeCapture', 'setRole', 'select', 'setCalibration', 'setSetting', 'liveStart', 'liveDisconnect']);
@@ -16,24 +17,84 @@ const VIEW_SETTINGS = new Set(['cursor', 'view']);
 /** Whether call `name` changes the workspace. */
 export const changes = (name) => CHANGES.has(name);
 
-/** Whether call `name` is kept, or may add a live recording to keep. */
-export const kept = (name) => CHANGES.has(name) || RECORDINGS.has(name);
+/** Whether call `name` is kept, may add a live recording to keep, or starts one. */
+export const kept = (name) => CHANGES.has(name) || RECORDINGS.has(name) || name === 'liveRecord';
 
 /**
  * An empty record. `send(name, args)` posts a call to the worker in use
- * now (a promise of its answer). Returns `{keep, replay}`:
+ * now (a promise of its answer). Returns `{sending, keep, failed, replay}`:
  *
+ * - `sending(name, args)` as call `name` is sent with `args` (before its
+ *   bytes are handed over): a recording begun, the bytes it is fed, its
+ *   end asked for, so that a recording in progress is made again with
+ *   every chunk the old worker was sent, the one it trapped on left out;
  * - `keep(name, args, result)` after call `name` with `args` answered
  *   `result`: `args` as they were before the call was sent (its bytes are
  *   handed over then: see `beforeSending`);
+ * - `failed(name, args)` after call `name` with `args` failed;
  * - `replay(replace)` makes the workspace again with every change kept, in
  *   a fresh worker; a change that traps it again is left out (`replace()`
  *   then puts another fresh worker in place) and the rest made anew.
  *   Answers what could not be made again: `["label (why)"]`.
  */
 export function changeRecord(send) {
-  // `{name, setting, label, args()}` for each change kept, in the order they ran.
+  // `{name, setting, label, args()}` for each change kept, in the order
+  // they ran (or `{label, run()}`: a recording in progress).
   const record = [];
+  // The recording in progress, from its start sent: `{args, chunks, stop,
+  // entry}`, each chunk `{args, bytes, at}` (`args`: the call's own array,
+  // to know the one that trapped).
+  let recording = null;
+  // The call that trapped, left out when the recording is made again.
+  let trappedArgs = null;
+  // The recording made again ended during a replay (its answer, kept once
+  // the replay is done: the record does not change while it runs).
+  let endedInReplay;
+
+  /** The recording made again in the fresh worker: begun, fed, ended as asked. */
+  const replayRecording = (begun) => async () => {
+    // Its start was what trapped: it never began.
+    if (begun.args === trappedArgs) {
+      endedInReplay = null;
+      return;
+    }
+    await send('liveRecord', begun.args);
+    for (const chunk of begun.chunks) {
+      if (chunk.args === trappedArgs) continue;
+      const index = await send('liveFeed', [chunk.bytes.slice(), chunk.at]);
+      if (typeof index === 'number') {
+        endedInReplay = index;
+        return;
+      }
+    }
+    if (begun.stop) endedInReplay = await send(begun.stop, []);
+  };
+
+  /** The recording in progress ended as capture `index` (or with nothing). */
+  const recorded = (index) => {
+    const at = recording ? record.indexOf(recording.entry) : -1;
+    if (at >= 0) record.splice(at, 1);
+    recording = null;
+    if (typeof index === 'number') keepRecording(index);
+  };
+
+  const sending = (name, args) => {
+    if (name === 'liveRecord') {
+      const begun = { args, chunks: [], stop: null };
+      begun.entry = { label: 'the live recording in progress', run: replayRecording(begun) };
+      record.push(begun.entry);
+      recording = begun;
+    } else if (name === 'liveFeed' && recording && !recording.stop) {
+      recording.chunks.push({ args, bytes: args[0].slice(), at: args[1] });
+    } else if ((name === 'liveStopRecording' || name === 'liveDisconnect') && recording) {
+      recording.stop = name;
+    }
+  };
+
+  const failed = (name, args) => {
+    // A recording refused (no room, no stream) never began.
+    if (name === 'liveRecord' && recording?.args === args) recorded(null);
+  };
 
   /** Keeps change `name` with `args`. */
   const keepChange = (name, args) => {
@@ -68,13 +129,26 @@ export function changeRecord(send) {
   };
 
   const keep = (name, args, result) => {
-    // A saved workspace opened replaces the whole workspace: what made the one before is moot.
-    if (name === 'addFile' && result?.kind === 'workspace') record.length = 0;
+    // A saved workspace opened replaces the whole workspace: what made the
+    // one before is moot, but for the board's stream and a recording in
+    // progress, which go on in it.
+    if (name === 'addFile' && result?.kind === 'workspace') {
+      const live = record.filter((entry) => entry.name === 'liveStart' || entry.name === 'liveDisconnect' || entry === recording?.entry);
+      record.splice(0, record.length, ...live);
+    }
     if (CHANGES.has(name)) keepChange(name, args);
-    if (RECORDINGS.has(name) && typeof result === 'number') keepRecording(result);
+    if (RECORDINGS.has(name)) {
+      // The recording in progress ended here: it is kept as its text.
+      const ends = recording && (typeof result === 'number' || name !== 'liveFeed');
+      if (ends) recorded(result);
+      else if (typeof result === 'number') keepRecording(result);
+    }
   };
 
-  const replay = async (replace) => {
+  /** `trapped`: the arguments of the call that trapped, if known. */
+  const replay = async (replace, trapped = null) => {
+    trappedArgs = trapped;
+    endedInReplay = undefined;
     const stoppedAgain = [];
     const skipped = new Set();
     let failed = [];
@@ -84,7 +158,8 @@ export function changeRecord(send) {
       for (let i = 0; i < record.length; i++) {
         if (skipped.has(i)) continue;
         try {
-          await send(record[i].name, await record[i].args());
+          if (record[i].run) await record[i].run();
+          else await send(record[i].name, await record[i].args());
         } catch (again) {
           if (again.trapped) {
             skipped.add(i);
@@ -98,10 +173,12 @@ export function changeRecord(send) {
       }
     }
     for (const i of [...skipped].sort((a, b) => b - a)) record.splice(i, 1);
+    // The recording made again ended, or could not be made again.
+    if (recording && (endedInReplay !== undefined || !record.includes(recording.entry))) recorded(endedInReplay ?? null);
     return [...stoppedAgain, ...failed];
   };
 
-  return { keep, replay };
+  return { sending, keep, failed, replay };
 }
 
 /** `args` as a change keeps them: bytes, which sending hands over, copied. */

@@ -182,5 +182,6 @@ export function setupLive({ session, elements, onCapture }) {
     }
   });
 
-  return { connected: () => connection !== null };
+  // Recording while the Stop button can stop it (the counters say so).
+  return { connected: () => connection !== null, recording: () => connection !== null && !recordStop.disabled };
 }

@@ -21,7 +21,8 @@ function doing(name, args) {
  * When the analysis module traps (a panic, or its memory run out), it
  * cannot go on: the workspace is made again in a fresh worker from the
  * calls that made it (the files read again, the settings set again; a
- * live recording from its text), the call that trapped left out, and
+ * live recording from its text, one in progress from its start and the
+ * bytes fed since), the call that trapped left out, and
  * `onRecovered({text, changed})` hears what happened (`changed`: whether
  * the call that trapped was one that changes the workspace). The calls
  * waiting then fail with that text (their errors' `recovered` is true).
@@ -94,7 +95,7 @@ export function startSession({ onProgress = () => {}, onRecovered = () => {} } =
     const what = trapped ? ` while ${doing(trapped.name, trapped.args)}` : '';
     replace();
     recovering = (async () => {
-      const failed = await record.replay(replace);
+      const failed = await record.replay(replace, trapped?.args);
       const restored = failed.length === 0
         ? 'a fresh one has read your files again and set your settings again: the workspace is as it was before'
         : `a fresh one has read your files again and set your settings again, except ${failed.join('; ')}`;
@@ -115,9 +116,18 @@ export function startSession({ onProgress = () => {}, onRecovered = () => {} } =
     // Calls that come while the workspace is made again wait for the fresh worker.
     while (recovering) await recovering;
     if (!kept(name)) return send(name, args);
-    // Kept before it is sent: its bytes are handed over (a live chunk is not kept).
+    // Kept before it is sent: its bytes are handed over (a live chunk is
+    // kept only while a recording is in progress: see changes.js).
     const before = changes(name) ? beforeSending(args) : args;
-    const result = await send(name, args);
+    record.sending(name, args);
+    let result;
+    try {
+      result = await send(name, args);
+    } catch (error) {
+      // Not one failed as the module stopped: the record made it again, or left it out.
+      if (!error.recovered) record.failed(name, args);
+      throw error;
+    }
     record.keep(name, before, result);
     return result;
   };

@@ -155,58 +155,110 @@ test('a trap in an analysis: the captures come back, nothing is analysed until t
   await page.close();
 });
 
-test('a live recording comes back after a trap, the same rows in the same role, and the board still streams into the fresh worker', async () => {
-  // A port that sends what `window.__release(text)` gives it.
-  const { page, errors } = await openPage(() => {
-    let send = null;
-    const waiting = [];
-    window.__release = (text) => (send ? send(text) : waiting.push(text));
-    class Port {
-      async open() {
-        this.readable = new ReadableStream({
-          start(controller) {
-            send = (text) => controller.enqueue(new TextEncoder().encode(text));
-            for (const text of waiting.splice(0)) send(text);
-          },
-        });
-      }
-      async close() { this.readable = null; }
-      getInfo() { return {}; }
+/** A port that sends what `window.__release(text)` gives it, installed before the page's scripts. */
+function installPort() {
+  let send = null;
+  const waiting = [];
+  window.__release = (text) => (send ? send(text) : waiting.push(text));
+  class Port {
+    async open() {
+      this.readable = new ReadableStream({
+        start(controller) {
+          send = (text) => controller.enqueue(new TextEncoder().encode(text));
+          for (const text of waiting.splice(0)) send(text);
+        },
+      });
     }
-    const serial = { requestPort: async () => new Port(), getPorts: async () => [], addEventListener() {}, removeEventListener() {} };
-    Object.defineProperty(Navigator.prototype, 'serial', { configurable: true, get: () => serial });
-  });
+    async close() { this.readable = null; }
+    getInfo() { return {}; }
+  }
+  const serial = { requestPort: async () => new Port(), getPorts: async () => [], addEventListener() {}, removeEventListener() {} };
+  Object.defineProperty(Navigator.prototype, 'serial', { configurable: true, get: () => serial });
+}
 
-  // Sixty samples at 30 Hz, a slow turn about z in the magnetometer.
-  const lines = Array.from({ length: 60 }, (_, i) => `-26,-18,278,${Math.round(308 * Math.cos(i / 30))},${Math.round(308 * Math.sin(i / 30))},-139,-42,39,${6 + (i % 3)},33`);
-  await page.fill('#record-count', '50');
-  await page.selectOption('#record-role', 'interference');
+// Sixty samples at 30 Hz, a slow turn about z in the magnetometer.
+const LIVE_LINES = Array.from({ length: 60 }, (_, i) => `-26,-18,278,${Math.round(308 * Math.cos(i / 30))},${Math.round(308 * Math.sin(i / 30))},-139,-42,39,${6 + (i % 3)},33`);
+
+/** Connects the stub board and starts recording `count` samples as `role`. */
+async function startRecording(page, count, role) {
+  await page.fill('#record-count', String(count));
+  await page.selectOption('#record-role', role);
   await page.click('#connect');
   await page.waitForFunction(() => document.getElementById('live-message').textContent.startsWith('Connected'));
   await page.click('#record-start');
-  await page.evaluate((text) => window.__release(text), `${lines.slice(0, 55).join('\r\n')}\r\n`);
-  const named = 'live_interference_1.csv';
+  await page.waitForFunction(() => document.getElementById('live-message').textContent.startsWith('Recording'));
+}
+
+/** Waits until capture `named` is listed and the page has settled; returns the text of its download. */
+async function recordingText(page, named) {
   await page.waitForFunction((name) => [...document.querySelectorAll('#capture-list .name')].some((n) => n.textContent === name), named, { timeout: 60000 });
   await page.waitForFunction(() => document.body.dataset.ready === document.body.dataset.started);
-  const download = async () => {
-    const saving = page.waitForEvent('download');
-    await page.click(`button[aria-label="download ${named}"]`);
-    return (await saving).path();
-  };
-  const recorded = readFileSync(await download(), 'utf8');
-  assert.equal(recorded.trim().split('\n').filter((line) => !line.startsWith('#')).length, 50);
+  const saving = page.waitForEvent('download');
+  await page.click(`button[aria-label="download ${named}"]`);
+  return readFileSync(await (await saving).path(), 'utf8');
+}
+
+/** A recording's rows (its comment lines left out). */
+const rowsOf = (text) => text.trim().split('\n').filter((line) => !line.startsWith('#'));
+
+test('a live recording comes back after a trap, the same rows in the same role, and the board still streams into the fresh worker', async () => {
+  const { page, errors } = await openPage(installPort);
+  const lines = LIVE_LINES;
+  await startRecording(page, 50, 'interference');
+  await page.evaluate((text) => window.__release(text), `${lines.slice(0, 55).join('\r\n')}\r\n`);
+  const named = 'live_interference_1.csv';
+  const recorded = await recordingText(page, named);
+  assert.deepEqual(rowsOf(recorded), lines.slice(0, 50));
   const before = await listed(page);
 
   await drop(page, [{ name: 'trap.csv', text: ROWS }]);
   assert.match((await messages(page))[0] ?? '', /^The analysis module stopped while reading trap\.csv \(unreachable\); a fresh one has read your files again/);
   assert.deepEqual(await listed(page), before, 'the same captures, the recording among them in its role');
-  assert.equal(readFileSync(await download(), 'utf8'), recorded, 'the recording, byte for byte');
+  assert.equal(await recordingText(page, named), recorded, 'the recording, byte for byte');
 
   // The stream goes on into the fresh worker: its counters count the lines that come.
   const samples = async () => Number(await page.textContent('[data-counter="samples"]'));
   const counted = await samples();
   await page.evaluate((text) => window.__release(text), `${lines.slice(55).join('\r\n')}\r\n`);
   await page.waitForFunction((at) => Number(document.querySelector('[data-counter="samples"]').textContent) > at, counted, { timeout: 30000 });
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
+test('a recording in progress when the module traps goes on in the fresh worker: every sample it had, then the rest', async () => {
+  const { page, errors } = await openPage(installPort);
+  const lines = LIVE_LINES;
+  await startRecording(page, 50, 'rest');
+  await page.evaluate((text) => window.__release(text), `${lines.slice(0, 20).join('\r\n')}\r\n`);
+  await page.waitForFunction(() => document.querySelector('[data-counter="recording"]').textContent === 'recording: 20 / 50 samples', null, { timeout: 30000 });
+
+  await drop(page, [{ name: 'trap.csv', text: ROWS }]);
+  assert.deepEqual(await messages(page), ['The analysis module stopped while reading trap.csv (unreachable); a fresh one has read your files again and set your settings again: the workspace is as it was before, without that step.']);
+  await page.waitForFunction(() => document.querySelector('[data-counter="recording"]').textContent === 'recording: 20 / 50 samples', null, { timeout: 30000 });
+  await page.evaluate((text) => window.__release(text), `${lines.slice(20).join('\r\n')}\r\n`);
+  assert.deepEqual(rowsOf(await recordingText(page, 'live_rest_1.csv')), lines.slice(0, 50), 'the samples before the trap and after it, in order');
+  assert.equal((await listed(page)).at(-1)[2], 'rest');
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
+test('a saved workspace opened while the board records: the recording goes on into it, and comes back after a trap', async () => {
+  const { page, errors } = await openPage(installPort);
+  const lines = LIVE_LINES;
+  const saved = await savedWorkspace(page);
+  await startRecording(page, 30, 'motion');
+  await page.evaluate((text) => window.__release(text), `${lines.slice(0, 10).join('\r\n')}\r\n`);
+  await page.waitForFunction(() => document.querySelector('[data-counter="recording"]').textContent === 'recording: 10 / 30 samples', null, { timeout: 30000 });
+  const previous = await readyCount(page);
+  await page.setInputFiles('#workspace-input', { name: 'sample.attitudelab', mimeType: 'text/plain', buffer: saved });
+  await waitForRefresh(page, previous);
+  await page.evaluate((text) => window.__release(text), `${lines.slice(10, 40).join('\r\n')}\r\n`);
+  const recorded = await recordingText(page, 'live_motion_1.csv');
+  assert.deepEqual(rowsOf(recorded), lines.slice(0, 30));
+  const before = await listed(page);
+  await drop(page, [{ name: 'trap.csv', text: ROWS }]);
+  assert.deepEqual(await listed(page), before);
+  assert.equal(await recordingText(page, 'live_motion_1.csv'), recorded);
   assert.deepEqual(errors, []);
   await page.close();
 });

@@ -294,31 +294,36 @@ test('a board reset mid-stream starts a new segment, the recording keeps every s
   await page.close();
 });
 
-test('leaving the page asks first while a live recording is held in it only, and not once it is downloaded', async () => {
+test('leaving the page asks first while a live recording is in progress or held in it only, and not once it is downloaded', async () => {
   const { page, errors } = await openPage();
   await page.fill('#record-count', '100');
   await page.selectOption('#record-role', 'rest');
   await connect(page, { held: true });
-  await page.click('#record-start');
-  await page.evaluate(() => window.__stub.release());
-  await waitFor(page, () => [...document.querySelectorAll('#capture-list .name')].some((n) => n.textContent.startsWith('live_rest_1.csv')));
-  assert.match(await page.textContent('#live-message'), /kept in this page only: download it \(CSV\) or save the workspace to keep it/);
-  await page.click('#disconnect');
   const asked = [];
   page.on('dialog', (dialog) => {
     asked.push(dialog.type());
     dialog.dismiss();
   });
-  // Leaving is asked about, and staying keeps the page and its recording.
   const home = page.url();
+  await page.click('#record-start');
+  await waitFor(page, () => document.getElementById('live-message').textContent.startsWith('Recording'));
+  // Recording: leaving is asked about, and staying keeps the recording going.
   await assert.rejects(page.goto('about:blank'), /ERR_ABORTED/);
   assert.deepEqual(asked, ['beforeunload']);
+  assert.equal(page.url(), home);
+  await page.evaluate(() => window.__stub.release());
+  await waitFor(page, () => [...document.querySelectorAll('#capture-list .name')].some((n) => n.textContent.startsWith('live_rest_1.csv')));
+  assert.match(await page.textContent('#live-message'), /kept in this page only: download it \(CSV\) or save the workspace to keep it/);
+  await page.click('#disconnect');
+  // Held in the page: leaving is asked about, and staying keeps the page and its recording.
+  await assert.rejects(page.goto('about:blank'), /ERR_ABORTED/);
+  assert.deepEqual(asked, ['beforeunload', 'beforeunload']);
   assert.equal(page.url(), home);
   // Downloaded, it is on disk: leaving asks nothing.
   const rows = (await downloadCapture(page, 'live_rest_1.csv')).filter((line) => !line.startsWith('#'));
   assert.equal(rows.length, 100);
   await page.goto('about:blank');
-  assert.deepEqual(asked, ['beforeunload']);
+  assert.deepEqual(asked, ['beforeunload', 'beforeunload']);
   assert.deepEqual(errors, []);
   await page.close();
 });
