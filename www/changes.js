@@ -32,10 +32,12 @@ export const kept = (name) => CHANGES.has(name) || RECORDINGS.has(name) || name 
  *   `result`: `args` as they were before the call was sent (its bytes are
  *   handed over then: see `beforeSending`);
  * - `failed(name, args)` after call `name` with `args` failed;
- * - `replay(replace)` makes the workspace again with every change kept, in
- *   a fresh worker; a change that traps it again is left out (`replace()`
- *   then puts another fresh worker in place) and the rest made anew.
- *   Answers what could not be made again: `["label (why)"]`.
+ * - `replay(replace, trapped)` makes the workspace again with every change
+ *   kept, in a fresh worker (`trapped`: the arguments of the call that
+ *   trapped, if known, left out of a recording in progress); a change that
+ *   traps it again is left out (`replace()` then puts another fresh worker
+ *   in place) and the rest made anew. Answers what could not be made
+ *   again: `["label (why)"]`.
  */
 export function changeRecord(send) {
   // `{name, setting, label, args()}` for each change kept, in the order
@@ -145,7 +147,6 @@ export function changeRecord(send) {
     }
   };
 
-  /** `trapped`: the arguments of the call that trapped, if known. */
   const replay = async (replace, trapped = null) => {
     trappedArgs = trapped;
     endedInReplay = undefined;
