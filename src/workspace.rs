@@ -1581,8 +1581,15 @@ impl Workspace {
 
     fn add_recording(&mut self, lines: &[String]) -> Result<usize> {
         let role = self.live_role.unwrap_or(Role::Motion);
-        self.recordings += 1;
-        let name = format!("live_{}_{}.csv", role.key(), self.recordings);
+        // Never a name a capture here has (one read back from a file: a
+        // saved workspace, or the page's workspace made again after a trap).
+        let name = loop {
+            self.recordings += 1;
+            let name = format!("live_{}_{}.csv", role.key(), self.recordings);
+            if !self.captures.iter().any(|loaded| loaded.capture.name == name) {
+                break name;
+            }
+        };
         let capture = self.live_mut()?.to_capture(&name, lines)?;
         let index = self.add(capture);
         self.set_role(index, role)?;

@@ -167,6 +167,14 @@ fn a_saved_workspace_opened_while_the_board_streams_keeps_the_stream_and_the_rec
     let rows: Vec<&str> = text.lines().filter(|l| !l.starts_with('#')).collect();
     assert_eq!(rows, lines[..30].iter().map(String::as_str).collect::<Vec<_>>());
     assert!(workspace.live().is_some(), "still streaming");
+
+    // A recording is never named as a capture here is (this one read back from a file).
+    let mut copy = recorded.capture.clone();
+    copy.name = "live_rest_2.csv".to_string();
+    workspace.add(copy);
+    workspace.live_record(Some(5), Role::Rest).unwrap();
+    let index = workspace.live_feed(chunk(0, 6).as_bytes(), 300.0).unwrap().expect("5 samples");
+    assert_eq!(workspace.captures()[index].capture.name, "live_rest_3.csv");
 }
 
 #[test]

@@ -3,7 +3,7 @@
 // traps (see session.js): the files as the browser's handles on them (read
 // again from disk), a truth's bytes as a copy, a live recording as its CSV
 // and its role, a recording in progress as its start and the bytes fed
-// since (a copy: some 1.2 KB a second at 30 Hz), every setting.
+// since (a copy, in blocks: some 1.2 KB a second at 30 Hz), every setting.
 
 // The calls that change the workspace: each that succeeds is kept.
 const CHANGES = new Set(['loadSample', 'addFile', 'attachTruth', 'removeTruth', 'removeCapture', 'setRole', 'select', 'setCalibration', 'setSetting', 'liveStart', 'liveDisconnect']);
@@ -13,6 +13,40 @@ const RECORDINGS = new Set(['liveFeed', 'liveStopRecording', 'liveDisconnect']);
 // settings set in a row, only the last of each is kept (the cursor and the
 // zoom change at every move).
 const VIEW_SETTINGS = new Set(['cursor', 'view']);
+
+// A recording's bytes are kept in blocks of this many: a chunk the serial
+// port gives is some tens of bytes, and an object each would take several
+// times its bytes.
+const BLOCK_BYTES = 1 << 16;
+
+/** The bytes a recording in progress was fed (answered), kept in blocks. */
+class FedBytes {
+  constructor() {
+    this.blocks = [];
+    this.current = new Uint8Array(BLOCK_BYTES);
+    this.fill = 0;
+  }
+
+  append(bytes) {
+    for (let from = 0; from < bytes.length;) {
+      const count = Math.min(bytes.length - from, BLOCK_BYTES - this.fill);
+      this.current.set(bytes.subarray(from, from + count), this.fill);
+      this.fill += count;
+      from += count;
+      if (this.fill === BLOCK_BYTES) {
+        this.blocks.push(this.current);
+        this.current = new Uint8Array(BLOCK_BYTES);
+        this.fill = 0;
+      }
+    }
+  }
+
+  /** Copies of the bytes in order, a block at most each (sending hands them over). */
+  *pieces() {
+    for (const block of this.blocks) yield block.slice();
+    if (this.fill > 0) yield this.current.slice(0, this.fill);
+  }
+}
 
 /** Whether call `name` changes the workspace. */
 export const changes = (name) => CHANGES.has(name);
@@ -43,9 +77,10 @@ export function changeRecord(send) {
   // `{name, setting, label, args()}` for each change kept, in the order
   // they ran (or `{label, run()}`: a recording in progress).
   const record = [];
-  // The recording in progress, from its start sent: `{args, chunks, stop,
-  // entry}`, each chunk `{args, bytes, at}` (`args`: the call's own array,
-  // to know the one that trapped).
+  // The recording in progress, from its start sent: `{args, fed, at,
+  // inflight, stop, entry}`: the bytes fed and answered, the clock of the
+  // last, and the chunks sent and not answered yet, `{args, bytes, at}`
+  // (`args`: the call's own array, to know the one that trapped).
   let recording = null;
   // The call that trapped, left out when the recording is made again.
   let trappedArgs = null;
@@ -61,15 +96,31 @@ export function changeRecord(send) {
       return;
     }
     await send('liveRecord', begun.args);
-    for (const chunk of begun.chunks) {
-      if (chunk.args === trappedArgs) continue;
-      const index = await send('liveFeed', [chunk.bytes.slice(), chunk.at]);
-      if (typeof index === 'number') {
-        endedInReplay = index;
-        return;
-      }
+    // Whether the recording ended with the bytes fed.
+    const feed = async (bytes, at) => {
+      const index = await send('liveFeed', [bytes, at]);
+      if (typeof index === 'number') endedInReplay = index;
+      return typeof index === 'number';
+    };
+    for (const piece of begun.fed.pieces()) if (await feed(piece, begun.at)) return;
+    // Those sent and not answered, but the one that trapped: fed now, so kept as fed.
+    for (const chunk of begun.inflight.splice(0).filter((c) => c.args !== trappedArgs)) {
+      begun.fed.append(chunk.bytes);
+      begun.at = chunk.at;
+      if (await feed(chunk.bytes.slice(), chunk.at)) return;
     }
     if (begun.stop) endedInReplay = await send(begun.stop, []);
+  };
+
+  /** Chunk `args` of the recording in progress answered (`fed`) or refused. */
+  const settle = (args, fed) => {
+    const at = recording ? recording.inflight.findIndex((chunk) => chunk.args === args) : -1;
+    if (at < 0) return;
+    const [chunk] = recording.inflight.splice(at, 1);
+    if (fed) {
+      recording.fed.append(chunk.bytes);
+      recording.at = chunk.at;
+    }
   };
 
   /** The recording in progress ended as capture `index` (or with nothing). */
@@ -82,12 +133,12 @@ export function changeRecord(send) {
 
   const sending = (name, args) => {
     if (name === 'liveRecord') {
-      const begun = { args, chunks: [], stop: null };
+      const begun = { args, fed: new FedBytes(), at: 0, inflight: [], stop: null };
       begun.entry = { label: 'the live recording in progress', run: replayRecording(begun) };
       record.push(begun.entry);
       recording = begun;
     } else if (name === 'liveFeed' && recording && !recording.stop) {
-      recording.chunks.push({ args, bytes: args[0].slice(), at: args[1] });
+      recording.inflight.push({ args, bytes: args[0].slice(), at: args[1] });
     } else if ((name === 'liveStopRecording' || name === 'liveDisconnect') && recording) {
       recording.stop = name;
     }
@@ -96,6 +147,7 @@ export function changeRecord(send) {
   const failed = (name, args) => {
     // A recording refused (no room, no stream) never began.
     if (name === 'liveRecord' && recording?.args === args) recorded(null);
+    if (name === 'liveFeed') settle(args, false);
   };
 
   /** Keeps change `name` with `args`. */
@@ -139,6 +191,7 @@ export function changeRecord(send) {
       record.splice(0, record.length, ...live);
     }
     if (CHANGES.has(name)) keepChange(name, args);
+    if (name === 'liveFeed') settle(args, true);
     if (RECORDINGS.has(name)) {
       // The recording in progress ended here: it is kept as its text.
       const ends = recording && (typeof result === 'number' || name !== 'liveFeed');

@@ -10,6 +10,7 @@ function doing(name, args) {
   if (name.startsWith('analyse') || name === 'tables') return 'analysing';
   if (name === 'drawChart' || name === 'drawAhead') return `drawing the ${args[0]} chart`;
   if (name === 'setSetting') return `setting ${args[0]}`;
+  if (name === 'liveFeed') return 'reading the board\'s stream';
   return `running ${name}`;
 }
 

@@ -16,6 +16,7 @@ const harness = useHarness();
 
 // Appended to the module: `beginFile` of `trap.csv` traps, and so does
 // `analyse` while a capture named `trap-analysis.csv` is loaded, and
+// `liveFeed` of bytes that hold `TRAP`, and
 // `beginFile` of `fragile.csv` in a worker that was not warmed up (one
 // made again after a trap, as the page's first worker is warmed up).
 const TRAPS = `
@@ -31,7 +32,8 @@ const TRAPS = `
       if (stopped) throw new Error('recursive use of an object detected which would lead to unsafe aliasing in rust');
       if (name === 'warmUp') warm = true;
       const traps = (name === 'beginFile' && (args[0] === 'trap.csv' || (args[0] === 'fragile.csv' && !warm)))
-        || (name === 'analyse' && real.captures.call(this).some((c) => c.name === 'trap-analysis.csv'));
+        || (name === 'analyse' && real.captures.call(this).some((c) => c.name === 'trap-analysis.csv'))
+        || (name === 'liveFeed' && new TextDecoder().decode(args[0]).includes('TRAP'));
       if (traps) {
         stopped = true;
         throw new WebAssembly.RuntimeError('unreachable');
@@ -191,7 +193,7 @@ async function startRecording(page, count, role) {
 
 /** Waits until capture `named` is listed and the page has settled; returns the text of its download. */
 async function recordingText(page, named) {
-  await page.waitForFunction((name) => [...document.querySelectorAll('#capture-list .name')].some((n) => n.textContent === name), named, { timeout: 60000 });
+  await page.waitForFunction((name) => [...document.querySelectorAll('#capture-list .name')].some((n) => n.textContent.replace(/ \(calibration\)$/, '') === name), named, { timeout: 60000 });
   await page.waitForFunction(() => document.body.dataset.ready === document.body.dataset.started);
   const saving = page.waitForEvent('download');
   await page.click(`button[aria-label="download ${named}"]`);
@@ -238,6 +240,19 @@ test('a recording in progress when the module traps goes on in the fresh worker:
   await page.evaluate((text) => window.__release(text), `${lines.slice(20).join('\r\n')}\r\n`);
   assert.deepEqual(rowsOf(await recordingText(page, 'live_rest_1.csv')), lines.slice(0, 50), 'the samples before the trap and after it, in order');
   assert.equal((await listed(page)).at(-1)[2], 'rest');
+
+  // A chunk that traps is left out; the chunks sent after it, before the
+  // fresh worker was ready, are fed to it.
+  await page.click('#record-start');
+  await page.waitForFunction(() => document.querySelector('[data-counter="recording"]').textContent === 'recording: 0 / 50 samples', null, { timeout: 30000 });
+  await page.evaluate((text) => window.__release(text), `${lines.slice(0, 10).join('\r\n')}\r\n`);
+  await page.waitForFunction(() => document.querySelector('[data-counter="recording"]').textContent === 'recording: 10 / 50 samples', null, { timeout: 30000 });
+  await page.evaluate((rest) => {
+    window.__release('TRAP\r\n');
+    for (const text of rest) window.__release(text);
+  }, lines.slice(10).map((line) => `${line}\r\n`));
+  assert.deepEqual(rowsOf(await recordingText(page, 'live_rest_2.csv')), lines.slice(0, 50));
+  assert.match((await messages(page)).at(-1), /^The analysis module stopped while reading the board's stream \(unreachable\); a fresh one has read your files again and set your settings again: the workspace is as it was before/);
   assert.deepEqual(errors, []);
   await page.close();
 });
