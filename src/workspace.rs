@@ -126,6 +126,12 @@ impl LoadedCapture {
         self.sample
     }
 
+    /// The memory it and its truth hold, in bytes (what a page counts
+    /// against its room for captures).
+    pub fn held_bytes(&self) -> usize {
+        self.capture.held_bytes() + self.truth.as_ref().map_or(0, Truth::held_bytes)
+    }
+
     /// Its sampling diagnostics ([`Capture::timing`]), computed once: the
     /// page lists them for every capture at every refresh.
     pub fn timing(&self) -> &TimingDiagnostics {
@@ -224,10 +230,7 @@ impl IncomingFile {
                 }
                 let mut start = std::mem::take(bytes);
                 if !is_capture(&start) {
-                    // Room for the whole file at once, as its size was told (within
-                    // the limit): grown by doubling, a 900 MB truth took 2 GB a while.
-                    let told = usize::try_from(self.size).unwrap_or(usize::MAX).min(self.memory_limit.unwrap_or(usize::MAX));
-                    let _ = start.try_reserve_exact(told.saturating_sub(start.len()));
+                    crate::capture::reserve_told_size(&mut start, self.size, self.memory_limit);
                     let kept = crate::capture::check_bytes(&self.name, start.len(), self.memory_limit, false);
                     self.state = Incoming::Whole(start);
                     return kept;

@@ -17,7 +17,7 @@ pub use lines::LineNumbers;
 pub(crate) use parse::check_line_length;
 pub use parse::{parse, ParseOptions, MAX_WARNINGS_KEPT};
 pub use reader::CaptureReader;
-pub(crate) use reader::{check_bytes, too_big};
+pub(crate) use reader::{check_bytes, reserve_told_size, too_big};
 pub use samples::Samples;
 pub use time::{Gap, TimeColumn, TimingDiagnostics, MAX_GAPS_KEPT, MAX_GAP_FACTOR, MAX_INTERVAL_S, MIN_GAP_S};
 pub(crate) use write::estimated_text_bytes;

@@ -149,10 +149,7 @@ impl CaptureReader {
                     Settled::Whole => {
                         let read = check_bytes(&self.name, start.bytes.len(), self.memory_limit, true);
                         let mut bytes = std::mem::take(&mut start.bytes);
-                        // Room for the whole file at once, as its size was told
-                        // (within the limit), rather than twice it while it grows.
-                        let told = usize::try_from(self.size).unwrap_or(usize::MAX).min(self.memory_limit.unwrap_or(usize::MAX));
-                        let _ = bytes.try_reserve_exact(told.saturating_sub(bytes.len()));
+                        reserve_told_size(&mut bytes, self.size, self.memory_limit);
                         self.state = State::Whole(bytes);
                         read
                     }
@@ -276,6 +273,14 @@ fn expected_samples(body: &[u8], size: u64) -> usize {
     let lines = memchr::memchr_iter(b'\n', body).count().max(1);
     let expected = size as f64 * lines as f64 / body.len().max(1) as f64;
     (expected * (1.0 + 1.0 / 32.0)) as usize + 16
+}
+
+/// Makes room in `bytes`, the start of a file kept whole, for the whole
+/// file at once, as its `size` was told (within `limit`): grown by
+/// doubling, it held twice its size a while (a 900 MB truth took 2 GB).
+pub(crate) fn reserve_told_size(bytes: &mut Vec<u8>, size: u64, limit: Option<usize>) {
+    let told = usize::try_from(size).unwrap_or(usize::MAX).min(limit.unwrap_or(usize::MAX));
+    let _ = bytes.try_reserve_exact(told.saturating_sub(bytes.len()));
 }
 
 /// Refuses a file kept whole (to be read at its end) past `limit` bytes.

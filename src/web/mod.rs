@@ -177,8 +177,7 @@ impl Session {
     /// The memory the page's captures (and their truths) may still take, in
     /// bytes (see [`PAGE_CAPTURES_BUDGET`]).
     fn captures_room(&self) -> usize {
-        let truth = |loaded: &crate::workspace::LoadedCapture| loaded.truth.as_ref().map_or(0, crate::truth::Truth::held_bytes);
-        let held: usize = self.workspace.captures().iter().map(|loaded| loaded.capture.held_bytes() + truth(loaded)).sum();
+        let held: usize = self.workspace.captures().iter().map(crate::workspace::LoadedCapture::held_bytes).sum();
         PAGE_CAPTURES_BUDGET.saturating_sub(held)
     }
 }
