@@ -152,7 +152,12 @@ const MIN_SAMPLE_LINE_BYTES: usize = 20;
 /// blank lines made room for 300 million samples, 6.6 GB, and ran a page's
 /// memory out).
 fn sample_room(bytes: &[u8]) -> usize {
-    (memchr::memchr_iter(b'\n', bytes).count() + 1).min(bytes.len() / MIN_SAMPLE_LINE_BYTES + 1)
+    room_for_lines(memchr::memchr_iter(b'\n', bytes).count(), bytes.len())
+}
+
+/// [`sample_room`] of bytes holding `line_ends` LFs in `bytes` bytes.
+fn room_for_lines(line_ends: usize, bytes: usize) -> usize {
+    (line_ends + 1).min(bytes / MIN_SAMPLE_LINE_BYTES + 1)
 }
 
 /// Files larger than this are read in two halves at once where threads exist.
@@ -175,7 +180,7 @@ fn read_lines(name: &str, bytes: &[u8], delimiter: u8, decimal_comma: bool) -> R
                     read_chunk(name, back, front_lines as u64 + 1, false, delimiter, decimal_comma, &mut lines).map(|_| lines)
                 });
                 // Room for both halves, so joining them copies the second once.
-                let mut lines = Lines::with_capacity(sample_room(front) + back_lines);
+                let mut lines = Lines::with_capacity(room_for_lines(front_lines, front.len()) + back_lines);
                 let front = read_chunk(name, front, 1, true, delimiter, decimal_comma, &mut lines).map(|_| lines);
                 // A panic in the reader is a bug; it surfaces as one here.
                 (front, back.join().unwrap_or_else(|panic| std::panic::resume_unwind(panic)))

@@ -150,15 +150,13 @@ impl TimingDiagnostics {
         }
         let median = crate::stats::median(&intervals);
         let (interval_min_ms, interval_max_ms) = crate::stats::min_max(&intervals);
-        let gap = |interval: f64| interval > 3.0 * median;
-        let gap_count = intervals.iter().filter(|&&interval| gap(interval)).count();
-        let gaps = intervals
-            .iter()
-            .enumerate()
-            .filter(|(_, &interval)| gap(interval))
-            .take(MAX_GAPS_KEPT)
-            .map(|(i, &interval_ms)| Gap { index: i + 1, line: lines.get(i + 1).unwrap_or(0), interval_ms })
-            .collect();
+        let (mut gaps, mut gap_count) = (Vec::new(), 0);
+        for (i, &interval_ms) in intervals.iter().enumerate().filter(|(_, &interval)| interval > 3.0 * median) {
+            gap_count += 1;
+            if gaps.len() < MAX_GAPS_KEPT {
+                gaps.push(Gap { index: i + 1, line: lines.get(i + 1).unwrap_or(0), interval_ms });
+            }
+        }
         TimingDiagnostics {
             samples: time_s.len(),
             duration_s,
