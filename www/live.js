@@ -52,6 +52,8 @@ export function setupLive({ session, elements, onCapture }) {
   };
 
   let segmentsSeen = 1;
+  // Whether the recording under way was asked for until Stop (a count of 0).
+  let untilStop = false;
   const renderCounters = async () => {
     const status = await session.liveStatus(performance.now());
     if (!status) return;
@@ -108,7 +110,8 @@ export function setupLive({ session, elements, onCapture }) {
   };
 
   const onData = (bytes) => {
-    session.liveFeed(bytes, performance.now()).then((index) => added(index, 'Done')).catch(
+    // A recording until Stop ends by itself only when the page's room for captures is full.
+    session.liveFeed(bytes, performance.now()).then((index) => added(index, untilStop ? 'The page\'s room for captures is full, so the recording stopped' : 'Done')).catch(
       (error) => say(error.message ?? String(error), true),
     );
     dirty = true;
@@ -167,7 +170,9 @@ export function setupLive({ session, elements, onCapture }) {
     const count = Math.max(0, Math.floor(Number(recordCount.value) || 0));
     try {
       await session.liveRecord(count, recordRole.value);
-      say(count > 0 ? `Recording ${count} samples…` : 'Recording until Stop…');
+      untilStop = count === 0;
+      const most = untilStop ? (await session.liveStatus(performance.now()))?.recordTarget : null;
+      say(count > 0 ? `Recording ${count} samples…` : `Recording until Stop${most ? ` (at most ${most} samples: the page's room for captures)` : ''}…`);
       recordStop.disabled = false;
     } catch (error) {
       say(error.message ?? String(error), true);

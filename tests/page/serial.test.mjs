@@ -245,6 +245,11 @@ test('a disconnect in the middle keeps the part already recorded, and connecting
   await page.selectOption('#record-role', 'rest');
   await connect(page, { disconnectAtLine: 1500, held: true });
   await page.click('#record-start');
+  // Until Stop: at most what the page's room for captures holds, which the counter shows too.
+  await waitFor(page, () => document.getElementById('live-message').textContent.startsWith('Recording'));
+  const most = /^Recording until Stop \(at most (\d+) samples: the page's room for captures\)…$/.exec(await page.textContent('#live-message'));
+  assert.ok(most && Number(most[1]) > 1e6, await page.textContent('#live-message'));
+  await page.waitForFunction((n) => document.querySelector('[data-counter="recording"]').textContent === `recording: 0 / ${n} samples`, most[1]);
   await page.evaluate(() => window.__stub.release());
   await waitFor(page, () => /board was disconnected/.test(document.getElementById('live-message').textContent));
   const message = await page.textContent('#live-message');
