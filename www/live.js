@@ -73,12 +73,15 @@ export function setupLive({ session, elements, onCapture }) {
       invalid: String(status.invalid) + (status.overlong ? ` (${status.overlong} overlong)` : ''),
       'frames-per-second': framesPerSecond.toFixed(0),
       recording,
-      stream: status.stalledS !== null
+      // Once disconnected the counts stay as they ended; the stream is no longer waited for.
+      stream: connection === null
+        ? 'disconnected'
+        : status.stalledS !== null
         ? `stalled: no data for ${status.stalledS.toFixed(0)} s — is the board still sending?`
         : stream + (status.segments > 1 ? ` (segment ${status.segments})` : ''),
     };
     for (const [key, value] of Object.entries(values)) counters.querySelector(`[data-counter="${key}"]`).textContent = value;
-    counters.querySelector('[data-counter="stream"]').classList.toggle('error', status.stalledS !== null);
+    counters.querySelector('[data-counter="stream"]').classList.toggle('error', connection !== null && status.stalledS !== null);
     recordStop.disabled = status.recorded === null;
   };
 

@@ -268,6 +268,10 @@ test('a disconnect in the middle keeps the part already recorded, and connecting
   assert.equal(await page.evaluate(() => window.__stub.opened.length), 2);
   await page.click('#disconnect');
   await page.waitForFunction(() => document.getElementById('live-message').textContent === 'Disconnected.');
+  // The counts stay; the stream is no longer waited for (nor said to stall).
+  assert.equal(await counter(page, 'stream'), 'disconnected');
+  assert.equal(await page.evaluate(() => document.querySelector('[data-counter="stream"]').classList.contains('error')), false);
+  assert.ok(Number(await counter(page, 'samples')) > 100);
   assert.deepEqual(errors, []);
   await page.close();
 });
