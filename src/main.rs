@@ -8,6 +8,14 @@
 //! attitude-lab methods
 //! ```
 
+#[cfg(target_os = "linux")]
+mod large_pages;
+
+/// Huge pages for large blocks: a fifth of the page faults (see `large_pages`).
+#[cfg(target_os = "linux")]
+#[global_allocator]
+static ALLOCATOR: large_pages::LargePages = large_pages::LargePages;
+
 use std::io::{IsTerminal, Write};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
