@@ -6,10 +6,11 @@
 //! Why: memory first written costs a page fault, the kernel mapping and
 //! clearing the page. With 4 KiB pages a million-row capture's analysis
 //! faulted 64 000 times (some 250 MB written fresh: the file, the samples,
-//! the calibrated series, the attitudes), about 3 µs each on this machine
-//! of the project's kind: 0.19 s of system time in a 0.56 s run. With huge
-//! pages it faults a fifth as often and the run takes about four fifths of
-//! the time, at the same peak (measured in `benches/RECORD.md`).
+//! the calibrated series, the attitudes), about 3 µs each on a machine of
+//! the project's kind: 0.19 s of system time in a 0.56 s run. With huge
+//! pages it faults a fifth to a quarter as often and the run takes 0.84 of
+//! the time, at the same peak (measured in `benches/RECORD.md`; where memory
+//! is fragmented the kernel compacts it first, and the gain may shrink).
 //!
 //! Nothing else changes: the blocks are the system allocator's, given back
 //! to it as they are; where the request is refused (no huge pages, another
