@@ -114,7 +114,6 @@ export async function dropFiles(page, files) {
   await waitForRefresh(page, previous);
 }
 
-
 /** The page's workspace as its Save button downloads it, as bytes (the page needs `acceptDownloads`). */
 export async function savedWorkspace(page) {
   const saving = page.waitForEvent('download');
